@@ -1,0 +1,3 @@
+//! Contact-kernel benchmarks (filled in with the criterion suite).
+
+fn main() {}

@@ -1,0 +1,58 @@
+//! Ellipse geometry and contact detection for the sabo 2D distinct element
+//! method (DEM).
+//!
+//! Pure functions on plain types with [`glam::DVec2`] (f64), no ECS. The
+//! model is the one of the paper "Earth pressure analysis of filled
+//! materials by distinct element method using ellipse model" as corrected in
+//! `PHYSICS.md` (sections 1 and 2):
+//!
+//! - [`Ellipse`]: area, mass and inertia, boundary point at a polar angle
+//!   (eqs. 2-3, Appendix I), radius of curvature, support point, bounding
+//!   radius.
+//! - [`ray`]: the paper's ray distance `L(theta)` (eq. 9), its derivative,
+//!   the minimum of eq. 10-11 by safeguarded Newton, and the paper's contact
+//!   method built on it ([`ContactMethod::PaperRay`]).
+//! - [`implicit`]: the default method ([`ContactMethod::Implicit`]): j's
+//!   implicit function along i's parametric boundary, a trigonometric
+//!   polynomial of degree 2, whose sign changes are the intersection points.
+//! - [`circle_circle`]: the exact closed form for two circles.
+//! - [`ellipse_wall`]: an ellipse against a straight wall segment.
+//!
+//! Every query returns `Option<`[`Contact`]`>` with the same conventions
+//! (see [`Contact`]): the contact point is the midpoint of the chord
+//! `P1 P2` joining the two boundary intersection points, the contact width is
+//! `B = |P1 P2|`, and the normal `n = (sin omega, -cos omega)` points from
+//! body i towards body j, with `omega` the angle of the chord.
+//!
+//! Hard cases each have a defined answer, documented on [`ContactKind`]:
+//! one body inside the other ([`ContactKind::Contained`]), four intersection
+//! points ([`ContactKind::Crossing`]), coincident boundaries
+//! ([`ContactKind::Degenerate`]). No query returns NaN or panics for finite
+//! input with positive semi-axes.
+
+pub mod circle;
+pub mod contact;
+pub mod ellipse;
+pub mod implicit;
+pub mod ray;
+pub mod trig;
+pub mod wall;
+
+pub use circle::circle_circle;
+pub use contact::{Contact, ContactKind, ContactMethod, WarmStart, ellipse_ellipse};
+pub use ellipse::Ellipse;
+pub use glam::DVec2;
+pub use wall::{Wall, ellipse_wall};
+
+/// Rotates a vector by +90 degrees: `perp(r) = (-r.y, r.x)` (PHYSICS.md
+/// section 3).
+#[inline]
+pub fn perp(v: DVec2) -> DVec2 {
+    DVec2::new(-v.y, v.x)
+}
+
+/// The 2D cross product `a.x b.y - a.y b.x` (the z component of `a x b`).
+#[inline]
+pub fn cross(a: DVec2, b: DVec2) -> f64 {
+    a.x * b.y - a.y * b.x
+}
