@@ -1,0 +1,186 @@
+//! Broad phase: candidate particle pairs from a uniform cell grid (DESIGN.md
+//! "The step", 1; the paper's "contact judgement is limited on the
+//! neighbouring elements").
+//!
+//! The cell size is at least the largest particle diameter, so every pair
+//! whose bounding circles overlap lies in the same or adjacent cells. The
+//! grid is rebuilt every step by a counting sort of the particles into
+//! cells (O(N), no allocation once warm). Candidates are stored as a
+//! compressed list per particle `i` of partners `j > i`, sorted by `j`, the
+//! order the narrow phase merges with the contact history.
+
+use bevy_ecs::prelude::*;
+use glam::DVec2;
+
+use crate::parallel::{ParallelThreshold, for_each_chunk};
+use crate::snapshot::BodySnapshot;
+
+/// Upper bound on the number of grid cells, as a multiple of the particle
+/// count (plus a constant for small worlds). A world that has spread far
+/// (a particle flung away) gets coarser cells rather than a huge grid.
+const MAX_CELLS_PER_PARTICLE: usize = 4;
+const MAX_CELLS_EXTRA: usize = 1024;
+
+/// The uniform cell grid and the candidate pairs it produced.
+#[derive(Resource, Clone, Debug, Default)]
+pub struct BroadPhaseGrid {
+    /// Cell edge (m).
+    pub cell_size: f64,
+    /// Lower-left corner of the grid (m).
+    pub origin: DVec2,
+    /// Cells along x and y.
+    pub dims: (usize, usize),
+    /// `cell_start[c]..cell_start[c+1]` indexes `sorted` for cell `c`.
+    cell_start: Vec<u32>,
+    /// Particle indices sorted by cell (and by index within a cell).
+    sorted: Vec<u32>,
+    /// Cell of each particle.
+    cell_of: Vec<u32>,
+    /// `offsets[i]..offsets[i+1]` indexes `partners` for particle `i`.
+    offsets: Vec<u32>,
+    /// Candidate partners `j > i` of each `i`, sorted by `j`.
+    partners: Vec<u32>,
+    /// Per-chunk scratch for the parallel candidate search.
+    chunks: Vec<Vec<u32>>,
+}
+
+impl BroadPhaseGrid {
+    /// Candidate partners `j > i` of particle `i`, sorted.
+    #[inline]
+    pub fn candidates(&self, i: usize) -> &[u32] {
+        &self.partners[self.offsets[i] as usize..self.offsets[i + 1] as usize]
+    }
+
+    /// Total number of candidate pairs.
+    pub fn pair_count(&self) -> usize {
+        self.partners.len()
+    }
+
+    /// Rebuilds the grid and the candidate lists for the bodies of
+    /// `snapshot` (pairs whose bounding circles overlap).
+    pub fn rebuild(&mut self, snapshot: &BodySnapshot, threshold: usize) {
+        let n = snapshot.len();
+        self.offsets.clear();
+        self.offsets.resize(n + 1, 0);
+        self.partners.clear();
+        if n == 0 {
+            return;
+        }
+        let mut lo = DVec2::splat(f64::INFINITY);
+        let mut hi = DVec2::splat(f64::NEG_INFINITY);
+        let mut r_max: f64 = 0.0;
+        for e in &snapshot.ellipse {
+            lo = lo.min(e.center);
+            hi = hi.max(e.center);
+            r_max = r_max.max(e.bounding_radius());
+        }
+        let extent = (hi - lo).max(DVec2::splat(0.0));
+        let mut h = (2.0 * r_max).max(f64::MIN_POSITIVE);
+        let max_cells = MAX_CELLS_PER_PARTICLE * n + MAX_CELLS_EXTRA;
+        let dims = loop {
+            let nx = (extent.x / h).floor() as usize + 1;
+            let ny = (extent.y / h).floor() as usize + 1;
+            if nx.saturating_mul(ny) <= max_cells {
+                break (nx, ny);
+            }
+            h *= 2.0;
+        };
+        self.cell_size = h;
+        self.origin = lo;
+        self.dims = dims;
+        let cells = dims.0 * dims.1;
+        self.cell_start.clear();
+        self.cell_start.resize(cells + 1, 0);
+        self.cell_of.resize(n, 0);
+        for (k, e) in snapshot.ellipse.iter().enumerate() {
+            let c = self.cell_index(e.center);
+            self.cell_of[k] = c as u32;
+            self.cell_start[c + 1] += 1;
+        }
+        for c in 0..cells {
+            self.cell_start[c + 1] += self.cell_start[c];
+        }
+        self.sorted.resize(n, 0);
+        let mut fill = self.cell_start.clone();
+        for k in 0..n {
+            let c = self.cell_of[k] as usize;
+            self.sorted[fill[c] as usize] = k as u32;
+            fill[c] += 1;
+        }
+        // Candidate search, by chunks of particles; each chunk writes its
+        // own list, concatenated in chunk order: the same result for any
+        // thread count.
+        let mut chunks = std::mem::take(&mut self.chunks);
+        let this = &*self;
+        for_each_chunk(n, threshold, &mut chunks, |range, out| {
+            out.clear();
+            for i in range {
+                let start = out.len();
+                out.push(0); // placeholder for the count
+                this.search(snapshot, i, out);
+                let count = out.len() - start - 1;
+                out[start] = count as u32;
+                out[start + 1..].sort_unstable();
+            }
+        });
+        // Concatenate: each chunk is [count, partners..] per particle.
+        let mut i = 0;
+        for chunk in &chunks {
+            let mut k = 0;
+            while k < chunk.len() {
+                let count = chunk[k] as usize;
+                self.partners.extend_from_slice(&chunk[k + 1..k + 1 + count]);
+                self.offsets[i + 1] = self.partners.len() as u32;
+                i += 1;
+                k += 1 + count;
+            }
+        }
+        debug_assert_eq!(i, n);
+        self.chunks = chunks;
+    }
+
+    #[inline]
+    fn cell_coords(&self, p: DVec2) -> (usize, usize) {
+        let q = (p - self.origin) / self.cell_size;
+        let cx = (q.x.max(0.0) as usize).min(self.dims.0 - 1);
+        let cy = (q.y.max(0.0) as usize).min(self.dims.1 - 1);
+        (cx, cy)
+    }
+
+    #[inline]
+    fn cell_index(&self, p: DVec2) -> usize {
+        let (cx, cy) = self.cell_coords(p);
+        cy * self.dims.0 + cx
+    }
+
+    /// Appends the partners `j > i` whose bounding circle overlaps `i`'s.
+    fn search(&self, snapshot: &BodySnapshot, i: usize, out: &mut Vec<u32>) {
+        let ei = &snapshot.ellipse[i];
+        let ri = ei.bounding_radius();
+        let (cx, cy) = self.cell_coords(ei.center);
+        let y0 = cy.saturating_sub(1);
+        let y1 = (cy + 1).min(self.dims.1 - 1);
+        let x0 = cx.saturating_sub(1);
+        let x1 = (cx + 1).min(self.dims.0 - 1);
+        for y in y0..=y1 {
+            let row = y * self.dims.0;
+            let (s, e) = (self.cell_start[row + x0] as usize, self.cell_start[row + x1 + 1] as usize);
+            for &j in &self.sorted[s..e] {
+                if (j as usize) <= i {
+                    continue;
+                }
+                let ej = &snapshot.ellipse[j as usize];
+                let reach = ri + ej.bounding_radius();
+                if (ej.center - ei.center).length_squared() < reach * reach {
+                    out.push(j);
+                }
+            }
+        }
+    }
+}
+
+/// Rebuilds [`BroadPhaseGrid`] from the snapshot (system of
+/// [`crate::SimSet::BroadPhase`]).
+pub fn broad_phase(snapshot: Res<BodySnapshot>, mut grid: ResMut<BroadPhaseGrid>, threshold: Res<ParallelThreshold>) {
+    grid.bypass_change_detection().rebuild(&snapshot, threshold.0);
+}

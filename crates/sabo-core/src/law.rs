@@ -1,0 +1,248 @@
+//! The contact law: incremental normal and shear springs with dashpots, no
+//! tension, Coulomb slip, and the stiffness of eq. 19 (paper eqs. 14-19,
+//! PHYSICS.md section 4). Pure functions on plain values, tested directly.
+
+use crate::Material;
+
+/// How the normal stiffness `k_n` of a contact is found.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Stiffness {
+    /// Eq. 19 in its compliance-sum form,
+    /// `1/k_n = (2/pi) sum_k (1 - nu_k^2)/E_k (1/3 + ln(4 r_k / B))`,
+    /// from the contact width `B` and each body's radius of curvature `r_k`
+    /// at the contact (a wall's `r_k` is its effective length).
+    Paper,
+    /// Constant stiffnesses `k_n` (N/m); `k_s = s k_n` still applies.
+    Constant {
+        /// Normal stiffness (N/m).
+        normal: f64,
+    },
+}
+
+/// Which mass sets the dashpot coefficient `eta_n = 2 zeta sqrt(m k_n)`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum DampingMass {
+    /// The element's mass, as the paper writes (eq. 19). Between two
+    /// particles "the element" is taken as the lighter of the two (equal
+    /// particles, the paper's case, make the choice moot); at a wall it is
+    /// the particle's mass. With `zeta = 1` this is critical damping at a
+    /// wall and over-critical (`sqrt 2`) between equal particles.
+    #[default]
+    Element,
+    /// The pair's reduced mass `m_i m_j / (m_i + m_j)` (the particle's mass
+    /// at a wall): `zeta` is then the damping ratio of the pair.
+    Reduced,
+}
+
+/// What "no tension" clips (eq. 15).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum TensionRule {
+    /// The paper: when the spring force `e_n` would turn negative, spring
+    /// and dashpot forces, normal and shear, are all zero (eqs. 15, 17);
+    /// while `e_n >= 0` the dashpot may pull (`f_n < 0`).
+    #[default]
+    Spring,
+    /// No tension on the total force: `f_n = max(e_n + d_n, 0)`, the rule of
+    /// Schwager & Poeschel (2007, Granular Matter 9, "Coefficient of
+    /// restitution and linear dashpot model revisited").
+    TotalForce,
+}
+
+/// Parameters of the contact law, the same for every contact.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ContactLaw {
+    /// How `k_n` is found.
+    pub stiffness: Stiffness,
+    /// `s = k_s / k_n` (eq. 19; the paper uses 0.25).
+    pub shear_ratio: f64,
+    /// Multiplier `zeta` of the paper's `eta_n = 2 sqrt(m k_n)`; 1 is the
+    /// paper. `eta_s = eta_n sqrt(s)` (eq. 19).
+    pub damping_ratio: f64,
+    /// Which mass enters `eta_n`.
+    pub damping_mass: DampingMass,
+    /// The no-tension rule.
+    pub tension: TensionRule,
+    /// Bounds on `x = 4 r / B` in eq. 19 (see [`StiffnessClamp`]).
+    pub clamp: StiffnessClamp,
+}
+
+impl Default for ContactLaw {
+    fn default() -> Self {
+        Self {
+            stiffness: Stiffness::Paper,
+            shear_ratio: 0.25,
+            damping_ratio: 1.0,
+            damping_mass: DampingMass::Element,
+            tension: TensionRule::Spring,
+            clamp: StiffnessClamp::default(),
+        }
+    }
+}
+
+/// The guard on eq. 19. Each body's term uses `x = 4 r_k / B`; `B -> 0` at
+/// first touch sends `ln x -> inf` and `k_n -> 0`, and a chord longer than
+/// `2 r_k` (deep overlap at a sharp tip) makes `ln x < ln 2` and the term
+/// small or negative. So `x` is clamped to `[min_x, max_x]`; each clamp is
+/// counted in the run diagnostics.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StiffnessClamp {
+    /// Lower bound of `x = 4 r / B`. Default 2: a chord no longer than the
+    /// diameter of the osculating circle, the largest a circle allows.
+    pub min_x: f64,
+    /// Upper bound of `x`. Default 4e4: `B >= 1e-4 r`; at the bound `k_n` is
+    /// about a sixth of its value at `B = 0.1 r`, so touching contacts are
+    /// soft but never of zero stiffness.
+    pub max_x: f64,
+}
+
+impl Default for StiffnessClamp {
+    fn default() -> Self {
+        Self { min_x: 2.0, max_x: 4e4 }
+    }
+}
+
+/// Which bound of [`StiffnessClamp`] was applied in one stiffness
+/// evaluation (both bodies counted).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct ClampCount {
+    /// Times `x` was below `min_x` and raised to it (chord too long for the
+    /// curvature: deep overlap).
+    pub long_chord: u64,
+    /// Times `x` was above `max_x` and lowered to it (chord too short:
+    /// first touch).
+    pub short_chord: u64,
+}
+
+impl ClampCount {
+    /// Adds another count.
+    pub fn add(&mut self, o: ClampCount) {
+        self.long_chord += o.long_chord;
+        self.short_chord += o.short_chord;
+    }
+}
+
+/// One body's side of a contact, as the stiffness needs it.
+#[derive(Clone, Copy, Debug)]
+pub struct Side<'a> {
+    /// The body's material.
+    pub material: &'a Material,
+    /// Radius of curvature at the contact (m); for a wall, its effective
+    /// length.
+    pub curvature_radius: f64,
+}
+
+impl ContactLaw {
+    /// Normal stiffness `k_n` (N/m per thickness `t`) of a contact of width
+    /// `width` (m) between `i` and `j` (eq. 19, compliance-sum form), and
+    /// the clamps applied.
+    ///
+    /// Eq. 19 is per unit thickness: for a slab of thickness `t` the
+    /// stiffness is `t` times larger.
+    pub fn normal_stiffness(&self, width: f64, i: Side<'_>, j: Side<'_>, thickness: f64) -> (f64, ClampCount) {
+        match self.stiffness {
+            Stiffness::Constant { normal } => (normal, ClampCount::default()),
+            Stiffness::Paper => {
+                let mut clamps = ClampCount::default();
+                let mut term = |s: Side<'_>| {
+                    let x = 4.0 * s.curvature_radius / width;
+                    // `!(x <= max)` also catches NaN/inf from B = 0.
+                    let x = if x < self.clamp.min_x {
+                        clamps.long_chord += 1;
+                        self.clamp.min_x
+                    } else if !(x <= self.clamp.max_x) {
+                        clamps.short_chord += 1;
+                        self.clamp.max_x
+                    } else {
+                        x
+                    };
+                    s.material.compliance() * (1.0 / 3.0 + x.ln())
+                };
+                let compliance = std::f64::consts::FRAC_2_PI * (term(i) + term(j));
+                (thickness / compliance, clamps)
+            }
+        }
+    }
+
+    /// Dashpot coefficients `(eta_n, eta_s)` (N s/m) for stiffness `k_n`
+    /// and the two masses (`m_j = None` for a wall): `eta_n = 2 zeta
+    /// sqrt(m k_n)`, `eta_s = eta_n sqrt(s)` (eq. 19).
+    pub fn damping(&self, k_n: f64, m_i: f64, m_j: Option<f64>) -> (f64, f64) {
+        let m = match (self.damping_mass, m_j) {
+            (_, None) => m_i,
+            (DampingMass::Element, Some(m_j)) => m_i.min(m_j),
+            (DampingMass::Reduced, Some(m_j)) => m_i * m_j / (m_i + m_j),
+        };
+        let eta_n = 2.0 * self.damping_ratio * (m * k_n).sqrt();
+        (eta_n, eta_n * self.shear_ratio.sqrt())
+    }
+}
+
+/// The spring history of one contact: the accumulated spring forces
+/// `e_n`, `e_s` (N), eqs. 14 and 16.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SpringState {
+    /// Normal spring force `e_n` (N), compressive positive.
+    pub normal: f64,
+    /// Shear spring force `e_s` (N).
+    pub shear: f64,
+}
+
+/// The force at one contact after a step: total normal and shear forces
+/// `f_n`, `f_s` (eqs. 14, 16) and whether the contact slipped (eq. 18).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ContactForce {
+    /// `f_n = e_n + d_n` (N), positive pushing the bodies apart.
+    pub normal: f64,
+    /// `f_s = e_s + d_s` (N).
+    pub shear: f64,
+    /// True when the Coulomb limit of eq. 18 was reached.
+    pub slipping: bool,
+}
+
+/// Advances the springs of one contact by the displacement increments
+/// `du_n` (approach, m) and `du_s` (m) over one step `dt` (s), with
+/// stiffnesses `k_n`, `k_s` and dashpots `eta_n`, `eta_s`, friction `mu`
+/// (paper eqs. 14-18):
+///
+/// ```text
+/// e_n <- e_n + k_n du_n ;  d_n = eta_n du_n / dt            (14)
+/// e_s <- e_s + k_s du_s ;  d_s = eta_s du_s / dt            (16)
+/// if e_n < 0: e_n = d_n = e_s = d_s = 0                      (15, 17)
+/// if |e_s| > mu e_n: e_s = mu e_n sign(e_s), d_s = 0          (18)
+/// ```
+///
+/// With [`TensionRule::TotalForce`], eq. 15 is replaced by clipping the
+/// total normal force at zero.
+#[allow(clippy::too_many_arguments)]
+pub fn advance_springs(
+    state: &mut SpringState,
+    rule: TensionRule,
+    du_n: f64,
+    du_s: f64,
+    dt: f64,
+    k_n: f64,
+    k_s: f64,
+    eta_n: f64,
+    eta_s: f64,
+    mu: f64,
+) -> ContactForce {
+    state.normal += k_n * du_n;
+    state.shear += k_s * du_s;
+    let mut d_n = eta_n * du_n / dt;
+    let mut d_s = eta_s * du_s / dt;
+    if state.normal < 0.0 {
+        *state = SpringState::default();
+        return ContactForce::default();
+    }
+    let limit = mu * state.normal;
+    let mut slipping = false;
+    if state.shear.abs() > limit {
+        state.shear = limit.copysign(state.shear);
+        d_s = 0.0;
+        slipping = true;
+    }
+    if rule == TensionRule::TotalForce && state.normal + d_n < 0.0 {
+        d_n = -state.normal;
+    }
+    ContactForce { normal: state.normal + d_n, shear: state.shear + d_s, slipping }
+}

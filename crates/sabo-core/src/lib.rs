@@ -1,0 +1,39 @@
+//! The sabo DEM engine: a 2D distinct element method with ellipse particles
+//! on a bevy_ecs core (PHYSICS.md sections 3-6, DESIGN.md "The step").
+//!
+//! Particles, walls and contacts are ECS components ([`components`]); the
+//! step is a schedule of ordered system sets ([`SimSet`]): broad phase,
+//! narrow phase, forces (with [`BoundaryLoads`] for user loads), integrate,
+//! gather. [`Simulation`] is the public API: add materials, particles and
+//! walls, add your own systems, step or run to rest, read the results.
+//!
+//! Results do not depend on the number of threads: loops split over
+//! threads compute each item on its own, and every floating-point sum is
+//! taken afterwards in a fixed order.
+
+pub mod broad_phase;
+pub mod components;
+pub mod forces;
+pub mod gather;
+pub mod integrate;
+pub mod law;
+pub mod material;
+pub mod narrow_phase;
+pub mod parallel;
+pub mod resources;
+pub mod schedule;
+pub mod simulation;
+pub mod snapshot;
+pub mod units;
+
+pub use components::*;
+pub use law::{ContactLaw, DampingMass, Stiffness, StiffnessClamp, TensionRule};
+pub use material::{Material, MaterialId};
+pub use parallel::{DEFAULT_PARALLEL_THRESHOLD, ParallelThreshold};
+pub use resources::*;
+pub use schedule::{BoundaryLoads, SimSet, Step};
+pub use simulation::{BuildError, ParticleSpec, ParticleState, SaboPlugin, Simulation, SimulationConfig, WallSpec};
+
+pub use bevy_ecs;
+pub use glam::DVec2;
+pub use sabo_geom;

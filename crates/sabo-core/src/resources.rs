@@ -1,0 +1,154 @@
+//! ECS resources: time, gravity, the step, the contact law, materials,
+//! run control and diagnostics.
+
+use bevy_ecs::resource::Resource;
+use glam::DVec2;
+
+use crate::{ContactLaw, Material};
+
+/// Simulated time and the number of steps taken.
+#[derive(Resource, Clone, Copy, Debug, Default, PartialEq)]
+pub struct SimTime {
+    /// Simulated time (s).
+    pub time: f64,
+    /// Steps taken.
+    pub step: u64,
+}
+
+/// Gravitational acceleration (m/s^2), applied once per particle as `m g`
+/// (eqs. 20-21 as corrected in PHYSICS.md section 5).
+#[derive(Resource, Clone, Copy, Debug, PartialEq)]
+pub struct Gravity(pub DVec2);
+
+impl Default for Gravity {
+    fn default() -> Self {
+        Self(DVec2::new(0.0, -crate::units::STANDARD_GRAVITY))
+    }
+}
+
+/// The time step `dt` (s).
+#[derive(Resource, Clone, Copy, Debug, PartialEq)]
+pub struct TimeStep(pub f64);
+
+/// Thickness `t` of the 2D slab (m): masses and stiffnesses are per this
+/// thickness (PHYSICS.md preamble).
+#[derive(Resource, Clone, Copy, Debug, PartialEq)]
+pub struct Thickness(pub f64);
+
+/// The contact law in force.
+#[derive(Resource, Clone, Copy, Debug, PartialEq, Default)]
+pub struct ContactLawParams(pub ContactLaw);
+
+/// The material table; particles and walls refer to it by
+/// [`crate::MaterialId`].
+#[derive(Resource, Clone, Debug, PartialEq, Default)]
+pub struct Materials(pub Vec<Material>);
+
+/// The time-stepping scheme (PHYSICS.md section 5).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Integrator {
+    /// Cundall's explicit scheme, the paper's "Euler's method": velocities
+    /// from the new accelerations, then positions from the new velocities.
+    #[default]
+    SymplecticEuler,
+    /// Velocity Verlet (kick-drift-kick). For forces from incremental
+    /// springs it moves the particles along the same trajectory as
+    /// symplectic Euler (both are the leapfrog), but its velocities are
+    /// those at the step times, so kinetic energy and rest detection are
+    /// measured without the half-step lag.
+    VelocityVerlet,
+}
+
+/// The integrator in force.
+#[derive(Resource, Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub struct IntegratorKind(pub Integrator);
+
+/// When a run counts as at rest (PHYSICS.md section 5): the kinetic energy
+/// (translation and rotation) stays below `energy_ratio` times the
+/// reference energy `sum_i m_i |g| d_i` (the work to lift every particle by
+/// its own diameter `d_i = 2 b_i`) for `hold_time` seconds, after at least
+/// `min_time`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RestCriterion {
+    /// Threshold on `KE / sum m |g| d`.
+    pub energy_ratio: f64,
+    /// How long the threshold must hold (s).
+    pub hold_time: f64,
+    /// Earliest time at which rest may be declared (s).
+    pub min_time: f64,
+}
+
+impl Default for RestCriterion {
+    fn default() -> Self {
+        // 1e-6: a kinetic energy a millionth of the lifting work; for the
+        // paper's 7 cm discs the mean speed is then about 1.7 mm/s.
+        Self { energy_ratio: 1e-6, hold_time: 0.1, min_time: 0.1 }
+    }
+}
+
+/// How a run ends: at rest, or at the time limit.
+#[derive(Resource, Clone, Copy, Debug, PartialEq)]
+pub struct RunControl {
+    /// The rest criterion; `None` runs to the time limit.
+    pub rest: Option<RestCriterion>,
+    /// Simulated-time limit (s).
+    pub time_limit: f64,
+}
+
+impl Default for RunControl {
+    fn default() -> Self {
+        Self { rest: Some(RestCriterion::default()), time_limit: 60.0 }
+    }
+}
+
+/// Why a run ended.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum RunEnd {
+    /// The rest criterion held at `time` (s).
+    Rest {
+        /// Simulated time at which rest was declared (s).
+        time: f64,
+    },
+    /// The time limit was reached before rest.
+    TimeLimit {
+        /// Simulated time (s).
+        time: f64,
+    },
+    /// The state stopped being finite (NaN or infinity in the kinetic
+    /// energy): the run went numerically wrong and its state is not a
+    /// result.
+    Diverged {
+        /// Simulated time at which it was detected (s).
+        time: f64,
+    },
+}
+
+/// Run diagnostics, updated in the Gather set every step.
+#[derive(Resource, Clone, Debug, Default, PartialEq)]
+pub struct Diagnostics {
+    /// Translational plus rotational kinetic energy (J).
+    pub kinetic_energy: f64,
+    /// Gravitational potential energy `sum m (-g) . x` (J).
+    pub potential_energy: f64,
+    /// Reference energy of the rest criterion, `sum m |g| d` (J).
+    pub rest_reference_energy: f64,
+    /// Largest overlap depth of any contact this step (m).
+    pub max_overlap: f64,
+    /// Particle-particle contacts this step.
+    pub particle_contacts: usize,
+    /// Particle-wall contacts this step.
+    pub wall_contacts: usize,
+    /// Contacts slipping (eq. 18) this step.
+    pub slipping_contacts: usize,
+    /// Eq. 19 clamps since the start of the run.
+    pub clamps: crate::law::ClampCount,
+    /// Contacts of a kind other than a lens (containment, crossing,
+    /// degenerate) since the start: signs of far too deep overlap.
+    pub abnormal_contacts: u64,
+    /// Time since which the rest threshold has held, if it holds now.
+    pub rest_since: Option<f64>,
+    /// Set once the run has ended.
+    pub end: Option<RunEnd>,
+    /// Warnings raised while setting up or running (also logged).
+    pub warnings: Vec<String>,
+}

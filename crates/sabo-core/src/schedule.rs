@@ -1,0 +1,64 @@
+//! The step schedule: public, ordered system sets (DESIGN.md "The step").
+//!
+//! `BroadPhase -> NarrowPhase -> Forces -> Integrate -> Gather`, with
+//! [`BoundaryLoads`] inside `Forces` after the contact forces and gravity:
+//! the set where user systems that add loads go. Systems in one set may run
+//! in any order unless ordered; the heavy ones split their own loops over
+//! threads (see [`crate::parallel`]).
+
+use bevy_ecs::prelude::*;
+use bevy_ecs::schedule::{ScheduleLabel, SingleThreadedExecutor};
+
+use crate::{broad_phase, forces, gather, integrate, narrow_phase, snapshot};
+
+/// The five stages of a step, run in this order.
+#[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum SimSet {
+    /// Snapshot of all bodies; candidate pairs from the cell grid.
+    BroadPhase,
+    /// Exact contact geometry; contacts created, updated, ended.
+    NarrowPhase,
+    /// Contact law, gravity, then [`BoundaryLoads`].
+    Forces,
+    /// Motion of particles and moving walls.
+    Integrate,
+    /// Wall loads, energies, rest detection, the clock.
+    Gather,
+}
+
+/// Loads added from outside the core (e.g. a back pressure, a push on a
+/// band of particles): systems here run after the contact forces and
+/// gravity have been written to [`crate::Force`] and add to it. Add a
+/// system with `sim.add_systems(my_load.in_set(BoundaryLoads))`.
+#[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct BoundaryLoads;
+
+/// The label of the step schedule.
+#[derive(ScheduleLabel, Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct Step;
+
+/// Builds the step schedule with the core's systems.
+///
+/// The executor is bevy's single-threaded one: the sets are a chain, so
+/// there is little to run side by side, and the multi-threaded executor
+/// costs 10-55 us per run (DESIGN.md), more than a whole step of the
+/// paper's 179-particle world. Parallelism is inside the heavy systems.
+pub fn step_schedule() -> Schedule {
+    let mut schedule = Schedule::new(Step);
+    schedule.set_executor(SingleThreadedExecutor::new());
+    schedule.configure_sets(
+        (SimSet::BroadPhase, SimSet::NarrowPhase, SimSet::Forces, SimSet::Integrate, SimSet::Gather).chain(),
+    );
+    schedule.configure_sets(BoundaryLoads.in_set(SimSet::Forces));
+    schedule.add_systems((snapshot::take_snapshot, broad_phase::broad_phase).chain().in_set(SimSet::BroadPhase));
+    schedule.add_systems(narrow_phase::narrow_phase.in_set(SimSet::NarrowPhase));
+    schedule.add_systems(
+        (forces::contact_forces, forces::accumulate_contact_forces, forces::apply_gravity)
+            .chain()
+            .in_set(SimSet::Forces)
+            .before(BoundaryLoads),
+    );
+    schedule.add_systems(integrate::integrate.in_set(SimSet::Integrate));
+    schedule.add_systems((gather::gather_wall_loads, gather::gather_energy_and_clock).in_set(SimSet::Gather));
+    schedule
+}

@@ -1,0 +1,383 @@
+//! The public API: build a world (materials, particles, walls), add
+//! systems, step it, read results.
+
+use bevy_ecs::prelude::*;
+use bevy_ecs::system::ScheduleSystem;
+use glam::DVec2;
+use sabo_geom::ContactMethod;
+
+use crate::broad_phase::BroadPhaseGrid;
+use crate::forces::ForceAccumulator;
+use crate::narrow_phase::GeometryMethod;
+use crate::parallel::ParallelThreshold;
+use crate::snapshot::{BodySnapshot, WallSnapshot};
+use crate::{
+    ContactLaw, ContactLawParams, Diagnostics, Displacement, Force, Gravity, Integrator, IntegratorKind,
+    MassProperties, Material, MaterialId, Materials, ParticleContacts, ParticleIndex, Pose, RunControl, RunEnd, Shape,
+    SimTime, Stiffness, Thickness, TimeStep, Velocity, WallBody, WallContacts, WallIndex, WallLoad,
+};
+
+/// Fraction of the critical time step `2 sqrt(m_min / k_max)` above which a
+/// warning is raised. With the paper's over-critical damping (`zeta =
+/// sqrt 2` between equal particles) the explicit scheme's stability limit
+/// drops to about 0.32 of the undamped one; 0.2 leaves a margin below it.
+pub const DT_WARN_FRACTION: f64 = 0.2;
+
+/// Settings of a simulation that are not bodies.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SimulationConfig {
+    /// Time step `dt` (s).
+    pub dt: f64,
+    /// Gravitational acceleration (m/s^2).
+    pub gravity: DVec2,
+    /// Slab thickness `t` (m).
+    pub thickness: f64,
+    /// The contact law.
+    pub law: ContactLaw,
+    /// The time-stepping scheme.
+    pub integrator: Integrator,
+    /// The ellipse contact method.
+    pub method: ContactMethod,
+    /// Rest criterion and time limit.
+    pub control: RunControl,
+    /// Worker threads for the parallel loops; `None`: all cores.
+    pub threads: Option<usize>,
+    /// Problem size above which loops go parallel.
+    pub parallel_threshold: usize,
+}
+
+impl Default for SimulationConfig {
+    fn default() -> Self {
+        Self {
+            dt: 1e-4,
+            gravity: Gravity::default().0,
+            thickness: 1.0,
+            law: ContactLaw::default(),
+            integrator: Integrator::default(),
+            method: ContactMethod::default(),
+            control: RunControl::default(),
+            threads: None,
+            parallel_threshold: crate::DEFAULT_PARALLEL_THRESHOLD,
+        }
+    }
+}
+
+/// A particle to add.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ParticleSpec {
+    /// Shape (semi-axes).
+    pub shape: Shape,
+    /// Centre (m).
+    pub position: DVec2,
+    /// Orientation of the major axis (rad).
+    pub angle: f64,
+    /// Initial velocity.
+    pub velocity: Velocity,
+    /// Material.
+    pub material: MaterialId,
+}
+
+impl ParticleSpec {
+    /// A particle at rest.
+    pub fn new(shape: Shape, position: DVec2, angle: f64, material: MaterialId) -> Self {
+        Self { shape, position, angle, velocity: Velocity::default(), material }
+    }
+}
+
+/// A wall to add: the segment from `start` to `end`, the fill on its left.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WallSpec {
+    /// Start of the segment (m).
+    pub start: DVec2,
+    /// End of the segment (m).
+    pub end: DVec2,
+    /// Material.
+    pub material: MaterialId,
+    /// Effective length for eq. 19 (see [`WallBody::effective_length`]).
+    pub effective_length: Option<f64>,
+    /// Prescribed velocity (m/s).
+    pub velocity: DVec2,
+}
+
+impl WallSpec {
+    /// A fixed wall from `start` to `end` (fill on the left).
+    pub fn fixed(start: DVec2, end: DVec2, material: MaterialId) -> Self {
+        Self { start, end, material, effective_length: None, velocity: DVec2::ZERO }
+    }
+}
+
+/// Something a user cannot build.
+#[derive(Debug, Clone, PartialEq)]
+pub enum BuildError {
+    /// A wall whose ends coincide.
+    ZeroLengthWall,
+    /// A material index not in the table.
+    UnknownMaterial(u16),
+    /// A non-finite or non-positive size, mass or step.
+    Invalid(String),
+}
+
+impl std::fmt::Display for BuildError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::ZeroLengthWall => write!(f, "a wall's two ends coincide"),
+            Self::UnknownMaterial(m) => write!(f, "material {m} is not defined"),
+            Self::Invalid(s) => write!(f, "{s}"),
+        }
+    }
+}
+
+impl std::error::Error for BuildError {}
+
+/// A plugin: adds systems and resources to a [`Simulation`], nothing else
+/// (bevy's plugin pattern).
+pub trait SaboPlugin {
+    /// Adds the plugin's systems and resources.
+    fn build(&self, sim: &mut Simulation);
+}
+
+/// The state of one particle, for reading results.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ParticleState {
+    /// Index.
+    pub index: u32,
+    /// Shape.
+    pub shape: Shape,
+    /// Pose.
+    pub pose: Pose,
+    /// Velocity.
+    pub velocity: Velocity,
+    /// Mass properties.
+    pub mass: MassProperties,
+    /// Resultant force and moment of the last step.
+    pub force: Force,
+}
+
+/// A DEM world and its step schedule.
+pub struct Simulation {
+    world: World,
+    schedule: bevy_ecs::schedule::Schedule,
+    pool: Option<rayon::ThreadPool>,
+    particles: u32,
+    walls: u32,
+    checked: bool,
+}
+
+impl Simulation {
+    /// A world with no bodies, the given settings and material table.
+    pub fn new(config: SimulationConfig, materials: Vec<Material>) -> Self {
+        let mut world = World::new();
+        world.insert_resource(SimTime::default());
+        world.insert_resource(Gravity(config.gravity));
+        world.insert_resource(TimeStep(config.dt));
+        world.insert_resource(Thickness(config.thickness));
+        world.insert_resource(ContactLawParams(config.law));
+        world.insert_resource(Materials(materials));
+        world.insert_resource(IntegratorKind(config.integrator));
+        world.insert_resource(GeometryMethod(config.method));
+        world.insert_resource(config.control);
+        world.insert_resource(Diagnostics::default());
+        world.insert_resource(BodySnapshot::default());
+        world.insert_resource(WallSnapshot::default());
+        world.insert_resource(BroadPhaseGrid::default());
+        world.insert_resource(ForceAccumulator::default());
+        let mut threshold = config.parallel_threshold;
+        let mut builder = rayon::ThreadPoolBuilder::new();
+        if let Some(n) = config.threads {
+            builder = builder.num_threads(n.max(1));
+        }
+        let pool = match builder.build() {
+            Ok(p) => Some(p),
+            Err(e) => {
+                tracing::warn!("no thread pool ({e}); running serially");
+                threshold = usize::MAX;
+                None
+            }
+        };
+        if config.threads == Some(1) {
+            threshold = usize::MAX;
+        }
+        world.insert_resource(ParallelThreshold(threshold));
+        Self { world, schedule: crate::schedule::step_schedule(), pool, particles: 0, walls: 0, checked: false }
+    }
+
+    fn material(&self, id: MaterialId) -> Result<Material, BuildError> {
+        self.world.resource::<Materials>().0.get(id.0 as usize).copied().ok_or(BuildError::UnknownMaterial(id.0))
+    }
+
+    /// Adds a particle; its mass is `rho pi a b t` and its inertia `m (a^2 +
+    /// b^2) / 4` from its material's density.
+    pub fn add_particle(&mut self, spec: ParticleSpec) -> Result<Entity, BuildError> {
+        let material = self.material(spec.material)?;
+        let Shape { a, b } = spec.shape;
+        if !(a.is_finite() && b.is_finite() && a > 0.0 && b > 0.0) {
+            return Err(BuildError::Invalid(format!("particle semi-axes must be finite and positive, got a = {a}, b = {b}")));
+        }
+        if !(spec.position.is_finite() && spec.angle.is_finite()) {
+            return Err(BuildError::Invalid("particle position and angle must be finite".into()));
+        }
+        let thickness = self.world.resource::<Thickness>().0;
+        let pose = Pose::new(spec.position, spec.angle);
+        let e = pose.ellipse(&spec.shape);
+        let mass = e.mass(material.density, thickness);
+        if !(mass.is_finite() && mass > 0.0) {
+            return Err(BuildError::Invalid(format!("particle mass must be positive, got {mass} kg")));
+        }
+        let index = ParticleIndex(self.particles);
+        self.particles += 1;
+        Ok(self
+            .world
+            .spawn((
+                (index, spec.shape, pose, spec.velocity, Displacement::default()),
+                (MassProperties { mass, inertia: e.moment_of_inertia(mass) }, spec.material, Force::default()),
+                (ParticleContacts::default(), WallContacts::default()),
+            ))
+            .id())
+    }
+
+    /// Adds a wall.
+    pub fn add_wall(&mut self, spec: WallSpec) -> Result<Entity, BuildError> {
+        self.material(spec.material)?;
+        let segment = sabo_geom::Wall::new(spec.start, spec.end).ok_or(BuildError::ZeroLengthWall)?;
+        let index = WallIndex(self.walls);
+        self.walls += 1;
+        let body = WallBody {
+            segment,
+            material: spec.material,
+            effective_length: spec.effective_length,
+            velocity: spec.velocity,
+            displacement: DVec2::ZERO,
+        };
+        Ok(self.world.spawn((index, body, WallLoad::default())).id())
+    }
+
+    /// Adds systems to the step schedule: the plugin point. Put a load in
+    /// [`crate::BoundaryLoads`], e.g. `sim.add_systems(push.in_set(BoundaryLoads))`.
+    pub fn add_systems<M>(&mut self, systems: impl IntoScheduleConfigs<ScheduleSystem, M>) -> &mut Self {
+        self.schedule.add_systems(systems);
+        self
+    }
+
+    /// Configures system sets of the step schedule (ordering a user's own
+    /// sets against the core's).
+    pub fn configure_sets<M>(&mut self, sets: impl IntoScheduleConfigs<bevy_ecs::schedule::InternedSystemSet, M>) -> &mut Self {
+        self.schedule.configure_sets(sets);
+        self
+    }
+
+    /// Adds a plugin.
+    pub fn add_plugin(&mut self, plugin: impl SaboPlugin) -> &mut Self {
+        plugin.build(self);
+        self
+    }
+
+    /// The ECS world (read).
+    pub fn world(&self) -> &World {
+        &self.world
+    }
+
+    /// The ECS world (write): resources, components, spawning.
+    pub fn world_mut(&mut self) -> &mut World {
+        &mut self.world
+    }
+
+    /// Time and step count.
+    pub fn time(&self) -> SimTime {
+        *self.world.resource::<SimTime>()
+    }
+
+    /// The run diagnostics.
+    pub fn diagnostics(&self) -> &Diagnostics {
+        self.world.resource::<Diagnostics>()
+    }
+
+    /// Number of particles.
+    pub fn particle_count(&self) -> usize {
+        self.particles as usize
+    }
+
+    /// The largest stiffness any contact can have: eq. 19 at its clamp
+    /// `x = min_x` for the stiffest pair of materials, or the constant.
+    pub fn max_stiffness(&self) -> f64 {
+        let law = self.world.resource::<ContactLawParams>().0;
+        match law.stiffness {
+            Stiffness::Constant { normal } => normal,
+            Stiffness::Paper => {
+                let mats = &self.world.resource::<Materials>().0;
+                let c_min = mats.iter().map(Material::compliance).fold(f64::INFINITY, f64::min);
+                let term = 1.0 / 3.0 + law.clamp.min_x.ln();
+                let thickness = self.world.resource::<Thickness>().0;
+                thickness / (std::f64::consts::FRAC_2_PI * 2.0 * c_min * term)
+            }
+        }
+    }
+
+    /// The critical time step `2 sqrt(m_min / k_max)` (PHYSICS.md section
+    /// 5) of the current bodies; infinite with no particles.
+    pub fn critical_time_step(&mut self) -> f64 {
+        let m_min = self.world.query::<&MassProperties>().iter(&self.world).map(|m| m.mass).fold(f64::INFINITY, f64::min);
+        2.0 * (m_min / self.max_stiffness()).sqrt()
+    }
+
+    fn check_time_step(&mut self) {
+        self.checked = true;
+        let crit = self.critical_time_step();
+        let dt = self.world.resource::<TimeStep>().0;
+        if dt > DT_WARN_FRACTION * crit {
+            let msg = format!(
+                "time step {dt:e} s is above {DT_WARN_FRACTION} of the critical step {crit:e} s = 2 sqrt(m_min/k_max); \
+                 the run may be unstable"
+            );
+            tracing::warn!("{msg}");
+            self.world.resource_mut::<Diagnostics>().warnings.push(msg);
+        }
+    }
+
+    /// Runs one step of the schedule.
+    pub fn step(&mut self) {
+        if !self.checked {
+            self.check_time_step();
+        }
+        let (schedule, world) = (&mut self.schedule, &mut self.world);
+        match &self.pool {
+            Some(pool) => pool.install(|| schedule.run(world)),
+            None => schedule.run(world),
+        }
+    }
+
+    /// Steps until the run ends (rest, time limit or divergence) and says
+    /// which ended it.
+    pub fn run(&mut self) -> RunEnd {
+        loop {
+            self.step();
+            if let Some(end) = self.diagnostics().end {
+                return end;
+            }
+        }
+    }
+
+    /// Every particle's state, by index.
+    pub fn particle_states(&mut self) -> Vec<ParticleState> {
+        let mut q = self.world.query::<(&ParticleIndex, &Shape, &Pose, &Velocity, &MassProperties, &Force)>();
+        let mut out: Vec<ParticleState> = q
+            .iter(&self.world)
+            .map(|(i, s, p, v, m, f)| ParticleState { index: i.0, shape: *s, pose: *p, velocity: *v, mass: *m, force: *f })
+            .collect();
+        out.sort_by_key(|p| p.index);
+        out
+    }
+
+    /// Every wall's load of the last step, by wall index.
+    pub fn wall_loads(&mut self) -> Vec<WallLoad> {
+        let mut q = self.world.query::<(&WallIndex, &WallLoad)>();
+        let mut out: Vec<_> = q.iter(&self.world).map(|(i, l)| (i.0, l.clone())).collect();
+        out.sort_by_key(|(i, _)| *i);
+        out.into_iter().map(|(_, l)| l).collect()
+    }
+
+    /// Total weight `sum m |g|` of the particles (N).
+    pub fn total_weight(&mut self) -> f64 {
+        let g = self.world.resource::<Gravity>().0.length();
+        self.world.query::<&MassProperties>().iter(&self.world).map(|m| m.mass * g).sum()
+    }
+}
