@@ -164,7 +164,10 @@ impl BroadPhaseGrid {
         let x1 = (cx + 1).min(self.dims.0 - 1);
         for y in y0..=y1 {
             let row = y * self.dims.0;
-            let (s, e) = (self.cell_start[row + x0] as usize, self.cell_start[row + x1 + 1] as usize);
+            let (s, e) = (
+                self.cell_start[row + x0] as usize,
+                self.cell_start[row + x1 + 1] as usize,
+            );
             for &j in &self.sorted[s..e] {
                 if (j as usize) <= i {
                     continue;

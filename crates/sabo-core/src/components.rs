@@ -70,12 +70,21 @@ impl Pose {
     /// A pose at `position` with orientation `angle` (rad).
     pub fn new(position: DVec2, angle: f64) -> Self {
         let (s, c) = angle.sin_cos();
-        Self { position, angle, axis: DVec2::new(c, s) }
+        Self {
+            position,
+            angle,
+            axis: DVec2::new(c, s),
+        }
     }
 
     /// The ellipse of `shape` at this pose.
     pub fn ellipse(&self, shape: &Shape) -> Ellipse {
-        Ellipse { center: self.position, a: shape.a, b: shape.b, axis: self.axis }
+        Ellipse {
+            center: self.position,
+            a: shape.a,
+            b: shape.b,
+            axis: self.axis,
+        }
     }
 }
 

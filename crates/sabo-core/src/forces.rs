@@ -19,14 +19,7 @@ use crate::{
 /// the partner's, `du = (dx_i + dphi_i perp(r_i)) - (dx_j + dphi_j perp(r_j))`
 /// (PHYSICS.md section 3, eqs. 12-13 in vector form).
 #[inline]
-pub fn contact_displacement(
-    dx_i: DVec2,
-    dphi_i: f64,
-    r_i: DVec2,
-    dx_j: DVec2,
-    dphi_j: f64,
-    r_j: DVec2,
-) -> DVec2 {
+pub fn contact_displacement(dx_i: DVec2, dphi_i: f64, r_i: DVec2, dx_j: DVec2, dphi_j: f64, r_j: DVec2) -> DVec2 {
     (dx_i + perp(r_i) * dphi_i) - (dx_j + perp(r_j) * dphi_j)
 }
 
@@ -60,8 +53,14 @@ impl LawContext<'_> {
         let g = &c.geometry;
         let (k_n, clamps) = self.law.normal_stiffness(
             g.width,
-            Side { material: mat_i, curvature_radius: g.curvature_radius_i },
-            Side { material: mat_j, curvature_radius: radius_j },
+            Side {
+                material: mat_i,
+                curvature_radius: g.curvature_radius_i,
+            },
+            Side {
+                material: mat_j,
+                curvature_radius: radius_j,
+            },
             self.thickness,
         );
         let k_s = self.law.shear_ratio * k_n;
@@ -121,7 +120,10 @@ pub fn contact_forces(
         long_chord: &long_chord,
         short_chord: &short_chord,
     };
-    let mut items: Vec<_> = owners.iter_mut().map(|(i, p, w)| (i.0 as usize, p.into_inner(), w.into_inner())).collect();
+    let mut items: Vec<_> = owners
+        .iter_mut()
+        .map(|(i, p, w)| (i.0 as usize, p.into_inner(), w.into_inner()))
+        .collect();
     for_each_mut(&mut items, threshold.0, |(i, pc, wc)| {
         let i = *i;
         let di = bodies.displacement[i];
@@ -139,12 +141,27 @@ pub fn contact_forces(
                 c.geometry.lever_j,
             );
             let mat_j = &ctx.materials[bodies.material[j].0 as usize];
-            let clamps = ctx.apply(c, du, mat_i, mat_j, c.geometry.curvature_radius_j, m_i, Some(bodies.mass[j]));
+            let clamps = ctx.apply(
+                c,
+                du,
+                mat_i,
+                mat_j,
+                c.geometry.curvature_radius_j,
+                m_i,
+                Some(bodies.mass[j]),
+            );
             ctx.count(clamps);
         }
         for c in wc.0.iter_mut() {
             let w = &walls.0[c.partner as usize];
-            let du = contact_displacement(di.linear, di.angular, c.geometry.lever_i, w.displacement, 0.0, DVec2::ZERO);
+            let du = contact_displacement(
+                di.linear,
+                di.angular,
+                c.geometry.lever_i,
+                w.displacement,
+                0.0,
+                DVec2::ZERO,
+            );
             let mat_w = &ctx.materials[w.material.0 as usize];
             let radius_w = w.effective_length.unwrap_or(c.geometry.curvature_radius_i);
             let clamps = ctx.apply(c, du, mat_i, mat_w, radius_w, m_i, None);

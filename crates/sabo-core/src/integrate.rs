@@ -4,7 +4,9 @@
 use bevy_ecs::prelude::*;
 use glam::DVec2;
 
-use crate::{Displacement, Force, Integrator, IntegratorKind, MassProperties, Pose, Shape, SimTime, TimeStep, Velocity, WallBody};
+use crate::{
+    Displacement, Force, Integrator, IntegratorKind, MassProperties, Pose, Shape, SimTime, TimeStep, Velocity, WallBody,
+};
 
 /// Advances one particle by one step of `dt` under `force`, with the scheme
 /// `scheme`; `first` marks the first step of a run (Verlet has no previous
@@ -32,7 +34,10 @@ pub fn advance(
         Integrator::SymplecticEuler => {
             velocity.linear += a * dt;
             velocity.angular += alpha * dt;
-            Displacement { linear: velocity.linear * dt, angular: velocity.angular * dt }
+            Displacement {
+                linear: velocity.linear * dt,
+                angular: velocity.angular * dt,
+            }
         }
         Integrator::VelocityVerlet => {
             let half = 0.5 * dt;
@@ -42,7 +47,10 @@ pub fn advance(
             }
             let v_half = velocity.linear + a * half;
             let w_half = velocity.angular + alpha * half;
-            Displacement { linear: v_half * dt, angular: w_half * dt }
+            Displacement {
+                linear: v_half * dt,
+                angular: w_half * dt,
+            }
         }
     }
 }
@@ -53,12 +61,27 @@ pub fn integrate(
     dt: Res<TimeStep>,
     scheme: Res<IntegratorKind>,
     time: Res<SimTime>,
-    mut particles: Query<(&Shape, &MassProperties, &Force, &mut Velocity, &mut Pose, &mut Displacement)>,
+    mut particles: Query<(
+        &Shape,
+        &MassProperties,
+        &Force,
+        &mut Velocity,
+        &mut Pose,
+        &mut Displacement,
+    )>,
     mut walls: Query<&mut WallBody>,
 ) {
     let (dt, scheme, first) = (dt.0, scheme.0, time.step == 0);
     for (shape, mass, force, mut velocity, mut pose, mut disp) in &mut particles {
-        let d = advance(scheme, first, dt, force, mass, velocity.bypass_change_detection(), &disp);
+        let d = advance(
+            scheme,
+            first,
+            dt,
+            force,
+            mass,
+            velocity.bypass_change_detection(),
+            &disp,
+        );
         let pose = pose.bypass_change_detection();
         pose.position += d.linear;
         if d.angular != 0.0 {

@@ -145,11 +145,12 @@ impl ContactLaw {
                 let mut clamps = ClampCount::default();
                 let mut term = |s: Side<'_>| {
                     let x = 4.0 * s.curvature_radius / width;
-                    // `!(x <= max)` also catches NaN/inf from B = 0.
+                    // NaN (B = 0 with r = 0 cannot occur, but 0/0 would) and
+                    // +inf (B = 0) both count as a short chord.
                     let x = if x < self.clamp.min_x {
                         clamps.long_chord += 1;
                         self.clamp.min_x
-                    } else if !(x <= self.clamp.max_x) {
+                    } else if x > self.clamp.max_x || x.is_nan() {
                         clamps.short_chord += 1;
                         self.clamp.max_x
                     } else {
@@ -244,5 +245,9 @@ pub fn advance_springs(
     if rule == TensionRule::TotalForce && state.normal + d_n < 0.0 {
         d_n = -state.normal;
     }
-    ContactForce { normal: state.normal + d_n, shear: state.shear + d_s, slipping }
+    ContactForce {
+        normal: state.normal + d_n,
+        shear: state.shear + d_s,
+        slipping,
+    }
 }

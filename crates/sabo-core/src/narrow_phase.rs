@@ -21,7 +21,11 @@ pub struct GeometryMethod(pub ContactMethod);
 #[inline]
 fn carry(prev: Option<&ContactState>, partner: u32, geometry: sabo_geom::Contact) -> ContactState {
     match prev {
-        Some(p) => ContactState { geometry, age: p.age.saturating_add(1), ..*p },
+        Some(p) => ContactState {
+            geometry,
+            age: p.age.saturating_add(1),
+            ..*p
+        },
         None => ContactState::new(partner, geometry),
     }
 }
@@ -84,7 +88,10 @@ pub fn narrow_phase(
     threshold: Res<ParallelThreshold>,
     mut owners: Query<(&ParticleIndex, &mut ParticleContacts, &mut WallContacts)>,
 ) {
-    let mut items: Vec<_> = owners.iter_mut().map(|(i, p, w)| (i.0 as usize, p.into_inner(), w.into_inner())).collect();
+    let mut items: Vec<_> = owners
+        .iter_mut()
+        .map(|(i, p, w)| (i.0 as usize, p.into_inner(), w.into_inner()))
+        .collect();
     let method = method.0;
     // The scratch list swaps buffers with each particle's list in turn, so
     // once warm no step allocates.

@@ -82,7 +82,11 @@ impl Default for RestCriterion {
     fn default() -> Self {
         // 1e-6: a kinetic energy a millionth of the lifting work; for the
         // paper's 7 cm discs the mean speed is then about 1.7 mm/s.
-        Self { energy_ratio: 1e-6, hold_time: 0.1, min_time: 0.1 }
+        Self {
+            energy_ratio: 1e-6,
+            hold_time: 0.1,
+            min_time: 0.1,
+        }
     }
 }
 
@@ -97,7 +101,10 @@ pub struct RunControl {
 
 impl Default for RunControl {
     fn default() -> Self {
-        Self { rest: Some(RestCriterion::default()), time_limit: 60.0 }
+        Self {
+            rest: Some(RestCriterion::default()),
+            time_limit: 60.0,
+        }
     }
 }
 

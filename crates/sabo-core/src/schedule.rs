@@ -47,13 +47,28 @@ pub fn step_schedule() -> Schedule {
     let mut schedule = Schedule::new(Step);
     schedule.set_executor(SingleThreadedExecutor::new());
     schedule.configure_sets(
-        (SimSet::BroadPhase, SimSet::NarrowPhase, SimSet::Forces, SimSet::Integrate, SimSet::Gather).chain(),
+        (
+            SimSet::BroadPhase,
+            SimSet::NarrowPhase,
+            SimSet::Forces,
+            SimSet::Integrate,
+            SimSet::Gather,
+        )
+            .chain(),
     );
     schedule.configure_sets(BoundaryLoads.in_set(SimSet::Forces));
-    schedule.add_systems((snapshot::take_snapshot, broad_phase::broad_phase).chain().in_set(SimSet::BroadPhase));
+    schedule.add_systems(
+        (snapshot::take_snapshot, broad_phase::broad_phase)
+            .chain()
+            .in_set(SimSet::BroadPhase),
+    );
     schedule.add_systems(narrow_phase::narrow_phase.in_set(SimSet::NarrowPhase));
     schedule.add_systems(
-        (forces::contact_forces, forces::accumulate_contact_forces, forces::apply_gravity)
+        (
+            forces::contact_forces,
+            forces::accumulate_contact_forces,
+            forces::apply_gravity,
+        )
             .chain()
             .in_set(SimSet::Forces)
             .before(BoundaryLoads),

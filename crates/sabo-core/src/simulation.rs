@@ -80,7 +80,13 @@ pub struct ParticleSpec {
 impl ParticleSpec {
     /// A particle at rest.
     pub fn new(shape: Shape, position: DVec2, angle: f64, material: MaterialId) -> Self {
-        Self { shape, position, angle, velocity: Velocity::default(), material }
+        Self {
+            shape,
+            position,
+            angle,
+            velocity: Velocity::default(),
+            material,
+        }
     }
 }
 
@@ -102,7 +108,13 @@ pub struct WallSpec {
 impl WallSpec {
     /// A fixed wall from `start` to `end` (fill on the left).
     pub fn fixed(start: DVec2, end: DVec2, material: MaterialId) -> Self {
-        Self { start, end, material, effective_length: None, velocity: DVec2::ZERO }
+        Self {
+            start,
+            end,
+            material,
+            effective_length: None,
+            velocity: DVec2::ZERO,
+        }
     }
 }
 
@@ -198,11 +210,23 @@ impl Simulation {
             threshold = usize::MAX;
         }
         world.insert_resource(ParallelThreshold(threshold));
-        Self { world, schedule: crate::schedule::step_schedule(), pool, particles: 0, walls: 0, checked: false }
+        Self {
+            world,
+            schedule: crate::schedule::step_schedule(),
+            pool,
+            particles: 0,
+            walls: 0,
+            checked: false,
+        }
     }
 
     fn material(&self, id: MaterialId) -> Result<Material, BuildError> {
-        self.world.resource::<Materials>().0.get(id.0 as usize).copied().ok_or(BuildError::UnknownMaterial(id.0))
+        self.world
+            .resource::<Materials>()
+            .0
+            .get(id.0 as usize)
+            .copied()
+            .ok_or(BuildError::UnknownMaterial(id.0))
     }
 
     /// Adds a particle; its mass is `rho pi a b t` and its inertia `m (a^2 +
@@ -211,7 +235,9 @@ impl Simulation {
         let material = self.material(spec.material)?;
         let Shape { a, b } = spec.shape;
         if !(a.is_finite() && b.is_finite() && a > 0.0 && b > 0.0) {
-            return Err(BuildError::Invalid(format!("particle semi-axes must be finite and positive, got a = {a}, b = {b}")));
+            return Err(BuildError::Invalid(format!(
+                "particle semi-axes must be finite and positive, got a = {a}, b = {b}"
+            )));
         }
         if !(spec.position.is_finite() && spec.angle.is_finite()) {
             return Err(BuildError::Invalid("particle position and angle must be finite".into()));
@@ -221,7 +247,9 @@ impl Simulation {
         let e = pose.ellipse(&spec.shape);
         let mass = e.mass(material.density, thickness);
         if !(mass.is_finite() && mass > 0.0) {
-            return Err(BuildError::Invalid(format!("particle mass must be positive, got {mass} kg")));
+            return Err(BuildError::Invalid(format!(
+                "particle mass must be positive, got {mass} kg"
+            )));
         }
         let index = ParticleIndex(self.particles);
         self.particles += 1;
@@ -229,7 +257,14 @@ impl Simulation {
             .world
             .spawn((
                 (index, spec.shape, pose, spec.velocity, Displacement::default()),
-                (MassProperties { mass, inertia: e.moment_of_inertia(mass) }, spec.material, Force::default()),
+                (
+                    MassProperties {
+                        mass,
+                        inertia: e.moment_of_inertia(mass),
+                    },
+                    spec.material,
+                    Force::default(),
+                ),
                 (ParticleContacts::default(), WallContacts::default()),
             ))
             .id())
@@ -260,7 +295,10 @@ impl Simulation {
 
     /// Configures system sets of the step schedule (ordering a user's own
     /// sets against the core's).
-    pub fn configure_sets<M>(&mut self, sets: impl IntoScheduleConfigs<bevy_ecs::schedule::InternedSystemSet, M>) -> &mut Self {
+    pub fn configure_sets<M>(
+        &mut self,
+        sets: impl IntoScheduleConfigs<bevy_ecs::schedule::InternedSystemSet, M>,
+    ) -> &mut Self {
         self.schedule.configure_sets(sets);
         self
     }
@@ -315,7 +353,12 @@ impl Simulation {
     /// The critical time step `2 sqrt(m_min / k_max)` (PHYSICS.md section
     /// 5) of the current bodies; infinite with no particles.
     pub fn critical_time_step(&mut self) -> f64 {
-        let m_min = self.world.query::<&MassProperties>().iter(&self.world).map(|m| m.mass).fold(f64::INFINITY, f64::min);
+        let m_min = self
+            .world
+            .query::<&MassProperties>()
+            .iter(&self.world)
+            .map(|m| m.mass)
+            .fold(f64::INFINITY, f64::min);
         2.0 * (m_min / self.max_stiffness()).sqrt()
     }
 
@@ -338,10 +381,13 @@ impl Simulation {
         if !self.checked {
             self.check_time_step();
         }
+        // Small worlds run on the calling thread: handing the step to the
+        // pool costs two context switches, more than the step itself.
+        let parallel = self.particles as usize >= self.world.resource::<ParallelThreshold>().0;
         let (schedule, world) = (&mut self.schedule, &mut self.world);
         match &self.pool {
-            Some(pool) => pool.install(|| schedule.run(world)),
-            None => schedule.run(world),
+            Some(pool) if parallel => pool.install(|| schedule.run(world)),
+            _ => schedule.run(world),
         }
     }
 
@@ -358,10 +404,19 @@ impl Simulation {
 
     /// Every particle's state, by index.
     pub fn particle_states(&mut self) -> Vec<ParticleState> {
-        let mut q = self.world.query::<(&ParticleIndex, &Shape, &Pose, &Velocity, &MassProperties, &Force)>();
+        let mut q = self
+            .world
+            .query::<(&ParticleIndex, &Shape, &Pose, &Velocity, &MassProperties, &Force)>();
         let mut out: Vec<ParticleState> = q
             .iter(&self.world)
-            .map(|(i, s, p, v, m, f)| ParticleState { index: i.0, shape: *s, pose: *p, velocity: *v, mass: *m, force: *f })
+            .map(|(i, s, p, v, m, f)| ParticleState {
+                index: i.0,
+                shape: *s,
+                pose: *p,
+                velocity: *v,
+                mass: *m,
+                force: *f,
+            })
             .collect();
         out.sort_by_key(|p| p.index);
         out
@@ -378,6 +433,10 @@ impl Simulation {
     /// Total weight `sum m |g|` of the particles (N).
     pub fn total_weight(&mut self) -> f64 {
         let g = self.world.resource::<Gravity>().0.length();
-        self.world.query::<&MassProperties>().iter(&self.world).map(|m| m.mass * g).sum()
+        self.world
+            .query::<&MassProperties>()
+            .iter(&self.world)
+            .map(|m| m.mass * g)
+            .sum()
     }
 }

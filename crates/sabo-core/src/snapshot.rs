@@ -52,7 +52,14 @@ pub struct WallSnapshot(pub Vec<WallBody>);
 pub fn take_snapshot(
     mut bodies: ResMut<BodySnapshot>,
     mut walls: ResMut<WallSnapshot>,
-    particles: Query<(&ParticleIndex, &Shape, &Pose, &Displacement, &MassProperties, &MaterialId)>,
+    particles: Query<(
+        &ParticleIndex,
+        &Shape,
+        &Pose,
+        &Displacement,
+        &MassProperties,
+        &MaterialId,
+    )>,
     wall_query: Query<(&WallIndex, &WallBody)>,
 ) {
     let bodies = bodies.bypass_change_detection();
@@ -74,7 +81,11 @@ pub fn take_snapshot(
 
 fn placeholder_wall() -> WallBody {
     WallBody {
-        segment: sabo_geom::Wall { start: DVec2::ZERO, end: DVec2::X, normal: DVec2::Y },
+        segment: sabo_geom::Wall {
+            start: DVec2::ZERO,
+            end: DVec2::X,
+            normal: DVec2::Y,
+        },
         material: MaterialId(0),
         effective_length: None,
         velocity: DVec2::ZERO,
