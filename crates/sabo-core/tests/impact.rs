@@ -1,0 +1,424 @@
+//! Normal impact against the linear spring-dashpot's closed forms
+//! (PHYSICS.md section 4, paper eqs. 14-15), gravity off, constant
+//! stiffness `k`, disc on a wall (`m* = m`) and disc on an equal disc at rest
+//! (`m* = m/2`), both integrators:
+//!
+//! - the paper's rule ([`TensionRule::Spring`]: force zero once `e_n < 0`,
+//!   the dashpot may pull): restitution `exp(-zeta pi / sqrt(1 - zeta^2))`
+//!   for `zeta < 1`, no rebound for `zeta >= 1`, including the paper's
+//!   default `eta_n = 2 sqrt(m k)` on the element's mass (critical at a
+//!   wall, `zeta = sqrt 2` between equal discs);
+//! - no tension on the total force ([`TensionRule::TotalForce`]): the
+//!   closed forms of Schwager & Poeschel (2007), checked here against an
+//!   independent RK4 integration of the contact ODE;
+//! - undamped: contact time `pi sqrt(m*/k)` and peak overlap
+//!   `v sqrt(m*/k)`.
+//!
+//! Discretisation. The springs are incremental (eq. 14) and the first
+//! increment of a contact is the whole last step's displacement, so the
+//! spring starts pre-loaded by `k delta` with `0 <= delta < v dt` (here
+//! `delta = v dt / 2`: the gap at the start is half a step's travel), and
+//! the dashpot reads the half-step-old velocity `du / dt`. Both shift the
+//! measured quantities by `O(omega dt)` relative, `omega = sqrt(k/m*)`.
+//! With `N = 1000` steps per contact time, `omega dt = pi / N = 3.1e-3`,
+//! so a 1% tolerance leaves a factor of about 3 over the worst of these
+//! terms (`2 omega dt` for the contact time and peak overlap, `zeta omega
+//! dt` for the restitution) while a wrong law (e.g. the damping on the
+//! wrong mass, which changes `zeta` by `sqrt 2`) misses by 6% (`zeta =
+//! 0.05`) to 80%. Under the paper's rule the pre-load's effect on the
+//! restitution is amplified by `1/e` (see [`spring_rule_steps`]), so `N` is
+//! raised there for the heavier damping.
+//!
+//! Contact time and peak overlap are read from the run diagnostics, which
+//! are the contact lists' length and largest `geometry.overlap` (checked
+//! against the lists at the first contact).
+
+mod physics;
+
+use std::f64::consts::{FRAC_1_SQRT_2, PI};
+
+use physics::*;
+use sabo_core::*;
+
+/// Disc radius (m), speed of approach (m/s) and contact stiffness (N/m).
+const R: f64 = 0.05;
+const V0: f64 = 1.0;
+const K: f64 = 1e6;
+
+/// What the impact was against.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Target {
+    /// A fixed wall: `m* = m`.
+    Wall,
+    /// An equal disc at rest: `m* = m / 2`.
+    Disc,
+}
+
+impl Target {
+    fn reduced_mass(self) -> f64 {
+        match self {
+            Target::Wall => mass(R, R),
+            Target::Disc => mass(R, R) / 2.0,
+        }
+    }
+
+    /// `omega = sqrt(k / m*)` (rad/s).
+    fn omega(self) -> f64 {
+        (K / self.reduced_mass()).sqrt()
+    }
+}
+
+/// What one impact measured.
+#[derive(Debug)]
+struct Impact {
+    /// Speed of separation over speed of approach at the end (negative
+    /// while still approaching).
+    cor: f64,
+    /// Steps with a contact in the list, times `dt` (s).
+    contact_time: f64,
+    /// Largest `geometry.overlap` seen (m).
+    peak_overlap: f64,
+    /// The contact list emptied again within the time allowed.
+    ended: bool,
+    /// `omega dt`.
+    omega_dt: f64,
+}
+
+/// One impact of a disc at speed [`V0`] against `target` under `law`, with
+/// `steps` steps per undamped contact time `pi / omega`, for at most
+/// `horizon` contact times.
+fn impact(target: Target, law: ContactLaw, integrator: Integrator, steps: f64, horizon: f64) -> Impact {
+    let omega = target.omega();
+    let tc = PI / omega;
+    let dt = tc / steps;
+    let mut sim = Simulation::new(config(dt, DVec2::ZERO, law, integrator), vec![material(0.5)]);
+    // Half a step's travel of gap: the contact starts on the first step.
+    let gap = 0.5 * V0 * dt;
+    match target {
+        Target::Wall => {
+            sim.add_wall(WallSpec::fixed(
+                DVec2::new(-1.0, 0.0),
+                DVec2::new(1.0, 0.0),
+                MaterialId(0),
+            ))
+            .unwrap();
+            let mut s = ParticleSpec::new(Shape::circle(R), DVec2::new(0.0, R + gap), 0.0, MaterialId(0));
+            s.velocity.linear = DVec2::new(0.0, -V0);
+            sim.add_particle(s).unwrap();
+        }
+        Target::Disc => {
+            let mut s = ParticleSpec::new(Shape::circle(R), DVec2::ZERO, 0.0, MaterialId(0));
+            s.velocity.linear = DVec2::new(V0, 0.0);
+            sim.add_particle(s).unwrap();
+            sim.add_particle(ParticleSpec::new(
+                Shape::circle(R),
+                DVec2::new(2.0 * R + gap, 0.0),
+                0.0,
+                MaterialId(0),
+            ))
+            .unwrap();
+        }
+    }
+    let (mut seen, mut ended, mut count, mut peak) = (false, false, 0u32, 0.0f64);
+    let max_steps = (horizon * steps) as u32;
+    for _ in 0..max_steps {
+        sim.step();
+        let d = sim.diagnostics();
+        if d.particle_contacts + d.wall_contacts == 0 {
+            if seen {
+                // No contact force in this step: the velocity is the
+                // free-flight one for both integrators.
+                ended = true;
+                break;
+            }
+        } else {
+            if !seen {
+                // The diagnostics are the contact lists' count and largest
+                // `geometry.overlap`: check that once against the lists.
+                let c = contacts(&mut sim);
+                assert_eq!(c.len(), 1);
+                assert_eq!(c[0].geometry.overlap, sim.diagnostics().max_overlap);
+            }
+            let d = sim.diagnostics();
+            seen = true;
+            count += 1;
+            // The largest `geometry.overlap` of this step's contacts.
+            peak = peak.max(d.max_overlap);
+        }
+    }
+    assert!(seen, "no contact");
+    let states = sim.particle_states();
+    let cor = match target {
+        Target::Wall => states[0].velocity.linear.y / V0,
+        Target::Disc => (states[1].velocity.linear.x - states[0].velocity.linear.x) / V0,
+    };
+    Impact {
+        cor,
+        contact_time: count as f64 * dt,
+        peak_overlap: peak,
+        ended,
+        omega_dt: omega * dt,
+    }
+}
+
+/// The classic coefficient of restitution of the linear dashpot whose
+/// contact ends when the overlap vanishes: `exp(-zeta pi / sqrt(1 -
+/// zeta^2))` for `zeta < 1`, zero (the overlap never returns to zero) for
+/// `zeta >= 1`.
+fn cor_spring(zeta: f64) -> f64 {
+    if zeta < 1.0 {
+        (-zeta * PI / (1.0 - zeta * zeta).sqrt()).exp()
+    } else {
+        0.0
+    }
+}
+
+/// The coefficient of restitution of the linear dashpot `m* x'' + 2 beta m*
+/// x' + k x = 0` whose contact ends when the total force `k x + 2 beta m*
+/// x'` vanishes, Schwager & Poeschel (2007, Granular Matter 9:465, eqs.
+/// for the three damping regimes), with `omega_0 = sqrt(k/m*) = 1`, `beta =
+/// zeta`, `omega = sqrt(omega_0^2 - beta^2)`, `Omega = sqrt(beta^2 -
+/// omega_0^2)`:
+///
+/// ```text
+/// beta < omega_0/sqrt 2:           exp(-beta/omega (pi - atan(2 beta omega / (omega^2 - beta^2))))
+/// omega_0/sqrt 2 < beta < omega_0: exp(-beta/omega atan(2 beta omega / (beta^2 - omega^2)))
+/// beta > omega_0:                  exp(-beta/Omega ln((beta + Omega) / (beta - Omega)))
+/// ```
+///
+/// and the limit `exp(-2)` at `beta = omega_0`. Derivation: with `x = (v/omega)
+/// e^(-beta t) sin(omega t)` the force vanishes where `tan(omega t) =
+/// -2 beta omega / (omega^2 - beta^2)`, and there `|x'| = v e^(-beta t)`
+/// exactly. Unlike the classic rule this never gives zero: an over-damped
+/// particle still separates. [`reference_cors_agree_with_rk4`] checks these
+/// against a direct integration.
+fn cor_total_force(zeta: f64) -> f64 {
+    let beta = zeta;
+    if zeta < FRAC_1_SQRT_2 {
+        let w = (1.0 - beta * beta).sqrt();
+        (-beta / w * (PI - (2.0 * beta * w / (w * w - beta * beta)).atan())).exp()
+    } else if zeta < 1.0 {
+        let w = (1.0 - beta * beta).sqrt();
+        (-beta / w * (2.0 * beta * w / (beta * beta - w * w)).atan()).exp()
+    } else if zeta == 1.0 {
+        (-2.0f64).exp()
+    } else {
+        let big = (beta * beta - 1.0).sqrt();
+        (-beta / big * ((beta + big) / (beta - big)).ln()).exp()
+    }
+}
+
+/// RK4 integration of `x'' = -f`, `f = x + 2 zeta x'` (unit mass and
+/// stiffness) from `x = 0`, `x' = 1`, until the contact ends: the overlap
+/// returns to zero (`total_force == false`, the paper's rule: a negative
+/// spring force `x < 0` ends it) or the total force `f` vanishes
+/// (`total_force == true`). Returns the separation speed, interpolated
+/// linearly at the crossing, or 0 if the contact lasts beyond `t = 60`.
+fn cor_rk4(zeta: f64, total_force: bool) -> f64 {
+    let h = 1e-4;
+    let acc = |x: f64, v: f64| -(x + 2.0 * zeta * v);
+    let end = |x: f64, v: f64| if total_force { x + 2.0 * zeta * v } else { x };
+    let (mut x, mut v) = (0.0f64, 1.0f64);
+    let mut t = 0.0;
+    while t < 60.0 {
+        let (k1x, k1v) = (v, acc(x, v));
+        let (k2x, k2v) = (v + 0.5 * h * k1v, acc(x + 0.5 * h * k1x, v + 0.5 * h * k1v));
+        let (k3x, k3v) = (v + 0.5 * h * k2v, acc(x + 0.5 * h * k2x, v + 0.5 * h * k2v));
+        let (k4x, k4v) = (v + h * k3v, acc(x + h * k3x, v + h * k3v));
+        let nx = x + h / 6.0 * (k1x + 2.0 * k2x + 2.0 * k3x + k4x);
+        let nv = v + h / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
+        let (g0, g1) = (end(x, v), end(nx, nv));
+        // The total force starts at 2 zeta > 0 and the overlap grows first,
+        // so the first sign change after the start is the end of contact.
+        if t > 0.0 && g0 > 0.0 && g1 <= 0.0 {
+            let s = g0 / (g0 - g1);
+            return -(v + s * (nv - v));
+        }
+        (x, v) = (nx, nv);
+        t += h;
+    }
+    0.0
+}
+
+const ZETAS: [f64; 5] = [0.05, 0.1, 0.3, 0.5, 0.7];
+
+/// The closed forms used below are the solutions of the contact ODE: RK4
+/// at `h = 1e-4` (error `O(h^4)` in the trajectory, `O(h^2)` from the
+/// linear interpolation of the crossing) agrees to 1e-6.
+#[test]
+fn reference_cors_agree_with_rk4() {
+    for zeta in [0.05, 0.1, 0.3, 0.5, 0.7, 0.75, 0.9, 1.0, 1.5, 2.0] {
+        let (classic, rk) = (cor_spring(zeta), cor_rk4(zeta, false));
+        assert!(
+            (classic - rk).abs() < 1e-6,
+            "classic zeta {zeta}: closed form {classic}, RK4 {rk}"
+        );
+        let (sp, rk) = (cor_total_force(zeta), cor_rk4(zeta, true));
+        assert!(
+            (sp - rk).abs() < 1e-6,
+            "total-force zeta {zeta}: closed form {sp}, RK4 {rk}"
+        );
+    }
+}
+
+/// Steps per contact time for the paper's rule at damping `zeta`. Under
+/// this rule the contact ends at zero overlap, where the dashpot is pulling
+/// (`eta v_e`); the spring's pre-load `delta` moves that end by `delta`
+/// along the path, where the pull has decelerated the particle by `2 zeta
+/// omega delta`. Relative to the exit speed `e v` that is `2 zeta omega
+/// delta / (e v) = zeta pi / (N e)` for `delta = v dt / 2`: amplified by
+/// `1/e`, it is 4.8% at `zeta = 0.7` with `N = 1000` (measured 4.3%). So `N`
+/// is chosen to bring this term to 0.5% (half the tolerance), at least 1000
+/// for the `O(omega dt)` terms of the file's comment.
+fn spring_rule_steps(zeta: f64) -> f64 {
+    (zeta * PI / (0.005 * cor_spring(zeta))).max(1000.0).ceil()
+}
+
+fn check_spring_rule(target: Target) {
+    for integrator in INTEGRATORS {
+        for zeta in ZETAS {
+            let law = constant_law(K, zeta, TensionRule::Spring);
+            let r = impact(target, law, integrator, spring_rule_steps(zeta), 3.0);
+            let expected = cor_spring(zeta);
+            let err = (r.cor - expected).abs() / expected;
+            eprintln!(
+                "{target:?} {integrator:?} spring zeta {zeta}: e = {:.6} vs {expected:.6} ({err:.2e})",
+                r.cor
+            );
+            assert!(
+                r.ended,
+                "{target:?} {integrator:?} zeta {zeta}: contact did not end: {r:?}"
+            );
+            assert!(
+                err < 0.01,
+                "{target:?} {integrator:?} zeta {zeta}: e = {} vs {expected}",
+                r.cor
+            );
+        }
+    }
+}
+
+#[test]
+fn paper_rule_restitution_disc_on_wall() {
+    check_spring_rule(Target::Wall);
+}
+
+#[test]
+fn paper_rule_restitution_disc_on_disc() {
+    check_spring_rule(Target::Disc);
+}
+
+/// At and above critical damping the overlap of the continuous model never
+/// returns to zero. In the discrete model the pre-loaded spring (`k delta`,
+/// `delta <= v dt`, see the file's comment) moves the rest point of the
+/// creep to `x = -delta`, so the particle crosses `x = 0` at the creep
+/// speed `s delta`, `s = omega (zeta - sqrt(zeta^2 - 1)) <= omega`: the
+/// separation speed is bounded by `omega dt v`. That bound, not zero, is the
+/// test; with `N = 200` steps per contact time it is `0.016 v`, a third of
+/// the smallest restitution tested above (0.046 at `zeta = 0.7`).
+#[test]
+fn paper_rule_no_rebound_at_or_above_critical() {
+    let paper = ContactLaw {
+        stiffness: Stiffness::Constant { normal: K },
+        ..ContactLaw::default()
+    };
+    assert_eq!((paper.damping_ratio, paper.damping_mass), (1.0, DampingMass::Element));
+    let mut cases = vec![];
+    for target in [Target::Wall, Target::Disc] {
+        for zeta in [1.0, 1.5] {
+            cases.push((
+                target,
+                constant_law(K, zeta, TensionRule::Spring),
+                format!("reduced zeta {zeta}"),
+            ));
+        }
+        // The paper's eta_n = 2 sqrt(m k_n): zeta 1 at a wall, sqrt 2
+        // between equal discs.
+        cases.push((target, paper, "paper default (element mass)".to_string()));
+    }
+    for integrator in INTEGRATORS {
+        for (target, law, name) in &cases {
+            let r = impact(*target, *law, integrator, 200.0, 15.0);
+            eprintln!(
+                "{target:?} {integrator:?} {name}: e = {:.3e}, bound {:.3e}, ended {}",
+                r.cor, r.omega_dt, r.ended
+            );
+            assert!(r.cor < r.omega_dt, "{target:?} {integrator:?} {name}: rebound {r:?}");
+        }
+    }
+}
+
+fn check_total_force_rule(target: Target) {
+    for integrator in INTEGRATORS {
+        for zeta in ZETAS.into_iter().chain([1.0, 1.5]) {
+            let law = constant_law(K, zeta, TensionRule::TotalForce);
+            let r = impact(target, law, integrator, 1000.0, 3.0);
+            let expected = cor_total_force(zeta);
+            let err = (r.cor - expected).abs() / expected;
+            eprintln!(
+                "{target:?} {integrator:?} total zeta {zeta}: e = {:.6} vs {expected:.6} ({err:.2e})",
+                r.cor
+            );
+            assert!(
+                r.ended,
+                "{target:?} {integrator:?} zeta {zeta}: contact did not end: {r:?}"
+            );
+            assert!(
+                err < 0.01,
+                "{target:?} {integrator:?} zeta {zeta}: e = {} vs {expected}",
+                r.cor
+            );
+        }
+    }
+}
+
+#[test]
+fn total_force_rule_restitution_disc_on_wall() {
+    check_total_force_rule(Target::Wall);
+}
+
+#[test]
+fn total_force_rule_restitution_disc_on_disc() {
+    check_total_force_rule(Target::Disc);
+}
+
+/// Undamped: contact time `pi / omega` and peak overlap `v / omega`. The
+/// contact time is counted in whole steps (`+-dt` at each end, `2/N`) and
+/// is shortened by the pre-load by `2 delta omega / (pi v) <= 2 / N`; the
+/// peak overlap is lowered by about `delta <= v dt` (relative `omega dt`)
+/// and sampled at the steps (`(omega dt)^2 / 8`). With `N = 1000` all of
+/// these are below 0.4%; the restitution is 1 to the same order.
+#[test]
+fn undamped_contact_time_and_peak_overlap() {
+    for target in [Target::Wall, Target::Disc] {
+        for integrator in INTEGRATORS {
+            for rule in [TensionRule::Spring, TensionRule::TotalForce] {
+                let r = impact(target, constant_law(K, 0.0, rule), integrator, 1000.0, 3.0);
+                let omega = target.omega();
+                let (tc, xmax) = (PI / omega, V0 / omega);
+                let (et, ex) = ((r.contact_time - tc).abs() / tc, (r.peak_overlap - xmax).abs() / xmax);
+                eprintln!(
+                    "{target:?} {integrator:?} {rule:?}: tc {:.6e} vs {tc:.6e} ({et:.1e}), x {:.6e} vs {xmax:.6e} \
+                     ({ex:.1e}), e {:.6}",
+                    r.contact_time, r.peak_overlap, r.cor
+                );
+                assert!(r.ended);
+                assert!(
+                    et < 0.01,
+                    "{target:?} {integrator:?}: contact time {} vs {tc}",
+                    r.contact_time
+                );
+                assert!(
+                    ex < 0.01,
+                    "{target:?} {integrator:?}: peak overlap {} vs {xmax}",
+                    r.peak_overlap
+                );
+                assert!(
+                    (r.cor - 1.0).abs() < 0.01,
+                    "{target:?} {integrator:?}: restitution {}",
+                    r.cor
+                );
+            }
+        }
+    }
+}
