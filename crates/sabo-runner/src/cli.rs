@@ -1,0 +1,59 @@
+//! The command line: `sabo run [SCENARIO] [--out DIR]`, `sabo check
+//! SCENARIO...`; `sabo` alone runs the paper's Example 1.
+
+use std::path::PathBuf;
+
+use clap::{ArgAction, Args, Parser, Subcommand};
+
+/// Earth pressure of granular fill in a frame by a 2D DEM with ellipse
+/// particles.
+#[derive(Debug, Parser)]
+#[command(name = "sabo", version, about, long_about = None)]
+pub struct Cli {
+    /// What to do; without a command, `run` of the paper's Example 1.
+    #[command(subcommand)]
+    pub command: Option<Command>,
+    /// More log output: -v debug, -vv trace (RUST_LOG overrides).
+    #[arg(short, long, action = ArgAction::Count, global = true)]
+    pub verbose: u8,
+    /// Errors only.
+    #[arg(short, long, global = true)]
+    pub quiet: bool,
+}
+
+/// The commands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Run a scenario to its end condition and write its results.
+    Run(RunArgs),
+    /// Validate scenarios without running them (exit code 2 if any is bad).
+    Check(CheckArgs),
+}
+
+/// Arguments of `sabo run`.
+#[derive(Debug, Args, Default)]
+pub struct RunArgs {
+    /// The scenario file (RON). Without it: the paper's Example 1 from the
+    /// copy built into the binary.
+    pub scenario: Option<PathBuf>,
+    /// The results folder. Default: results/<scenario-name>/.
+    #[arg(short, long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Worker threads. Default: all cores.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..))]
+    pub threads: Option<u32>,
+    /// Do not draw the progress bar.
+    #[arg(long)]
+    pub no_progress: bool,
+}
+
+/// Arguments of `sabo check`.
+#[derive(Debug, Args)]
+pub struct CheckArgs {
+    /// The scenario files.
+    #[arg(required = true)]
+    pub scenarios: Vec<PathBuf>,
+    /// Print each resolved scenario (every default, SI units) to stdout.
+    #[arg(long)]
+    pub print_resolved: bool,
+}

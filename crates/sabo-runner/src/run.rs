@@ -1,0 +1,210 @@
+//! `sabo run` and `sabo check`: load, run with progress, write results,
+//! and say how it went, with the exit code of [`crate::exit`].
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use sabo_core::RunEnd;
+use sabo_scenario::{LoadedScenario, ScenarioError};
+
+use crate::cli::{CheckArgs, RunArgs};
+use crate::exit;
+use crate::output::{self, ResultsDir, Timing};
+use crate::progress::Progress;
+
+/// The paper's Example 1, built into the binary.
+pub const EXAMPLE1: &str = include_str!("../../../scenarios/example1-179-circles.ron");
+/// The name the built-in Example 1 has in messages.
+pub const EXAMPLE1_NAME: &str = "<built-in scenarios/example1-179-circles.ron>";
+
+/// Why a command failed, with its exit code.
+#[derive(Debug)]
+pub enum Failure {
+    /// The scenario is bad or unreadable.
+    Scenario(ScenarioError),
+    /// A file could not be written or the world not built.
+    Io(String),
+    /// The run diverged.
+    Diverged(String),
+}
+
+impl Failure {
+    /// The process exit code.
+    pub fn code(&self) -> u8 {
+        match self {
+            Failure::Scenario(e) => e.exit_code(),
+            Failure::Io(_) | Failure::Diverged(_) => exit::RUNTIME,
+        }
+    }
+}
+
+impl std::fmt::Display for Failure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Failure::Scenario(e) => write!(f, "{e}"),
+            Failure::Io(s) | Failure::Diverged(s) => f.write_str(s),
+        }
+    }
+}
+
+/// Loads the scenario at `path`, or the built-in Example 1.
+pub fn load(path: Option<&Path>) -> Result<LoadedScenario, ScenarioError> {
+    match path {
+        Some(p) => sabo_scenario::load_file(p),
+        None => sabo_scenario::load_str(EXAMPLE1, EXAMPLE1_NAME),
+    }
+}
+
+/// What a finished run says.
+#[derive(Debug)]
+pub struct Report {
+    /// The results folder.
+    pub dir: PathBuf,
+    /// The summary written.
+    pub summary: output::Summary,
+}
+
+/// `sabo run`.
+pub fn run(args: &RunArgs) -> Result<Report, Failure> {
+    let loaded = load(args.scenario.as_deref()).map_err(Failure::Scenario)?;
+    let s = &loaded.scenario;
+    let dir_path = args
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("results").join(&s.name));
+    let dir = ResultsDir::prepare(&dir_path)
+        .map_err(|e| Failure::Io(format!("cannot prepare the results folder {}: {e}", dir_path.display())))?;
+    let io_err =
+        |what: &str, e: std::io::Error| Failure::Io(format!("cannot write {what} in {}: {e}", dir_path.display()));
+    dir.write_atomic(output::RESOLVED, sabo_scenario::to_ron_string(s).as_bytes())
+        .map_err(|e| io_err(output::RESOLVED, e))?;
+    tracing::info!(
+        "{}: {} particles, {} walls, dt = {:e} s ({:.3} of the critical step), to rest or {} s; results in {}",
+        s.name,
+        loaded.particles.len(),
+        loaded.walls.len(),
+        s.time.dt.si(),
+        s.time.dt.si() / loaded.critical_time_step,
+        s.end.time_limit.si(),
+        dir_path.display()
+    );
+    let mut sim = loaded
+        .simulation(args.threads.map(|n| n as usize))
+        .map_err(|e| Failure::Io(format!("cannot build the world: {e}")))?;
+    let mut progress = Progress::new(
+        s.time.dt.si(),
+        s.end.time_limit.si(),
+        s.end.rest.map(|r| r.energy_ratio),
+        !args.no_progress,
+    );
+    let started = Instant::now();
+    let mut max_overlap = 0.0f64;
+    let end = loop {
+        sim.step();
+        let d = sim.diagnostics();
+        max_overlap = max_overlap.max(d.max_overlap);
+        if let Some(end) = d.end {
+            break end;
+        }
+        progress.tick(&sim);
+    };
+    let wall_time = started.elapsed().as_secs_f64();
+    progress.finish();
+    let t = sim.time();
+    tracing::info!("run ended: {end:?} after {} steps in {wall_time:.2} s", t.step);
+    if let RunEnd::Diverged { time } = end {
+        let failure = output::Failure {
+            scenario: s.name.clone(),
+            reason: output::EndReason::Diverged,
+            simulated_time_s: time,
+            steps: t.step,
+            dt_s: s.time.dt.si(),
+            critical_time_step_s: loaded.critical_time_step,
+            max_overlap_run_m: max_overlap,
+            warnings: sim.diagnostics().warnings.clone(),
+            advice: "the state stopped being finite; try a smaller dt (time.dt), check the material \
+                     constants, or drop time.force_time_step"
+                .into(),
+        };
+        output::write_failure(&dir, &failure).map_err(|e| io_err(output::FAILURE, e))?;
+        return Err(Failure::Diverged(format!(
+            "{}: the run diverged at t = {time} s (step {}): positions or velocities stopped being finite \
+             (largest overlap seen {max_overlap:e} m, dt = {:e} s = {:.3} of the critical step). No results were \
+             written; see {}. Try a smaller `time.dt`.",
+            s.name,
+            t.step,
+            s.time.dt.si(),
+            s.time.dt.si() / loaded.critical_time_step,
+            dir_path.join(output::FAILURE).display()
+        )));
+    }
+    let timing = Timing {
+        wall_time_s: wall_time,
+        max_overlap_run_m: max_overlap,
+    };
+    let summary = output::write_results(&dir, &loaded, &mut sim, end, timing).map_err(|e| io_err("the results", e))?;
+    Ok(Report { dir: dir_path, summary })
+}
+
+/// Prints the short account of a finished run to stdout.
+pub fn print_report(r: &Report) {
+    let s = &r.summary;
+    let how = match s.end_reason {
+        output::EndReason::Rest => "at rest",
+        output::EndReason::TimeLimit => "TIME LIMIT reached before rest",
+        output::EndReason::Diverged => "diverged",
+    };
+    println!(
+        "{}: {how} at t = {:.4} s after {} steps ({:.2} s wall, {:.0} steps/s)",
+        s.scenario, s.simulated_time_s, s.steps, s.wall_time_s, s.steps_per_second
+    );
+    println!("  {} particles, weight {:.6e} N", s.particles, s.weight_n);
+    for w in &s.walls {
+        println!(
+            "  wall {:<8} force ({:+.6e}, {:+.6e}) N from {} contacts",
+            w.name, w.force_x_n, w.force_y_n, w.contacts
+        );
+    }
+    println!(
+        "  conservation: sum Fx / W = {:+.3e}, (-sum Fy - W) / W = {:+.3e}",
+        s.conservation.horizontal_wall_force_sum_over_weight,
+        s.conservation.vertical_wall_load_minus_weight_over_weight
+    );
+    for w in &s.diagnostics.warnings {
+        println!("  warning: {w}");
+    }
+    println!("  results: {}", r.dir.display());
+}
+
+/// `sabo check`: validates each file; the exit code is the worst.
+pub fn check(args: &CheckArgs) -> u8 {
+    let mut code = exit::OK;
+    for path in &args.scenarios {
+        match sabo_scenario::load_file(path) {
+            Ok(l) => {
+                let s = &l.scenario;
+                println!(
+                    "{}: ok: `{}`, {} particles, {} walls, dt = {:e} s = {:.3} of the critical step {:.3e} s",
+                    path.display(),
+                    s.name,
+                    l.particles.len(),
+                    l.walls.len(),
+                    s.time.dt.si(),
+                    s.time.dt.si() / l.critical_time_step,
+                    l.critical_time_step
+                );
+                for w in &l.warnings {
+                    println!("{}: warning: {w}", path.display());
+                }
+                if args.print_resolved {
+                    print!("{}", sabo_scenario::to_ron_string(s));
+                }
+            }
+            Err(e) => {
+                eprintln!("{e}");
+                code = code.max(e.exit_code());
+            }
+        }
+    }
+    code
+}

@@ -1,0 +1,326 @@
+//! The sabo scenario file: schema (RON with serde), units, validation,
+//! packings and spawning.
+//!
+//! A scenario names the particle material, wall materials, the frame, the
+//! fill (how particles are generated), loads, the time step and integrator,
+//! contact-law options, the end condition and the outputs
+//! ([`schema::Scenario`]; the reference is `docs/scenario.md`). Loading one
+//! ([`load_file`], [`load_str`]) goes:
+//!
+//! 1. parse the RON ([`ron`] with `implicit_some` and
+//!    `unwrap_variant_newtypes`), unknown fields denied, units converted
+//!    ([`units`]);
+//! 2. check every value's range ([`validate::check_values`]);
+//! 3. fill in the defaults that depend on other fields ([`resolve`]);
+//! 4. generate the particles ([`packing`]), seeded;
+//! 5. check them: no initial contacts, nothing outside the frame;
+//! 6. check the time step against the core's critical step.
+//!
+//! Every problem is a [`Diagnostic`] with the file, line and column, the
+//! field path and what is allowed; loading never panics. The result, a
+//! [`LoadedScenario`], holds the resolved scenario (write it with
+//! [`to_ron_string`]: all defaults filled in, SI units) and builds the
+//! [`sabo_core::Simulation`].
+
+pub mod build;
+pub mod error;
+pub mod help;
+pub mod packing;
+pub mod resolve;
+pub mod rng;
+pub mod schema;
+pub mod spans;
+pub mod units;
+pub mod validate;
+
+use std::path::Path;
+
+use sabo_core::{BuildError, ParticleSpec, Simulation};
+
+pub use build::NamedWall;
+pub use error::{Diagnostic, ErrorKind, ScenarioError};
+pub use schema::Scenario;
+pub use spans::{Position, SpanIndex};
+
+/// The RON extensions every scenario is read with: `implicit_some` (write
+/// `x` for `Some(x)`) and `unwrap_variant_newtypes` (write `Lattice(grain:
+/// ..)` for `Lattice((grain: ..))`).
+pub fn ron_extensions() -> ron::extensions::Extensions {
+    ron::extensions::Extensions::IMPLICIT_SOME | ron::extensions::Extensions::UNWRAP_VARIANT_NEWTYPES
+}
+
+/// Limits of a load.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LoadOptions {
+    /// Most particles a scenario may generate.
+    pub max_particles: usize,
+}
+
+/// Default limit on the particle count: a million, beyond what a run on
+/// one machine finishes in hours.
+pub const DEFAULT_MAX_PARTICLES: usize = 1_000_000;
+
+impl Default for LoadOptions {
+    fn default() -> Self {
+        Self {
+            max_particles: DEFAULT_MAX_PARTICLES,
+        }
+    }
+}
+
+/// A scenario that loaded and validated: resolved, with its particles.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LoadedScenario {
+    /// The file it came from, as named to the loader.
+    pub file: String,
+    /// The resolved scenario (every default filled in).
+    pub scenario: Scenario,
+    /// The generated particles, packing by packing.
+    pub particles: Vec<ParticleSpec>,
+    /// The walls, in world order, named.
+    pub walls: Vec<NamedWall>,
+    /// The critical time step `2 sqrt(m_min / k_max)` (s) of the core.
+    pub critical_time_step: f64,
+    /// Warnings (e.g. a forced time step above the stability margin).
+    pub warnings: Vec<String>,
+}
+
+impl LoadedScenario {
+    /// Builds the world; `threads` as in [`sabo_core::SimulationConfig::threads`].
+    pub fn simulation(&self, threads: Option<usize>) -> Result<Simulation, BuildError> {
+        build::simulation(&self.scenario, &self.particles, &self.walls, threads)
+    }
+
+    /// Total weight of the particles `sum m |g|` (N), from their shapes.
+    pub fn total_weight(&self) -> f64 {
+        let s = &self.scenario;
+        self.particles
+            .iter()
+            .map(|p| {
+                std::f64::consts::PI
+                    * p.shape.a
+                    * p.shape.b
+                    * s.thickness.si()
+                    * s.material.density.si()
+                    * s.gravity.si()
+            })
+            .sum()
+    }
+}
+
+/// Formats a serde path in the schema's convention: fields `.name`,
+/// elements `[i]`, variant names skipped.
+fn format_path(path: &serde_path_to_error::Path) -> String {
+    use serde_path_to_error::Segment;
+    let mut s = String::new();
+    for seg in path.iter() {
+        match seg {
+            Segment::Seq { index } => s.push_str(&format!("[{index}]")),
+            Segment::Map { key } => {
+                if !s.is_empty() {
+                    s.push('.');
+                }
+                s.push_str(key);
+            }
+            Segment::Enum { .. } | Segment::Unknown => {}
+        }
+    }
+    s
+}
+
+fn join(path: &str, field: &str) -> String {
+    if path.is_empty() {
+        field.to_string()
+    } else {
+        format!("{path}.{field}")
+    }
+}
+
+fn position(p: ron::error::Position) -> Option<Position> {
+    (p.line > 0).then_some(Position {
+        line: p.line,
+        col: p.col,
+    })
+}
+
+/// Parses `src` into a [`Scenario`] (serde defaults applied, nothing else
+/// checked), with the index of its field positions.
+pub fn parse_str(src: &str, file: &str) -> Result<(Scenario, SpanIndex), ScenarioError> {
+    let spans = SpanIndex::new(src);
+    let options = ron::Options::default().with_default_extension(ron_extensions());
+    let syntax = |e: ron::error::SpannedError| {
+        let (message, _) = error::describe_ron_error(&e.code);
+        ScenarioError::invalid(
+            file,
+            vec![Diagnostic {
+                path: String::new(),
+                position: position(e.span.start),
+                message,
+            }],
+        )
+    };
+    let mut de = ron::Deserializer::from_str_with_options(src, &options).map_err(syntax)?;
+    match serde_path_to_error::deserialize::<_, Scenario>(&mut de) {
+        Ok(s) => {
+            de.end().map_err(|e| syntax(de.span_error(e)))?;
+            Ok((s, spans))
+        }
+        Err(e) => {
+            let mut path = format_path(e.path());
+            let inner = e.into_inner();
+            let spanned = de.span_error(inner.clone());
+            let (message, field) = error::describe_ron_error(&inner);
+            // serde_path_to_error ends the path at the unknown field but at
+            // the struct for a missing one.
+            let already = path.rsplit(['.', ']']).next() == field.as_deref();
+            let parent = if already {
+                path.rsplit_once('.').map_or(String::new(), |(p, _)| p.to_string())
+            } else {
+                path.clone()
+            };
+            if let Some(f) = field.as_deref().filter(|_| !already) {
+                path = join(&path, f);
+            }
+            use ron::Error as E;
+            let at_key = match inner {
+                E::MissingStructField { .. } => spans.exact(&parent),
+                E::Message(_)
+                | E::InvalidValueForType { .. }
+                | E::NoSuchEnumVariant { .. }
+                | E::NoSuchStructField { .. }
+                | E::DuplicateStructField { .. }
+                | E::ExpectedDifferentLength { .. } => spans.exact(&path),
+                _ => None,
+            };
+            let diagnostic = Diagnostic {
+                path,
+                position: at_key.or_else(|| position(spanned.span.start)),
+                message,
+            };
+            Err(ScenarioError::invalid(file, vec![diagnostic]))
+        }
+    }
+}
+
+/// Loads and validates a scenario from its text; `file` names it in
+/// messages.
+pub fn load_str(src: &str, file: &str) -> Result<LoadedScenario, ScenarioError> {
+    load_str_with(src, file, &LoadOptions::default())
+}
+
+/// [`load_str`] with limits.
+pub fn load_str_with(src: &str, file: &str, options: &LoadOptions) -> Result<LoadedScenario, ScenarioError> {
+    let (raw, spans) = parse_str(src, file)?;
+    let fail = |mut ds: Vec<Diagnostic>| {
+        for d in &mut ds {
+            if d.position.is_none() {
+                d.position = spans.locate(&d.path);
+            }
+        }
+        ScenarioError::invalid(file, ds)
+    };
+    let problems = validate::check_values(&raw);
+    if !problems.is_empty() {
+        return Err(fail(problems));
+    }
+    let scenario = resolve::resolve(&raw);
+    let walls = build::walls(&scenario);
+    let segments: Vec<sabo_geom::Wall> = walls.iter().map(|w| w.segment).collect();
+    let mut particles = Vec::new();
+    let mut origins = Vec::new();
+    let mut problems = Vec::new();
+    for (k, p) in scenario.fill.iter().enumerate() {
+        let budget = options.max_particles.saturating_sub(particles.len());
+        match packing::generate(k, p, &segments, budget) {
+            Ok(ps) => {
+                origins.extend((0..ps.len()).map(|index| validate::Origin { packing: k, index }));
+                particles.extend(ps);
+            }
+            Err(d) => problems.push(d),
+        }
+    }
+    if !problems.is_empty() {
+        return Err(fail(problems));
+    }
+    let problems = validate::check_particles(&scenario, &particles, &origins, &walls);
+    if !problems.is_empty() {
+        return Err(fail(problems));
+    }
+    let mut warnings = Vec::new();
+    let critical =
+        critical_time_step(&scenario, &particles).map_err(|e| fail(vec![Diagnostic::new("", e.to_string())]))?;
+    let dt = scenario.time.dt.si();
+    let limit = sabo_core::simulation::DT_WARN_FRACTION * critical;
+    if dt > limit {
+        let what = format!(
+            "dt = {dt:e} s is above {} of the critical step 2 sqrt(m_min / k_max) = {critical:e} s",
+            sabo_core::simulation::DT_WARN_FRACTION
+        );
+        if scenario.time.force_time_step {
+            let w = format!("{what}; running anyway (`time.force_time_step: true`), the run may be unstable");
+            tracing::warn!("{w}");
+            warnings.push(w);
+        } else {
+            return Err(fail(vec![Diagnostic::new(
+                "time.dt",
+                format!("{what}; allowed: dt <= {limit:e} s, or `force_time_step: true` in `time` to run anyway"),
+            )]));
+        }
+    }
+    Ok(LoadedScenario {
+        file: file.to_string(),
+        scenario,
+        particles,
+        walls,
+        critical_time_step: critical,
+        warnings,
+    })
+}
+
+/// The core's critical time step for these particles: a world with the
+/// scenario's materials and law and the lightest particle alone, asked for
+/// [`Simulation::critical_time_step`].
+fn critical_time_step(s: &Scenario, particles: &[ParticleSpec]) -> Result<f64, BuildError> {
+    let Some(lightest) = particles
+        .iter()
+        .min_by(|p, q| (p.shape.a * p.shape.b).total_cmp(&(q.shape.a * q.shape.b)))
+    else {
+        return Ok(f64::INFINITY);
+    };
+    let mut sim = build::simulation(s, std::slice::from_ref(lightest), &[], Some(1))?;
+    Ok(sim.critical_time_step())
+}
+
+/// Loads and validates the scenario file at `path`.
+pub fn load_file(path: &Path) -> Result<LoadedScenario, ScenarioError> {
+    load_file_with(path, &LoadOptions::default())
+}
+
+/// [`load_file`] with limits.
+pub fn load_file_with(path: &Path, options: &LoadOptions) -> Result<LoadedScenario, ScenarioError> {
+    let name = path.display().to_string();
+    let src = std::fs::read_to_string(path)
+        .map_err(|e| ScenarioError::io(&name, format!("cannot read the scenario file: {e}")))?;
+    load_str_with(&src, &name, options)
+}
+
+/// The resolved scenario as RON text: every field written, SI units, with a
+/// header saying so. Loading it gives the same resolved scenario.
+pub fn to_ron_string(s: &Scenario) -> String {
+    let config = ron::ser::PrettyConfig::new()
+        .extensions(ron_extensions())
+        .struct_names(false)
+        .indentor("    ".to_string());
+    let body = match ron::ser::to_string_pretty(s, config) {
+        Ok(b) => b,
+        // The schema has only strings, numbers, lists, maps, options and
+        // enums: serialization cannot fail; say so if it ever does.
+        Err(e) => format!("// serialization failed: {e}\n"),
+    };
+    format!(
+        "// The resolved scenario `{}`, written by sabo {}: every default filled in, all\n\
+         // quantities in SI units. `sabo run` on this file reproduces the run.\n{body}\n",
+        s.name,
+        env!("CARGO_PKG_VERSION")
+    )
+}

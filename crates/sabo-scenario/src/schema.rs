@@ -1,0 +1,759 @@
+//! The scenario file's schema: what a `.ron` scenario may say, with the
+//! defaults of every optional field (docs/scenario.md is the reference).
+//!
+//! Every struct denies unknown fields. Dimensional values are [`Quantity`]
+//! strings with units ([`crate::units`]); dimensionless ones (Poisson's
+//! ratio, friction, aspect ratios, counts) are plain numbers. Fields whose
+//! default does not depend on anything else get it from serde, so a
+//! deserialized [`Scenario`] already holds them; fields whose default depends
+//! on other fields (a packing's region, its first row, its seed) are
+//! `Option`s that [`crate::resolve`] fills in. A resolved scenario has every
+//! such option set and is written back in SI units.
+
+use std::collections::BTreeMap;
+
+use serde::{Deserialize, Serialize};
+
+use crate::units::{Acceleration, Angle, AngularVelocity, Density, Length, Pressure, Stiffness, Time, Velocity};
+
+/// The name by which walls refer to the particle material.
+pub const FILL_MATERIAL: &str = "fill";
+
+/// A complete scenario: material, frame, fill, loads, time stepping,
+/// contact law, end condition and outputs.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// Name of the scenario; the default results folder is
+    /// `results/<name>/`. Letters, digits, `-`, `_` and `.`.
+    pub name: String,
+    /// Free text: what the scenario is and the interpretation chosen.
+    #[serde(default)]
+    pub description: String,
+    /// Master seed of every random choice (packings derive theirs from it).
+    #[serde(default)]
+    pub seed: u64,
+    /// Slab thickness `t`; masses and stiffnesses are per this thickness.
+    /// Default 1 m.
+    #[serde(default = "defaults::thickness")]
+    pub thickness: Length,
+    /// Magnitude of gravity, acting along -y. Default 9.80665 m/s^2.
+    #[serde(default = "defaults::gravity")]
+    pub gravity: Acceleration,
+    /// The particle material.
+    pub material: ParticleMaterial,
+    /// Wall materials by name; walls name one of these or `"fill"` (the
+    /// particle material). Default: none.
+    #[serde(default)]
+    pub wall_materials: BTreeMap<String, WallMaterial>,
+    /// The walls.
+    pub frame: Frame,
+    /// How particles are generated: a list of packings, all in one world.
+    pub fill: Vec<Packing>,
+    /// Boundary loads (e.g. the back storage sand pressure of Example 3).
+    /// Default: none. No load kinds exist yet.
+    #[serde(default)]
+    pub loads: Vec<Load>,
+    /// Time step and integrator.
+    #[serde(default)]
+    pub time: TimeSettings,
+    /// Contact-law options.
+    #[serde(default)]
+    pub contact: ContactSettings,
+    /// When the run ends.
+    #[serde(default)]
+    pub end: EndCondition,
+    /// What the run writes.
+    #[serde(default)]
+    pub output: OutputSettings,
+}
+
+/// The particle material (PHYSICS.md section 4, section 7). All fields are
+/// required: a scenario states its material.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[serde(rename = "Material")]
+pub struct ParticleMaterial {
+    /// Density `rho` (> 0).
+    pub density: Density,
+    /// Young's modulus `E` (> 0), eq. 19.
+    pub youngs_modulus: Pressure,
+    /// Poisson's ratio `nu`, in `[0, 0.5)`, eq. 19.
+    pub poisson_ratio: f64,
+    /// Shear-to-normal stiffness ratio `s = k_s / k_n`, in `(0, 1]`, eq. 19.
+    /// One value for every contact.
+    pub shear_ratio: f64,
+    /// Coefficient of friction `mu` (>= 0), eq. 18. At a wall the smaller
+    /// of the two materials' coefficients applies.
+    pub friction: f64,
+}
+
+/// A wall material: elastic constants for eq. 19 and friction.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WallMaterial {
+    /// Young's modulus `E` (> 0).
+    pub youngs_modulus: Pressure,
+    /// Poisson's ratio `nu`, in `[0, 0.5)`.
+    pub poisson_ratio: f64,
+    /// Coefficient of friction `mu` (>= 0).
+    pub friction: f64,
+}
+
+/// The frame: a rectangle of bottom, side and top walls, and any number of
+/// further straight walls. At least one wall in all.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Frame {
+    /// A rectangular frame. Default: none.
+    #[serde(default)]
+    pub rectangle: Option<Rectangle>,
+    /// Further straight walls. Default: none.
+    #[serde(default)]
+    pub walls: Vec<WallDef>,
+}
+
+/// A rectangular frame with its lower-left inner corner at `origin`; its
+/// walls are named `bottom`, `left`, `right` and `top`, each present or
+/// open.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Rectangle {
+    /// Inner width (> 0).
+    pub width: Length,
+    /// Height of the side walls (> 0); with an open top, particles must
+    /// still start below it.
+    pub height: Length,
+    /// Lower-left inner corner `(x, y)`. Default `("0 m", "0 m")`.
+    #[serde(default = "defaults::origin")]
+    pub origin: (Length, Length),
+    /// Bottom wall present. Default true.
+    #[serde(default = "defaults::yes")]
+    pub bottom: bool,
+    /// Left side wall present. Default true.
+    #[serde(default = "defaults::yes")]
+    pub left: bool,
+    /// Right side wall present. Default true.
+    #[serde(default = "defaults::yes")]
+    pub right: bool,
+    /// Top wall present. Default false (open top).
+    #[serde(default)]
+    pub top: bool,
+    /// Material of the four walls. Default `"fill"`.
+    #[serde(default = "defaults::fill_material")]
+    pub material: String,
+    /// Effective length standing for the wall's radius of curvature in eq.
+    /// 19. Default none: the particle's own radius of curvature at the
+    /// contact (the wall acts as the particle's mirror image).
+    #[serde(default)]
+    pub effective_length: Option<Length>,
+}
+
+/// A straight wall from `start` to `end`; the fill is on its left (going
+/// from `start` to `end`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[serde(rename = "Wall")]
+pub struct WallDef {
+    /// Name, unique among the walls (the rectangle's are `bottom`, `left`,
+    /// `right`, `top`).
+    pub name: String,
+    /// Start point `(x, y)`.
+    pub start: (Length, Length),
+    /// End point `(x, y)`.
+    pub end: (Length, Length),
+    /// Material. Default `"fill"`.
+    #[serde(default = "defaults::fill_material")]
+    pub material: String,
+    /// Effective length for eq. 19; see [`Rectangle::effective_length`].
+    #[serde(default)]
+    pub effective_length: Option<Length>,
+}
+
+/// A rectangular region `[x_min, x_max] x [y_min, y_max]` that a packing
+/// fills; particles lie wholly inside it.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Region {
+    /// Left edge.
+    pub x_min: Length,
+    /// Right edge (> `x_min`).
+    pub x_max: Length,
+    /// Bottom edge.
+    pub y_min: Length,
+    /// Top edge (> `y_min`).
+    pub y_max: Length,
+}
+
+/// A way of generating particles. Every packing is seeded and reproducible
+/// and starts without contacts.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum Packing {
+    /// Regular rows of particles, square or staggered.
+    Lattice(LatticePacking),
+    /// Random loose placement without overlaps.
+    Random(RandomPacking),
+    /// A loose heap of randomly oriented particles that the run deposits
+    /// under gravity.
+    NaturalPile(PilePacking),
+    /// Particles listed one by one.
+    Explicit(ExplicitPacking),
+}
+
+/// The shape of the particles a packing generates.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum Grain {
+    /// Circles of radius `radius`.
+    Circle {
+        /// Radius (> 0).
+        radius: Length,
+    },
+    /// Ellipses of semi-major axis `a` and semi-minor axis `b`.
+    Ellipse {
+        /// Semi-major axis (>= `b`).
+        a: Length,
+        /// Semi-minor axis (> 0).
+        b: Length,
+    },
+    /// Ellipses of the area of a circle of radius `radius` and axis ratio
+    /// `aspect_ratio = a / b`: `a = r sqrt(k)`, `b = r / sqrt(k)`.
+    EqualArea {
+        /// Radius of the circle of equal area (> 0).
+        radius: Length,
+        /// `a / b`, in `[1, 10]`.
+        aspect_ratio: f64,
+    },
+    /// Sizes and aspect ratios drawn from distributions; `radius` is the
+    /// equal-area radius `sqrt(a b)` as in [`Grain::EqualArea`].
+    Distribution {
+        /// Distribution of the equal-area radius (values > 0).
+        radius: Distribution<Length>,
+        /// Distribution of `a / b` (values in `[1, 10]`).
+        aspect_ratio: Distribution<f64>,
+    },
+}
+
+/// A distribution of a value.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum Distribution<T> {
+    /// Always this value.
+    Fixed(T),
+    /// Uniform between `min` and `max`.
+    Uniform {
+        /// Smallest value.
+        min: T,
+        /// Largest value (>= `min`).
+        max: T,
+    },
+    /// Normal with `mean` and `std_dev`, truncated to `[min, max]` (drawn
+    /// again until inside).
+    Normal {
+        /// Mean.
+        mean: T,
+        /// Standard deviation (>= 0).
+        std_dev: T,
+        /// Smallest value (<= `mean`).
+        min: T,
+        /// Largest value (>= `mean`).
+        max: T,
+    },
+}
+
+/// The orientation `phi` of the particles' major axes against +x.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum Orientation {
+    /// Every particle at this angle.
+    Fixed(Angle),
+    /// Uniform between `min` and `max`.
+    Uniform {
+        /// Smallest angle.
+        min: Angle,
+        /// Largest angle (>= `min`).
+        max: Angle,
+    },
+    /// Uniform over all directions, `[0, 180 deg)`.
+    Random,
+    /// The listed angles in turn: by row in a lattice, by particle
+    /// otherwise (e.g. `Cycle(["30 deg", "-30 deg"])` for a herringbone).
+    Cycle(Vec<Angle>),
+}
+
+impl Default for Orientation {
+    fn default() -> Self {
+        Orientation::Fixed(Angle::from_si(0.0))
+    }
+}
+
+/// The particles' initial velocity.
+#[derive(Clone, Copy, Debug, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum InitialVelocity {
+    /// At rest.
+    #[default]
+    Zero,
+    /// Each component uniform in `[-max, max]` (seeded), no spin: breaks
+    /// the symmetry of a lattice as it falls.
+    Random {
+        /// Largest speed component (>= 0).
+        max: Velocity,
+    },
+}
+
+/// Square or staggered rows.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum Arrangement {
+    /// Columns above one another.
+    #[default]
+    Square,
+    /// Every other row shifted by half a pitch (each row at the half-pitch
+    /// positions of the row below that fit in the region).
+    Staggered,
+}
+
+/// The spacing of a lattice.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum Spacing {
+    /// Clear gaps between the axis-aligned bounding boxes of neighbours
+    /// (for a range of orientations, the box of any orientation in it); the
+    /// pitch is the box size plus the gap.
+    Gap {
+        /// Horizontal gap (>= 0).
+        x: Length,
+        /// Vertical gap (>= 0).
+        y: Length,
+    },
+    /// Centre-to-centre distances.
+    Pitch {
+        /// Horizontal pitch (> 0).
+        x: Length,
+        /// Vertical pitch (> 0).
+        y: Length,
+    },
+}
+
+/// Regular rows of particles. Rows are filled from the bottom, each row
+/// from the left, each row centred in the region, until `count` particles
+/// are placed or the next row would reach above `height`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[serde(rename = "Lattice")]
+pub struct LatticePacking {
+    /// The particles' shape.
+    pub grain: Grain,
+    /// Orientation. Default `Fixed("0 deg")`.
+    #[serde(default)]
+    pub angle: Orientation,
+    /// Square or staggered. Default `Square`.
+    #[serde(default)]
+    pub arrangement: Arrangement,
+    /// Pitch or gaps.
+    pub spacing: Spacing,
+    /// The region the rows are placed in. Default: the frame's rectangle.
+    #[serde(default)]
+    pub region: Option<Region>,
+    /// Height of the first row's centres above the region's bottom.
+    /// Default: half a bounding box plus the vertical gap.
+    #[serde(default)]
+    pub first_row: Option<Length>,
+    /// How many particles. At least one of `count` and `height` is given.
+    #[serde(default)]
+    pub count: Option<u32>,
+    /// Fill height above the region's bottom: rows whose top reaches above
+    /// it are not placed.
+    #[serde(default)]
+    pub height: Option<Length>,
+    /// Initial velocity. Default `Zero`.
+    #[serde(default)]
+    pub velocity: InitialVelocity,
+    /// Seed of this packing. Default: the scenario's seed plus the
+    /// packing's index in `fill`.
+    #[serde(default)]
+    pub seed: Option<u64>,
+}
+
+/// Random loose placement: `count` particles at uniformly random positions
+/// in the region, each drawn again while it would touch one already placed
+/// (inflated by `min_gap`) or leave the region.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[serde(rename = "Random")]
+pub struct RandomPacking {
+    /// The particles' shape.
+    pub grain: Grain,
+    /// Orientation. Default `Random`.
+    #[serde(default = "defaults::random_orientation")]
+    pub angle: Orientation,
+    /// How many particles (>= 1).
+    pub count: u32,
+    /// The region. Default: the frame's rectangle.
+    #[serde(default)]
+    pub region: Option<Region>,
+    /// Smallest clearance between particles: each ellipse is inflated by
+    /// half of it on both axes for the overlap test. Default 0 m.
+    #[serde(default = "defaults::zero_length")]
+    pub min_gap: Length,
+    /// Positions tried per particle before giving up (>= 1). Default 1000.
+    #[serde(default = "defaults::max_attempts")]
+    pub max_attempts: u32,
+    /// Initial velocity. Default `Zero`.
+    #[serde(default)]
+    pub velocity: InitialVelocity,
+    /// Seed; default as for [`LatticePacking::seed`].
+    #[serde(default)]
+    pub seed: Option<u64>,
+}
+
+/// A "natural pile": `count` particles with uniformly random orientations
+/// and random offsets in a loose grid of cells big enough for any
+/// orientation (cell = longest axis + `gap`), rows from the bottom of the
+/// region; the run's gravity then deposits them into a pile.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[serde(rename = "NaturalPile")]
+pub struct PilePacking {
+    /// The particles' shape.
+    pub grain: Grain,
+    /// How many particles (>= 1).
+    pub count: u32,
+    /// The region. Default: the frame's rectangle.
+    #[serde(default)]
+    pub region: Option<Region>,
+    /// Clearance added to each cell (>= 0). Default 1 cm.
+    #[serde(default = "defaults::pile_gap")]
+    pub gap: Length,
+    /// Initial velocity. Default `Zero`.
+    #[serde(default)]
+    pub velocity: InitialVelocity,
+    /// Seed; default as for [`LatticePacking::seed`].
+    #[serde(default)]
+    pub seed: Option<u64>,
+}
+
+/// Particles listed one by one.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[serde(rename = "Explicit")]
+pub struct ExplicitPacking {
+    /// The particles.
+    pub particles: Vec<ParticleDef>,
+}
+
+/// One particle of an [`ExplicitPacking`].
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[serde(rename = "Particle")]
+pub struct ParticleDef {
+    /// Centre `(x, y)`.
+    pub position: (Length, Length),
+    /// Semi-major axis (>= `b`).
+    pub a: Length,
+    /// Semi-minor axis (> 0).
+    pub b: Length,
+    /// Orientation of the major axis. Default 0 rad.
+    #[serde(default)]
+    pub angle: Angle,
+    /// Initial velocity `(vx, vy)`. Default zero.
+    #[serde(default)]
+    pub velocity: (Velocity, Velocity),
+    /// Initial angular velocity (counter-clockwise). Default zero.
+    #[serde(default)]
+    pub angular_velocity: AngularVelocity,
+}
+
+/// A boundary load. No kinds exist yet: the boundary-loads work adds them
+/// (e.g. a back pressure on the back-side particles, a servo-controlled
+/// wall, in stages); until then any load is rejected with a message.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum Load {}
+
+/// The time-stepping scheme (PHYSICS.md section 5).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename = "Integrator")]
+pub enum IntegratorChoice {
+    /// Cundall's explicit scheme, the paper's "Euler's method" (default).
+    #[default]
+    SymplecticEuler,
+    /// Velocity Verlet.
+    VelocityVerlet,
+}
+
+/// Time step and integrator.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[serde(rename = "Time")]
+pub struct TimeSettings {
+    /// The time step `dt` (> 0). Default 1e-4 s (the paper's). Must not
+    /// exceed `DT_WARN_FRACTION` (0.2) of the critical step `2 sqrt(m_min /
+    /// k_max)` unless `force_time_step`.
+    #[serde(default = "defaults::dt")]
+    pub dt: Time,
+    /// Run with a `dt` above the stability margin anyway. Default false.
+    #[serde(default)]
+    pub force_time_step: bool,
+    /// Default `SymplecticEuler`.
+    #[serde(default)]
+    pub integrator: IntegratorChoice,
+}
+
+impl Default for TimeSettings {
+    fn default() -> Self {
+        Self {
+            dt: defaults::dt(),
+            force_time_step: false,
+            integrator: IntegratorChoice::default(),
+        }
+    }
+}
+
+/// How the normal stiffness is found.
+#[derive(Clone, Copy, Debug, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[serde(rename = "Stiffness")]
+pub enum StiffnessChoice {
+    /// Eq. 19 from the contact width and radii of curvature (default).
+    #[default]
+    Paper,
+    /// A constant `k_n`; `k_s = s k_n`.
+    Constant {
+        /// Normal stiffness (> 0), per slab thickness.
+        normal: Stiffness,
+    },
+}
+
+/// Which mass enters the dashpot `eta_n = 2 zeta sqrt(m k_n)`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename = "DampingMass")]
+pub enum DampingMassChoice {
+    /// The element's mass (the paper; the lighter of a pair). Default.
+    #[default]
+    Element,
+    /// The pair's reduced mass.
+    Reduced,
+}
+
+/// The no-tension rule (eq. 15).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename = "Tension")]
+pub enum TensionChoice {
+    /// The paper: everything zero when the normal spring force turns
+    /// negative. Default.
+    #[default]
+    Spring,
+    /// Clip the total normal force at zero.
+    TotalForce,
+}
+
+/// The ellipse contact method.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename = "Method")]
+pub enum MethodChoice {
+    /// j's implicit function along i's boundary (default).
+    #[default]
+    Implicit,
+    /// The paper's ray distance with Newton's method.
+    PaperRay,
+}
+
+/// Bounds on `x = 4 r / B` in eq. 19.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[serde(rename = "Clamp")]
+pub struct ClampSettings {
+    /// Lower bound (>= 1). Default 2.
+    #[serde(default = "defaults::clamp_min")]
+    pub min_x: f64,
+    /// Upper bound (> `min_x`). Default 4e4.
+    #[serde(default = "defaults::clamp_max")]
+    pub max_x: f64,
+}
+
+impl Default for ClampSettings {
+    fn default() -> Self {
+        Self {
+            min_x: defaults::clamp_min(),
+            max_x: defaults::clamp_max(),
+        }
+    }
+}
+
+/// Contact-law options (PHYSICS.md section 4).
+#[derive(Clone, Copy, Debug, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[serde(rename = "Contact")]
+pub struct ContactSettings {
+    /// Default `Paper` (eq. 19).
+    #[serde(default)]
+    pub stiffness: StiffnessChoice,
+    /// Multiplier `zeta` of the paper's dashpot (>= 0). Default 1.
+    #[serde(default = "defaults::one")]
+    pub damping_ratio: f64,
+    /// Default `Element`.
+    #[serde(default)]
+    pub damping_mass: DampingMassChoice,
+    /// Default `Spring`.
+    #[serde(default)]
+    pub tension: TensionChoice,
+    /// Default `(min_x: 2, max_x: 4e4)`.
+    #[serde(default)]
+    pub clamp: ClampSettings,
+    /// Default `Implicit`.
+    #[serde(default)]
+    pub method: MethodChoice,
+}
+
+/// The rest criterion: kinetic energy below `energy_ratio` times `sum m |g|
+/// d` for `hold_time`, after `min_time`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[serde(rename = "Rest")]
+pub struct RestSettings {
+    /// Threshold on `KE / sum m |g| d` (> 0). Default 1e-6.
+    #[serde(default = "defaults::energy_ratio")]
+    pub energy_ratio: f64,
+    /// How long the threshold must hold (>= 0). Default 0.1 s.
+    #[serde(default = "defaults::tenth_second")]
+    pub hold_time: Time,
+    /// Earliest time of rest (>= 0). Default 0.1 s.
+    #[serde(default = "defaults::tenth_second")]
+    pub min_time: Time,
+}
+
+impl Default for RestSettings {
+    fn default() -> Self {
+        Self {
+            energy_ratio: defaults::energy_ratio(),
+            hold_time: defaults::tenth_second(),
+            min_time: defaults::tenth_second(),
+        }
+    }
+}
+
+/// When the run ends: at rest, or at the time limit.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[serde(rename = "End")]
+pub struct EndCondition {
+    /// Simulated-time limit (> 0). Default 60 s.
+    #[serde(default = "defaults::time_limit")]
+    pub time_limit: Time,
+    /// The rest criterion; `None` runs to the time limit. Default: the
+    /// default [`RestSettings`].
+    #[serde(default = "defaults::rest")]
+    pub rest: Option<RestSettings>,
+}
+
+impl Default for EndCondition {
+    fn default() -> Self {
+        Self {
+            time_limit: defaults::time_limit(),
+            rest: defaults::rest(),
+        }
+    }
+}
+
+/// What a run writes besides `scenario.resolved.ron` and `summary.json`
+/// (always written).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[serde(rename = "Output")]
+pub struct OutputSettings {
+    /// `particles.csv`: every particle's final state. Default true.
+    #[serde(default = "defaults::yes")]
+    pub particles: bool,
+    /// `wall_contacts.csv`: every particle-wall contact (the earth
+    /// pressure). Default true.
+    #[serde(default = "defaults::yes")]
+    pub wall_contacts: bool,
+    /// `contacts.csv`: every particle-particle contact (force chains).
+    /// Default true.
+    #[serde(default = "defaults::yes")]
+    pub contacts: bool,
+}
+
+impl Default for OutputSettings {
+    fn default() -> Self {
+        Self {
+            particles: true,
+            wall_contacts: true,
+            contacts: true,
+        }
+    }
+}
+
+/// The defaults of the schema, one function each (serde's `default = ..`).
+pub mod defaults {
+    use super::*;
+
+    /// 1 m.
+    pub fn thickness() -> Length {
+        Length::from_si(1.0)
+    }
+    /// Standard gravity, 9.80665 m/s^2.
+    pub fn gravity() -> Acceleration {
+        Acceleration::from_si(sabo_core::units::STANDARD_GRAVITY)
+    }
+    /// The origin.
+    pub fn origin() -> (Length, Length) {
+        (Length::from_si(0.0), Length::from_si(0.0))
+    }
+    /// true.
+    pub fn yes() -> bool {
+        true
+    }
+    /// 1.
+    pub fn one() -> f64 {
+        1.0
+    }
+    /// `"fill"`.
+    pub fn fill_material() -> String {
+        FILL_MATERIAL.to_string()
+    }
+    /// `Random`.
+    pub fn random_orientation() -> Orientation {
+        Orientation::Random
+    }
+    /// 0 m.
+    pub fn zero_length() -> Length {
+        Length::from_si(0.0)
+    }
+    /// 1 cm.
+    pub fn pile_gap() -> Length {
+        Length::from_si(0.01)
+    }
+    /// 1000.
+    pub fn max_attempts() -> u32 {
+        1000
+    }
+    /// 1e-4 s, the paper's step.
+    pub fn dt() -> Time {
+        Time::from_si(1e-4)
+    }
+    /// 60 s.
+    pub fn time_limit() -> Time {
+        Time::from_si(60.0)
+    }
+    /// 0.1 s.
+    pub fn tenth_second() -> Time {
+        Time::from_si(0.1)
+    }
+    /// 1e-6 (sabo-core's default).
+    pub fn energy_ratio() -> f64 {
+        sabo_core::RestCriterion::default().energy_ratio
+    }
+    /// The default rest criterion.
+    pub fn rest() -> Option<RestSettings> {
+        Some(RestSettings::default())
+    }
+    /// 2 (sabo-core's default).
+    pub fn clamp_min() -> f64 {
+        sabo_core::StiffnessClamp::default().min_x
+    }
+    /// 4e4 (sabo-core's default).
+    pub fn clamp_max() -> f64 {
+        sabo_core::StiffnessClamp::default().max_x
+    }
+}

@@ -1,0 +1,585 @@
+//! Validation of a parsed scenario: values in range (before anything is
+//! generated), then the generated particles against each other and the
+//! walls (no initial contacts, nothing outside the frame). Every problem is
+//! a [`Diagnostic`] naming the field and what is allowed; all are collected,
+//! not just the first.
+
+use std::collections::BTreeSet;
+
+use sabo_core::ParticleSpec;
+use sabo_geom::{ContactMethod, Ellipse, ellipse_ellipse, ellipse_wall};
+
+use crate::build::NamedWall;
+use crate::error::Diagnostic;
+use crate::packing::half_extents;
+use crate::schema::*;
+use crate::units::{Dim, Quantity};
+
+/// Largest aspect ratio `a / b` accepted: the contact kernel is tested up
+/// to 10 (PHYSICS.md section 2).
+pub const MAX_ASPECT_RATIO: f64 = 10.0;
+
+/// Most problems of one kind listed (overlaps), so that a badly wrong file
+/// does not print thousands of lines.
+pub const MAX_LISTED: usize = 20;
+
+#[derive(Default)]
+struct Checks {
+    out: Vec<Diagnostic>,
+}
+
+impl Checks {
+    fn push(&mut self, path: impl Into<String>, msg: impl Into<String>) {
+        self.out.push(Diagnostic::new(path, msg));
+    }
+
+    fn positive<D: Dim>(&mut self, path: &str, q: Quantity<D>) {
+        if !(q.si() > 0.0) {
+            self.push(path, format!("{q} is not positive; allowed: a value > 0"));
+        }
+    }
+
+    fn non_negative<D: Dim>(&mut self, path: &str, q: Quantity<D>) {
+        if !(q.si() >= 0.0) {
+            self.push(path, format!("{q} is negative; allowed: a value >= 0"));
+        }
+    }
+
+    fn ratio(&mut self, path: &str, v: f64, lo: f64, hi: f64, lo_open: bool, hi_open: bool, what: &str) {
+        let ok_lo = if lo_open { v > lo } else { v >= lo };
+        let ok_hi = if hi_open { v < hi } else { v <= hi };
+        if !(v.is_finite() && ok_lo && ok_hi) {
+            let l = if lo_open { '(' } else { '[' };
+            let h = if hi_open { ')' } else { ']' };
+            self.push(
+                path,
+                format!("{v} is out of range; allowed: {what} in {l}{lo}, {hi}{h}"),
+            );
+        }
+    }
+
+    fn poisson(&mut self, path: &str, v: f64) {
+        self.ratio(path, v, 0.0, 0.5, false, true, "Poisson's ratio");
+    }
+
+    fn friction(&mut self, path: &str, v: f64) {
+        if !(v.is_finite() && v >= 0.0) {
+            self.push(
+                path,
+                format!("{v} is out of range; allowed: a coefficient of friction >= 0 (finite)"),
+            );
+        }
+    }
+}
+
+/// Checks that every value of `s` is in range. Run before resolving and
+/// generating, which assume sane values.
+pub fn check_values(s: &Scenario) -> Vec<Diagnostic> {
+    let mut c = Checks::default();
+    if s.name.is_empty()
+        || s.name.starts_with('.')
+        || !s
+            .name
+            .chars()
+            .all(|ch| ch.is_ascii_alphanumeric() || "-_.".contains(ch))
+    {
+        c.push(
+            "name",
+            format!(
+                "`{}` cannot name a results folder; allowed: letters, digits, `-`, `_` and `.` (not first)",
+                s.name
+            ),
+        );
+    }
+    c.positive("thickness", s.thickness);
+    c.non_negative("gravity", s.gravity);
+    if s.gravity.si() == 0.0 && s.end.rest.is_some() {
+        c.push(
+            "gravity",
+            "is zero, but the rest criterion is measured against the weight; allowed: gravity > 0, or `end: (rest: \
+             None)`",
+        );
+    }
+    let m = &s.material;
+    c.positive("material.density", m.density);
+    c.positive("material.youngs_modulus", m.youngs_modulus);
+    c.poisson("material.poisson_ratio", m.poisson_ratio);
+    c.ratio(
+        "material.shear_ratio",
+        m.shear_ratio,
+        0.0,
+        1.0,
+        true,
+        false,
+        "s = k_s / k_n",
+    );
+    c.friction("material.friction", m.friction);
+    for (name, w) in &s.wall_materials {
+        let p = format!("wall_materials.{name}");
+        if name == FILL_MATERIAL {
+            c.push(
+                &p,
+                format!("`{FILL_MATERIAL}` is the particle material's name; allowed: another name"),
+            );
+        }
+        c.positive(&format!("{p}.youngs_modulus"), w.youngs_modulus);
+        c.poisson(&format!("{p}.poisson_ratio"), w.poisson_ratio);
+        c.friction(&format!("{p}.friction"), w.friction);
+    }
+    check_frame(&mut c, s);
+    if s.fill.is_empty() {
+        c.push("fill", "is empty; allowed: at least one packing");
+    }
+    for (k, p) in s.fill.iter().enumerate() {
+        check_packing(&mut c, &format!("fill[{k}]"), p);
+    }
+    check_time(&mut c, s);
+    c.out
+}
+
+fn check_material_name(c: &mut Checks, s: &Scenario, path: &str, name: &str) {
+    if name != FILL_MATERIAL && !s.wall_materials.contains_key(name) {
+        let mut known: Vec<&str> = vec![FILL_MATERIAL];
+        known.extend(s.wall_materials.keys().map(String::as_str));
+        c.push(
+            path,
+            format!(
+                "material `{name}` is not defined; allowed: {} (define others in `wall_materials`)",
+                known.join(", ")
+            ),
+        );
+    }
+}
+
+fn check_frame(c: &mut Checks, s: &Scenario) {
+    let mut names = BTreeSet::new();
+    let mut count = 0;
+    if let Some(r) = &s.frame.rectangle {
+        c.positive("frame.rectangle.width", r.width);
+        c.positive("frame.rectangle.height", r.height);
+        check_material_name(c, s, "frame.rectangle.material", &r.material);
+        if let Some(l) = r.effective_length {
+            c.positive("frame.rectangle.effective_length", l);
+        }
+        for (name, on) in [
+            ("bottom", r.bottom),
+            ("left", r.left),
+            ("right", r.right),
+            ("top", r.top),
+        ] {
+            if on {
+                names.insert(name.to_string());
+                count += 1;
+            }
+        }
+    }
+    for (k, w) in s.frame.walls.iter().enumerate() {
+        let p = format!("frame.walls[{k}]");
+        if w.name.is_empty() || !names.insert(w.name.clone()) {
+            c.push(
+                format!("{p}.name"),
+                format!(
+                    "wall name `{}` is empty or already used; allowed: a unique name (the rectangle's walls are \
+                     bottom, left, right, top)",
+                    w.name
+                ),
+            );
+        }
+        if w.start.0.si() == w.end.0.si() && w.start.1.si() == w.end.1.si() {
+            c.push(format!("{p}.end"), "equals `start`; allowed: a wall of non-zero length");
+        }
+        check_material_name(c, s, &format!("{p}.material"), &w.material);
+        if let Some(l) = w.effective_length {
+            c.positive(&format!("{p}.effective_length"), l);
+        }
+        count += 1;
+    }
+    if count == 0 {
+        c.push(
+            "frame",
+            "has no walls; allowed: a `rectangle` with at least one side, or `walls: [..]`",
+        );
+    }
+}
+
+fn check_distribution<T: Copy>(
+    c: &mut Checks,
+    path: &str,
+    d: &Distribution<T>,
+    si: impl Fn(T) -> f64,
+    lo: f64,
+    hi: f64,
+    what: &str,
+) {
+    let inside = |v: f64| v.is_finite() && v >= lo && v <= hi;
+    let bad = |c: &mut Checks, p: String, v: f64| {
+        c.push(p, format!("{v} (SI) is out of range; allowed: {what} in [{lo}, {hi}]"));
+    };
+    match *d {
+        Distribution::Fixed(v) => {
+            if !inside(si(v)) || si(v) == 0.0 && lo == 0.0 {
+                bad(c, path.to_string(), si(v));
+            }
+        }
+        Distribution::Uniform { min, max } => {
+            for (n, v) in [("min", min), ("max", max)] {
+                if !inside(si(v)) || si(v) == 0.0 && lo == 0.0 {
+                    bad(c, format!("{path}.{n}"), si(v));
+                }
+            }
+            if si(min) > si(max) {
+                c.push(format!("{path}.max"), "is below `min`; allowed: max >= min");
+            }
+        }
+        Distribution::Normal {
+            mean,
+            std_dev,
+            min,
+            max,
+        } => {
+            for (n, v) in [("min", min), ("max", max), ("mean", mean)] {
+                if !inside(si(v)) || si(v) == 0.0 && lo == 0.0 {
+                    bad(c, format!("{path}.{n}"), si(v));
+                }
+            }
+            if !(si(std_dev) >= 0.0) {
+                c.push(format!("{path}.std_dev"), "is negative; allowed: std_dev >= 0");
+            }
+            if !(si(min) <= si(mean) && si(mean) <= si(max)) {
+                c.push(
+                    format!("{path}.mean"),
+                    "is outside [min, max]; allowed: min <= mean <= max",
+                );
+            }
+        }
+    }
+}
+
+fn check_grain(c: &mut Checks, path: &str, g: &Grain) {
+    match *g {
+        Grain::Circle { radius } => c.positive(&format!("{path}.radius"), radius),
+        Grain::Ellipse { a, b } => {
+            c.positive(&format!("{path}.b"), b);
+            c.positive(&format!("{path}.a"), a);
+            if a.si() < b.si() {
+                c.push(
+                    format!("{path}.a"),
+                    format!("{a} is smaller than b = {b}; allowed: a >= b (a is the semi-major axis; turn the particle with `angle` instead)"),
+                );
+            } else if b.si() > 0.0 && a.si() / b.si() > MAX_ASPECT_RATIO {
+                c.push(
+                    format!("{path}.a"),
+                    format!("a / b = {} is above {MAX_ASPECT_RATIO}; allowed: a / b in [1, {MAX_ASPECT_RATIO}] (the range the contact kernel is tested for)", a.si() / b.si()),
+                );
+            }
+        }
+        Grain::EqualArea { radius, aspect_ratio } => {
+            c.positive(&format!("{path}.radius"), radius);
+            c.ratio(
+                &format!("{path}.aspect_ratio"),
+                aspect_ratio,
+                1.0,
+                MAX_ASPECT_RATIO,
+                false,
+                false,
+                "a / b",
+            );
+        }
+        Grain::Distribution { radius, aspect_ratio } => {
+            check_distribution(
+                c,
+                &format!("{path}.radius"),
+                &radius,
+                |q| q.si(),
+                0.0,
+                f64::MAX,
+                "a radius > 0",
+            );
+            check_distribution(
+                c,
+                &format!("{path}.aspect_ratio"),
+                &aspect_ratio,
+                |v| v,
+                1.0,
+                MAX_ASPECT_RATIO,
+                "a / b",
+            );
+        }
+    }
+}
+
+fn check_orientation(c: &mut Checks, path: &str, o: &Orientation) {
+    match o {
+        Orientation::Uniform { min, max } if min.si() > max.si() => {
+            c.push(format!("{path}.max"), "is below `min`; allowed: max >= min");
+        }
+        Orientation::Cycle(list) if list.is_empty() => {
+            c.push(
+                path,
+                "`Cycle([])` lists no angle; allowed: at least one angle, e.g. Cycle([\"30 deg\", \"-30 deg\"])",
+            );
+        }
+        _ => {}
+    }
+}
+
+fn check_velocity(c: &mut Checks, path: &str, v: &InitialVelocity) {
+    if let InitialVelocity::Random { max } = *v {
+        c.non_negative(&format!("{path}.max"), max);
+    }
+}
+
+fn check_region(c: &mut Checks, path: &str, r: &Option<Region>) {
+    if let Some(r) = r {
+        if !(r.x_max.si() > r.x_min.si()) {
+            c.push(format!("{path}.x_max"), "is not above `x_min`; allowed: x_max > x_min");
+        }
+        if !(r.y_max.si() > r.y_min.si()) {
+            c.push(format!("{path}.y_max"), "is not above `y_min`; allowed: y_max > y_min");
+        }
+    }
+}
+
+fn check_packing(c: &mut Checks, path: &str, p: &Packing) {
+    match p {
+        Packing::Lattice(l) => {
+            check_grain(c, &format!("{path}.grain"), &l.grain);
+            check_orientation(c, &format!("{path}.angle"), &l.angle);
+            check_region(c, path, &l.region);
+            check_velocity(c, &format!("{path}.velocity"), &l.velocity);
+            match l.spacing {
+                Spacing::Gap { x, y } => {
+                    c.non_negative(&format!("{path}.spacing.x"), x);
+                    c.non_negative(&format!("{path}.spacing.y"), y);
+                }
+                Spacing::Pitch { x, y } => {
+                    c.positive(&format!("{path}.spacing.x"), x);
+                    c.positive(&format!("{path}.spacing.y"), y);
+                }
+            }
+            if let Some(f) = l.first_row {
+                c.non_negative(&format!("{path}.first_row"), f);
+            }
+            if let Some(h) = l.height {
+                c.positive(&format!("{path}.height"), h);
+            }
+            match (l.count, l.height) {
+                (None, None) => c.push(
+                    path,
+                    "says neither `count` nor `height`; allowed: `count: N` (particles), `height: \"..\"` (fill \
+                     height), or both",
+                ),
+                (Some(0), _) => c.push(format!("{path}.count"), "is 0; allowed: count >= 1"),
+                _ => {}
+            }
+        }
+        Packing::Random(r) => {
+            check_grain(c, &format!("{path}.grain"), &r.grain);
+            check_orientation(c, &format!("{path}.angle"), &r.angle);
+            check_region(c, path, &r.region);
+            check_velocity(c, &format!("{path}.velocity"), &r.velocity);
+            c.non_negative(&format!("{path}.min_gap"), r.min_gap);
+            if r.count == 0 {
+                c.push(format!("{path}.count"), "is 0; allowed: count >= 1");
+            }
+            if r.max_attempts == 0 {
+                c.push(format!("{path}.max_attempts"), "is 0; allowed: max_attempts >= 1");
+            }
+        }
+        Packing::NaturalPile(n) => {
+            check_grain(c, &format!("{path}.grain"), &n.grain);
+            check_region(c, path, &n.region);
+            check_velocity(c, &format!("{path}.velocity"), &n.velocity);
+            c.non_negative(&format!("{path}.gap"), n.gap);
+            if n.count == 0 {
+                c.push(format!("{path}.count"), "is 0; allowed: count >= 1");
+            }
+        }
+        Packing::Explicit(e) => {
+            if e.particles.is_empty() {
+                c.push(format!("{path}.particles"), "is empty; allowed: at least one particle");
+            }
+            for (k, d) in e.particles.iter().enumerate() {
+                let g = Grain::Ellipse { a: d.a, b: d.b };
+                check_grain(c, &format!("{path}.particles[{k}]"), &g);
+            }
+        }
+    }
+}
+
+fn check_time(c: &mut Checks, s: &Scenario) {
+    c.positive("time.dt", s.time.dt);
+    c.positive("end.time_limit", s.end.time_limit);
+    if s.end.time_limit.si() < s.time.dt.si() {
+        c.push(
+            "end.time_limit",
+            "is shorter than one time step; allowed: time_limit >= dt",
+        );
+    }
+    if let Some(r) = &s.end.rest {
+        if !(r.energy_ratio > 0.0 && r.energy_ratio.is_finite()) {
+            c.push(
+                "end.rest.energy_ratio",
+                format!("{} is out of range; allowed: a ratio > 0", r.energy_ratio),
+            );
+        }
+        c.non_negative("end.rest.hold_time", r.hold_time);
+        c.non_negative("end.rest.min_time", r.min_time);
+    }
+    let k = &s.contact;
+    if let StiffnessChoice::Constant { normal } = k.stiffness {
+        c.positive("contact.stiffness.normal", normal);
+    }
+    if !(k.damping_ratio >= 0.0 && k.damping_ratio.is_finite()) {
+        c.push(
+            "contact.damping_ratio",
+            format!("{} is out of range; allowed: zeta >= 0", k.damping_ratio),
+        );
+    }
+    if !(k.clamp.min_x >= 1.0 && k.clamp.min_x.is_finite()) {
+        c.push(
+            "contact.clamp.min_x",
+            format!("{} is out of range; allowed: min_x >= 1", k.clamp.min_x),
+        );
+    }
+    if !(k.clamp.max_x > k.clamp.min_x && k.clamp.max_x.is_finite()) {
+        c.push(
+            "contact.clamp.max_x",
+            format!("{} is out of range; allowed: max_x > min_x", k.clamp.max_x),
+        );
+    }
+}
+
+/// Where a generated particle came from, for messages.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Origin {
+    /// Index of the packing in `fill`.
+    pub packing: usize,
+    /// Index of the particle within its packing.
+    pub index: usize,
+}
+
+impl Origin {
+    fn path(&self, s: &Scenario) -> String {
+        match s.fill.get(self.packing) {
+            Some(Packing::Explicit(_)) => format!("fill[{}].particles[{}]", self.packing, self.index),
+            _ => format!("fill[{}]", self.packing),
+        }
+    }
+}
+
+fn describe(p: &ParticleSpec) -> String {
+    format!(
+        "particle at ({:.4} m, {:.4} m) with a = {} m, b = {} m",
+        p.position.x, p.position.y, p.shape.a, p.shape.b
+    )
+}
+
+/// Checks the generated particles: no two touch, none touches a wall, none
+/// lies outside the frame's rectangle. `origins[i]` says where particle `i`
+/// came from.
+pub fn check_particles(
+    s: &Scenario,
+    particles: &[ParticleSpec],
+    origins: &[Origin],
+    walls: &[NamedWall],
+) -> Vec<Diagnostic> {
+    let mut out = Vec::new();
+    let mut listed = 0usize;
+    let mut more = 0usize;
+    let ellipses: Vec<Ellipse> = particles
+        .iter()
+        .map(|p| Ellipse::new(p.position, p.shape.a, p.shape.b, p.angle))
+        .collect();
+    let mut report = |out: &mut Vec<Diagnostic>, d: Diagnostic| {
+        if listed < MAX_LISTED {
+            out.push(d);
+            listed += 1;
+        } else {
+            more += 1;
+        }
+    };
+    // Outside the frame's rectangle.
+    if let Some(r) = &s.frame.rectangle {
+        let (x0, y0) = (r.origin.0.si(), r.origin.1.si());
+        let (x1, y1) = (x0 + r.width.si(), y0 + r.height.si());
+        for (i, p) in particles.iter().enumerate() {
+            let (hx, hy) = half_extents(p.shape.a, p.shape.b, p.angle);
+            let (x, y) = (p.position.x, p.position.y);
+            if x - hx < x0 || x + hx > x1 || y - hy < y0 || y + hy > y1 {
+                report(
+                    &mut out,
+                    Diagnostic::new(
+                        origins[i].path(s),
+                        format!(
+                            "{} lies (partly) outside the frame [{x0}, {x1}] x [{y0}, {y1}] m; allowed: particles \
+                             wholly inside the frame's rectangle (its height too, even with an open top)",
+                            describe(p)
+                        ),
+                    ),
+                );
+            }
+        }
+    }
+    // Walls.
+    for (i, e) in ellipses.iter().enumerate() {
+        for w in walls {
+            if ellipse_wall(e, &w.segment).is_some() {
+                report(
+                    &mut out,
+                    Diagnostic::new(
+                        origins[i].path(s),
+                        format!(
+                            "{} touches or crosses wall `{}`; allowed: no initial contacts (move it, or give more \
+                             clearance)",
+                            describe(&particles[i]),
+                            w.name
+                        ),
+                    ),
+                );
+            }
+        }
+    }
+    // Pairs: sweep along x over bounding circles, exact test for the rest.
+    let mut order: Vec<usize> = (0..ellipses.len()).collect();
+    let lo = |i: usize| ellipses[i].center.x - ellipses[i].a;
+    order.sort_by(|&i, &j| lo(i).total_cmp(&lo(j)));
+    for (k, &i) in order.iter().enumerate() {
+        let hi = ellipses[i].center.x + ellipses[i].a;
+        for &j in &order[k + 1..] {
+            if lo(j) > hi {
+                break;
+            }
+            let (ei, ej) = (&ellipses[i], &ellipses[j]);
+            if (ei.center - ej.center).length() >= ei.a + ej.a {
+                continue;
+            }
+            if ellipse_ellipse(ei, ej, ContactMethod::Implicit, None).is_some() {
+                let (i, j) = (i.min(j), i.max(j));
+                report(
+                    &mut out,
+                    Diagnostic::new(
+                        origins[i].path(s),
+                        format!(
+                            "{} overlaps the {}{}; allowed: no initial contacts (a larger spacing or gap)",
+                            describe(&particles[i]),
+                            describe(&particles[j]),
+                            if origins[j].packing != origins[i].packing {
+                                format!(" of fill[{}]", origins[j].packing)
+                            } else {
+                                String::new()
+                            }
+                        ),
+                    ),
+                );
+            }
+        }
+    }
+    if more > 0 {
+        out.push(Diagnostic::new(
+            "fill",
+            format!("and {more} more problems like the above"),
+        ));
+    }
+    out
+}
