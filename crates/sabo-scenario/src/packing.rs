@@ -191,8 +191,10 @@ fn bounds(r: &Region) -> (f64, f64, f64, f64) {
     (r.x_min.si(), r.x_max.si(), r.y_min.si(), r.y_max.si())
 }
 
-/// Tolerance on fitting a particle into a region: round-off of the pitch
-/// arithmetic, relative to the region's size.
+/// Tolerance on the width check of a region (relative to its size), so that
+/// a grain exactly as wide as the region is not refused for round-off. The
+/// placement itself has no tolerance: a particle never reaches beyond the
+/// region, so rounding can only cost a column or row, never an overlap.
 const FIT_EPS: f64 = 1e-9;
 
 /// The pitch `(px, py)` and vertical gap of a lattice with cell
@@ -276,13 +278,13 @@ fn lattice(path: &str, p: &LatticePacking, budget: usize) -> Result<Vec<Particle
             ),
         ));
     }
-    let cols_f = ((width - 2.0 * hx + eps) / px).floor() + 1.0;
+    let cols_f = ((width - 2.0 * hx) / px).floor() + 1.0;
     let first = p.first_row.map_or(hy + gap_y, |q| q.si());
     let top = match p.height {
         Some(h) => (y0 + h.si()).min(y1),
         None => y1,
     };
-    let rows_f = ((top - (y0 + first) - hy + eps) / py).floor() + 1.0;
+    let rows_f = ((top - (y0 + first) - hy) / py).floor() + 1.0;
     let estimate = cols_f.max(0.0) * rows_f.max(0.0);
     let wanted = p.count.map_or(estimate, |c| f64::from(c).min(estimate));
     if wanted > budget as f64 {
@@ -296,7 +298,7 @@ fn lattice(path: &str, p: &LatticePacking, budget: usize) -> Result<Vec<Particle
     let mut row = 0usize;
     'rows: while out.len() < limit {
         let y = y0 + first + row as f64 * py;
-        if y + hy > top + eps || !y.is_finite() {
+        if y + hy > top || !y.is_finite() {
             break;
         }
         let shifted = p.arrangement == Arrangement::Staggered && row % 2 == 1;
@@ -307,7 +309,7 @@ fn lattice(path: &str, p: &LatticePacking, budget: usize) -> Result<Vec<Particle
         };
         for c in 0..n {
             let x = start + c as f64 * px;
-            if x - hx < x0 - eps || x + hx > x1 + eps {
+            if x - hx < x0 || x + hx > x1 {
                 continue;
             }
             if out.len() >= limit {
