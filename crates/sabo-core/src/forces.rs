@@ -23,6 +23,22 @@ pub fn contact_displacement(dx_i: DVec2, dphi_i: f64, r_i: DVec2, dx_j: DVec2, d
     (dx_i + perp(r_i) * dphi_i) - (dx_j + perp(r_j) * dphi_j)
 }
 
+/// The part of the last step's approach that loaded the springs of a
+/// contact: 1, except on a contact's first step (`age == 0`), when the
+/// bodies touched part-way through the step and only the approach since
+/// touching, the overlap, compresses the spring: `overlap / du_n`.
+///
+/// The paper's eq. 14 adds `k_n du_n` with `du_n` the whole step's
+/// approach, which pre-loads a new contact by `k_n (du_n - overlap)`, up to
+/// `k_n v dt`: a spurious impulse that, with 1000 steps per contact, makes
+/// the restitution of a damped impact 4% too high and lets over-damped
+/// particles rebound. The dashpots still see the whole step's rate
+/// `du/dt`, the relative velocity.
+#[inline]
+pub fn first_step_fraction(age: u32, du_n: f64, overlap: f64) -> f64 {
+    if age == 0 && du_n > overlap && overlap >= 0.0 { overlap / du_n } else { 1.0 }
+}
+
 /// Everything the contact law needs besides the contact, read once per
 /// system run.
 struct LawContext<'a> {
@@ -66,11 +82,13 @@ impl LawContext<'_> {
         let k_s = self.law.shear_ratio * k_n;
         let (eta_n, eta_s) = self.law.damping(k_n, m_i, m_j);
         let mu = mat_i.friction.min(mat_j.friction);
+        let (du_n, du_s) = (du.dot(g.normal), du.dot(g.tangent));
         let f = advance_springs(
             &mut c.springs,
             self.law.tension,
-            du.dot(g.normal),
-            du.dot(g.tangent),
+            du_n,
+            du_s,
+            first_step_fraction(c.age, du_n, g.overlap),
             self.dt,
             k_n,
             k_s,

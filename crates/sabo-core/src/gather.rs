@@ -4,7 +4,7 @@
 use bevy_ecs::prelude::*;
 
 use crate::{
-    Diagnostics, Gravity, MassProperties, ParticleIndex, Pose, RunControl, RunEnd, Shape, SimTime, TimeStep, Velocity,
+    Diagnostics, Force, Gravity, MassProperties, ParticleIndex, Pose, RunControl, RunEnd, Shape, SimTime, TimeStep, Velocity,
     WallContacts, WallIndex, WallLoad,
 };
 
@@ -38,14 +38,16 @@ pub fn gather_energy_and_clock(
     control: Res<RunControl>,
     mut time: ResMut<SimTime>,
     mut diagnostics: ResMut<Diagnostics>,
-    particles: Query<(&MassProperties, &Velocity, &Pose, &Shape)>,
+    particles: Query<(&MassProperties, &Velocity, &Pose, &Shape, &Force)>,
 ) {
     let g = gravity.0;
-    let (mut ke, mut pe, mut reference) = (0.0, 0.0, 0.0);
-    for (m, v, pose, shape) in &particles {
+    let (mut ke, mut pe, mut reference, mut unbalanced, mut weight) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    for (m, v, pose, shape, f) in &particles {
         ke += 0.5 * (m.mass * v.linear.length_squared() + m.inertia * v.angular * v.angular);
         pe -= m.mass * g.dot(pose.position);
         reference += m.mass * g.length() * 2.0 * shape.b.min(shape.a);
+        unbalanced += f.force.length();
+        weight += m.mass * g.length();
     }
     let time = time.bypass_change_detection();
     time.step += 1;
@@ -54,6 +56,8 @@ pub fn gather_energy_and_clock(
     d.kinetic_energy = ke;
     d.potential_energy = pe;
     d.rest_reference_energy = reference;
+    d.unbalanced_force = unbalanced;
+    d.weight = weight;
     if d.end.is_some() {
         return;
     }
@@ -62,7 +66,8 @@ pub fn gather_energy_and_clock(
         return;
     }
     if let Some(rest) = control.rest {
-        if ke <= rest.energy_ratio * reference && time.time >= rest.min_time {
+        let still = ke <= rest.energy_ratio * reference && unbalanced <= rest.force_ratio * weight;
+        if still && time.time >= rest.min_time {
             let since = *d.rest_since.get_or_insert(time.time);
             if time.time - since >= rest.hold_time {
                 d.end = Some(RunEnd::Rest { time: time.time });

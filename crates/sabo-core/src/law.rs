@@ -203,11 +203,13 @@ pub struct ContactForce {
 /// Advances the springs of one contact by the displacement increments
 /// `du_n` (approach, m) and `du_s` (m) over one step `dt` (s), with
 /// stiffnesses `k_n`, `k_s` and dashpots `eta_n`, `eta_s`, friction `mu`
-/// (paper eqs. 14-18):
+/// (paper eqs. 14-18); `f` is the fraction of the step's displacement that
+/// loads the springs (1 but on a contact's first step, see
+/// [`crate::forces::first_step_fraction`]):
 ///
 /// ```text
-/// e_n <- e_n + k_n du_n ;  d_n = eta_n du_n / dt            (14)
-/// e_s <- e_s + k_s du_s ;  d_s = eta_s du_s / dt            (16)
+/// e_n <- e_n + k_n f du_n ;  d_n = eta_n du_n / dt          (14)
+/// e_s <- e_s + k_s f du_s ;  d_s = eta_s du_s / dt          (16)
 /// if e_n < 0: e_n = d_n = e_s = d_s = 0                      (15, 17)
 /// if |e_s| > mu e_n: e_s = mu e_n sign(e_s), d_s = 0          (18)
 /// ```
@@ -220,6 +222,7 @@ pub fn advance_springs(
     rule: TensionRule,
     du_n: f64,
     du_s: f64,
+    f: f64,
     dt: f64,
     k_n: f64,
     k_s: f64,
@@ -227,8 +230,8 @@ pub fn advance_springs(
     eta_s: f64,
     mu: f64,
 ) -> ContactForce {
-    state.normal += k_n * du_n;
-    state.shear += k_s * du_s;
+    state.normal += k_n * du_n * f;
+    state.shear += k_s * du_s * f;
     let mut d_n = eta_n * du_n / dt;
     let mut d_s = eta_s * du_s / dt;
     if state.normal < 0.0 {

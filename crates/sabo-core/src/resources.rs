@@ -63,16 +63,27 @@ pub enum Integrator {
 #[derive(Resource, Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub struct IntegratorKind(pub Integrator);
 
-/// When a run counts as at rest (PHYSICS.md section 5): the kinetic energy
-/// (translation and rotation) stays below `energy_ratio` times the
-/// reference energy `sum_i m_i |g| d_i` (the work to lift every particle by
-/// its own diameter `d_i = 2 b_i`) for `hold_time` seconds, after at least
-/// `min_time`.
+/// When a run counts as at rest (PHYSICS.md section 5): both
+///
+/// - the kinetic energy (translation and rotation) is below `energy_ratio`
+///   times the reference energy `sum_i m_i |g| d_i` (the work to lift every
+///   particle by its own diameter `d_i = 2 b_i`), and
+/// - the unbalanced force `sum_i |F_i|` (the resultant on each particle:
+///   contacts, weight and loads) is below `force_ratio` times the weight
+///   `sum_i m_i |g|` (the "mechanical ratio" of DEM practice),
+///
+/// hold for `hold_time` seconds, after at least `min_time`. The force
+/// condition bounds the conservation checks directly: at rest the wall
+/// forces balance the weight to within `force_ratio`. A kinetic-energy
+/// threshold alone is met by a fill that still rocks slowly, with the
+/// wall forces off the weight by a few tenths of a percent.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RestCriterion {
     /// Threshold on `KE / sum m |g| d`.
     pub energy_ratio: f64,
-    /// How long the threshold must hold (s).
+    /// Threshold on `sum |F_i| / sum m |g|`.
+    pub force_ratio: f64,
+    /// How long both thresholds must hold (s).
     pub hold_time: f64,
     /// Earliest time at which rest may be declared (s).
     pub min_time: f64,
@@ -80,13 +91,11 @@ pub struct RestCriterion {
 
 impl Default for RestCriterion {
     fn default() -> Self {
-        // 1e-6: a kinetic energy a millionth of the lifting work; for the
-        // paper's 7 cm discs the mean speed is then about 1.7 mm/s.
-        Self {
-            energy_ratio: 1e-6,
-            hold_time: 0.1,
-            min_time: 0.1,
-        }
+        // energy_ratio 1e-6: a kinetic energy a millionth of the lifting
+        // work (for the paper's 7 cm discs a mean speed of about 1.7 mm/s);
+        // force_ratio 1e-4: wall forces equal to the weight to 0.01%, ten
+        // times inside the 0.1% the checks of PHYSICS.md section 6 ask for.
+        Self { energy_ratio: 1e-6, force_ratio: 1e-4, hold_time: 0.1, min_time: 0.1 }
     }
 }
 
@@ -139,6 +148,10 @@ pub struct Diagnostics {
     pub potential_energy: f64,
     /// Reference energy of the rest criterion, `sum m |g| d` (J).
     pub rest_reference_energy: f64,
+    /// Unbalanced force `sum |F_i|` over the particles (N).
+    pub unbalanced_force: f64,
+    /// Total weight `sum m |g|` (N).
+    pub weight: f64,
     /// Largest overlap depth of any contact this step (m).
     pub max_overlap: f64,
     /// Particle-particle contacts this step.
