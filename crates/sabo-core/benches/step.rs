@@ -15,7 +15,6 @@ use sabo_core::*;
 
 fn lattice(n: usize, threads: usize, threshold: usize) -> Simulation {
     let cols = ((10 * n) as f64 / 179.0).round() as usize;
-    let rows = n.div_ceil(cols);
     let config = SimulationConfig {
         threads: Some(threads),
         parallel_threshold: threshold,
