@@ -67,7 +67,7 @@ impl Progress {
     /// Called after every step; redraws now and then.
     pub fn tick(&mut self, sim: &Simulation) {
         let step = sim.time().step;
-        if step % CHECK_EVERY != 0 {
+        if !step.is_multiple_of(CHECK_EVERY) {
             return;
         }
         let now = Instant::now();

@@ -149,6 +149,7 @@ pub fn simulation_config(s: &Scenario, threads: Option<usize>) -> SimulationConf
         control: RunControl {
             rest: s.end.rest.map(|r| RestCriterion {
                 energy_ratio: r.energy_ratio,
+                force_ratio: r.force_ratio,
                 hold_time: r.hold_time.si(),
                 min_time: r.min_time.si(),
             }),

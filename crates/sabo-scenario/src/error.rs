@@ -197,6 +197,11 @@ pub(crate) fn describe_ron_error(e: &ron::Error) -> (String, Option<String>) {
             (format!("found {found} elements; allowed: {expected}"), None)
         }
         E::Message(m) => (m.clone(), None),
+        E::ExpectedInteger => ("expected a whole number".into(), None),
+        E::ExpectedFloat => ("expected a number".into(), None),
+        E::ExpectedBoolean => ("expected `true` or `false`".into(), None),
+        E::ExpectedString | E::ExpectedStringEnd => ("expected a string in double quotes".into(), None),
+        E::IntegerOutOfBounds => ("the whole number is out of range".into(), None),
         other => (format!("syntax: {other}"), None),
     }
 }

@@ -36,6 +36,7 @@ pub mod validate;
 use std::path::Path;
 
 use sabo_core::{BuildError, ParticleSpec, Simulation};
+use units::short;
 
 pub use build::NamedWall;
 pub use error::{Diagnostic, ErrorKind, ScenarioError};
@@ -181,6 +182,8 @@ pub fn parse_str(src: &str, file: &str) -> Result<(Scenario, SpanIndex), Scenari
             if let Some(f) = field.as_deref().filter(|_| !already) {
                 path = join(&path, f);
             }
+            // Point at the key of the failing field (the parser stands past
+            // its value); a duplicate at the parser, which is at the second.
             use ron::Error as E;
             let at_key = match inner {
                 E::MissingStructField { .. } => spans.exact(&parent),
@@ -188,10 +191,26 @@ pub fn parse_str(src: &str, file: &str) -> Result<(Scenario, SpanIndex), Scenari
                 | E::InvalidValueForType { .. }
                 | E::NoSuchEnumVariant { .. }
                 | E::NoSuchStructField { .. }
-                | E::DuplicateStructField { .. }
                 | E::ExpectedDifferentLength { .. } => spans.exact(&path),
                 _ => None,
             };
+            // A value of the wrong kind: say what the field takes.
+            let mut message = message;
+            if matches!(
+                inner,
+                E::ExpectedInteger
+                    | E::ExpectedFloat
+                    | E::ExpectedBoolean
+                    | E::ExpectedString
+                    | E::ExpectedStringEnd
+                    | E::IntegerOutOfBounds
+                    | E::InvalidValueForType { .. }
+            ) && !message.contains("allowed")
+            {
+                let last = path.rsplit(['.', ']']).next().unwrap_or("");
+                let help = help::field_help(last).unwrap_or("see docs/scenario.md for the field's type");
+                message = format!("{message}; allowed: {help}");
+            }
             let diagnostic = Diagnostic {
                 path,
                 position: at_key.or_else(|| position(spanned.span.start)),
@@ -253,8 +272,10 @@ pub fn load_str_with(src: &str, file: &str, options: &LoadOptions) -> Result<Loa
     let limit = sabo_core::simulation::DT_WARN_FRACTION * critical;
     if dt > limit {
         let what = format!(
-            "dt = {dt:e} s is above {} of the critical step 2 sqrt(m_min / k_max) = {critical:e} s",
-            sabo_core::simulation::DT_WARN_FRACTION
+            "dt = {} s is above {} of the critical step 2 sqrt(m_min / k_max) = {} s",
+            short(dt),
+            sabo_core::simulation::DT_WARN_FRACTION,
+            short(critical)
         );
         if scenario.time.force_time_step {
             let w = format!("{what}; running anyway (`time.force_time_step: true`), the run may be unstable");
@@ -263,7 +284,10 @@ pub fn load_str_with(src: &str, file: &str, options: &LoadOptions) -> Result<Loa
         } else {
             return Err(fail(vec![Diagnostic::new(
                 "time.dt",
-                format!("{what}; allowed: dt <= {limit:e} s, or `force_time_step: true` in `time` to run anyway"),
+                format!(
+                    "{what}; allowed: dt <= {} s, or `force_time_step: true` in `time` to run anyway",
+                    short(limit)
+                ),
             )]));
         }
     }

@@ -18,6 +18,7 @@ use sabo_geom::{ContactMethod, Ellipse, Wall, ellipse_ellipse, ellipse_wall};
 use crate::error::Diagnostic;
 use crate::rng::Rng;
 use crate::schema::*;
+use crate::units::short;
 
 /// The material index of the particle material in the core's table.
 pub const PARTICLE_MATERIAL: MaterialId = MaterialId(0);
@@ -272,9 +273,10 @@ fn lattice(path: &str, p: &LatticePacking, budget: usize) -> Result<Vec<Particle
         return Err(Diagnostic::new(
             format!("{path}.region"),
             format!(
-                "the region is {width} m wide, narrower than one particle ({} m); allowed: a region at least as \
-                 wide as the grain",
-                2.0 * hx
+                "the region is {} m wide, narrower than one particle ({} m); allowed: a region at least as wide \
+                 as the grain",
+                short(width),
+                short(2.0 * hx)
             ),
         ));
     }
@@ -331,9 +333,14 @@ fn lattice(path: &str, p: &LatticePacking, budget: usize) -> Result<Vec<Particle
         return Err(Diagnostic::new(
             format!("{path}.count"),
             format!(
-                "only {} of {c} particles fit in the region (x {x0} to {x1} m, rows up to y = {top} m, pitch {px} \
-                 x {py} m); allowed: count <= {}, or a taller region, a smaller spacing or smaller grains",
+                "only {} of {c} particles fit in the region (x {} to {} m, rows up to y = {} m, pitch {} x {} m); \
+                 allowed: count <= {}, or a taller region, a smaller spacing or smaller grains",
                 out.len(),
+                short(x0),
+                short(x1),
+                short(top),
+                short(px),
+                short(py),
                 out.len()
             ),
         ));
@@ -472,12 +479,15 @@ fn pile(path: &str, p: &PilePacking, walls: &[Wall], budget: usize) -> Result<Ve
     let cell = 2.0 * amax + gap;
     let width = x1 - x0;
     let cols = (width / cell).floor();
-    if !(cols >= 1.0) {
+    // Also true for NaN.
+    if cols.is_nan() || cols < 1.0 {
         return Err(Diagnostic::new(
             format!("{path}.region"),
             format!(
-                "the region is {width} m wide, narrower than one cell ({cell} m = longest axis + gap); allowed: a \
-                 wider region or a smaller gap"
+                "the region is {} m wide, narrower than one cell ({} m = longest axis + gap); allowed: a wider \
+                 region or a smaller gap",
+                short(width),
+                short(cell)
             ),
         ));
     }
@@ -493,10 +503,12 @@ fn pile(path: &str, p: &PilePacking, walls: &[Wall], budget: usize) -> Result<Ve
             return Err(Diagnostic::new(
                 format!("{path}.count"),
                 format!(
-                    "only {} of {} particles fit in the region ({cols} cells of {cell} m per row, up to y = {y1} m); \
+                    "only {} of {} particles fit in the region ({cols} cells of {} m per row, up to y = {} m); \
                      allowed: a lower count, a taller region or a smaller gap",
                     out.len(),
-                    p.count
+                    p.count,
+                    short(cell),
+                    short(y1)
                 ),
             ));
         }

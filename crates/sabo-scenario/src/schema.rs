@@ -605,8 +605,10 @@ pub struct ContactSettings {
     pub method: MethodChoice,
 }
 
-/// The rest criterion: kinetic energy below `energy_ratio` times `sum m |g|
-/// d` for `hold_time`, after `min_time`.
+/// The rest criterion (sabo-core's `RestCriterion`): the kinetic energy
+/// below `energy_ratio` times `sum m |g| d` and the unbalanced force `sum
+/// |F_i|` below `force_ratio` times the weight `sum m |g|`, both for
+/// `hold_time`, after `min_time`.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 #[serde(rename = "Rest")]
@@ -614,11 +616,14 @@ pub struct RestSettings {
     /// Threshold on `KE / sum m |g| d` (> 0). Default 1e-6.
     #[serde(default = "defaults::energy_ratio")]
     pub energy_ratio: f64,
-    /// How long the threshold must hold (>= 0). Default 0.1 s.
-    #[serde(default = "defaults::tenth_second")]
+    /// Threshold on `sum |F_i| / sum m |g|` (> 0). Default 1e-4.
+    #[serde(default = "defaults::force_ratio")]
+    pub force_ratio: f64,
+    /// How long both thresholds must hold (>= 0). Default 0.1 s.
+    #[serde(default = "defaults::hold_time")]
     pub hold_time: Time,
     /// Earliest time of rest (>= 0). Default 0.1 s.
-    #[serde(default = "defaults::tenth_second")]
+    #[serde(default = "defaults::min_time")]
     pub min_time: Time,
 }
 
@@ -626,8 +631,9 @@ impl Default for RestSettings {
     fn default() -> Self {
         Self {
             energy_ratio: defaults::energy_ratio(),
-            hold_time: defaults::tenth_second(),
-            min_time: defaults::tenth_second(),
+            force_ratio: defaults::force_ratio(),
+            hold_time: defaults::hold_time(),
+            min_time: defaults::min_time(),
         }
     }
 }
@@ -736,13 +742,21 @@ pub mod defaults {
     pub fn time_limit() -> Time {
         Time::from_si(60.0)
     }
-    /// 0.1 s.
-    pub fn tenth_second() -> Time {
-        Time::from_si(0.1)
+    /// 0.1 s (sabo-core's default).
+    pub fn hold_time() -> Time {
+        Time::from_si(sabo_core::RestCriterion::default().hold_time)
+    }
+    /// 0.1 s (sabo-core's default).
+    pub fn min_time() -> Time {
+        Time::from_si(sabo_core::RestCriterion::default().min_time)
     }
     /// 1e-6 (sabo-core's default).
     pub fn energy_ratio() -> f64 {
         sabo_core::RestCriterion::default().energy_ratio
+    }
+    /// 1e-4 (sabo-core's default).
+    pub fn force_ratio() -> f64 {
+        sabo_core::RestCriterion::default().force_ratio
     }
     /// The default rest criterion.
     pub fn rest() -> Option<RestSettings> {

@@ -269,13 +269,14 @@ impl Scanner {
     }
 
     fn is_string_start(&self) -> bool {
-        match (self.peek(), self.peek_at(1), self.peek_at(2)) {
-            (Some('"'), _, _) | (Some('\''), _, _) => true,
-            (Some('r'), Some('"'), _) | (Some('r'), Some('#'), Some('"' | '#')) => true,
-            (Some('b'), Some('"' | '\''), _) => true,
-            (Some('b'), Some('r'), Some('"' | '#')) => true,
-            _ => false,
-        }
+        matches!(
+            (self.peek(), self.peek_at(1), self.peek_at(2)),
+            (Some('"' | '\''), _, _)
+                | (Some('r'), Some('"'), _)
+                | (Some('r'), Some('#'), Some('"' | '#'))
+                | (Some('b'), Some('"' | '\''), _)
+                | (Some('b'), Some('r'), Some('"' | '#'))
+        )
     }
 
     /// One value at `path`. Returns `None` where the scan cannot go on.

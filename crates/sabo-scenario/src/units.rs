@@ -232,6 +232,31 @@ pub fn format_number(v: f64) -> String {
     }
 }
 
+/// Formats a computed number for a message: four significant digits,
+/// trailing zeros dropped (`0.07`, `1.702e-4`). Not for writing values
+/// back (see [`format_number`]).
+pub fn short(v: f64) -> String {
+    let a = v.abs();
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    if (1e-3..1e5).contains(&a) {
+        let decimals = (3 - a.log10().floor() as i32).max(0) as usize;
+        let s = format!("{v:.decimals$}");
+        if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            s
+        }
+    } else {
+        let s = format!("{v:.3e}");
+        match s.split_once('e') {
+            Some((m, e)) if m.contains('.') => format!("{}e{e}", m.trim_end_matches('0').trim_end_matches('.')),
+            _ => s,
+        }
+    }
+}
+
 /// A marker type naming a [`Dimension`] for [`Quantity`].
 pub trait Dim: Clone + Copy + fmt::Debug + PartialEq + Default {
     /// The dimension.
@@ -410,6 +435,16 @@ mod tests {
         assert!(parse_quantity("inf m", Dimension::Length).is_err());
         assert!(parse_quantity("NaN m", Dimension::Length).is_err());
         assert!(parse_quantity("", Dimension::Length).is_err());
+    }
+
+    #[test]
+    fn short_numbers_for_messages() {
+        assert_eq!(short(0.06999999999999999), "0.07");
+        assert_eq!(short(1.7013686669129592e-4), "1.701e-4");
+        assert_eq!(short(2.0), "2");
+        assert_eq!(short(-12345.6), "-12346");
+        assert_eq!(short(8.506843334564795e-4), "8.507e-4");
+        assert_eq!(short(0.0), "0");
     }
 
     #[test]

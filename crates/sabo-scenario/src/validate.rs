@@ -3,6 +3,10 @@
 //! walls (no initial contacts, nothing outside the frame). Every problem is
 //! a [`Diagnostic`] naming the field and what is allowed; all are collected,
 //! not just the first.
+//!
+//! The range tests are written `!(v > lo)` on purpose: they also reject NaN
+//! (which the unit parser never makes, but a future field might).
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 use std::collections::BTreeSet;
 
@@ -13,7 +17,7 @@ use crate::build::NamedWall;
 use crate::error::Diagnostic;
 use crate::packing::half_extents;
 use crate::schema::*;
-use crate::units::{Dim, Quantity};
+use crate::units::{Dim, Quantity, short};
 
 /// Largest aspect ratio `a / b` accepted: the contact kernel is tested up
 /// to 10 (PHYSICS.md section 2).
@@ -22,6 +26,15 @@ pub const MAX_ASPECT_RATIO: f64 = 10.0;
 /// Most problems of one kind listed (overlaps), so that a badly wrong file
 /// does not print thousands of lines.
 pub const MAX_LISTED: usize = 20;
+
+/// An interval of allowed values, each end open or closed.
+#[derive(Clone, Copy)]
+struct Interval {
+    lo: f64,
+    hi: f64,
+    lo_open: bool,
+    hi_open: bool,
+}
 
 #[derive(Default)]
 struct Checks {
@@ -45,21 +58,34 @@ impl Checks {
         }
     }
 
-    fn ratio(&mut self, path: &str, v: f64, lo: f64, hi: f64, lo_open: bool, hi_open: bool, what: &str) {
-        let ok_lo = if lo_open { v > lo } else { v >= lo };
-        let ok_hi = if hi_open { v < hi } else { v <= hi };
+    fn ratio(&mut self, path: &str, v: f64, range: Interval, what: &str) {
+        let ok_lo = if range.lo_open { v > range.lo } else { v >= range.lo };
+        let ok_hi = if range.hi_open { v < range.hi } else { v <= range.hi };
         if !(v.is_finite() && ok_lo && ok_hi) {
-            let l = if lo_open { '(' } else { '[' };
-            let h = if hi_open { ')' } else { ']' };
+            let l = if range.lo_open { '(' } else { '[' };
+            let h = if range.hi_open { ')' } else { ']' };
             self.push(
                 path,
-                format!("{v} is out of range; allowed: {what} in {l}{lo}, {hi}{h}"),
+                format!(
+                    "{v} is out of range; allowed: {what} in {l}{}, {}{h}",
+                    range.lo, range.hi
+                ),
             );
         }
     }
 
     fn poisson(&mut self, path: &str, v: f64) {
-        self.ratio(path, v, 0.0, 0.5, false, true, "Poisson's ratio");
+        self.ratio(
+            path,
+            v,
+            Interval {
+                lo: 0.0,
+                hi: 0.5,
+                lo_open: false,
+                hi_open: true,
+            },
+            "Poisson's ratio",
+        );
     }
 
     fn friction(&mut self, path: &str, v: f64) {
@@ -107,10 +133,12 @@ pub fn check_values(s: &Scenario) -> Vec<Diagnostic> {
     c.ratio(
         "material.shear_ratio",
         m.shear_ratio,
-        0.0,
-        1.0,
-        true,
-        false,
+        Interval {
+            lo: 0.0,
+            hi: 1.0,
+            lo_open: true,
+            hi_open: false,
+        },
         "s = k_s / k_n",
     );
     c.friction("material.friction", m.friction);
@@ -269,7 +297,7 @@ fn check_grain(c: &mut Checks, path: &str, g: &Grain) {
             } else if b.si() > 0.0 && a.si() / b.si() > MAX_ASPECT_RATIO {
                 c.push(
                     format!("{path}.a"),
-                    format!("a / b = {} is above {MAX_ASPECT_RATIO}; allowed: a / b in [1, {MAX_ASPECT_RATIO}] (the range the contact kernel is tested for)", a.si() / b.si()),
+                    format!("a / b = {} is above {MAX_ASPECT_RATIO}; allowed: a / b in [1, {MAX_ASPECT_RATIO}] (the range the contact kernel is tested for)", short(a.si() / b.si())),
                 );
             }
         }
@@ -278,10 +306,12 @@ fn check_grain(c: &mut Checks, path: &str, g: &Grain) {
             c.ratio(
                 &format!("{path}.aspect_ratio"),
                 aspect_ratio,
-                1.0,
-                MAX_ASPECT_RATIO,
-                false,
-                false,
+                Interval {
+                    lo: 1.0,
+                    hi: MAX_ASPECT_RATIO,
+                    lo_open: false,
+                    hi_open: false,
+                },
                 "a / b",
             );
         }
@@ -423,6 +453,12 @@ fn check_time(c: &mut Checks, s: &Scenario) {
                 format!("{} is out of range; allowed: a ratio > 0", r.energy_ratio),
             );
         }
+        if !(r.force_ratio > 0.0 && r.force_ratio.is_finite()) {
+            c.push(
+                "end.rest.force_ratio",
+                format!("{} is out of range; allowed: a ratio > 0", r.force_ratio),
+            );
+        }
         c.non_negative("end.rest.hold_time", r.hold_time);
         c.non_negative("end.rest.min_time", r.min_time);
     }
@@ -471,7 +507,10 @@ impl Origin {
 fn describe(p: &ParticleSpec) -> String {
     format!(
         "particle at ({:.4} m, {:.4} m) with a = {} m, b = {} m",
-        p.position.x, p.position.y, p.shape.a, p.shape.b
+        p.position.x,
+        p.position.y,
+        short(p.shape.a),
+        short(p.shape.b)
     )
 }
 
@@ -512,9 +551,13 @@ pub fn check_particles(
                     Diagnostic::new(
                         origins[i].path(s),
                         format!(
-                            "{} lies (partly) outside the frame [{x0}, {x1}] x [{y0}, {y1}] m; allowed: particles \
-                             wholly inside the frame's rectangle (its height too, even with an open top)",
-                            describe(p)
+                            "{} lies (partly) outside the frame [{}, {}] x [{}, {}] m; allowed: particles wholly \
+                             inside the frame's rectangle (its height too, even with an open top)",
+                            describe(p),
+                            short(x0),
+                            short(x1),
+                            short(y0),
+                            short(y1)
                         ),
                     ),
                 );
@@ -555,17 +598,19 @@ pub fn check_particles(
                 continue;
             }
             if ellipse_ellipse(ei, ej, ContactMethod::Implicit, None).is_some() {
+                // Reported at the later particle (the one placed onto the
+                // other), naming the earlier.
                 let (i, j) = (i.min(j), i.max(j));
                 report(
                     &mut out,
                     Diagnostic::new(
-                        origins[i].path(s),
+                        origins[j].path(s),
                         format!(
                             "{} overlaps the {}{}; allowed: no initial contacts (a larger spacing or gap)",
-                            describe(&particles[i]),
                             describe(&particles[j]),
+                            describe(&particles[i]),
                             if origins[j].packing != origins[i].packing {
-                                format!(" of fill[{}]", origins[j].packing)
+                                format!(" of fill[{}]", origins[i].packing)
                             } else {
                                 String::new()
                             }
