@@ -187,3 +187,55 @@ impl BroadPhaseGrid {
 pub fn broad_phase(snapshot: Res<BodySnapshot>, mut grid: ResMut<BroadPhaseGrid>, threshold: Res<ParallelThreshold>) {
     grid.bypass_change_detection().rebuild(&snapshot, threshold.0);
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use sabo_geom::Ellipse;
+
+    /// The grid finds exactly the pairs whose bounding circles overlap, as
+    /// a brute-force O(N^2) scan does, for mixed sizes, a spread-out world
+    /// (coarsened grid) and both the serial and the chunked paths.
+    #[test]
+    fn candidates_equal_brute_force() {
+        let mut seed = 12345u64;
+        let mut rnd = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for (n, extent, far) in [(300usize, 3.0, false), (2500, 12.0, false), (400, 3.0, true)] {
+            let mut snap = BodySnapshot::default();
+            snap.resize(n);
+            for k in 0..n {
+                let a = 0.02 + 0.08 * rnd();
+                let b = a * (0.2 + 0.8 * rnd());
+                let mut c = DVec2::new(rnd() * extent, rnd() * extent);
+                if far && k == 0 {
+                    c = DVec2::new(1e6, -1e6); // one particle flung far away
+                }
+                snap.ellipse[k] = Ellipse::new(c, a, b, rnd() * 6.0);
+            }
+            for threshold in [usize::MAX, 1] {
+                let mut grid = BroadPhaseGrid::default();
+                grid.rebuild(&snap, threshold);
+                let mut count = 0;
+                for i in 0..n {
+                    let expect: Vec<u32> = (i + 1..n)
+                        .filter(|&j| {
+                            let (ei, ej) = (&snap.ellipse[i], &snap.ellipse[j]);
+                            let reach = ei.bounding_radius() + ej.bounding_radius();
+                            (ej.center - ei.center).length_squared() < reach * reach
+                        })
+                        .map(|j| j as u32)
+                        .collect();
+                    assert_eq!(grid.candidates(i), &expect[..], "n {n}, particle {i}");
+                    count += expect.len();
+                }
+                assert_eq!(grid.pair_count(), count);
+                assert!(count > 0);
+            }
+        }
+    }
+}

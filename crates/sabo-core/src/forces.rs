@@ -36,7 +36,11 @@ pub fn contact_displacement(dx_i: DVec2, dphi_i: f64, r_i: DVec2, dx_j: DVec2, d
 /// `du/dt`, the relative velocity.
 #[inline]
 pub fn first_step_fraction(age: u32, du_n: f64, overlap: f64) -> f64 {
-    if age == 0 && du_n > overlap && overlap >= 0.0 { overlap / du_n } else { 1.0 }
+    if age == 0 && du_n > overlap && overlap >= 0.0 {
+        overlap / du_n
+    } else {
+        1.0
+    }
 }
 
 /// Everything the contact law needs besides the contact, read once per

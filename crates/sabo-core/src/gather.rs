@@ -4,8 +4,8 @@
 use bevy_ecs::prelude::*;
 
 use crate::{
-    Diagnostics, Force, Gravity, MassProperties, ParticleIndex, Pose, RunControl, RunEnd, Shape, SimTime, TimeStep, Velocity,
-    WallContacts, WallIndex, WallLoad,
+    Diagnostics, Force, Gravity, MassProperties, ParticleIndex, Pose, RunControl, RunEnd, Shape, SimTime, TimeStep,
+    Velocity, WallContacts, WallIndex, WallLoad,
 };
 
 /// Sums, per wall, the forces the particles apply to it (`-F_i` of each

@@ -143,11 +143,11 @@ impl ContactLaw {
             Stiffness::Constant { normal } => (normal, ClampCount::default()),
             Stiffness::Paper => {
                 let mut clamps = ClampCount::default();
-                let mut term = |s: Side<'_>| {
+                let mut clamped = |s: Side<'_>| {
                     let x = 4.0 * s.curvature_radius / width;
                     // NaN (B = 0 with r = 0 cannot occur, but 0/0 would) and
                     // +inf (B = 0) both count as a short chord.
-                    let x = if x < self.clamp.min_x {
+                    if x < self.clamp.min_x {
                         clamps.long_chord += 1;
                         self.clamp.min_x
                     } else if x > self.clamp.max_x || x.is_nan() {
@@ -155,11 +155,18 @@ impl ContactLaw {
                         self.clamp.max_x
                     } else {
                         x
-                    };
-                    s.material.compliance() * (1.0 / 3.0 + x.ln())
+                    }
                 };
-                let compliance = std::f64::consts::FRAC_2_PI * (term(i) + term(j));
-                (thickness / compliance, clamps)
+                let (x_i, x_j) = (clamped(i), clamped(j));
+                let (c_i, c_j) = (i.material.compliance(), j.material.compliance());
+                // Same material (the paper's case): one logarithm, eq. 19 as
+                // printed, `c (2/3 + ln(x_i x_j))`.
+                let sum = if c_i == c_j {
+                    c_i * (2.0 / 3.0 + (x_i * x_j).ln())
+                } else {
+                    c_i * (1.0 / 3.0 + x_i.ln()) + c_j * (1.0 / 3.0 + x_j.ln())
+                };
+                (thickness / (std::f64::consts::FRAC_2_PI * sum), clamps)
             }
         }
     }
@@ -252,5 +259,152 @@ pub fn advance_springs(
         normal: state.normal + d_n,
         shear: state.shear + d_s,
         slipping,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn side(material: &Material, r: f64) -> Side<'_> {
+        Side {
+            material,
+            curvature_radius: r,
+        }
+    }
+
+    #[test]
+    fn eq19_as_printed_for_one_material() {
+        let m = Material::paper_fill();
+        let law = ContactLaw::default();
+        let (r1, r2, b) = (0.07, 0.05, 0.01);
+        let (k, clamps) = law.normal_stiffness(b, side(&m, r1), side(&m, r2), 1.0);
+        let nu2 = 1.0 - m.poisson_ratio * m.poisson_ratio;
+        let printed = std::f64::consts::PI * m.youngs_modulus
+            / (2.0 * nu2 * (2.0 / 3.0 + (4.0 * r1 / b).ln() + (4.0 * r2 / b).ln()));
+        // Same formula rearranged: agreement to a few ulps.
+        assert!((k - printed).abs() <= 1e-14 * printed, "{k} vs {printed}");
+        assert_eq!(clamps, ClampCount::default());
+        // Per thickness t the stiffness scales with t.
+        let (k2, _) = law.normal_stiffness(b, side(&m, r1), side(&m, r2), 2.0);
+        assert!((k2 - 2.0 * k).abs() <= 1e-14 * k);
+    }
+
+    #[test]
+    fn compliance_sum_for_two_materials() {
+        let soft = Material::paper_fill();
+        let steel = Material {
+            youngs_modulus: 2.0e11,
+            ..soft
+        };
+        let law = ContactLaw::default();
+        let (r1, r2, b) = (0.07, 1.0, 0.02);
+        let (k, _) = law.normal_stiffness(b, side(&soft, r1), side(&steel, r2), 1.0);
+        let c = |m: &Material, r: f64| {
+            (1.0 - m.poisson_ratio.powi(2)) / m.youngs_modulus * (1.0 / 3.0 + (4.0 * r / b).ln())
+        };
+        let expected = 1.0 / (std::f64::consts::FRAC_2_PI * (c(&soft, r1) + c(&steel, r2)));
+        assert!((k - expected).abs() <= 1e-14 * expected);
+        // A rigid-ish wall makes the contact stiffer than a same-material one.
+        let (k_same, _) = law.normal_stiffness(b, side(&soft, r1), side(&soft, r2), 1.0);
+        assert!(k > k_same);
+    }
+
+    #[test]
+    fn clamps_are_applied_and_counted() {
+        let m = Material::paper_fill();
+        let law = ContactLaw::default();
+        // B = 0 (first touch): x -> inf, clamped to max_x for both bodies.
+        let (k0, c0) = law.normal_stiffness(0.0, side(&m, 0.07), side(&m, 0.07), 1.0);
+        assert!(k0.is_finite() && k0 > 0.0);
+        assert_eq!(
+            c0,
+            ClampCount {
+                long_chord: 0,
+                short_chord: 2
+            }
+        );
+        let (k_at_bound, _) = law.normal_stiffness(4.0 * 0.07 / law.clamp.max_x, side(&m, 0.07), side(&m, 0.07), 1.0);
+        assert!((k0 - k_at_bound).abs() <= 1e-12 * k0);
+        // A chord longer than the osculating diameter: x raised to min_x.
+        let (k1, c1) = law.normal_stiffness(0.5, side(&m, 0.07), side(&m, 0.07), 1.0);
+        assert_eq!(
+            c1,
+            ClampCount {
+                long_chord: 2,
+                short_chord: 0
+            }
+        );
+        assert!(k1.is_finite() && k1 > 0.0);
+    }
+
+    #[test]
+    fn springs_follow_eqs_14_to_18() {
+        let mut s = SpringState::default();
+        // Approach 1 mm with k_n = 1e6: e_n = 1000 N; shear 0.1 mm with k_s = 2.5e5.
+        let f = advance_springs(
+            &mut s,
+            TensionRule::Spring,
+            1e-3,
+            1e-4,
+            1.0,
+            1e-4,
+            1e6,
+            2.5e5,
+            10.0,
+            5.0,
+            0.5,
+        );
+        assert_eq!(s.normal, 1000.0);
+        assert_eq!(s.shear, 25.0);
+        assert_eq!(f.normal, 1000.0 + 10.0 * 1e-3 / 1e-4);
+        assert_eq!(f.shear, 25.0 + 5.0 * 1e-4 / 1e-4);
+        assert!(!f.slipping);
+        // A large shear increment slips: e_s = mu e_n, no shear dashpot.
+        let f = advance_springs(
+            &mut s,
+            TensionRule::Spring,
+            0.0,
+            1e-2,
+            1.0,
+            1e-4,
+            1e6,
+            2.5e5,
+            10.0,
+            5.0,
+            0.5,
+        );
+        assert!(f.slipping);
+        assert_eq!(s.shear, 500.0);
+        assert_eq!(f.shear, 500.0);
+        // Separation beyond the spring: all forces vanish (eqs. 15, 17).
+        let f = advance_springs(
+            &mut s,
+            TensionRule::Spring,
+            -2e-3,
+            0.0,
+            1.0,
+            1e-4,
+            1e6,
+            2.5e5,
+            10.0,
+            5.0,
+            0.5,
+        );
+        assert_eq!(f, ContactForce::default());
+        assert_eq!(s, SpringState::default());
+    }
+
+    #[test]
+    fn dashpot_may_pull_under_the_paper_rule_only() {
+        for (rule, pulls) in [(TensionRule::Spring, true), (TensionRule::TotalForce, false)] {
+            let mut s = SpringState {
+                normal: 100.0,
+                shear: 0.0,
+            };
+            // Receding fast: the spring stays compressed, the dashpot pulls.
+            let f = advance_springs(&mut s, rule, -1e-5, 0.0, 1.0, 1e-4, 1e6, 2.5e5, 1e4, 5.0, 0.5);
+            assert_eq!(f.normal < 0.0, pulls, "{rule:?}: {f:?}");
+        }
     }
 }

@@ -65,11 +65,16 @@ fn update_wall_contacts(
 ) {
     scratch.clear();
     let e = &bodies.ellipse[i];
+    let reach = e.bounding_radius();
     let mut old = 0;
     for (w, wall) in walls.0.iter().enumerate() {
         let w = w as u32;
         while old < list.len() && list[old].partner < w {
             old += 1;
+        }
+        // Bounding-circle rejection before the exact test.
+        if wall.segment.signed_distance(e.center) >= reach {
+            continue;
         }
         if let Some(g) = ellipse_wall(e, &wall.segment) {
             scratch.push(carry(list.get(old).filter(|c| c.partner == w), w, g));

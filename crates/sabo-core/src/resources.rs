@@ -95,7 +95,12 @@ impl Default for RestCriterion {
         // work (for the paper's 7 cm discs a mean speed of about 1.7 mm/s);
         // force_ratio 1e-4: wall forces equal to the weight to 0.01%, ten
         // times inside the 0.1% the checks of PHYSICS.md section 6 ask for.
-        Self { energy_ratio: 1e-6, force_ratio: 1e-4, hold_time: 0.1, min_time: 0.1 }
+        Self {
+            energy_ratio: 1e-6,
+            force_ratio: 1e-4,
+            hold_time: 0.1,
+            min_time: 0.1,
+        }
     }
 }
 

@@ -33,7 +33,7 @@ impl BodySnapshot {
         self.ellipse.is_empty()
     }
 
-    fn resize(&mut self, n: usize) {
+    pub(crate) fn resize(&mut self, n: usize) {
         if self.ellipse.len() != n {
             self.ellipse.resize(n, Ellipse::circle(DVec2::ZERO, 1.0));
             self.displacement.resize(n, Displacement::default());
