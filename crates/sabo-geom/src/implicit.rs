@@ -9,22 +9,29 @@
 //! (section 2(3)), and `g < 0` on the arc of i inside j. Unlike `L`, `g` is
 //! smooth everywhere, so its roots can be bracketed and polished safely.
 //!
-//! Cold start: `g` and `g'` at eight angles 45 degrees apart. A sign change
-//! of `g` between neighbours brackets a root. Where `g` keeps its sign but
-//! `g'` turns (an extremum in between), the extremum is found (root of `g'`)
-//! and, if `g` changes sign there, both roots either side are bracketed:
-//! this is what finds grazing contacts whose arc is far narrower than the
-//! sampling. `g` has at most four roots and four extrema, so every root is
-//! found unless two extrema of `g` fall within 45 degrees of each other and
-//! straddle zero, which the property tests look for.
+//! Cold start: `g`, `g'` and `g''` at eight angles 45 degrees apart. A sign
+//! change of `g` between neighbours brackets a root. Where `g` keeps its sign
+//! but `g'` turns (an extremum in between), the extremum is found (root of
+//! `g'`) and, if `g` changes sign there, both roots either side are
+//! bracketed: this is what finds grazing contacts whose arc is far narrower
+//! than the sampling. These two tests find every root of an arc on which `g'`
+//! has at most one zero; an arc where that cannot be certified (from the
+//! signs of `g'` or `g''` at its ends and bounds on the higher derivatives,
+//! see `scan_arc`) is halved until it can. Without the halving, two
+//! extrema of `g` within one 45-degree arc that straddle zero hide two roots:
+//! that happens for elongated ellipses, e.g. a grazing contact of two aspect
+//! 10 ellipses (a false "no contact") or one's tip poking through the other
+//! (a crossing reported as a lens).
 //!
 //! Warm start: the previous step's two roots are polished by Newton and
-//! accepted if they still bracket an arc inside j and the eight samples show
-//! no other crossing; otherwise the cold path runs.
+//! accepted if `g` has no other root and is negative on the arc between them,
+//! which dividing `g` by the two known roots decides exactly (see
+//! `only_roots`); otherwise the cold path runs.
 
 use crate::contact::{self, Contact, ContactKind, WarmStart};
 use crate::trig::{Order, TrigPoly2};
 use crate::{DVec2, Ellipse, perp};
+use std::f64::consts::FRAC_PI_4;
 
 const H: f64 = std::f64::consts::FRAC_1_SQRT_2;
 /// The eight sample angles, `k * 45` degrees, as unit vectors.
@@ -89,52 +96,63 @@ pub fn contact(i: &Ellipse, j: &Ellipse, warm: Option<WarmStart>) -> Option<Cont
     cold_contact(i, j, &g)
 }
 
-fn cold_contact(i: &Ellipse, j: &Ellipse, g: &TrigPoly2) -> Option<Contact> {
-    let mut f = [0.0; 8];
-    let mut df = [0.0; 8];
-    for k in 0..8 {
-        (f[k], df[k]) = g.value_slope(SAMPLES[k]);
+/// Halvings of a 45-degree sample arc [`scan_arc`] may make: an arc of 45 /
+/// 2^12 degrees (2e-4 rad) on which neither `g'` nor `g''` can be certified
+/// free of zeros is a contact of order three or more (`g`, `g'`, `g''` all
+/// near zero at once), whose roots are not defined to better than that.
+const MAX_HALVINGS: u32 = 12;
+
+/// `g`, `g'`, `g''` at the angle `u`.
+#[derive(Clone, Copy, Debug)]
+struct Sample {
+    u: DVec2,
+    f: f64,
+    df: f64,
+    ddf: f64,
+}
+
+impl Sample {
+    fn new(g: &TrigPoly2, u: DVec2) -> Self {
+        let (f, df, ddf) = g.value_slope_curvature(u);
+        Self { u, f, df, ddf }
     }
-    let mut roots = [Root {
-        u: DVec2::X,
-        entering: false,
-    }; MAX_ROOTS];
-    let mut n = 0usize;
-    let mut push = |r: Root| {
-        if n < MAX_ROOTS {
-            roots[n] = r;
+}
+
+/// The roots found so far, counter-clockwise; `n` counts past
+/// [`MAX_ROOTS`] too.
+struct Roots {
+    list: [Root; MAX_ROOTS],
+    n: usize,
+}
+
+impl Roots {
+    fn push(&mut self, r: Root) {
+        if self.n < MAX_ROOTS {
+            self.list[self.n] = r;
         }
-        n += 1;
+        self.n += 1;
+    }
+}
+
+fn cold_contact(i: &Ellipse, j: &Ellipse, g: &TrigPoly2) -> Option<Contact> {
+    let (r1, r2) = g.amplitudes();
+    // Bounds of |g''|, |g'''| and |g''''| (see `TrigPoly2::amplitudes`).
+    let bounds = [r1 + 4.0 * r2, r1 + 8.0 * r2, r1 + 16.0 * r2];
+    let samples = SAMPLES.map(|u| Sample::new(g, u));
+    let mut found = Roots {
+        list: [Root {
+            u: DVec2::X,
+            entering: false,
+        }; MAX_ROOTS],
+        n: 0,
     };
     for k in 0..8 {
-        let k1 = (k + 1) % 8;
-        let (lo, hi) = (SAMPLES[k], SAMPLES[k1]);
-        let (in_lo, in_hi) = (f[k] < 0.0, f[k1] < 0.0);
-        if in_lo != in_hi {
-            let u = g.root_on_arc(lo, hi, f[k], f[k1], Order::Value);
-            push(Root { u, entering: !in_lo });
-            continue;
-        }
-        // Same side at both ends: an extremum in between may cross zero.
-        let turns_up = df[k] < 0.0 && df[k1] >= 0.0; // a minimum inside
-        let turns_down = df[k] >= 0.0 && df[k1] < 0.0; // a maximum inside
-        if (!in_lo && turns_up) || (in_lo && turns_down) {
-            let ue = g.root_on_arc(lo, hi, df[k], df[k1], Order::Slope);
-            let fe = g.value(ue);
-            if (fe < 0.0) != in_lo {
-                let u1 = g.root_on_arc(lo, ue, f[k], fe, Order::Value);
-                let u2 = g.root_on_arc(ue, hi, fe, f[k1], Order::Value);
-                push(Root {
-                    u: u1,
-                    entering: !in_lo,
-                });
-                push(Root { u: u2, entering: in_lo });
-            }
-        }
+        scan_arc(g, bounds, samples[k], samples[(k + 1) % 8], FRAC_PI_4, 0, &mut found);
     }
-    match n {
+    let roots = found.list;
+    match found.n {
         0 => {
-            if f[0] < 0.0 {
+            if samples[0].f < 0.0 {
                 Some(contact::contained(i, j, true, ContactKind::Contained))
             } else if i.contains(j.center) {
                 Some(contact::contained(i, j, false, ContactKind::Contained))
@@ -161,6 +179,54 @@ fn cold_contact(i: &Ellipse, j: &Ellipse, g: &TrigPoly2) -> Option<Contact> {
     }
 }
 
+/// Finds the roots of `g` on the arc from `lo` to `hi` (`width` rad,
+/// counter-clockwise) and pushes them in counter-clockwise order.
+///
+/// A function `f` with `|f''| <= M` stays within `M width^2 / 8` of its
+/// chord, so it has no zero on the arc when its values at both ends have one
+/// sign and exceed that. Applied to `g` (with `M` the bound of `g''` in
+/// `bounds`), that shows the arc has no root. Otherwise the sign tests at
+/// the ends find every root when `g'` has at most one zero on the arc (`g`
+/// is then monotone, or has one extremum and at most two roots), which
+/// holds where `g'` or `g''` keeps one sign (the same test with the bounds
+/// of `g'''` and `g''''`). An arc where none of this holds is halved, at
+/// most [`MAX_HALVINGS`] times.
+fn scan_arc(g: &TrigPoly2, bounds: [f64; 3], lo: Sample, hi: Sample, width: f64, depth: u32, roots: &mut Roots) {
+    let slack = 0.125 * width * width;
+    let keeps_sign = |a: f64, b: f64, m: f64| a * b > 0.0 && a.abs().min(b.abs()) > m * slack;
+    if keeps_sign(lo.f, hi.f, bounds[0]) {
+        return;
+    }
+    if depth < MAX_HALVINGS && !keeps_sign(lo.df, hi.df, bounds[1]) && !keeps_sign(lo.ddf, hi.ddf, bounds[2]) {
+        let mid = Sample::new(g, (lo.u + hi.u).normalize());
+        scan_arc(g, bounds, lo, mid, 0.5 * width, depth + 1, roots);
+        scan_arc(g, bounds, mid, hi, 0.5 * width, depth + 1, roots);
+        return;
+    }
+    let (in_lo, in_hi) = (lo.f < 0.0, hi.f < 0.0);
+    if in_lo != in_hi {
+        let u = g.root_on_arc(lo.u, hi.u, lo.f, hi.f, Order::Value);
+        roots.push(Root { u, entering: !in_lo });
+        return;
+    }
+    // Same side at both ends: an extremum in between may cross zero.
+    let turns_up = lo.df < 0.0 && hi.df >= 0.0; // a minimum inside
+    let turns_down = lo.df >= 0.0 && hi.df < 0.0; // a maximum inside
+    if (!in_lo && turns_up) || (in_lo && turns_down) {
+        let ue = g.root_on_arc(lo.u, hi.u, lo.df, hi.df, Order::Slope);
+        let fe = g.value(ue);
+        if (fe < 0.0) != in_lo {
+            let u1 = g.root_on_arc(lo.u, ue, lo.f, fe, Order::Value);
+            let u2 = g.root_on_arc(ue, hi.u, fe, hi.f, Order::Value);
+            roots.push(Root {
+                u: u1,
+                entering: !in_lo,
+            });
+            roots.push(Root { u: u2, entering: in_lo });
+        }
+    }
+}
+
 /// Newton on `g` from `u`, stepping along the circle of angles without
 /// trigonometric calls (`u <- normalize(u + delta perp(u))`, a turn by
 /// `atan(delta)`, which keeps quadratic convergence). `None` when it does
@@ -180,29 +246,48 @@ fn polish_root(g: &TrigPoly2, mut u: DVec2) -> Option<DVec2> {
     None
 }
 
+/// Relative margin by which [`only_roots`] must find the quotient `h`
+/// positive: closer to zero, a second pair of roots is about to appear (a
+/// second grazing region) and the cold path decides.
+const WARM_MARGIN: f64 = 1e-9;
+
+/// True when the roots `u1` (where `g` falls through zero going
+/// counter-clockwise) and `u2` (where it rises) are the only roots of `g`,
+/// so that `g < 0` exactly on the counter-clockwise arc from `u1` to `u2`,
+/// whose bisector is the unit vector `um`.
+///
+/// `m(t) = cos d - cos(t - mu)`, with `mu` the bisector's angle and `d` the
+/// arc's half width, vanishes exactly at `u1` and `u2` and is negative on
+/// the arc. `g = m h` with `h = h0 + h1 cos t + h2 sin t` of degree 1:
+/// matching the terms of degree 2 gives `h1 + i h2 = -2 (k3 + i k4)
+/// e^(-i mu)`, those of degree 1 `h0 = -Re[((k1 - cos d h1) + i (k2 - cos d
+/// h2)) e^(-i mu)]`. `g` has no other real root and the right sign iff
+/// `h > 0` everywhere, i.e. `h0 > |h1 + i h2| = 2 |(k3, k4)|`.
+fn only_roots(g: &TrigPoly2, u1: DVec2, um: DVec2) -> bool {
+    let [_, k1, k2, k3, k4] = g.k;
+    let cos_d = u1.dot(um);
+    let h1 = -2.0 * (k3 * um.x + k4 * um.y);
+    let h2 = -2.0 * (k4 * um.x - k3 * um.y);
+    let h0 = -((k1 - cos_d * h1) * um.x + (k2 - cos_d * h2) * um.y);
+    let amplitude = h1.hypot(h2);
+    h0 - amplitude > WARM_MARGIN * (h0 + amplitude)
+}
+
 fn warm_contact(i: &Ellipse, j: &Ellipse, g: &TrigPoly2, w: WarmStart) -> Option<Contact> {
     let u1 = polish_root(g, w.p1)?;
     let u2 = polish_root(g, w.p2)?;
     let (_, d1) = g.value_slope(u1);
     let (_, d2) = g.value_slope(u2);
+    // Falling through u1 and rising through u2 (also: two distinct roots).
     if !(d1 < 0.0 && d2 > 0.0) {
         return None;
     }
-    // The arc from u1 counter-clockwise to u2 must lie inside j at its
-    // middle, and the samples must show at most this one arc.
     let sum = u1 + u2;
-    let um = if crate::cross(u1, u2) >= 0.0 { sum } else { -sum };
-    if um.length_squared() < 1e-24 || g.value(um.normalize()) >= 0.0 {
+    if sum.length_squared() < 1e-24 {
         return None;
     }
-    let mut changes = 0;
-    let mut prev = g.value(SAMPLES[7]) < 0.0;
-    for s in SAMPLES {
-        let inside = g.value(s) < 0.0;
-        changes += usize::from(inside != prev);
-        prev = inside;
-    }
-    if changes > 2 {
+    let um = if crate::cross(u1, u2) >= 0.0 { sum } else { -sum }.normalize();
+    if !only_roots(g, u1, um) {
         return None;
     }
     Some(contact::lens_from_params(i, j, u1, u2))

@@ -54,6 +54,27 @@ impl TrigPoly2 {
         )
     }
 
+    /// `(g, g', g'')` at `u`.
+    #[inline]
+    pub fn value_slope_curvature(&self, u: DVec2) -> (f64, f64, f64) {
+        let [k0, k1, k2, k3, k4] = self.k;
+        let (c2, s2) = (u.x * u.x - u.y * u.y, 2.0 * u.x * u.y);
+        (
+            k0 + k1 * u.x + k2 * u.y + k3 * c2 + k4 * s2,
+            -k1 * u.y + k2 * u.x - 2.0 * k3 * s2 + 2.0 * k4 * c2,
+            -k1 * u.x - k2 * u.y - 4.0 * k3 * c2 - 4.0 * k4 * s2,
+        )
+    }
+
+    /// Amplitudes `(R1, R2)` of the degree-1 and degree-2 parts:
+    /// `R1 = |(k1, k2)|`, `R2 = |(k3, k4)|`. The `m`-th derivative of `g`
+    /// (`m >= 1`) is bounded by `R1 + 2^m R2` everywhere.
+    #[inline]
+    pub fn amplitudes(&self) -> (f64, f64) {
+        let [_, k1, k2, k3, k4] = self.k;
+        (k1.hypot(k2), k3.hypot(k4))
+    }
+
     /// The function of `order` and its derivative at `u`.
     #[inline]
     pub fn eval(&self, u: DVec2, order: Order) -> (f64, f64) {
