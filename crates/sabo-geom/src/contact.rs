@@ -165,15 +165,7 @@ pub(crate) fn overlap_along(i: &Ellipse, j: &Ellipse, n: DVec2) -> f64 {
 /// midpoint is `c + cos(D/2) (p(tm) - c)`; using these keeps the normal
 /// accurate even when `P1` and `P2` nearly coincide (grazing contact).
 pub(crate) fn lens_from_params(i: &Ellipse, j: &Ellipse, u1: DVec2, u2: DVec2) -> Contact {
-    let c = cross(u1, u2);
-    let sum = u1 + u2;
-    // Bisector of the counter-clockwise arc from u1 to u2.
-    let um = if sum.length_squared() > 1e-24 {
-        let m = sum.normalize();
-        if c >= 0.0 { m } else { -m }
-    } else {
-        perp(u1)
-    };
+    let um = arc_bisector(u1, u2);
     let cos_half = u1.dot(um);
     let sin_half = cross(u1, um).max(0.0);
     let tan_vec = i.tangent_at_param(um);
@@ -192,6 +184,29 @@ pub(crate) fn lens_from_params(i: &Ellipse, j: &Ellipse, u1: DVec2, u2: DVec2) -
         normal,
         WarmStart { p1: u1, p2: u2 },
     )
+}
+
+/// The unit bisector of the counter-clockwise arc from the unit vector `u1`
+/// to `u2`, accurate to round-off for every arc.
+///
+/// With `D` the arc's angle, `u1 + u2 = 2 cos(D/2) m` and `perp(u1 - u2) =
+/// 2 sin(D/2) m` for the bisector `m`; the longer of the two is normalised.
+/// Normalising `u1 + u2` alone loses the direction as `D` nears half a turn
+/// (an arc of i inside j spanning half of i): its error is `eps /
+/// |cos(D/2)|`, up to 2e-4 rad just before the old `|u1 + u2|^2 > 1e-24`
+/// cut-off.
+pub(crate) fn arc_bisector(u1: DVec2, u2: DVec2) -> DVec2 {
+    let sum = u1 + u2;
+    let diff = perp(u1 - u2);
+    if diff.length_squared() > sum.length_squared() {
+        diff.normalize()
+    } else if cross(u1, u2) >= 0.0 {
+        // D below a quarter turn: cos(D/2) > 0.
+        sum.normalize()
+    } else {
+        // D above three quarters of a turn: cos(D/2) < 0.
+        -sum.normalize()
+    }
 }
 
 /// Builds a [`ContactKind::Crossing`] contact from the four intersection

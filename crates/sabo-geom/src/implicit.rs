@@ -282,12 +282,7 @@ fn warm_contact(i: &Ellipse, j: &Ellipse, g: &TrigPoly2, w: WarmStart) -> Option
     if !(d1 < 0.0 && d2 > 0.0) {
         return None;
     }
-    let sum = u1 + u2;
-    if sum.length_squared() < 1e-24 {
-        return None;
-    }
-    let um = if crate::cross(u1, u2) >= 0.0 { sum } else { -sum }.normalize();
-    if !only_roots(g, u1, um) {
+    if !only_roots(g, u1, contact::arc_bisector(u1, u2)) {
         return None;
     }
     Some(contact::lens_from_params(i, j, u1, u2))
