@@ -12,7 +12,8 @@ use crate::{Contact, ContactKind, DVec2, Ellipse, WarmStart, perp};
 /// width `h = sqrt(ri^2 - x^2)`; `P1 = ci + x n - h t`, `P2 = ci + x n + h t`
 /// with `t = perp(n)`. The overlap is `ri + rj - d`, the radii of curvature
 /// are the radii. One circle inside the other gives
-/// [`ContactKind::Contained`], with the same conventions as for ellipses.
+/// [`ContactKind::Contained`], with the same conventions as for ellipses;
+/// two identical circles on top of each other [`ContactKind::Degenerate`].
 pub fn circle_circle(ci: DVec2, ri: f64, cj: DVec2, rj: f64) -> Option<Contact> {
     let e = cj - ci;
     let d2 = e.length_squared();
@@ -23,7 +24,12 @@ pub fn circle_circle(ci: DVec2, ri: f64, cj: DVec2, rj: f64) -> Option<Contact> 
     let d = d2.sqrt();
     if d <= (ri - rj).abs() {
         let (a, b) = (Ellipse::circle(ci, ri), Ellipse::circle(cj, rj));
-        return Some(crate::contact::contained(&a, &b, ri <= rj, ContactKind::Contained));
+        let kind = if d2 == 0.0 && ri == rj {
+            ContactKind::Degenerate
+        } else {
+            ContactKind::Contained
+        };
+        return Some(crate::contact::contained(&a, &b, ri <= rj, kind));
     }
     let n = e / d;
     let t = perp(n);

@@ -20,9 +20,11 @@ pub enum ContactKind {
     /// One body lies wholly inside the other (no boundary intersection).
     /// The normal is the centre line (from i to j); when the centres
     /// coincide (within `1e-12` of the size) it is the inner body's minor
-    /// axis, signed to point up (+Y, then +X). The contact point is the
-    /// inner body's centre and `P1 P2` its diameter along the tangent, so
-    /// `B` is the inner body's width across the normal.
+    /// axis, signed to point up (+Y, then +X); for two circles, which take
+    /// [`crate::circle_circle`] and have no orientation, it is +Y (reversed
+    /// when j is the inner one, like every normal here). The contact point
+    /// is the inner body's centre and `P1 P2` its diameter along the
+    /// tangent, so `B` is the inner body's width across the normal.
     Contained,
     /// The boundaries coincide to round-off (e.g. two identical ellipses on
     /// top of each other): treated like [`ContactKind::Contained`] with i as

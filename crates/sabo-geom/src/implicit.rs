@@ -79,6 +79,16 @@ struct Root {
     entering: bool,
 }
 
+/// `g` with every coefficient below this vanishes to round-off: i's
+/// boundary lies on j's, the boundaries coincide
+/// ([`ContactKind::Degenerate`]). `g` is dimensionless and its coefficients
+/// are differences of terms near 1 there (`k0 = |d|^2 - 1 + (uu + vv)/2`
+/// in the notation of [`implicit_along`]), rounded to a few eps; an ellipse
+/// that differs from the other by more than that is no longer coincident.
+/// Without this test such a pair would be sampled as noise: any kind, and
+/// every arc halved to the limit.
+const COINCIDENT: f64 = 64.0 * f64::EPSILON;
+
 /// Up to this many roots are collected; more than four means the
 /// boundaries coincide to round-off.
 const MAX_ROOTS: usize = 8;
@@ -88,6 +98,9 @@ const MAX_ROOTS: usize = 8;
 /// [`crate::ellipse_ellipse`], which rejects far pairs first.
 pub fn contact(i: &Ellipse, j: &Ellipse, warm: Option<WarmStart>) -> Option<Contact> {
     let g = implicit_along(i, j);
+    if g.k.iter().all(|k| k.abs() <= COINCIDENT) {
+        return Some(contact::contained(i, j, true, ContactKind::Degenerate));
+    }
     if let Some(w) = warm
         && let Some(c) = warm_contact(i, j, &g, w)
     {
