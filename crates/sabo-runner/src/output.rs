@@ -140,6 +140,9 @@ pub struct DiagnosticsSummary {
     pub kinetic_energy_j: f64,
     /// The rest criterion's reference energy `sum m |g| d` (J).
     pub rest_reference_energy_j: f64,
+    /// Unbalanced force `sum |F_i|` over the weight (the rest criterion's
+    /// mechanical ratio).
+    pub unbalanced_force_over_weight: f64,
     /// Particle-particle contacts at the end.
     pub particle_contacts: usize,
     /// Particle-wall contacts at the end.
@@ -264,6 +267,7 @@ pub fn summary(
         diagnostics: DiagnosticsSummary {
             kinetic_energy_j: d.kinetic_energy,
             rest_reference_energy_j: d.rest_reference_energy,
+            unbalanced_force_over_weight: d.unbalanced_force / d.weight,
             particle_contacts: d.particle_contacts,
             wall_contacts: d.wall_contacts,
             slipping_contacts: d.slipping_contacts,

@@ -1,6 +1,6 @@
 //! The progress display of a run: a bar on stderr (when it is a terminal)
-//! with simulated time, steps per second, kinetic energy against the rest
-//! threshold, contacts and the time left to the time limit; where stderr is
+//! with simulated time, steps per second, kinetic energy and unbalanced
+//! force against the rest thresholds, contacts and the time left to the time limit; where stderr is
 //! not a terminal, a log line every [`LOG_INTERVAL`] instead.
 
 use std::time::{Duration, Instant};
@@ -21,7 +21,7 @@ pub struct Progress {
     bar: Option<ProgressBar>,
     dt: f64,
     time_limit: f64,
-    rest_ratio: Option<f64>,
+    rest_ratio: Option<(f64, f64)>,
     started: Instant,
     last_draw: Instant,
     last_steps: u64,
@@ -30,9 +30,9 @@ pub struct Progress {
 
 impl Progress {
     /// Progress of a run to `time_limit` (s) with step `dt`; `rest_ratio` is
-    /// the rest criterion's threshold. `show` false hides the bar (the log
-    /// lines remain).
-    pub fn new(dt: f64, time_limit: f64, rest_ratio: Option<f64>, show: bool) -> Self {
+    /// the rest criterion's energy and force thresholds. `show` false hides
+    /// the bar (the log lines remain).
+    pub fn new(dt: f64, time_limit: f64, rest_ratio: Option<(f64, f64)>, show: bool) -> Self {
         let steps = (time_limit / dt).ceil().max(1.0) as u64;
         let target = if show {
             ProgressDrawTarget::stderr_with_hz(10)
@@ -91,10 +91,11 @@ impl Progress {
     fn message(&self, sim: &Simulation, rate: f64) -> String {
         let t = sim.time().time;
         let d = sim.diagnostics();
-        let ratio = d.kinetic_energy / d.rest_reference_energy;
+        let energy = d.kinetic_energy / d.rest_reference_energy;
+        let force = d.unbalanced_force / d.weight;
         let rest = match self.rest_ratio {
-            Some(r) => format!("KE/ref {ratio:.1e} (rest < {r:.0e})"),
-            None => format!("KE/ref {ratio:.1e}"),
+            Some((e, f)) => format!("KE/ref {energy:.1e} (rest < {e:.0e}), F/W {force:.1e} (< {f:.0e})"),
+            None => format!("KE/ref {energy:.1e}, F/W {force:.1e}"),
         };
         let left = (self.time_limit - t) / self.dt / rate.max(1e-9);
         format!(

@@ -94,7 +94,7 @@ pub fn run(args: &RunArgs) -> Result<Report, Failure> {
     let mut progress = Progress::new(
         s.time.dt.si(),
         s.end.time_limit.si(),
-        s.end.rest.map(|r| r.energy_ratio),
+        s.end.rest.map(|r| (r.energy_ratio, r.force_ratio)),
         !args.no_progress,
     );
     let started = Instant::now();

@@ -79,3 +79,15 @@ fn example_one_is_the_lammps_peer_lattice() {
         ["bottom", "left", "right"]
     );
 }
+
+#[test]
+fn the_complete_example_of_the_reference_loads() {
+    let doc = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/scenario.md")).unwrap();
+    let start = doc.find("```ron\n").expect("a ```ron block in docs/scenario.md") + "```ron\n".len();
+    let end = start + doc[start..].find("```").unwrap();
+    let l = load_str(&doc[start..end], "docs/scenario.md").unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(l.particles.len(), 179);
+    // It writes every field: resolving it changes nothing but the units.
+    let again = load_str(&to_ron_string(&l.scenario), "resolved").unwrap();
+    assert_eq!(again.scenario, l.scenario);
+}
