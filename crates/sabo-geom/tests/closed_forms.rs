@@ -307,6 +307,11 @@ fn implicit_method_on_circles_equals_the_closed_form() {
                     prop_assert_eq!(got.map(|c| (c.kind, c.point)), want.map(|c| (c.kind, c.point)));
                     return Ok(());
                 }
+                // Nearly the same circle (equal radii near "internal
+                // tangency"): the two crossings are nearly antipodal at an
+                // angle of about `d / r`, defined only to round-off over
+                // that; not a case the reference can judge.
+                prop_assume!((cj - ci).length() + (ri - rj).abs() > 1e-6 * ri);
                 let r = Reference::new(&si, &sj);
                 let scale = ci.length() + cj.length() + ri + rj;
                 let ro = 256.0 * f64::EPSILON * scale;

@@ -626,6 +626,8 @@ pub fn cases(default: u32) -> u32 {
 pub fn runner(cases: u32) -> TestRunner {
     let config = Config {
         cases,
+        // A few properties skip configurations they cannot judge.
+        max_global_rejects: cases.max(1024),
         failure_persistence: None,
         ..Config::default()
     };
