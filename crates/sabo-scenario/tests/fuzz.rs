@@ -1,6 +1,6 @@
 //! Property tests of the loader on hostile input: random text, RON-like
 //! token soup, and mutations of real scenarios (bytes deleted, inserted,
-//! replaced; numbers and units swapped). The loader must return `Ok` or a
+//! replaced; numbers and quantities changed; spans duplicated). The loader must return `Ok` or a
 //! `ScenarioError` with a message, never panic; whatever loads must
 //! round-trip through its resolved form.
 
@@ -89,7 +89,7 @@ fn mutate(src: &str, ops: &[(usize, usize, usize, u8)]) -> String {
             break;
         }
         let at = at % s.len();
-        match kind % 5 {
+        match kind % 6 {
             0 => {
                 let end = (at + len % 40).min(s.len());
                 s.drain(at..end);
@@ -112,6 +112,21 @@ fn mutate(src: &str, ops: &[(usize, usize, usize, u8)]) -> String {
                         .chars()
                         .collect();
                     s.splice(at..end, repl);
+                }
+            }
+            4 => {
+                // Give the next quantity string (`"7 cm"`) another number,
+                // so values reach the range checks and the packings.
+                if let Some(q) = s[at..].iter().position(|&c| c == '"') {
+                    let start = at + q + 1;
+                    let mut end = start;
+                    while end < s.len() && (s[end].is_ascii_digit() || ".-+eE".contains(s[end])) {
+                        end += 1;
+                    }
+                    let repl: Vec<char> = ["-1", "0", "1e-9", "1e9", "3.5", "1e300", "-0.0", "0.5", "250"][len % 9]
+                        .chars()
+                        .collect();
+                    s.splice(start..end, repl);
                 }
             }
             _ => {
@@ -143,7 +158,7 @@ proptest! {
     #[test]
     fn mutated_scenarios_never_panic(
         which in 0..4usize,
-        ops in prop::collection::vec((0..5usize, any::<usize>(), any::<usize>(), any::<u8>()), 1..6),
+        ops in prop::collection::vec((0..6usize, any::<usize>(), any::<usize>(), any::<u8>()), 1..6),
     ) {
         let base = [EXAMPLE1, PATTERN_B, PILE, EVERY][which];
         check(&mutate(base, &ops));
