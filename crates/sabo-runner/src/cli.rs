@@ -36,7 +36,7 @@ pub struct RunArgs {
     /// The scenario file (RON). Without it: the paper's Example 1 from the
     /// copy built into the binary.
     pub scenario: Option<PathBuf>,
-    /// The results folder. Default: results/<scenario-name>/.
+    /// The results folder. Default: results/NAME/, NAME being the scenario's name.
     #[arg(short, long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// Worker threads. Default: all cores.

@@ -327,13 +327,25 @@ fn lattice(path: &str, p: &LatticePacking, budget: usize) -> Result<Vec<Particle
             break;
         }
     }
+    // A pitch smaller than the grain's box: say so, the likely mistake.
+    let hint = if px < 2.0 * hx || py < 2.0 * hy {
+        format!(
+            " (the pitch {} x {} m is smaller than the grain's bounding box {} x {} m: neighbours would overlap)",
+            short(px),
+            short(py),
+            short(2.0 * hx),
+            short(2.0 * hy)
+        )
+    } else {
+        String::new()
+    };
     if let Some(c) = p.count
         && out.len() < c as usize
     {
         return Err(Diagnostic::new(
             format!("{path}.count"),
             format!(
-                "only {} of {c} particles fit in the region (x {} to {} m, rows up to y = {} m, pitch {} x {} m); \
+                "only {} of {c} particles fit in the region (x {} to {} m, rows up to y = {} m, pitch {} x {} m){hint}; \
                  allowed: count <= {}, or a taller region, a smaller spacing or smaller grains",
                 out.len(),
                 short(x0),

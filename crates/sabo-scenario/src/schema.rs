@@ -1,7 +1,7 @@
 //! The scenario file's schema: what a `.ron` scenario may say, with the
 //! defaults of every optional field (docs/scenario.md is the reference).
 //!
-//! Every struct denies unknown fields. Dimensional values are [`Quantity`]
+//! Every struct denies unknown fields. Dimensional values are [`Quantity`](crate::units::Quantity)
 //! strings with units ([`crate::units`]); dimensionless ones (Poisson's
 //! ratio, friction, aspect ratios, counts) are plain numbers. Fields whose
 //! default does not depend on anything else get it from serde, so a
