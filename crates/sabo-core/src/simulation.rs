@@ -335,17 +335,36 @@ impl Simulation {
     }
 
     /// The largest stiffness any contact can have: eq. 19 at its clamp
-    /// `x = min_x` for the stiffest pair of materials, or the constant.
-    pub fn max_stiffness(&self) -> f64 {
+    /// `x = min_x` for the stiffest pair of materials that can touch
+    /// (particle-particle and particle-wall; two walls never do), or the
+    /// constant.
+    pub fn max_stiffness(&mut self) -> f64 {
         let law = self.world.resource::<ContactLawParams>().0;
         match law.stiffness {
             Stiffness::Constant { normal } => normal,
             Stiffness::Paper => {
-                let mats = &self.world.resource::<Materials>().0;
-                let c_min = mats.iter().map(Material::compliance).fold(f64::INFINITY, f64::min);
+                let compliance = |world: &World, id: MaterialId| {
+                    world
+                        .resource::<Materials>()
+                        .0
+                        .get(id.0 as usize)
+                        .map_or(f64::INFINITY, Material::compliance)
+                };
+                let mut q = self.world.query::<(&MaterialId, &ParticleIndex)>();
+                let particle = q
+                    .iter(&self.world)
+                    .map(|(m, _)| compliance(&self.world, *m))
+                    .fold(f64::INFINITY, f64::min);
+                let mut w = self.world.query::<&WallBody>();
+                let wall = w
+                    .iter(&self.world)
+                    .map(|b| compliance(&self.world, b.material))
+                    .fold(f64::INFINITY, f64::min);
+                // The stiffest contact: the two smallest compliances that can meet.
+                let c_sum = (2.0 * particle).min(particle + wall);
                 let term = 1.0 / 3.0 + law.clamp.min_x.ln();
                 let thickness = self.world.resource::<Thickness>().0;
-                thickness / (std::f64::consts::FRAC_2_PI * 2.0 * c_min * term)
+                thickness / (std::f64::consts::FRAC_2_PI * c_sum * term)
             }
         }
     }

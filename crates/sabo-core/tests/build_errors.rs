@@ -59,3 +59,34 @@ fn a_too_large_time_step_is_warned_about() {
     fine.step();
     assert!(fine.diagnostics().warnings.is_empty());
 }
+
+#[test]
+fn a_stiff_wall_only_stiffens_particle_wall_contacts() {
+    let fill = Material::paper_fill();
+    let steel = Material {
+        youngs_modulus: 2.0e11,
+        poisson_ratio: 0.3,
+        ..fill
+    };
+    let mut sim = Simulation::new(SimulationConfig::default(), vec![fill, steel]);
+    sim.add_particle(ParticleSpec::new(
+        Shape::circle(0.07),
+        DVec2::new(0.0, 1.0),
+        0.0,
+        MaterialId(0),
+    ))
+    .unwrap();
+    let k_fill = sim.max_stiffness();
+    sim.add_wall(WallSpec::fixed(
+        DVec2::new(-1.0, 0.0),
+        DVec2::new(1.0, 0.0),
+        MaterialId(1),
+    ))
+    .unwrap();
+    let k_wall = sim.max_stiffness();
+    // Against a rigid wall only the particle's compliance is left: the
+    // stiffness doubles (not the steel-steel value, which no pair reaches).
+    let ratio = k_wall / k_fill;
+    let expected = 2.0 / (1.0 + steel.compliance() / fill.compliance());
+    assert!((ratio - expected).abs() < 1e-12, "{ratio} vs {expected}");
+}
