@@ -13,6 +13,10 @@
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use sabo_core::*;
 
+#[path = "../tests/common/mod.rs"]
+mod common;
+
+/// The LAMMPS peer's lattice for `n` discs (frame width 0.2 m per column).
 fn lattice(n: usize, threads: usize, threshold: usize) -> Simulation {
     let cols = ((10 * n) as f64 / 179.0).round() as usize;
     let config = SimulationConfig {
@@ -20,35 +24,7 @@ fn lattice(n: usize, threads: usize, threshold: usize) -> Simulation {
         parallel_threshold: threshold,
         ..SimulationConfig::default()
     };
-    let mut sim = Simulation::new(config, vec![Material::paper_fill()]);
-    let w = 0.2 * cols as f64;
-    for (a, b) in [((0.0, 0.0), (w, 0.0)), ((0.0, 5.0), (0.0, 0.0)), ((w, 0.0), (w, 5.0))] {
-        sim.add_wall(WallSpec::fixed(
-            DVec2::new(a.0, a.1),
-            DVec2::new(b.0, b.1),
-            MaterialId(0),
-        ))
-        .unwrap();
-    }
-    let mut seed = 0x9E37_79B9_7F4A_7C15u64;
-    let mut rnd = move || {
-        seed ^= seed << 13;
-        seed ^= seed >> 7;
-        seed ^= seed << 17;
-        (seed >> 11) as f64 / (1u64 << 53) as f64 * 0.2 - 0.1
-    };
-    for k in 0..n {
-        let (r, c) = (k / cols, k % cols);
-        let mut spec = ParticleSpec::new(
-            Shape::circle(0.07),
-            DVec2::new((c as f64 + 0.5) * 0.2, 0.2 + r as f64 * 0.2),
-            0.0,
-            MaterialId(0),
-        );
-        spec.velocity.linear = DVec2::new(rnd(), rnd());
-        sim.add_particle(spec).unwrap();
-    }
-    sim
+    common::lattice_of_discs(config, cols, n.div_ceil(cols), n, 0x9E37_79B9_7F4A_7C15)
 }
 
 fn bench_case(c: &mut Criterion, name: &str, n: usize, threads: usize, threshold: usize, warm_steps: usize) {
