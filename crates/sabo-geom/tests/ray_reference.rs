@@ -10,9 +10,6 @@
 //!   exactly when i's boundary enters j, `+inf` when j lies inside i, and
 //!   for a gap at least the gap (a ray from i to j is no shorter than the
 //!   distance between the bodies).
-//!
-//! Until `ray.rs` lands these are ignored (its functions panic); run them
-//! with `cargo test -p sabo-geom --test ray_reference -- --ignored`.
 
 mod common;
 
@@ -26,7 +23,6 @@ use std::cell::Cell;
 use std::f64::consts::TAU;
 
 #[test]
-#[ignore = "awaits ray.rs"]
 fn ray_distance_equals_eq_9() {
     let n = cases(3000);
     let (compared, slopes) = (Cell::new(0usize), Cell::new(0usize));
@@ -152,7 +148,6 @@ fn check_minimum(p: &Pair, r: &Reference) -> Result<(), TestCaseError> {
 }
 
 #[test]
-#[ignore = "awaits ray.rs"]
 fn min_ray_distance_equals_the_scanned_minimum() {
     let n = cases(2000);
     let counts = Cell::new((0usize, 0usize));
