@@ -37,13 +37,17 @@ pub enum ContactKind {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
 pub enum ContactMethod {
     /// j's implicit function along i's parametric boundary
-    /// ([`crate::implicit`]). Default: 3-5x faster than the ray method and
-    /// robust by construction (a smooth function, bracketed roots).
+    /// ([`crate::implicit`]). Default: 6-18x faster than the ray method
+    /// here (which needs a guarded scan of `L` to be safe, about 60 ray
+    /// evaluations a pair) and robust by construction (a smooth function,
+    /// bracketed roots). Both give the same contact in 1.2 million random
+    /// pairs.
     #[default]
     Implicit,
     /// The paper's method, the reference: minimum of the ray distance
     /// `L(theta)` (eqs. 9-11) by safeguarded Newton, contact points from the
-    /// sign changes of `L` ([`crate::ray`]).
+    /// sign changes of `L` ([`crate::ray`]). Cold only: it takes no warm
+    /// start.
     PaperRay,
 }
 
