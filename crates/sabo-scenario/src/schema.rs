@@ -661,8 +661,8 @@ impl Default for EndCondition {
     }
 }
 
-/// What a run writes besides `scenario.resolved.ron` and `summary.json`
-/// (always written).
+/// What a run writes besides `scenario.resolved.ron`, `summary.json` and
+/// the analysis tables (always written; docs/outputs.md).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 #[serde(rename = "Output")]
@@ -678,6 +678,21 @@ pub struct OutputSettings {
     /// Default true.
     #[serde(default = "defaults::yes")]
     pub contacts: bool,
+    /// Height of the bins of the wall-pressure profile (`wall_pressure.csv`)
+    /// and of the slices of the measured stress profile
+    /// (`stress_profile.csv`), > 0. Default none: the mean equal-area
+    /// particle diameter `2 sqrt(a b)`, about one particle per bin.
+    #[serde(default)]
+    pub pressure_bin: Option<Length>,
+    /// The figures (SVG and PNG): force chains, wall pressure against
+    /// height, K against omega. Default true.
+    #[serde(default = "defaults::yes")]
+    pub figures: bool,
+    /// Simulated time between ParaView snapshots (`vtk/*.vtp` with a
+    /// `.pvd` time index), > 0; the first at t = 0, the last at the end.
+    /// Default none: no snapshots.
+    #[serde(default)]
+    pub vtk_interval: Option<Time>,
 }
 
 impl Default for OutputSettings {
@@ -686,6 +701,9 @@ impl Default for OutputSettings {
             particles: true,
             wall_contacts: true,
             contacts: true,
+            pressure_bin: None,
+            figures: true,
+            vtk_interval: None,
         }
     }
 }

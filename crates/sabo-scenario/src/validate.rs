@@ -162,7 +162,17 @@ pub fn check_values(s: &Scenario) -> Vec<Diagnostic> {
         check_packing(&mut c, &format!("fill[{k}]"), p);
     }
     check_time(&mut c, s);
+    check_output(&mut c, s);
     c.out
+}
+
+fn check_output(c: &mut Checks, s: &Scenario) {
+    if let Some(bin) = s.output.pressure_bin {
+        c.positive("output.pressure_bin", bin);
+    }
+    if let Some(dt) = s.output.vtk_interval {
+        c.positive("output.vtk_interval", dt);
+    }
 }
 
 fn check_material_name(c: &mut Checks, s: &Scenario, path: &str, name: &str) {
