@@ -84,7 +84,9 @@ impl Ellipse {
     /// ellipse: `max(a, b)`.
     #[inline]
     pub fn bounding_radius(&self) -> f64 {
-        self.a.max(self.b)
+        // Not `f64::max`, whose NaN handling costs four extra instructions
+        // on the far-pair rejection path of `ellipse_ellipse`.
+        if self.a >= self.b { self.a } else { self.b }
     }
 
     /// Global vector to local coordinates (rotation by `-phi`).
