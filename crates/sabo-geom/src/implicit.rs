@@ -23,13 +23,23 @@
 //! 10 ellipses (a false "no contact") or one's tip poking through the other
 //! (a crossing reported as a lens).
 //!
+//! Each root is polished on its bracket by Halley's method on `g` written as
+//! a quartic in the half-angle tangent of the angle from an end of the arc
+//! ([`TrigPoly2::half_tangent_quartic`], [`crate::trig::RootSearch`]): no
+//! square root per step, cubic convergence from starts that cost nothing
+//! (a Halley step from the nearer end, or the quadratic model about the
+//! point that splits an extremum's arc), and the searches of all the roots
+//! interleaved, so that their latencies overlap. The extremum search stops
+//! at the first iterate where `g` has crossed zero: that splits the arc
+//! into the same two brackets.
+//!
 //! Warm start: the previous step's two roots are polished by Newton and
 //! accepted if `g` has no other root and is negative on the arc between them,
 //! which dividing `g` by the two known roots decides exactly (see
 //! `only_roots`); otherwise the cold path runs.
 
 use crate::contact::{self, Contact, ContactKind, WarmStart};
-use crate::trig::{Order, TrigPoly2};
+use crate::trig::{Quartic, RootSearch, TrigPoly2, half_tangent, turn_by_half_tangent};
 use crate::{DVec2, Ellipse, perp};
 use std::f64::consts::FRAC_PI_4;
 
@@ -89,9 +99,9 @@ struct Root {
 /// every arc halved to the limit.
 const COINCIDENT: f64 = 64.0 * f64::EPSILON;
 
-/// Up to this many roots are collected; more than four means the
-/// boundaries coincide to round-off.
-const MAX_ROOTS: usize = 8;
+/// Up to this many roots are kept (and polished only when there are two or
+/// four); more than four means the boundaries coincide to round-off.
+const MAX_ROOTS: usize = 4;
 
 /// Contact of ellipses i and j by the implicit method (see the module
 /// docs), warm-started from `warm` when given. Callers normally use
@@ -131,19 +141,65 @@ impl Sample {
     }
 }
 
+/// A bracketed root of `g` found by [`scan_arc`], to be polished: the
+/// search runs on the quartic `p`, `g` in the half-angle tangent of the
+/// turn from `origin`.
+#[derive(Clone, Copy, Debug)]
+struct Pending {
+    origin: DVec2,
+    p: Quartic,
+    search: RootSearch,
+    entering: bool,
+}
+
 /// The roots found so far, counter-clockwise; `n` counts past
 /// [`MAX_ROOTS`] too.
 struct Roots {
-    list: [Root; MAX_ROOTS],
+    list: [Pending; MAX_ROOTS],
     n: usize,
 }
 
 impl Roots {
-    fn push(&mut self, r: Root) {
+    fn new() -> Self {
+        let none = Pending {
+            origin: DVec2::X,
+            p: Quartic { c: [0.0; 5] },
+            search: RootSearch::new(0.0, 0.0, false, 0.0),
+            entering: false,
+        };
+        Self {
+            list: [none; MAX_ROOTS],
+            n: 0,
+        }
+    }
+
+    fn push(&mut self, r: Pending) {
         if self.n < MAX_ROOTS {
             self.list[self.n] = r;
         }
         self.n += 1;
+    }
+
+    /// Polishes the first `M` roots, their searches interleaved so that
+    /// their latencies overlap (each search runs exactly as on its own).
+    fn solve<const M: usize>(&self) -> [Root; M] {
+        // A local copy, which the compiler can keep in registers.
+        let mut list: [Pending; M] = std::array::from_fn(|k| self.list[k]);
+        loop {
+            let mut done = true;
+            for r in list.iter_mut() {
+                if !r.search.done {
+                    done &= r.search.step(&r.p);
+                }
+            }
+            if done {
+                break;
+            }
+        }
+        list.map(|r| Root {
+            u: turn_by_half_tangent(r.origin, r.search.s),
+            entering: r.entering,
+        })
     }
 }
 
@@ -152,17 +208,10 @@ fn cold_contact(i: &Ellipse, j: &Ellipse, g: &TrigPoly2) -> Option<Contact> {
     // Bounds of |g''|, |g'''| and |g''''| (see `TrigPoly2::amplitudes`).
     let bounds = [r1 + 4.0 * r2, r1 + 8.0 * r2, r1 + 16.0 * r2];
     let samples = SAMPLES.map(|u| Sample::new(g, u));
-    let mut found = Roots {
-        list: [Root {
-            u: DVec2::X,
-            entering: false,
-        }; MAX_ROOTS],
-        n: 0,
-    };
+    let mut found = Roots::new();
     for k in 0..8 {
         scan_arc(g, bounds, samples[k], samples[(k + 1) % 8], FRAC_PI_4, 0, &mut found);
     }
-    let roots = found.list;
     match found.n {
         0 => {
             if samples[0].f < 0.0 {
@@ -174,6 +223,7 @@ fn cold_contact(i: &Ellipse, j: &Ellipse, g: &TrigPoly2) -> Option<Contact> {
             }
         }
         2 => {
+            let roots: [Root; 2] = found.solve();
             let (r1, r2) = if roots[0].entering {
                 (roots[0], roots[1])
             } else {
@@ -185,7 +235,8 @@ fn cold_contact(i: &Ellipse, j: &Ellipse, g: &TrigPoly2) -> Option<Contact> {
             Some(contact::lens_from_params(i, j, r1.u, r2.u))
         }
         4 => {
-            let q = [0, 1, 2, 3].map(|k| i.point_at_param(roots[k].u));
+            let roots: [Root; 4] = found.solve();
+            let q = roots.map(|r| i.point_at_param(r.u));
             Some(contact::crossing(i, j, q))
         }
         _ => Some(contact::contained(i, j, true, ContactKind::Degenerate)),
@@ -217,27 +268,89 @@ fn scan_arc(g: &TrigPoly2, bounds: [f64; 3], lo: Sample, hi: Sample, width: f64,
         return;
     }
     let (in_lo, in_hi) = (lo.f < 0.0, hi.f < 0.0);
-    if in_lo != in_hi {
-        let u = g.root_on_arc(lo.u, hi.u, lo.f, hi.f, Order::Value);
-        roots.push(Root { u, entering: !in_lo });
-        return;
-    }
     // Same side at both ends: an extremum in between may cross zero.
     let turns_up = lo.df < 0.0 && hi.df >= 0.0; // a minimum inside
     let turns_down = lo.df >= 0.0 && hi.df < 0.0; // a maximum inside
-    if (!in_lo && turns_up) || (in_lo && turns_down) {
-        let ue = g.root_on_arc(lo.u, hi.u, lo.df, hi.df, Order::Slope);
-        let fe = g.value(ue);
-        if (fe < 0.0) != in_lo {
-            let u1 = g.root_on_arc(lo.u, ue, lo.f, fe, Order::Value);
-            let u2 = g.root_on_arc(ue, hi.u, fe, hi.f, Order::Value);
-            roots.push(Root {
-                u: u1,
-                entering: !in_lo,
-            });
-            roots.push(Root { u: u2, entering: in_lo });
-        }
+    let extremum = (!in_lo && turns_up) || (in_lo && turns_down);
+    if in_lo == in_hi && !extremum {
+        return;
     }
+    // The arc in the half-angle tangent s of the turn from lo, [0, sh]: g
+    // has the sign of the quartic P(s) = (1 + s^2)^2 g there.
+    let sh = half_tangent(lo.u, hi.u);
+    let scale_hi = (1.0 + sh * sh) * (1.0 + sh * sh);
+    let gr = g.rotated(lo.u);
+    let p = gr.half_tangent_quartic();
+    if in_lo != in_hi {
+        // Expanded about the end that Newton's estimate puts nearer the
+        // root (from hi, s runs over [-sh, 0]), the search starts with a
+        // step of Halley's method from that end, which needs no evaluation.
+        let (origin, p, a, b, fa, fb) = if (lo.f * hi.df).abs() <= (hi.f * lo.df).abs() {
+            (lo.u, p, 0.0, sh, lo.f, hi.f * scale_hi)
+        } else {
+            (
+                hi.u,
+                g.rotated(hi.u).half_tangent_quartic(),
+                -sh,
+                0.0,
+                lo.f * scale_hi,
+                hi.f,
+            )
+        };
+        let first = p.halley_from_zero();
+        let start = if first > a && first < b {
+            first
+        } else {
+            regula_falsi(a, b, fa, fb)
+        };
+        roots.push(Pending {
+            origin,
+            p,
+            search: RootSearch::new(a, b, in_lo, start),
+            entering: !in_lo,
+        });
+        return;
+    }
+    // The extremum (root of g', that is of Q = (1 + s^2)^2 g'), or the
+    // first iterate on the way to it where g has crossed zero: either
+    // splits the arc into two brackets, one root each (g has at most one
+    // extremum here).
+    let q = gr.derivative().half_tangent_quartic();
+    let start = regula_falsi(0.0, sh, lo.df, hi.df * scale_hi);
+    let se = q.root_until(0.0, sh, lo.df < 0.0, start, |s| (p.value(s) < 0.0) != in_lo);
+    let (fe, dfe, ddfe, _) = p.eval4(se);
+    if (fe < 0.0) != in_lo {
+        // Both searches start from the quadratic model of P about se.
+        let (s1, s2) = quadratic_roots(fe, dfe, 0.5 * ddfe);
+        roots.push(Pending {
+            origin: lo.u,
+            p,
+            search: RootSearch::new(0.0, se, in_lo, se + s1),
+            entering: !in_lo,
+        });
+        roots.push(Pending {
+            origin: lo.u,
+            p,
+            search: RootSearch::new(se, sh, !in_lo, se + s2),
+            entering: in_lo,
+        });
+    }
+}
+
+/// Where the chord from `(a, fa)` to `(b, fb)` crosses zero.
+#[inline]
+fn regula_falsi(a: f64, b: f64, fa: f64, fb: f64) -> f64 {
+    a + (b - a) * (fa / (fa - fb))
+}
+
+/// The two roots `x1 <= x2` of `c0 + c1 x + c2 x^2` (NaN when there are
+/// none, which the searches then replace by bisection).
+#[inline]
+fn quadratic_roots(c0: f64, c1: f64, c2: f64) -> (f64, f64) {
+    let disc = (c1 * c1 - 4.0 * c0 * c2).sqrt();
+    let q = -0.5 * (c1 + disc.copysign(c1));
+    let (x1, x2) = (q / c2, c0 / q);
+    (x1.min(x2), x1.max(x2))
 }
 
 /// Newton on `g` from `u`, stepping along the circle of angles without
