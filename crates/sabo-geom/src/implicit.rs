@@ -65,8 +65,10 @@ const WARM_CONVERGED_STEP: f64 = 1e-9;
 /// `g(t) = F_j(p_i(t))` as a [`TrigPoly2`] (see the module docs).
 pub fn implicit_along(i: &Ellipse, j: &Ellipse) -> TrigPoly2 {
     let d = j.vec_to_local(i.center - j.center);
-    let u = j.vec_to_local(i.axis) * i.a;
-    let v = j.vec_to_local(i.minor_axis()) * i.b;
+    let axis = j.vec_to_local(i.axis);
+    let u = axis * i.a;
+    // i's minor axis in j's frame: the rotation keeps the right angle.
+    let v = perp(axis) * i.b;
     let w = DVec2::new(1.0 / (j.a * j.a), 1.0 / (j.b * j.b));
     let wdot = |x: DVec2, y: DVec2| x.x * y.x * w.x + x.y * y.y * w.y;
     let (uu, vv) = (wdot(u, u), wdot(v, v));
@@ -141,6 +143,44 @@ impl Sample {
     }
 }
 
+/// [`Sample`]s at the eight [`SAMPLES`], using the symmetries of the
+/// angles: with `B = k1 cos t + k2 sin t` and `C = k3 cos 2t + k4 sin 2t`,
+/// `g = k0 + B + C`, `g' = B' + C'` and `g'' = -B - 4 C`; a turn by 180
+/// degrees reverses `B` and `B'` and keeps `C` and `C'`.
+#[inline]
+fn eight_samples(g: &TrigPoly2) -> [Sample; 8] {
+    let [k0, k1, k2, k3, k4] = g.k;
+    let (p, m) = (H * (k1 + k2), H * (k2 - k1));
+    // (B, B', C, C') at 0, 45, 90 and 135 degrees.
+    let parts = [
+        (k1, k2, k3, 2.0 * k4),
+        (p, m, k4, -2.0 * k3),
+        (k2, -k1, -k3, -2.0 * k4),
+        (m, -p, -k4, 2.0 * k3),
+    ];
+    let mut out = [Sample {
+        u: DVec2::X,
+        f: 0.0,
+        df: 0.0,
+        ddf: 0.0,
+    }; 8];
+    for (n, (b, db, c, dc)) in parts.into_iter().enumerate() {
+        out[n] = Sample {
+            u: SAMPLES[n],
+            f: k0 + b + c,
+            df: db + dc,
+            ddf: -b - 4.0 * c,
+        };
+        out[n + 4] = Sample {
+            u: SAMPLES[n + 4],
+            f: k0 - b + c,
+            df: -db + dc,
+            ddf: b - 4.0 * c,
+        };
+    }
+    out
+}
+
 /// A bracketed root of `g` found by [`scan_arc`], to be polished: the
 /// search runs on the quartic `p`, `g` in the half-angle tangent of the
 /// turn from `origin`.
@@ -207,10 +247,17 @@ fn cold_contact(i: &Ellipse, j: &Ellipse, g: &TrigPoly2) -> Option<Contact> {
     let (r1, r2) = g.amplitudes();
     // Bounds of |g''|, |g'''| and |g''''| (see `TrigPoly2::amplitudes`).
     let bounds = [r1 + 4.0 * r2, r1 + 8.0 * r2, r1 + 16.0 * r2];
-    let samples = SAMPLES.map(|u| Sample::new(g, u));
+    let samples = eight_samples(g);
     let mut found = Roots::new();
+    // The first test of `scan_arc` (no root on the arc), here to skip the
+    // call for most arcs.
+    let no_root = bounds[0] * 0.125 * FRAC_PI_4 * FRAC_PI_4;
     for k in 0..8 {
-        scan_arc(g, bounds, samples[k], samples[(k + 1) % 8], FRAC_PI_4, 0, &mut found);
+        let (lo, hi) = (&samples[k], &samples[(k + 1) % 8]);
+        if lo.f * hi.f > 0.0 && lo.f.abs().min(hi.f.abs()) > no_root {
+            continue;
+        }
+        scan_arc(g, bounds, *lo, *hi, FRAC_PI_4, 0, &mut found);
     }
     match found.n {
         0 => {

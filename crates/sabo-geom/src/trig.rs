@@ -78,7 +78,13 @@ impl TrigPoly2 {
     #[inline]
     pub fn amplitudes(&self) -> (f64, f64) {
         let [_, k1, k2, k3, k4] = self.k;
-        (k1.hypot(k2), k3.hypot(k4))
+        // `hypot` (a libm call) only where the squares could overflow or
+        // lose digits to underflow.
+        let norm = |x: f64, y: f64| {
+            let r = (x * x + y * y).sqrt();
+            if r > 1e-150 && r < 1e150 { r } else { x.hypot(y) }
+        };
+        (norm(k1, k2), norm(k3, k4))
     }
 
     /// The function of `order` and its derivative at `u`.
