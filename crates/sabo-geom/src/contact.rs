@@ -202,16 +202,24 @@ pub(crate) fn lens_from_params(i: &Ellipse, j: &Ellipse, u1: DVec2, u2: DVec2) -
 /// |cos(D/2)|`, up to 2e-4 rad just before the old `|u1 + u2|^2 > 1e-24`
 /// cut-off.
 pub(crate) fn arc_bisector(u1: DVec2, u2: DVec2) -> DVec2 {
+    arc_bisector_scaled(u1, u2).normalize()
+}
+
+/// [`arc_bisector`] before normalising: the longer of `+-(u1 + u2)` and
+/// `perp(u1 - u2)`, along the bisector with a length of `2 max(|cos(D/2)|,
+/// sin(D/2))`, between `sqrt(2)` and 2.
+#[inline]
+pub(crate) fn arc_bisector_scaled(u1: DVec2, u2: DVec2) -> DVec2 {
     let sum = u1 + u2;
     let diff = perp(u1 - u2);
     if diff.length_squared() > sum.length_squared() {
-        diff.normalize()
+        diff
     } else if cross(u1, u2) >= 0.0 {
         // D below a quarter turn: cos(D/2) > 0.
-        sum.normalize()
+        sum
     } else {
         // D above three quarters of a turn: cos(D/2) < 0.
-        -sum.normalize()
+        -sum
     }
 }
 

@@ -33,13 +33,14 @@
 //! at the first iterate where `g` has crossed zero: that splits the arc
 //! into the same two brackets.
 //!
-//! Warm start: the previous step's two roots are polished by Newton and
-//! accepted if `g` has no other root and is negative on the arc between them,
-//! which dividing `g` by the two known roots decides exactly (see
-//! `only_roots`); otherwise the cold path runs.
+//! Warm start: the previous step's two roots are polished together by
+//! Halley's method on the half-angle quartic about each (usually one free
+//! step and one evaluation), and accepted if `g` has no other root and is
+//! negative on the arc between them, which dividing `g` by the two known
+//! roots decides exactly (see `only_roots`); otherwise the cold path runs.
 
 use crate::contact::{self, Contact, ContactKind, WarmStart};
-use crate::trig::{Quartic, RootSearch, TrigPoly2, half_tangent, turn_by_half_tangent};
+use crate::trig::{Quartic, RootSearch, TrigPoly2, half_tangent, halley_step, turn_by_half_tangent};
 use crate::{DVec2, Ellipse, perp};
 use std::f64::consts::FRAC_PI_4;
 
@@ -56,11 +57,8 @@ const SAMPLES: [DVec2; 8] = [
     DVec2::new(H, -H),
 ];
 
-/// Most Newton steps the warm path spends on one root before giving up.
+/// Most Halley steps the warm path spends on one root before giving up.
 const WARM_MAX_STEPS: usize = 8;
-/// A Newton step (rad) below which a warm root counts as converged: the
-/// next step would be of its square, below round-off.
-const WARM_CONVERGED_STEP: f64 = 1e-9;
 
 /// `g(t) = F_j(p_i(t))` as a [`TrigPoly2`] (see the module docs).
 pub fn implicit_along(i: &Ellipse, j: &Ellipse) -> TrigPoly2 {
@@ -400,20 +398,41 @@ fn quadratic_roots(c0: f64, c1: f64, c2: f64) -> (f64, f64) {
     (x1.min(x2), x1.max(x2))
 }
 
-/// Newton on `g` from `u`, stepping along the circle of angles without
-/// trigonometric calls (`u <- normalize(u + delta perp(u))`, a turn by
-/// `atan(delta)`, which keeps quadratic convergence). `None` when it does
-/// not converge within [`WARM_MAX_STEPS`].
-fn polish_root(g: &TrigPoly2, mut u: DVec2) -> Option<DVec2> {
-    for _ in 0..WARM_MAX_STEPS {
-        let (f, df) = g.value_slope(u);
-        let delta = -f / df;
-        if !delta.is_finite() || delta.abs() > 0.5 {
-            return None;
+/// Halley's method on `g` from `u1` and from `u2`, each in the half-angle
+/// tangent `s` of the turn from its start (on the quartic `P(s) = (1 +
+/// s^2)^2 g` about it, see [`TrigPoly2::half_tangent_quartic`], so that no
+/// step needs a square root), the two iterations interleaved so that their
+/// latencies overlap. The first step needs no evaluation: at `s = 0` the
+/// derivatives of `P` are its coefficients. `None` when a step is not
+/// finite or turns by more than about 28 degrees (`|step| > 0.25`), or when
+/// a root does not converge within [`WARM_MAX_STEPS`].
+fn polish_roots(g: &TrigPoly2, u1: DVec2, u2: DVec2) -> Option<(DVec2, DVec2)> {
+    let p = [
+        g.rotated(u1).half_tangent_quartic(),
+        g.rotated(u2).half_tangent_quartic(),
+    ];
+    let mut s = [0.0f64; 2];
+    let mut done = [false; 2];
+    for step in 0..WARM_MAX_STEPS {
+        for k in 0..2 {
+            if done[k] {
+                continue;
+            }
+            let (f, df, ddf, dddf) = if step == 0 {
+                let c = p[k].c;
+                (c[0], c[1], 2.0 * c[2], 6.0 * c[3])
+            } else {
+                p[k].eval4(s[k])
+            };
+            let (ds, converged) = halley_step(f, df, ddf, dddf);
+            if ds.is_nan() || ds.abs() > 0.25 {
+                return None;
+            }
+            s[k] += ds;
+            done[k] = converged;
         }
-        u = (u + perp(u) * delta).normalize();
-        if delta.abs() < WARM_CONVERGED_STEP {
-            return Some(u);
+        if done[0] && done[1] {
+            return Some((turn_by_half_tangent(u1, s[0]), turn_by_half_tangent(u2, s[1])));
         }
     }
     None
@@ -427,7 +446,7 @@ const WARM_MARGIN: f64 = 1e-9;
 /// True when the roots `u1` (where `g` falls through zero going
 /// counter-clockwise) and `u2` (where it rises) are the only roots of `g`,
 /// so that `g < 0` exactly on the counter-clockwise arc from `u1` to `u2`,
-/// whose bisector is the unit vector `um`.
+/// whose bisector is along `sm` (of any positive length `l`).
 ///
 /// `m(t) = cos d - cos(t - mu)`, with `mu` the bisector's angle and `d` the
 /// arc's half width, vanishes exactly at `u1` and `u2` and is negative on
@@ -435,27 +454,30 @@ const WARM_MARGIN: f64 = 1e-9;
 /// matching the terms of degree 2 gives `h1 + i h2 = -2 (k3 + i k4)
 /// e^(-i mu)`, those of degree 1 `h0 = -Re[((k1 - cos d h1) + i (k2 - cos d
 /// h2)) e^(-i mu)]`. `g` has no other real root and the right sign iff
-/// `h > 0` everywhere, i.e. `h0 > |h1 + i h2| = 2 |(k3, k4)|`.
-fn only_roots(g: &TrigPoly2, u1: DVec2, um: DVec2) -> bool {
+/// `h > 0` everywhere, i.e. `h0 > |h1 + i h2| = 2 |(k3, k4)|`. The test is
+/// made on `l^3 h0` and `l^3 |h1 + i h2|`, which need no normalisation of
+/// `sm`.
+fn only_roots(g: &TrigPoly2, u1: DVec2, sm: DVec2) -> bool {
     let [_, k1, k2, k3, k4] = g.k;
-    let cos_d = u1.dot(um);
-    let h1 = -2.0 * (k3 * um.x + k4 * um.y);
-    let h2 = -2.0 * (k4 * um.x - k3 * um.y);
-    let h0 = -((k1 - cos_d * h1) * um.x + (k2 - cos_d * h2) * um.y);
-    let amplitude = h1.hypot(h2);
+    let l2 = sm.length_squared();
+    // l cos d, l h1 and l h2.
+    let cos_d = u1.dot(sm);
+    let h1 = -2.0 * (k3 * sm.x + k4 * sm.y);
+    let h2 = -2.0 * (k4 * sm.x - k3 * sm.y);
+    let h0 = cos_d * (h1 * sm.x + h2 * sm.y) - l2 * (k1 * sm.x + k2 * sm.y);
+    let amplitude = l2 * (h1 * h1 + h2 * h2).sqrt();
     h0 - amplitude > WARM_MARGIN * (h0 + amplitude)
 }
 
 fn warm_contact(i: &Ellipse, j: &Ellipse, g: &TrigPoly2, w: WarmStart) -> Option<Contact> {
-    let u1 = polish_root(g, w.p1)?;
-    let u2 = polish_root(g, w.p2)?;
+    let (u1, u2) = polish_roots(g, w.p1, w.p2)?;
     let (_, d1) = g.value_slope(u1);
     let (_, d2) = g.value_slope(u2);
     // Falling through u1 and rising through u2 (also: two distinct roots).
     if !(d1 < 0.0 && d2 > 0.0) {
         return None;
     }
-    if !only_roots(g, u1, contact::arc_bisector(u1, u2)) {
+    if !only_roots(g, u1, contact::arc_bisector_scaled(u1, u2)) {
         return None;
     }
     Some(contact::lens_from_params(i, j, u1, u2))
