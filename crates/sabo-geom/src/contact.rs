@@ -170,44 +170,60 @@ pub(crate) fn overlap_along(i: &Ellipse, j: &Ellipse, n: DVec2) -> f64 {
 /// `2 sin(D/2) p'(tm)` with `tm` the mean angle and `D = t2 - t1`, and its
 /// midpoint is `c + cos(D/2) (p(tm) - c)`; using these keeps the normal
 /// accurate even when `P1` and `P2` nearly coincide (grazing contact).
+///
+/// All of it is computed from the bisector `m = l (cos tm, sin tm)` of
+/// [`arc_bisector_scaled`] without normalising it (`cos(D/2) = u1 . m / l`,
+/// `sin(D/2) = cross(u1, m) / l`, `p'(tm) = p'(m) / l`), and the normal
+/// being i's outward normal at `tm`, i's support distance and radius of
+/// curvature along it are `a b / |p'(tm)|` and `|p'(tm)|^3 / (a b)`
+/// ([`finish`] computes the same from the normal); j's need the normal
+/// only up to its length `|p'(m)|`. That leaves three independent square
+/// roots (`l`, `|p'(m)|` and j's support distance) and then divisions.
 pub(crate) fn lens_from_params(i: &Ellipse, j: &Ellipse, u1: DVec2, u2: DVec2) -> Contact {
-    let um = arc_bisector(u1, u2);
-    let cos_half = u1.dot(um);
-    let sin_half = cross(u1, um).max(0.0);
-    let tan_vec = i.tangent_at_param(um);
-    let tan_len = tan_vec.length();
-    let tangent = tan_vec / tan_len;
-    let normal = DVec2::new(tangent.y, -tangent.x);
-    let point = i.center + (i.point_at_param(um) - i.center) * cos_half;
-    finish(
-        ContactKind::Lens,
-        i,
-        j,
-        i.point_at_param(u1),
-        i.point_at_param(u2),
+    let m = arc_bisector_scaled(u1, u2);
+    let l2 = m.length_squared();
+    let tan_vec = i.tangent_at_param(m);
+    // The normal scaled by |p'(m)|, and that in j's frame.
+    let n_vec = DVec2::new(tan_vec.y, -tan_vec.x);
+    let nj = j.vec_to_local(n_vec);
+    let (l, t, hj) = (
+        l2.sqrt(),
+        tan_vec.length(),
+        ((j.a * nj.x).powi(2) + (j.b * nj.y).powi(2)).sqrt(),
+    );
+    let inv_t = 1.0 / t;
+    let normal = n_vec * inv_t;
+    let ab = i.a * i.b;
+    let t3 = t * t * t;
+    let point = i.center + (i.point_at_param(m) - i.center) * (u1.dot(m) / l2);
+    Contact {
+        kind: ContactKind::Lens,
+        p1: i.point_at_param(u1),
+        p2: i.point_at_param(u2),
         point,
-        2.0 * sin_half * tan_len,
+        width: 2.0 * cross(u1, m).max(0.0) * t / l2,
         normal,
-        WarmStart { p1: u1, p2: u2 },
-    )
+        tangent: perp(normal),
+        lever_i: point - i.center,
+        lever_j: point - j.center,
+        curvature_radius_i: t3 / (l2 * l * ab),
+        curvature_radius_j: (j.a * j.b).powi(2) * t3 / (hj * hj * hj),
+        // h_i(n) + h_j(-n) - n . (c_j - c_i), all scaled by |p'(m)|.
+        overlap: (ab * l + hj - n_vec.dot(j.center - i.center)) * inv_t,
+        warm: WarmStart { p1: u1, p2: u2 },
+    }
 }
 
-/// The unit bisector of the counter-clockwise arc from the unit vector `u1`
-/// to `u2`, accurate to round-off for every arc.
+/// The bisector of the counter-clockwise arc from the unit vector `u1` to
+/// `u2`, not normalised, accurate to round-off for every arc.
 ///
 /// With `D` the arc's angle, `u1 + u2 = 2 cos(D/2) m` and `perp(u1 - u2) =
-/// 2 sin(D/2) m` for the bisector `m`; the longer of the two is normalised.
-/// Normalising `u1 + u2` alone loses the direction as `D` nears half a turn
-/// (an arc of i inside j spanning half of i): its error is `eps /
-/// |cos(D/2)|`, up to 2e-4 rad just before the old `|u1 + u2|^2 > 1e-24`
+/// 2 sin(D/2) m` for the unit bisector `m`; the longer of the two is
+/// returned (signed), of length `2 max(|cos(D/2)|, sin(D/2))`, between
+/// `sqrt(2)` and 2. Taking `u1 + u2` alone loses the direction as `D` nears
+/// half a turn (an arc of i inside j spanning half of i): its error is `eps
+/// / |cos(D/2)|`, up to 2e-4 rad just before the old `|u1 + u2|^2 > 1e-24`
 /// cut-off.
-pub(crate) fn arc_bisector(u1: DVec2, u2: DVec2) -> DVec2 {
-    arc_bisector_scaled(u1, u2).normalize()
-}
-
-/// [`arc_bisector`] before normalising: the longer of `+-(u1 + u2)` and
-/// `perp(u1 - u2)`, along the bisector with a length of `2 max(|cos(D/2)|,
-/// sin(D/2))`, between `sqrt(2)` and 2.
 #[inline]
 pub(crate) fn arc_bisector_scaled(u1: DVec2, u2: DVec2) -> DVec2 {
     let sum = u1 + u2;
