@@ -57,6 +57,9 @@ const SAMPLES: [DVec2; 8] = [
     DVec2::new(H, -H),
 ];
 
+/// `tan(pi / 8)`, the half-angle tangent of a 45-degree sample arc.
+const TAN_PI_8: f64 = 0.414_213_562_373_095_05;
+
 /// Most Halley steps the warm path spends on one root before giving up.
 const WARM_MAX_STEPS: usize = 8;
 
@@ -250,12 +253,17 @@ fn cold_contact(i: &Ellipse, j: &Ellipse, g: &TrigPoly2) -> Option<Contact> {
     // The first test of `scan_arc` (no root on the arc), here to skip the
     // call for most arcs.
     let no_root = bounds[0] * 0.125 * FRAC_PI_4 * FRAC_PI_4;
+    // As a mask first, without branches.
+    let mut scan = 0u32;
     for k in 0..8 {
         let (lo, hi) = (&samples[k], &samples[(k + 1) % 8]);
-        if lo.f * hi.f > 0.0 && lo.f.abs().min(hi.f.abs()) > no_root {
-            continue;
-        }
-        scan_arc(g, bounds, *lo, *hi, FRAC_PI_4, 0, &mut found);
+        let skip = lo.f * hi.f > 0.0 && lo.f.abs().min(hi.f.abs()) > no_root;
+        scan |= u32::from(!skip) << k;
+    }
+    while scan != 0 {
+        let k = scan.trailing_zeros() as usize;
+        scan &= scan - 1;
+        scan_arc(g, bounds, samples[k], samples[(k + 1) % 8], FRAC_PI_4, 0, &mut found);
     }
     match found.n {
         0 => {
@@ -322,8 +330,13 @@ fn scan_arc(g: &TrigPoly2, bounds: [f64; 3], lo: Sample, hi: Sample, width: f64,
     }
     // The arc in the half-angle tangent s of the turn from lo, [0, sh]: g
     // has the sign of the quartic P(s) = (1 + s^2)^2 g there.
-    let sh = half_tangent(lo.u, hi.u);
-    let scale_hi = (1.0 + sh * sh) * (1.0 + sh * sh);
+    let (sh, scale_hi) = if depth == 0 {
+        // A sample arc: tan(pi / 8) and (1 + tan^2(pi / 8))^2.
+        (TAN_PI_8, (1.0 + TAN_PI_8 * TAN_PI_8) * (1.0 + TAN_PI_8 * TAN_PI_8))
+    } else {
+        let sh = half_tangent(lo.u, hi.u);
+        (sh, (1.0 + sh * sh) * (1.0 + sh * sh))
+    };
     let gr = g.rotated(lo.u);
     let p = gr.half_tangent_quartic();
     if in_lo != in_hi {
