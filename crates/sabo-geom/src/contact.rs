@@ -37,10 +37,10 @@ pub enum ContactKind {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
 pub enum ContactMethod {
     /// j's implicit function along i's parametric boundary
-    /// ([`crate::implicit`]). Default: 6-18x faster than the ray method
-    /// here (which needs a guarded scan of `L` to be safe, about 60 ray
-    /// evaluations a pair) and robust by construction (a smooth function,
-    /// bracketed roots). Both give the same contact in 1.2 million random
+    /// ([`crate::implicit`]). Default: about 40x faster than the ray method
+    /// cold (`cargo bench -p sabo-geom`; the ray method needs a guarded scan
+    /// of `L` to be safe, about 60 ray evaluations a pair) and robust by
+    /// construction (a smooth function, bracketed roots). Both give the same contact in 1.2 million random
     /// pairs.
     #[default]
     Implicit,
