@@ -1,5 +1,6 @@
 //! The command line: `sabo run [SCENARIO] [--out DIR]`, `sabo check
-//! SCENARIO...`; `sabo` alone runs the paper's Example 1.
+//! SCENARIO...`, `sabo report DIR...`, `sabo report --compare DIR...`;
+//! `sabo` alone runs the paper's Example 1.
 
 use std::path::PathBuf;
 
@@ -28,6 +29,9 @@ pub enum Command {
     Run(RunArgs),
     /// Validate scenarios without running them (exit code 2 if any is bad).
     Check(CheckArgs),
+    /// Rebuild the tables, figures and summary of finished runs from their
+    /// results folders, or compare several runs' wall pressure (--compare).
+    Report(ReportArgs),
 }
 
 /// Arguments of `sabo run`.
@@ -56,4 +60,19 @@ pub struct CheckArgs {
     /// Print each resolved scenario (every default, SI units) to stdout.
     #[arg(long)]
     pub print_resolved: bool,
+}
+
+/// Arguments of `sabo report`.
+#[derive(Debug, Args)]
+pub struct ReportArgs {
+    /// Results folders of finished runs (each with its summary.json).
+    #[arg(required = true, value_name = "DIR")]
+    pub dirs: Vec<PathBuf>,
+    /// Draw the side-wall pressure profiles of all DIRs on one chart
+    /// instead (pressure_comparison.svg/.png/.csv).
+    #[arg(long)]
+    pub compare: bool,
+    /// Where --compare writes. Default: results/compare/.
+    #[arg(short, long, value_name = "DIR", requires = "compare")]
+    pub out: Option<PathBuf>,
 }

@@ -40,6 +40,7 @@ pub fn main_with_args(args: impl IntoIterator<Item = OsString>) -> u8 {
     match cli.command {
         Some(cli::Command::Check(args)) => run::check(&args),
         Some(cli::Command::Run(args)) => run_command(&args),
+        Some(cli::Command::Report(args)) => run::report(&args),
         None => run_command(&cli::RunArgs::default()),
     }
 }

@@ -1,5 +1,6 @@
-//! `sabo run` and `sabo check`: load, run with progress, write results,
-//! and say how it went, with the exit code of [`crate::exit`].
+//! `sabo run`, `sabo check` and `sabo report`: load, run with progress
+//! (and ParaView snapshots between steps), write results, and say how it
+//! went, with the exit code of [`crate::exit`].
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -7,7 +8,10 @@ use std::time::Instant;
 use sabo_core::RunEnd;
 use sabo_scenario::{LoadedScenario, ScenarioError};
 
-use crate::cli::{CheckArgs, RunArgs};
+use sabo_report::RunState;
+use sabo_report::vtk::VtkSeries;
+
+use crate::cli::{CheckArgs, ReportArgs, RunArgs};
 use crate::exit;
 use crate::output::{self, ResultsDir, Timing};
 use crate::progress::Progress;
@@ -97,6 +101,14 @@ pub fn run(args: &RunArgs) -> Result<Report, Failure> {
         s.end.rest.map(|r| (r.energy_ratio, r.force_ratio)),
         !args.no_progress,
     );
+    let walls = output::walls(&loaded.walls);
+    let mut vtk = s.output.vtk_interval.map(|i| VtkSeries::new(i.si()));
+    let vtk_err = |e: std::io::Error| io_err("a ParaView snapshot", e);
+    if let Some(series) = vtk.as_mut() {
+        series
+            .write(&dir, &RunState::from_simulation(&mut sim), &walls)
+            .map_err(vtk_err)?;
+    }
     let started = Instant::now();
     let mut max_overlap = 0.0f64;
     let end = loop {
@@ -105,6 +117,14 @@ pub fn run(args: &RunArgs) -> Result<Report, Failure> {
         max_overlap = max_overlap.max(d.max_overlap);
         if let Some(end) = d.end {
             break end;
+        }
+        // Snapshots go between steps, never inside one.
+        if let Some(series) = vtk.as_mut()
+            && series.due(sim.time().time)
+        {
+            series
+                .write(&dir, &RunState::from_simulation(&mut sim), &walls)
+                .map_err(vtk_err)?;
         }
         progress.tick(&sim);
     };
@@ -142,23 +162,24 @@ pub fn run(args: &RunArgs) -> Result<Report, Failure> {
         wall_time_s: wall_time,
         max_overlap_run_m: max_overlap,
     };
-    let summary = output::write_results(&dir, &loaded, &mut sim, end, timing).map_err(|e| io_err("the results", e))?;
+    let summary = output::write_results(&dir, &loaded, &mut sim, end, timing, vtk.as_mut())
+        .map_err(|e| io_err("the results", e))?;
     Ok(Report { dir: dir_path, summary })
 }
 
 /// Prints the short account of a finished run to stdout.
 pub fn print_report(r: &Report) {
     let s = &r.summary;
-    let how = match s.end_reason {
+    let how = match s.run.end_reason {
         output::EndReason::Rest => "at rest",
         output::EndReason::TimeLimit => "TIME LIMIT reached before rest",
         output::EndReason::Diverged => "diverged",
     };
     println!(
         "{}: {how} at t = {:.4} s after {} steps ({:.2} s wall, {:.0} steps/s)",
-        s.scenario, s.simulated_time_s, s.steps, s.wall_time_s, s.steps_per_second
+        s.run.scenario, s.run.simulated_time_s, s.run.steps, s.run.wall_time_s, s.run.steps_per_second
     );
-    println!("  {} particles, weight {:.6e} N", s.particles, s.weight_n);
+    println!("  {} particles, weight {:.6e} N", s.run.particles, s.weight_n);
     for w in &s.walls {
         println!(
             "  wall {:<8} force ({:+.6e}, {:+.6e}) N from {} contacts",
@@ -170,10 +191,68 @@ pub fn print_report(r: &Report) {
         s.conservation.horizontal_wall_force_sum_over_weight,
         s.conservation.vertical_wall_load_minus_weight_over_weight
     );
+    print_earth_pressure(s);
     for w in &s.diagnostics.warnings {
         println!("  warning: {w}");
     }
     println!("  results: {}", r.dir.display());
+}
+
+/// Prints the fill and each side wall's K (mean, spread, count).
+fn print_earth_pressure(s: &output::Summary) {
+    println!(
+        "  fill height H = {:.4} m, sigma_vmax = {:.4e} Pa (bottom load / width; {:.4e} Pa without wall friction)",
+        s.fill.height_m, s.fill.sigma_vmax_pa, s.fill.geostatic_sigma_v_bottom_pa
+    );
+    for w in &s.walls {
+        if let (Some(k), Some(km)) = (
+            &w.earth_pressure_coefficient,
+            &w.earth_pressure_coefficient_measured_sigma_v,
+        ) {
+            println!(
+                "  wall {:<8} K (eq. 23) = {:.3} +- {:.3} over {} particles; K against measured sigma_v = {:.3} +- {:.3}",
+                w.name, k.mean, k.std_dev, k.count, km.mean, km.std_dev
+            );
+        }
+    }
+    println!("  K0 (Jaky, 1 - sin phi) = {:.3}", s.fill.k0_jaky);
+}
+
+/// `sabo report`: rebuilds each folder's report, or compares them; the
+/// exit code is the worst.
+pub fn report(args: &ReportArgs) -> u8 {
+    if args.compare {
+        let out = args
+            .out
+            .clone()
+            .unwrap_or_else(|| PathBuf::from("results").join("compare"));
+        return match output::compare_dirs(&args.dirs, &out) {
+            Ok(files) => {
+                for f in files {
+                    println!("wrote {}", f.display());
+                }
+                exit::OK
+            }
+            Err(e) => {
+                eprintln!("{e}");
+                exit::RUNTIME
+            }
+        };
+    }
+    let mut code = exit::OK;
+    for dir in &args.dirs {
+        match output::report_dir(dir) {
+            Ok(summary) => print_report(&Report {
+                dir: dir.clone(),
+                summary,
+            }),
+            Err(e) => {
+                eprintln!("{e}");
+                code = exit::RUNTIME;
+            }
+        }
+    }
+    code
 }
 
 /// `sabo check`: validates each file; the exit code is the worst.

@@ -124,13 +124,13 @@ fn sabo_run_writes_a_complete_results_folder() {
     let mut lines = csv.lines();
     assert_eq!(
         lines.next().unwrap(),
-        "index,x_m,y_m,angle_rad,a_m,b_m,vx_m_per_s,vy_m_per_s,omega_rad_per_s,fx_n,fy_n,moment_n_m"
+        "index,x_m,y_m,angle_rad,a_m,b_m,vx_m_per_s,vy_m_per_s,omega_rad_per_s,fx_n,fy_n,moment_n_m,mass_kg"
     );
     let rows: Vec<&str> = lines.collect();
     assert_eq!(rows.len(), 3);
     for (k, r) in rows.iter().enumerate() {
         let cols: Vec<f64> = r.split(',').map(|c| c.parse().unwrap()).collect();
-        assert_eq!(cols.len(), 12);
+        assert_eq!(cols.len(), 13);
         assert_eq!(cols[0], k as f64);
         assert!(cols[1] > 0.0 && cols[1] < 0.5 && cols[2] > 0.0 && cols[2] < 0.5, "{r}");
     }

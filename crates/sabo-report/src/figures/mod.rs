@@ -1,0 +1,531 @@
+//! The figures, as SVG written here and rasterised to PNG by resvg:
+//!
+//! - [`force_chains`] (the paper's Figs. 5b, 8b): particles as ellipses to
+//!   scale, each particle-particle contact a segment between the two
+//!   centres whose width is proportional to the contact force, each wall
+//!   contact an arrow of the force on the wall, with a length scale bar and
+//!   the force scales;
+//! - [`wall_pressure`] (Figs. 6b, 8c): the side walls' pressure against
+//!   height, with the geostatic line `K0 gamma z` (Jaky) and `K0` times the
+//!   measured vertical stress;
+//! - [`k_vs_omega`] (Fig. 7): K of every side-wall particle against its
+//!   contact angle omega;
+//! - [`compare`]: several runs' side-wall profiles on one chart.
+//!
+//! Text is drawn as outlines of a bundled font ([`font`]), so the SVG and
+//! the PNG look the same on a machine without fonts.
+
+pub mod chart;
+pub mod font;
+pub mod svg;
+
+use chart::{Chart, Key, LABEL_SIZE, PALETTE, TICK_SIZE, legend, nice_range};
+use font::Anchor;
+use svg::Svg;
+
+use crate::analysis::{Analysis, WallRole};
+use crate::record::RunRecord;
+
+/// Pixels of the PNG per SVG pixel.
+pub const PNG_SCALE: f32 = 2.0;
+
+/// Renders an SVG document to PNG bytes at `scale` pixels per SVG pixel
+/// (size: the SVG's, times `scale`, rounded up).
+pub fn to_png(svg: &str, scale: f32) -> Result<Vec<u8>, String> {
+    use resvg::{tiny_skia, usvg};
+    let tree = usvg::Tree::from_str(svg, &usvg::Options::default()).map_err(|e| e.to_string())?;
+    let size = tree
+        .size()
+        .to_int_size()
+        .scale_by(scale)
+        .ok_or("the figure has no size")?;
+    let mut pixmap = tiny_skia::Pixmap::new(size.width(), size.height()).ok_or("the figure has no size")?;
+    pixmap.fill(tiny_skia::Color::WHITE);
+    resvg::render(
+        &tree,
+        tiny_skia::Transform::from_scale(scale, scale),
+        &mut pixmap.as_mut(),
+    );
+    pixmap.encode_png().map_err(|e| e.to_string())
+}
+
+/// A force with a unit chosen for its size (N, kN, MN).
+fn force_label(f: f64) -> String {
+    let a = f.abs();
+    if a >= 1e6 {
+        format!("{} MN", trim(f / 1e6))
+    } else if a >= 1e3 {
+        format!("{} kN", trim(f / 1e3))
+    } else {
+        format!("{} N", trim(f))
+    }
+}
+
+fn trim(v: f64) -> String {
+    let s = format!("{v:.3}");
+    s.trim_end_matches('0').trim_end_matches('.').to_string()
+}
+
+/// A round value (1, 2, 5 x 10^k) at or below `v`.
+fn round_down(v: f64) -> f64 {
+    if v.is_nan() || v <= 0.0 {
+        return 0.0;
+    }
+    let p = 10f64.powf(v.log10().floor());
+    let m = v / p;
+    let k = if m >= 5.0 {
+        5.0
+    } else if m >= 2.0 {
+        2.0
+    } else {
+        1.0
+    };
+    k * p
+}
+
+/// Draws an arrow from `(x, y)` by `(dx, dy)` px with a head of `head` px.
+fn arrow(svg: &mut Svg, (x, y): (f64, f64), (dx, dy): (f64, f64), color: &str, width: f64, head: f64) {
+    let len = (dx * dx + dy * dy).sqrt();
+    if len < 1e-9 {
+        return;
+    }
+    let (ux, uy) = (dx / len, dy / len);
+    let head = head.min(0.6 * len);
+    let (bx, by) = (x + dx - ux * head, y + dy - uy * head);
+    svg.line(x, y, bx, by, color, width, r#"stroke-linecap="butt""#);
+    let (nx, ny) = (-uy * 0.45 * head, ux * 0.45 * head);
+    svg.polygon(&[(x + dx, y + dy), (bx + nx, by + ny), (bx - nx, by - ny)], color);
+}
+
+/// The force-chain figure of a run (Figs. 5b, 8b).
+pub fn force_chains(record: &RunRecord, analysis: &Analysis) -> String {
+    let st = &record.state;
+    let d_mean = analysis.fill.mean_particle_diameter_m.max(1e-9);
+    // The largest forces set the scales: a contact of the largest force is
+    // drawn 0.45 mean diameters wide; the largest wall force an arrow of
+    // 1.6 mean diameters.
+    let f_max = st.contacts.iter().map(|c| c.force_on_i.length()).fold(0.0, f64::max);
+    let w_max = st
+        .wall_contacts
+        .iter()
+        .map(|c| c.force_on_wall.length())
+        .fold(0.0, f64::max);
+    let arrow_m = 1.6 * d_mean;
+    // World window: the particles, the walls up to the fill top, room for
+    // the arrows.
+    let top = analysis.fill.base_elevation_m + analysis.fill.height_m;
+    let mut lo = glam::DVec2::splat(f64::INFINITY);
+    let mut hi = glam::DVec2::splat(f64::NEG_INFINITY);
+    for p in &st.particles {
+        let r = p.a_m.max(p.b_m);
+        lo = lo.min(p.position - r);
+        hi = hi.max(p.position + r);
+    }
+    for w in &record.walls {
+        for q in [w.segment.start, w.segment.end] {
+            let q = glam::DVec2::new(q.x, q.y.min(top));
+            lo = lo.min(q);
+            hi = hi.max(q);
+        }
+    }
+    if !lo.is_finite() {
+        lo = glam::DVec2::ZERO;
+        hi = glam::DVec2::ONE;
+    }
+    lo -= arrow_m + 0.2 * d_mean;
+    hi += glam::DVec2::new(arrow_m + 0.2 * d_mean, 0.5 * d_mean);
+    let span = (hi - lo).max(glam::DVec2::splat(1e-6));
+    let scale = (760.0 / span.x).min(860.0 / span.y);
+    let (pw, ph) = (span.x * scale, span.y * scale);
+    let (left, top_px) = (40.0, 66.0);
+    let legend_h = 96.0;
+    let (w, h) = ((pw + 80.0).max(560.0), ph + top_px + legend_h);
+    let left = left + 0.5 * (w - 80.0 - pw);
+    let px = |p: glam::DVec2| (left + (p.x - lo.x) * scale, top_px + (hi.y - p.y) * scale);
+
+    let mut svg = Svg::new(w, h);
+    svg.text(
+        &format!("Force chains: {}", record.facts.scenario),
+        0.5 * w,
+        26.0,
+        chart::TITLE_SIZE,
+        Anchor::Middle,
+        "#000000",
+    );
+    svg.text(
+        &format!(
+            "{} particles, {} contacts, t = {} s; H = {:.3} m",
+            st.particles.len(),
+            st.contacts.len(),
+            trim(st.time_s),
+            analysis.fill.height_m
+        ),
+        0.5 * w,
+        46.0,
+        TICK_SIZE,
+        Anchor::Middle,
+        "#444444",
+    );
+    svg.begin_clip("plot", left, top_px, pw, ph);
+    // Walls.
+    for wall in &record.walls {
+        let (a, b) = (px(wall.segment.start), px(wall.segment.end));
+        svg.line(a.0, a.1, b.0, b.1, "#222222", 3.0, r#"stroke-linecap="square""#);
+    }
+    // Particles, to scale.
+    svg.begin_group("particles");
+    for p in &st.particles {
+        svg.ellipse(
+            "particle",
+            px(p.position),
+            (p.a_m * scale, p.b_m * scale),
+            -p.angle_rad.to_degrees(),
+            "#eeeae0",
+            "#9a9384",
+            0.8,
+        );
+    }
+    svg.end_group();
+    // Contact forces: centre to centre, width proportional to the force.
+    let width_max = 0.45 * d_mean * scale;
+    svg.begin_group("contact-forces");
+    for c in &st.contacts {
+        let f = c.force_on_i.length();
+        let (Some(pi), Some(pj)) = (st.particles.get(c.i as usize), st.particles.get(c.j as usize)) else {
+            continue;
+        };
+        if !(f > 0.0 && f_max > 0.0) {
+            continue;
+        }
+        let (a, b) = (px(pi.position), px(pj.position));
+        svg.line(
+            a.0,
+            a.1,
+            b.0,
+            b.1,
+            "#b2182b",
+            width_max * f / f_max,
+            r#"stroke-linecap="round" class="contact""#,
+        );
+    }
+    svg.end_group();
+    // Wall forces: arrows from the contact point along the force on the wall.
+    svg.begin_group("wall-forces");
+    let arrow_px = arrow_m * scale;
+    for c in &st.wall_contacts {
+        let f = c.force_on_wall;
+        if !(f.length() > 0.0 && w_max > 0.0) {
+            continue;
+        }
+        let d = f / w_max * arrow_px;
+        arrow(&mut svg, px(c.point), (d.x, -d.y), "#2166ac", 2.0, 8.0);
+    }
+    svg.end_group();
+    svg.end_group();
+    svg.rect(left, top_px, pw, ph, "none", "#bbbbbb", 0.8);
+
+    // Legend: length scale, contact-force width, wall-force arrow.
+    let y0 = top_px + ph + 28.0;
+    let bar_m = round_down(0.25 * span.x);
+    let x0 = left + 10.0;
+    svg.line(x0, y0, x0 + bar_m * scale, y0, "#000000", 3.0, "");
+    for x in [x0, x0 + bar_m * scale] {
+        svg.line(x, y0 - 6.0, x, y0 + 6.0, "#000000", 1.5, "");
+    }
+    svg.text(
+        &format!("{} m", trim(bar_m)),
+        x0 + 0.5 * bar_m * scale,
+        y0 + 22.0,
+        LABEL_SIZE,
+        Anchor::Middle,
+        "#000000",
+    );
+    let mut x = x0 + bar_m * scale + 40.0;
+    if f_max > 0.0 {
+        let f_ref = round_down(0.5 * f_max);
+        let wpx = width_max * f_ref / f_max;
+        svg.line(x, y0, x + 50.0, y0, "#b2182b", wpx, r#"stroke-linecap="round""#);
+        svg.text(
+            &format!("contact force {}", force_label(f_ref)),
+            x + 62.0,
+            y0 + 5.0,
+            LABEL_SIZE,
+            Anchor::Start,
+            "#000000",
+        );
+        x += 72.0 + font::width(&format!("contact force {}", force_label(f_ref)), LABEL_SIZE) + 20.0;
+    }
+    if w_max > 0.0 {
+        let f_ref = round_down(w_max);
+        let len = arrow_px * f_ref / w_max;
+        arrow(&mut svg, (x, y0), (len, 0.0), "#2166ac", 2.0, 8.0);
+        svg.text(
+            &format!("force on wall {}", force_label(f_ref)),
+            x + len + 10.0,
+            y0 + 5.0,
+            LABEL_SIZE,
+            Anchor::Start,
+            "#000000",
+        );
+    }
+    svg.text(
+        "segment width proportional to the contact force (centre to centre); arrows: forces on the walls",
+        0.5 * w,
+        y0 + 52.0,
+        TICK_SIZE,
+        Anchor::Middle,
+        "#444444",
+    );
+    svg.finish(&format!("Force chains: {}", record.facts.scenario))
+}
+
+fn side_walls(analysis: &Analysis) -> impl Iterator<Item = &crate::analysis::WallResult> {
+    analysis.walls.iter().filter(|w| w.role == WallRole::Side)
+}
+
+/// The plot rectangle of the charts (px).
+const PLOT: (f64, f64, f64, f64) = (78.0, 62.0, 560.0, 520.0);
+/// The charts' size (px).
+const CHART_SIZE: (f64, f64) = (680.0, 650.0);
+
+/// Pressure against wall height for the side walls (Figs. 6b, 8c).
+pub fn wall_pressure(record: &RunRecord, analysis: &Analysis) -> String {
+    let fill = &analysis.fill;
+    let h = fill.height_m;
+    let k0 = fill.k0_jaky;
+    let mut p_max: f64 = k0 * fill.unit_weight_n_per_m3 * h;
+    for w in side_walls(analysis) {
+        for b in &w.profile {
+            p_max = p_max.max(b.pressure_pa);
+        }
+    }
+    for c in &analysis.wall_contacts {
+        if analysis.walls[c.wall].role == WallRole::Side {
+            p_max = p_max.max(c.sigma_h_pa);
+        }
+    }
+    for s in &analysis.stress {
+        p_max = p_max.max(k0 * s.sigma_v_pa);
+    }
+    let p_max = if p_max.is_finite() && p_max > 0.0 { p_max } else { 1e3 };
+    let y_hi = side_walls(analysis)
+        .flat_map(|w| w.profile.last().map(|b| b.to_m))
+        .fold(h, f64::max);
+    let chart = Chart {
+        x: nice_range(0.0, p_max / 1e3),
+        x_step: None,
+        y: nice_range(0.0, y_hi),
+        left: PLOT.0,
+        top: PLOT.1,
+        width: PLOT.2,
+        height: PLOT.3,
+    };
+    let mut svg = Svg::new(CHART_SIZE.0, CHART_SIZE.1);
+    chart.axes(
+        &mut svg,
+        "horizontal pressure σ_h (kPa)",
+        "height above the bottom (m)",
+        &format!("Wall pressure: {}", record.facts.scenario),
+        &format!(
+            "H = {:.3} m, σ_{{vmax}} = {:.2} kPa, bins of {:.3} m, K_0 = 1 - sin φ = {:.3} (φ = {:.1}°)",
+            h,
+            fill.sigma_vmax_pa / 1e3,
+            fill.pressure_bin_m,
+            k0,
+            fill.friction_angle_deg
+        ),
+    );
+    let mut keys: Vec<(String, Key<'_>)> = Vec::new();
+    svg.begin_clip("plot", chart.left, chart.top, chart.width, chart.height);
+    for (k, w) in side_walls(analysis).enumerate() {
+        let color = PALETTE[k % PALETTE.len()];
+        let mut pts = Vec::new();
+        for b in &w.profile {
+            let x = chart.px(b.pressure_pa / 1e3);
+            pts.push((x, chart.py(b.from_m)));
+            pts.push((x, chart.py(b.to_m)));
+        }
+        svg.polyline(&pts, color, 2.2, "");
+        keys.push((format!("{} wall, bins", w.name), Key::Line(color, None)));
+        for c in analysis.wall_contacts.iter().filter(|c| c.wall == w.index) {
+            if c.sigma_h_pa.is_finite() {
+                svg.circle(
+                    chart.px(c.sigma_h_pa / 1e3),
+                    chart.py(c.height_m),
+                    3.5,
+                    "none",
+                    color,
+                    1.4,
+                );
+            }
+        }
+        keys.push((format!("{} wall, P_h/(d t) per contact", w.name), Key::Ring(color)));
+    }
+    // Geostatic line and K0 times the measured vertical stress.
+    let geo = [
+        (chart.px(k0 * fill.unit_weight_n_per_m3 * h / 1e3), chart.py(0.0)),
+        (chart.px(0.0), chart.py(h)),
+    ];
+    svg.polyline(&geo, "#000000", 1.5, r#"stroke-dasharray="7 4""#);
+    keys.push(("K_0 γ z (geostatic, Jaky)".into(), Key::Line("#000000", Some("7 4"))));
+    let measured: Vec<(f64, f64)> = analysis
+        .stress
+        .iter()
+        .filter(|s| s.sigma_v_pa.is_finite())
+        .map(|s| (chart.px(k0 * s.sigma_v_pa / 1e3), chart.py(s.centre_m())))
+        .collect();
+    if measured.len() >= 2 {
+        svg.polyline(&measured, "#777777", 1.5, r#"stroke-dasharray="2 3""#);
+        keys.push((
+            "K_0 σ_v, σ_v measured (Love-Weber)".into(),
+            Key::Line("#777777", Some("2 3")),
+        ));
+    }
+    svg.end_group();
+    legend(&mut svg, chart.left + chart.width, chart.top, &keys);
+    svg.finish(&format!("Wall pressure: {}", record.facts.scenario))
+}
+
+/// K of every side-wall particle against its omega (Fig. 7).
+pub fn k_vs_omega(record: &RunRecord, analysis: &Analysis) -> String {
+    let pts: Vec<_> = analysis
+        .wall_contacts
+        .iter()
+        .filter(|c| analysis.walls[c.wall].role == WallRole::Side && c.omega_deg.is_finite())
+        .collect();
+    let k_max = pts
+        .iter()
+        .flat_map(|c| [c.k, c.k_measured])
+        .filter(|k| k.is_finite())
+        .fold(analysis.fill.k0_jaky, f64::max);
+    let chart = Chart {
+        x: (0.0, 180.0),
+        x_step: Some(30.0),
+        y: nice_range(0.0, k_max * 1.05),
+        left: PLOT.0,
+        top: PLOT.1,
+        width: PLOT.2,
+        height: PLOT.3,
+    };
+    let mut svg = Svg::new(CHART_SIZE.0, CHART_SIZE.1);
+    let mean = |f: &dyn Fn(&crate::analysis::WallResult) -> f64| {
+        side_walls(analysis)
+            .map(|w| format!("{} {:.2}", w.name, f(w)))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    chart.axes(
+        &mut svg,
+        "contact angle ω of the wall particle (degrees)",
+        "coefficient of earth pressure K",
+        &format!("K against ω: {}", record.facts.scenario),
+        &format!("mean K (eq. 23): {}", mean(&|w| w.k.mean)),
+    );
+    let mut keys: Vec<(String, Key<'_>)> = Vec::new();
+    svg.begin_clip("plot", chart.left, chart.top, chart.width, chart.height);
+    let y = chart.py(analysis.fill.k0_jaky);
+    svg.line(
+        chart.left,
+        y,
+        chart.left + chart.width,
+        y,
+        "#000000",
+        1.2,
+        r#"stroke-dasharray="7 4""#,
+    );
+    for (k, w) in side_walls(analysis).enumerate() {
+        let color = PALETTE[k % PALETTE.len()];
+        for c in pts.iter().filter(|c| c.wall == w.index) {
+            if c.k.is_finite() {
+                svg.circle(chart.px(c.omega_deg), chart.py(c.k), 4.5, color, "none", 0.0);
+            }
+            if c.k_measured.is_finite() {
+                svg.circle(chart.px(c.omega_deg), chart.py(c.k_measured), 5.0, "none", color, 1.4);
+            }
+        }
+        keys.push((format!("{}: K, eq. 23 (σ_{{vmax}} z/H)", w.name), Key::Dot(color)));
+        keys.push((format!("{}: K against measured σ_v", w.name), Key::Ring(color)));
+    }
+    svg.end_group();
+    keys.push((
+        format!("K_0 = 1 - sin φ = {:.3}", analysis.fill.k0_jaky),
+        Key::Line("#000000", Some("7 4")),
+    ));
+    legend(&mut svg, chart.left + chart.width, chart.top, &keys);
+    svg.finish(&format!("K against omega: {}", record.facts.scenario))
+}
+
+/// One bin of a comparison profile: from, to (m), side walls in it,
+/// mean pressure (Pa).
+pub type Step = (f64, f64, usize, f64);
+
+/// Each run's side-wall profile, the mean over its side walls bin by bin.
+pub fn side_wall_means(runs: &[(String, Analysis)]) -> Vec<(String, Vec<Step>)> {
+    runs.iter()
+        .map(|(label, a)| {
+            let walls: Vec<_> = side_walls(a).collect();
+            let n = walls.iter().map(|w| w.profile.len()).max().unwrap_or(0);
+            let bins = (0..n)
+                .filter_map(|k| {
+                    let present: Vec<_> = walls.iter().filter_map(|w| w.profile.get(k)).collect();
+                    let first = present.first()?;
+                    let p = present.iter().map(|b| b.pressure_pa).sum::<f64>() / present.len() as f64;
+                    Some((first.from_m, first.to_m, present.len(), p))
+                })
+                .collect();
+            (label.clone(), bins)
+        })
+        .collect()
+}
+
+/// The side walls' pressure profile of several runs on one chart: each
+/// run's bins, the mean over its side walls, against height.
+pub fn compare(runs: &[(String, Analysis)]) -> String {
+    let profiles = side_wall_means(runs);
+    let names: Vec<&str> = runs.iter().map(|(l, _)| l.as_str()).collect();
+    let title = if names.join(", ").len() <= 60 {
+        format!("Side-wall pressure: {}", names.join(", "))
+    } else {
+        "Side-wall pressure: comparison".to_string()
+    };
+    let p_max = profiles
+        .iter()
+        .flat_map(|(_, b)| b.iter().map(|s| s.3))
+        .fold(0.0, f64::max);
+    let y_max = profiles
+        .iter()
+        .flat_map(|(_, b)| b.iter().map(|s| s.1))
+        .fold(0.0, f64::max);
+    let chart = Chart {
+        x: nice_range(0.0, if p_max > 0.0 { p_max / 1e3 } else { 1.0 }),
+        x_step: None,
+        y: nice_range(0.0, if y_max > 0.0 { y_max } else { 1.0 }),
+        left: PLOT.0,
+        top: PLOT.1,
+        width: PLOT.2,
+        height: PLOT.3,
+    };
+    let mut svg = Svg::new(CHART_SIZE.0, CHART_SIZE.1);
+    chart.axes(
+        &mut svg,
+        "horizontal pressure σ_h (kPa), mean of the side walls",
+        "height above the bottom (m)",
+        &title,
+        &format!("{} runs; each run's side walls averaged bin by bin", runs.len()),
+    );
+    let mut keys: Vec<(String, Key<'_>)> = Vec::new();
+    svg.begin_clip("plot", chart.left, chart.top, chart.width, chart.height);
+    for (k, (label, bins)) in profiles.iter().enumerate() {
+        let color = PALETTE[k % PALETTE.len()];
+        let mut pts = Vec::new();
+        for (from, to, _, p) in bins {
+            pts.push((chart.px(p / 1e3), chart.py(*from)));
+            pts.push((chart.px(p / 1e3), chart.py(*to)));
+        }
+        svg.polyline(&pts, color, 2.2, r#"class="run""#);
+        keys.push((label.clone(), Key::Line(color, None)));
+    }
+    svg.end_group();
+    legend(&mut svg, chart.left + chart.width, chart.top, &keys);
+    svg.finish(&title)
+}

@@ -1,0 +1,214 @@
+//! Analysis of a finished sabo run: the earth pressure on the frame's walls
+//! (PHYSICS.md section 6, paper eq. 23), written as CSV tables, a
+//! `summary.json`, figures (SVG and PNG) and ParaView snapshots.
+//!
+//! The analysis works on plain data, a [`RunRecord`] (particles, contacts,
+//! wall contacts, wall geometry, a few scenario facts), built either from a
+//! live simulation at the end of a run ([`RunRecord::from_simulation`]) or
+//! from the files of a results folder ([`read_record`]), so `sabo report
+//! DIR` redoes from the folder alone what the run did. [`write_report`]
+//! writes everything, `summary.json` last.
+//!
+//! The definitions (fill height `H`, depth, `sigma_vmax`, `d`, `P_h`, K by
+//! eq. 23 with the depth reading, K against the measured stress, omega)
+//! are in [`analysis`]; the measured stress profile (Love-Weber) in
+//! [`stress`]; the files in docs/outputs.md.
+//!
+//! Modules: [`record`] (the data), [`analysis`], [`stress`], [`tables`]
+//! and [`csv`] (the CSV files), [`summary`] (`summary.json`),
+//! [`figures`] (SVG written by hand, text drawn as glyph outlines of a
+//! bundled font, rasterised by resvg), [`vtk`] (`.vtp`/`.pvd`),
+//! [`results_dir`] (file names, atomic writes).
+
+pub mod analysis;
+pub mod csv;
+pub mod figures;
+pub mod record;
+pub mod results_dir;
+pub mod stress;
+pub mod summary;
+pub mod tables;
+pub mod vtk;
+
+pub use analysis::{Analysis, analyse};
+pub use record::{RunFacts, RunRecord, RunState, WallGeometry};
+pub use results_dir::ResultsDir;
+pub use summary::{DiagnosticsSummary, EndReason, RunInfo, RunMeta, Summary};
+
+use results_dir as names;
+
+/// Why a report could not be made.
+#[derive(Debug)]
+pub enum ReportError {
+    /// A file could not be read or written.
+    Io(String, std::io::Error),
+    /// A file is not what it should be.
+    Format(String),
+}
+
+impl std::fmt::Display for ReportError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Io(what, e) => write!(f, "{what}: {e}"),
+            Self::Format(s) => f.write_str(s),
+        }
+    }
+}
+
+impl std::error::Error for ReportError {}
+
+/// What to write besides the analysis tables and the summary (the
+/// scenario's `output` section).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ReportOptions {
+    /// `particles.csv`.
+    pub particles: bool,
+    /// `wall_contacts.csv`.
+    pub wall_contacts: bool,
+    /// `contacts.csv`.
+    pub contacts: bool,
+    /// The figures.
+    pub figures: bool,
+}
+
+impl Default for ReportOptions {
+    fn default() -> Self {
+        Self {
+            particles: true,
+            wall_contacts: true,
+            contacts: true,
+            figures: true,
+        }
+    }
+}
+
+/// Writes the tables, the figures and, last, `summary.json` of a run into
+/// `dir`; `extra_files` (e.g. the resolved scenario, the ParaView index)
+/// are listed in the summary first. Returns the summary.
+pub fn write_report(
+    dir: &ResultsDir,
+    record: &RunRecord,
+    meta: &RunMeta,
+    options: &ReportOptions,
+    extra_files: &[String],
+) -> Result<Summary, ReportError> {
+    let analysis = analyse(record);
+    let mut files: Vec<String> = extra_files.to_vec();
+    let mut write = |name: &str, bytes: &[u8]| -> Result<(), ReportError> {
+        dir.write_atomic(name, bytes)
+            .map_err(|e| ReportError::Io(format!("cannot write {}", dir.path().join(name).display()), e))?;
+        files.push(name.to_string());
+        Ok(())
+    };
+    let state = &record.state;
+    if options.particles {
+        write(names::PARTICLES, tables::particles_csv(state).as_bytes())?;
+    }
+    if options.wall_contacts {
+        write(
+            names::WALL_CONTACTS,
+            tables::wall_contacts_csv(state, &record.walls, &analysis).as_bytes(),
+        )?;
+    }
+    if options.contacts {
+        write(names::CONTACTS, tables::contacts_csv(state).as_bytes())?;
+    }
+    write(names::WALL_PRESSURE, tables::wall_pressure_csv(&analysis).as_bytes())?;
+    write(
+        names::EARTH_PRESSURE_COEFFICIENT,
+        tables::earth_pressure_coefficient_csv(&analysis).as_bytes(),
+    )?;
+    write(names::STRESS_PROFILE, tables::stress_profile_csv(&analysis).as_bytes())?;
+    if options.figures {
+        for (stem, svg) in [
+            (names::FORCE_CHAINS, figures::force_chains(record, &analysis)),
+            (names::WALL_PRESSURE_FIGURE, figures::wall_pressure(record, &analysis)),
+            (names::K_VS_OMEGA, figures::k_vs_omega(record, &analysis)),
+        ] {
+            let png = figures::to_png(&svg, figures::PNG_SCALE)
+                .map_err(|e| ReportError::Format(format!("cannot render {stem}.png: {e}")))?;
+            write(&format!("{stem}.svg"), svg.as_bytes())?;
+            write(&format!("{stem}.png"), &png)?;
+        }
+    }
+    files.push(names::SUMMARY.to_string());
+    let s = summary::summary(meta, &analysis, files);
+    let json = serde_json::to_string_pretty(&s).map_err(|e| ReportError::Format(e.to_string()))?;
+    dir.write_atomic(names::SUMMARY, format!("{json}\n").as_bytes())
+        .map_err(|e| ReportError::Io(format!("cannot write {}", dir.path().join(names::SUMMARY).display()), e))?;
+    Ok(s)
+}
+
+fn read(dir: &ResultsDir, name: &str) -> Result<String, ReportError> {
+    dir.read(name)
+        .map_err(|e| ReportError::Io(format!("cannot read {}", dir.path().join(name).display()), e))
+}
+
+/// Reads the run's own facts back from an existing `summary.json`.
+pub fn read_meta(dir: &ResultsDir) -> Result<RunMeta, ReportError> {
+    let text = read(dir, names::SUMMARY)?;
+    serde_json::from_str(&text).map_err(|e| {
+        ReportError::Format(format!(
+            "{}: not a sabo summary: {e}",
+            dir.path().join(names::SUMMARY).display()
+        ))
+    })
+}
+
+/// Reads a run's record from the tables of a results folder: the final
+/// state from `particles.csv`, `contacts.csv` and `wall_contacts.csv`, with
+/// the scenario facts and walls given (from `scenario.resolved.ron`).
+pub fn read_record(
+    dir: &ResultsDir,
+    facts: RunFacts,
+    walls: Vec<WallGeometry>,
+    time_s: f64,
+) -> Result<RunRecord, ReportError> {
+    let p = read(dir, names::PARTICLES)?;
+    let c = read(dir, names::CONTACTS)?;
+    let w = read(dir, names::WALL_CONTACTS)?;
+    let state = tables::read_state(
+        (&p, names::PARTICLES),
+        (&c, names::CONTACTS),
+        (&w, names::WALL_CONTACTS),
+        &walls,
+        time_s,
+    )?;
+    Ok(RunRecord { facts, walls, state })
+}
+
+/// The comparison chart's file stem (`.svg`, `.png`) and table.
+pub const COMPARISON: &str = "pressure_comparison";
+
+/// Writes the side-wall profiles of several runs (`(label, analysis)`) on
+/// one chart, `pressure_comparison.svg` and `.png`, and the numbers behind
+/// it, `pressure_comparison.csv` (the mean over each run's side walls, bin
+/// by bin); returns the file names.
+pub fn write_comparison(dir: &ResultsDir, runs: &[(String, Analysis)]) -> Result<Vec<String>, ReportError> {
+    let svg = figures::compare(runs);
+    let png = figures::to_png(&svg, figures::PNG_SCALE)
+        .map_err(|e| ReportError::Format(format!("cannot render {COMPARISON}.png: {e}")))?;
+    let mut w = csv::Writer::new(&["run", "from_m", "to_m", "centre_m", "side_walls", "mean_pressure_pa"]);
+    for (label, bins) in figures::side_wall_means(runs) {
+        for (from, to, count, p) in bins {
+            w.row(&[
+                csv::text(&label),
+                csv::num(from),
+                csv::num(to),
+                csv::num(0.5 * (from + to)),
+                count.to_string(),
+                csv::num(p),
+            ]);
+        }
+    }
+    let files = [
+        (format!("{COMPARISON}.svg"), svg.into_bytes()),
+        (format!("{COMPARISON}.png"), png),
+        (format!("{COMPARISON}.csv"), w.finish().into_bytes()),
+    ];
+    for (name, bytes) in &files {
+        dir.write_atomic(name, bytes)
+            .map_err(|e| ReportError::Io(format!("cannot write {}", dir.path().join(name).display()), e))?;
+    }
+    Ok(files.into_iter().map(|(n, _)| n).collect())
+}

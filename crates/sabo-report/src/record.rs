@@ -1,0 +1,234 @@
+//! The plain data of a run that the report analyses: particles, contacts,
+//! wall contacts, the walls' geometry and a few scenario facts.
+//!
+//! A [`RunRecord`] is built either from a live [`Simulation`]
+//! ([`RunRecord::from_simulation`], at the end of a run) or from the files
+//! of a results folder ([`crate::tables::read_record`], for `sabo report
+//! DIR`). Both give the same numbers bit for bit: the tables write every
+//! `f64` in Rust's shortest round-trip form.
+
+use glam::DVec2;
+use sabo_core::sabo_geom::Wall;
+use sabo_core::{ParticleContacts, ParticleIndex, Simulation, WallContacts};
+
+/// Scenario facts the analysis needs besides the bodies.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunFacts {
+    /// The scenario's name (titles, summary).
+    pub scenario: String,
+    /// Slab thickness `t` (m): forces are per this thickness.
+    pub thickness_m: f64,
+    /// Magnitude of gravity (m/s^2), acting along -y.
+    pub gravity_m_per_s2: f64,
+    /// The particle material's coefficient of friction `mu`; the friction
+    /// angle is `phi = atan(mu)` (Jaky's `K0 = 1 - sin phi`).
+    pub friction: f64,
+    /// Bin height of the pressure profile and slice height of the stress
+    /// profile (m); `None`: the mean equal-area particle diameter.
+    pub pressure_bin_m: Option<f64>,
+}
+
+/// A wall of the frame, by name, in world order (the wall index of
+/// [`WallContactRow::wall`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct WallGeometry {
+    /// The wall's name (`bottom`, `left`, `right`, `top`, or its own).
+    pub name: String,
+    /// Its segment, with the unit normal pointing into the fill.
+    pub segment: Wall,
+}
+
+/// One particle's state: a row of `particles.csv`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ParticleRow {
+    /// Dense index `0..N`.
+    pub index: u32,
+    /// Centre (m).
+    pub position: DVec2,
+    /// Orientation of the major axis against +x (rad, counter-clockwise).
+    pub angle_rad: f64,
+    /// Semi-major axis `a` (m).
+    pub a_m: f64,
+    /// Semi-minor axis `b` (m).
+    pub b_m: f64,
+    /// Velocity of the centre (m/s).
+    pub velocity: DVec2,
+    /// Angular velocity (rad/s).
+    pub angular_velocity: f64,
+    /// Resultant force of the last step (N).
+    pub force: DVec2,
+    /// Resultant moment of the last step (N m).
+    pub moment: f64,
+    /// Mass (kg, per thickness `t`).
+    pub mass_kg: f64,
+}
+
+impl ParticleRow {
+    /// Half the height of the particle's bounding box:
+    /// `sqrt(a^2 sin^2 phi + b^2 cos^2 phi)`.
+    pub fn half_height(&self) -> f64 {
+        let (s, c) = self.angle_rad.sin_cos();
+        (self.a_m * self.a_m * s * s + self.b_m * self.b_m * c * c).sqrt()
+    }
+
+    /// Equal-area diameter `2 sqrt(a b)` (m).
+    pub fn diameter(&self) -> f64 {
+        2.0 * (self.a_m * self.b_m).sqrt()
+    }
+}
+
+/// One particle-particle contact: a row of `contacts.csv` (`i < j`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ContactRow {
+    /// The particle with the smaller index.
+    pub i: u32,
+    /// The other particle.
+    pub j: u32,
+    /// Contact point, the midpoint of the chord `P1 P2` (m).
+    pub point: DVec2,
+    /// Contact width `B = |P1 P2|` (m).
+    pub width_m: f64,
+    /// Angle of the chord `P1 P2` against +x (rad, in `(-pi, pi]`), the
+    /// paper's contact angle (Fig. 2).
+    pub omega_rad: f64,
+    /// Unit normal from i towards j.
+    pub normal: DVec2,
+    /// Normal force `f_n` (N), positive in compression.
+    pub normal_force_n: f64,
+    /// Shear force `f_s` (N) along the chord.
+    pub shear_force_n: f64,
+    /// Force on i (N): `-f_n n - f_s t`; j gets the opposite.
+    pub force_on_i: DVec2,
+    /// Overlap depth (m), a diagnostic.
+    pub overlap_m: f64,
+}
+
+/// One particle-wall contact: a row of `wall_contacts.csv`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WallContactRow {
+    /// Index of the wall in [`RunRecord::walls`].
+    pub wall: usize,
+    /// The particle.
+    pub particle: u32,
+    /// Contact point (m), on the wall line.
+    pub point: DVec2,
+    /// Contact width (m).
+    pub width_m: f64,
+    /// Unit normal from the particle into the wall.
+    pub normal: DVec2,
+    /// Normal force `f_n` (N), positive in compression.
+    pub normal_force_n: f64,
+    /// Shear force `f_s` (N).
+    pub shear_force_n: f64,
+    /// Force the particle applies to the wall (N): `f_n n + f_s t`.
+    pub force_on_wall: DVec2,
+    /// Overlap depth (m), a diagnostic.
+    pub overlap_m: f64,
+}
+
+/// The bodies and contacts at one moment: what a snapshot shows.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct RunState {
+    /// Simulated time (s).
+    pub time_s: f64,
+    /// Every particle, by index.
+    pub particles: Vec<ParticleRow>,
+    /// Every particle-particle contact, by `(i, j)`.
+    pub contacts: Vec<ContactRow>,
+    /// Every particle-wall contact, by `(particle, wall)`.
+    pub wall_contacts: Vec<WallContactRow>,
+}
+
+impl RunState {
+    /// The state of a live simulation (the last step's forces).
+    pub fn from_simulation(sim: &mut Simulation) -> Self {
+        let time_s = sim.time().time;
+        let particles = sim
+            .particle_states()
+            .into_iter()
+            .map(|p| ParticleRow {
+                index: p.index,
+                position: p.pose.position,
+                angle_rad: p.pose.angle,
+                a_m: p.shape.a,
+                b_m: p.shape.b,
+                velocity: p.velocity.linear,
+                angular_velocity: p.velocity.angular,
+                force: p.force.force,
+                moment: p.force.moment,
+                mass_kg: p.mass.mass,
+            })
+            .collect();
+        let world = sim.world_mut();
+        let mut contacts = Vec::new();
+        let mut wall_contacts = Vec::new();
+        let mut q = world.query::<(&ParticleIndex, &ParticleContacts, &WallContacts)>();
+        for (i, pc, wc) in q.iter(world) {
+            for c in &pc.0 {
+                let g = &c.geometry;
+                contacts.push(ContactRow {
+                    i: i.0,
+                    j: c.partner,
+                    point: g.point,
+                    width_m: g.width,
+                    omega_rad: g.omega(),
+                    normal: g.normal,
+                    normal_force_n: c.force.normal,
+                    shear_force_n: c.force.shear,
+                    force_on_i: c.force_on_owner,
+                    overlap_m: g.overlap,
+                });
+            }
+            for c in &wc.0 {
+                let g = &c.geometry;
+                wall_contacts.push(WallContactRow {
+                    wall: c.partner as usize,
+                    particle: i.0,
+                    point: g.point,
+                    width_m: g.width,
+                    normal: g.normal,
+                    normal_force_n: c.force.normal,
+                    shear_force_n: c.force.shear,
+                    force_on_wall: -c.force_on_owner,
+                    overlap_m: g.overlap,
+                });
+            }
+        }
+        contacts.sort_by_key(|c| (c.i, c.j));
+        wall_contacts.sort_by_key(|c| (c.particle, c.wall));
+        Self {
+            time_s,
+            particles,
+            contacts,
+            wall_contacts,
+        }
+    }
+}
+
+/// Everything the report needs of a finished run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunRecord {
+    /// Scenario facts.
+    pub facts: RunFacts,
+    /// The walls, in world order.
+    pub walls: Vec<WallGeometry>,
+    /// The final state.
+    pub state: RunState,
+}
+
+impl RunRecord {
+    /// The record of a live simulation at its current (final) state.
+    pub fn from_simulation(sim: &mut Simulation, facts: RunFacts, walls: Vec<WallGeometry>) -> Self {
+        Self {
+            facts,
+            walls,
+            state: RunState::from_simulation(sim),
+        }
+    }
+
+    /// Total weight `sum m |g|` (N, per thickness).
+    pub fn weight_n(&self) -> f64 {
+        let g = self.facts.gravity_m_per_s2;
+        self.state.particles.iter().map(|p| p.mass_kg * g).sum()
+    }
+}

@@ -1,0 +1,145 @@
+//! A results folder: its file names, clearing an earlier run's files, and
+//! atomic writes (a temporary name in the same folder, synced, renamed).
+
+use std::fs;
+use std::io::{self, Write};
+use std::path::{Path, PathBuf};
+
+/// The resolved scenario (written by the runner before the run).
+pub const RESOLVED: &str = "scenario.resolved.ron";
+/// The summary, written last: a folder with it is a complete run.
+pub const SUMMARY: &str = "summary.json";
+/// The failure report of a diverged run.
+pub const FAILURE: &str = "failure.json";
+/// Every particle's final state.
+pub const PARTICLES: &str = "particles.csv";
+/// Every particle-wall contact.
+pub const WALL_CONTACTS: &str = "wall_contacts.csv";
+/// Every particle-particle contact.
+pub const CONTACTS: &str = "contacts.csv";
+/// Every wall's pressure profile.
+pub const WALL_PRESSURE: &str = "wall_pressure.csv";
+/// K per side-wall particle.
+pub const EARTH_PRESSURE_COEFFICIENT: &str = "earth_pressure_coefficient.csv";
+/// The measured stress profile.
+pub const STRESS_PROFILE: &str = "stress_profile.csv";
+/// The force-chain figure (`.svg`, `.png`).
+pub const FORCE_CHAINS: &str = "force_chains";
+/// Pressure against wall height (`.svg`, `.png`).
+pub const WALL_PRESSURE_FIGURE: &str = "wall_pressure";
+/// K against omega (`.svg`, `.png`).
+pub const K_VS_OMEGA: &str = "k_vs_omega";
+/// The ParaView folder.
+pub const VTK_DIR: &str = "vtk";
+/// The ParaView time index of the particle snapshots.
+pub const PARTICLES_PVD: &str = "particles.pvd";
+/// The ParaView time index of the contact snapshots.
+pub const CONTACTS_PVD: &str = "contacts.pvd";
+
+/// Every file name of a run in the folder itself (figures with both
+/// extensions), for clearing it.
+pub fn all_files() -> Vec<String> {
+    let mut v: Vec<String> = [
+        SUMMARY,
+        FAILURE,
+        PARTICLES,
+        WALL_CONTACTS,
+        CONTACTS,
+        WALL_PRESSURE,
+        EARTH_PRESSURE_COEFFICIENT,
+        STRESS_PROFILE,
+        PARTICLES_PVD,
+        CONTACTS_PVD,
+        RESOLVED,
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    for f in [FORCE_CHAINS, WALL_PRESSURE_FIGURE, K_VS_OMEGA] {
+        v.push(format!("{f}.svg"));
+        v.push(format!("{f}.png"));
+    }
+    v
+}
+
+/// A results folder.
+#[derive(Clone, Debug)]
+pub struct ResultsDir {
+    path: PathBuf,
+}
+
+fn remove(path: &Path) -> io::Result<()> {
+    match fs::remove_file(path) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == io::ErrorKind::NotFound => Ok(()),
+        Err(e) => Err(e),
+    }
+}
+
+impl ResultsDir {
+    /// Creates the folder (and its parents) and removes the files of an
+    /// earlier run from it, summary first, and the snapshots in `vtk/`
+    /// (only the names a run writes; other files stay).
+    pub fn prepare(path: &Path) -> io::Result<Self> {
+        fs::create_dir_all(path)?;
+        for name in all_files() {
+            remove(&path.join(name))?;
+        }
+        let vtk = path.join(VTK_DIR);
+        if vtk.is_dir() {
+            for e in fs::read_dir(&vtk)? {
+                let e = e?;
+                let name = e.file_name().to_string_lossy().into_owned();
+                let ours = (name.starts_with("particles_") || name.starts_with("contacts_") || name == "frame.vtp")
+                    && name.ends_with(".vtp");
+                if ours {
+                    remove(&e.path())?;
+                }
+            }
+        }
+        Ok(Self {
+            path: path.to_path_buf(),
+        })
+    }
+
+    /// An existing folder, as it is (for `sabo report DIR`).
+    pub fn open(path: &Path) -> Self {
+        Self {
+            path: path.to_path_buf(),
+        }
+    }
+
+    /// The folder.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// Writes `name` (a path relative to the folder, whose parent exists)
+    /// atomically: to a temporary file beside it, synced, then renamed over
+    /// `name`.
+    pub fn write_atomic(&self, name: &str, bytes: &[u8]) -> io::Result<()> {
+        let target = self.path.join(name);
+        let dir = target.parent().unwrap_or(&self.path).to_path_buf();
+        let file = target
+            .file_name()
+            .map(|f| f.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let tmp = dir.join(format!(".{file}.tmp-{}", std::process::id()));
+        let result = (|| {
+            let mut f = fs::File::create(&tmp)?;
+            f.write_all(bytes)?;
+            f.sync_all()?;
+            drop(f);
+            fs::rename(&tmp, &target)
+        })();
+        if result.is_err() {
+            let _ = fs::remove_file(&tmp);
+        }
+        result
+    }
+
+    /// Reads `name` from the folder as text.
+    pub fn read(&self, name: &str) -> io::Result<String> {
+        fs::read_to_string(self.path.join(name))
+    }
+}

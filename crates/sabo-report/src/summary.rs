@@ -1,0 +1,213 @@
+//! `summary.json`: the run in numbers.
+//!
+//! Two parts: what only the run knows ([`RunInfo`], [`DiagnosticsSummary`]:
+//! end reason, steps, wall time, clamps, warnings), given by the runner
+//! and read back from an existing summary by `sabo report DIR`; and what
+//! the analysis computes from the record (fill, walls, K, conservation).
+//! Undefined numbers (NaN) are written as `null`.
+
+use serde::{Deserialize, Serialize};
+
+use crate::analysis::{Analysis, Conservation, Fill, Stats, WallRole};
+
+/// Why a run ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum EndReason {
+    /// The rest criterion held.
+    Rest,
+    /// The time limit came first.
+    TimeLimit,
+    /// The state stopped being finite.
+    Diverged,
+}
+
+impl EndReason {
+    /// The reason and time of a core [`sabo_core::RunEnd`].
+    pub fn of(end: sabo_core::RunEnd) -> (Self, f64) {
+        match end {
+            sabo_core::RunEnd::Rest { time } => (Self::Rest, time),
+            sabo_core::RunEnd::TimeLimit { time } => (Self::TimeLimit, time),
+            sabo_core::RunEnd::Diverged { time } => (Self::Diverged, time),
+        }
+    }
+}
+
+/// What the run itself says: the first fields of `summary.json`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RunInfo {
+    /// The sabo version that ran it.
+    pub sabo_version: String,
+    /// The scenario's name.
+    pub scenario: String,
+    /// The scenario file as given.
+    pub scenario_file: String,
+    /// Number of particles.
+    pub particles: usize,
+    /// Why the run ended.
+    pub end_reason: EndReason,
+    /// Simulated time at the end (s).
+    pub simulated_time_s: f64,
+    /// Steps taken.
+    pub steps: u64,
+    /// Wall-clock time of the stepping (s).
+    pub wall_time_s: f64,
+    /// Steps per wall-clock second.
+    pub steps_per_second: f64,
+    /// The time step (s).
+    pub dt_s: f64,
+    /// The critical step `2 sqrt(m_min / k_max)` (s).
+    pub critical_time_step_s: f64,
+}
+
+/// Run diagnostics at the end.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct DiagnosticsSummary {
+    /// Kinetic energy (J).
+    pub kinetic_energy_j: f64,
+    /// The rest criterion's reference energy `sum m |g| d` (J).
+    pub rest_reference_energy_j: f64,
+    /// Unbalanced force `sum |F_i|` over the weight (the rest criterion's
+    /// mechanical ratio).
+    pub unbalanced_force_over_weight: f64,
+    /// Particle-particle contacts at the end.
+    pub particle_contacts: usize,
+    /// Particle-wall contacts at the end.
+    pub wall_contacts: usize,
+    /// Contacts slipping at the end.
+    pub slipping_contacts: usize,
+    /// Largest overlap at the end (m).
+    pub max_overlap_final_m: f64,
+    /// Largest overlap at any step (m).
+    pub max_overlap_run_m: f64,
+    /// Largest overlap at any step over the smallest semi-minor axis.
+    pub max_overlap_run_over_min_b: f64,
+    /// Eq. 19 clamps for chords too long (deep overlap), whole run.
+    pub clamps_long_chord: u64,
+    /// Eq. 19 clamps for chords too short (first touch), whole run.
+    pub clamps_short_chord: u64,
+    /// Contacts other than a lens (containment, crossing), whole run.
+    pub abnormal_contacts: u64,
+    /// Warnings of the load and the run.
+    pub warnings: Vec<String>,
+}
+
+/// What the runner gives the report: the run's own facts.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RunMeta {
+    /// The run.
+    #[serde(flatten)]
+    pub info: RunInfo,
+    /// Its diagnostics.
+    pub diagnostics: DiagnosticsSummary,
+}
+
+/// One wall in the summary.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct WallSummary {
+    /// The wall's name.
+    pub name: String,
+    /// Floor, side or roof.
+    pub role: WallRole,
+    /// Sum of the contact forces the particles apply to it, x (N).
+    pub force_x_n: f64,
+    /// The same, y (N); negative pushes the wall down.
+    pub force_y_n: f64,
+    /// Sum of the contact forces into the wall, along its outward normal (N).
+    pub normal_force_n: f64,
+    /// Sum of the contact forces along the wall, start to end (N).
+    pub tangential_force_n: f64,
+    /// Particles touching it.
+    pub contacts: usize,
+    /// `d`: the mean spacing of its contacts along it (m).
+    pub contact_spacing_m: f64,
+    /// K by eq. 23 (depth reading) over its particles: side walls only.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub earth_pressure_coefficient: Option<Stats>,
+    /// K against the measured (Love-Weber) vertical stress: side walls only.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub earth_pressure_coefficient_measured_sigma_v: Option<Stats>,
+}
+
+/// The run in numbers: `summary.json`.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Summary {
+    /// The run's own facts.
+    #[serde(flatten)]
+    pub run: RunInfo,
+    /// Total weight `sum m |g|` (N, per thickness).
+    pub weight_n: f64,
+    /// The fill: `H`, `sigma_vmax`, `K0`, the bin size.
+    pub fill: Fill,
+    /// Each wall's load and K.
+    pub walls: Vec<WallSummary>,
+    /// The conservation checks.
+    pub conservation: Conservation,
+    /// Diagnostics.
+    pub diagnostics: DiagnosticsSummary,
+    /// The definitions behind the numbers (docs/outputs.md).
+    pub definitions: Definitions,
+    /// The files of this run in the folder.
+    pub files: Vec<String>,
+}
+
+/// The definitions behind the numbers, in words, so the summary stands on
+/// its own.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Definitions {
+    /// The fill height `H`.
+    pub fill_height: &'static str,
+    /// `sigma_vmax`.
+    pub sigma_vmax: &'static str,
+    /// K by eq. 23.
+    pub earth_pressure_coefficient: &'static str,
+    /// K against the measured vertical stress.
+    pub earth_pressure_coefficient_measured_sigma_v: &'static str,
+    /// omega.
+    pub omega: &'static str,
+}
+
+/// The definitions of this version.
+pub const DEFINITIONS: Definitions = Definitions {
+    fill_height: "highest particle top above the base (the lowest end of the floor walls)",
+    sigma_vmax: "downward force on the floor walls / (their length x thickness)",
+    earth_pressure_coefficient: "eq. 23, depth reading: K = (P_h / (d t)) / (sigma_vmax z / H), z = H - height of \
+                                 the contact, P_h its force into the wall, d the mean spacing of the wall's contacts",
+    earth_pressure_coefficient_measured_sigma_v: "K = (P_h / (d t)) / sigma_v(height), sigma_v from the Love-Weber \
+                                                  stress of horizontal slices (stress_profile.csv)",
+    omega: "normal-force-weighted axial mean of the angles of the particle's contact chords P1P2, degrees in [0, \
+            180), 0 = horizontal chord",
+};
+
+/// Builds the summary of a run from its own facts and its analysis.
+pub fn summary(meta: &RunMeta, analysis: &Analysis, files: Vec<String>) -> Summary {
+    let walls = analysis
+        .walls
+        .iter()
+        .map(|w| {
+            let side = w.role == WallRole::Side;
+            WallSummary {
+                name: w.name.clone(),
+                role: w.role,
+                force_x_n: w.force.x,
+                force_y_n: w.force.y,
+                normal_force_n: w.normal_force_n,
+                tangential_force_n: w.tangential_force_n,
+                contacts: w.contacts,
+                contact_spacing_m: w.contact_spacing_m,
+                earth_pressure_coefficient: side.then_some(w.k),
+                earth_pressure_coefficient_measured_sigma_v: side.then_some(w.k_measured),
+            }
+        })
+        .collect();
+    Summary {
+        run: meta.info.clone(),
+        weight_n: analysis.fill.weight_n,
+        fill: analysis.fill,
+        walls,
+        conservation: analysis.conservation,
+        diagnostics: meta.diagnostics.clone(),
+        definitions: DEFINITIONS,
+        files,
+    }
+}
