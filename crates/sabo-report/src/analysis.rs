@@ -298,6 +298,10 @@ pub struct Analysis {
     pub conservation: Conservation,
 }
 
+/// Angles within this much of 180 degrees are 0 (round-off of a
+/// horizontal chord).
+pub const AXIAL_WRAP_DEG: f64 = 1e-9;
+
 /// The force-weighted axial mean of chord angles (degrees, `[0, 180)`):
 /// `1/2 atan2(sum w sin 2a, sum w cos 2a)`; NaN when the weights sum to
 /// zero. Input pairs are `(angle in rad, weight >= 0)`.
@@ -316,8 +320,10 @@ pub fn axial_mean_deg(chords: impl IntoIterator<Item = (f64, f64)>) -> f64 {
     if deg < 0.0 {
         deg += 180.0;
     }
-    if deg >= 180.0 {
-        deg -= 180.0;
+    // Round-off of a horizontal chord (sin 2 pi = -2e-16) lands just below
+    // 180: that is 0.
+    if deg >= 180.0 - AXIAL_WRAP_DEG {
+        deg = 0.0;
     }
     deg
 }

@@ -1,0 +1,153 @@
+//! A small regular packing built by hand, whose earth pressure is worked
+//! out by hand in the tests.
+//!
+//! Two columns of three discs (radius r = 0.1 m, mass m = 2 kg, g = 10
+//! m/s^2, so m g = 20 N) stand in a frame of inner width B = 4 r = 0.4 m,
+//! thickness t = 0.5 m, frictionless: every vertical contact carries the
+//! weight above it, the bottom plate 3 m g under each column, and row k is
+//! squeezed sideways by the force P_k: each side wall pushes row k in by
+//! P_k and the two discs of the row push each other apart by P_k. Every
+//! disc is in equilibrium. Particle index `2 k + c` for column c, row k.
+
+#![allow(dead_code, clippy::needless_range_loop)]
+
+use glam::DVec2;
+use sabo_core::sabo_geom::Wall;
+use sabo_report::record::{ContactRow, ParticleRow, WallContactRow};
+use sabo_report::{RunFacts, RunRecord, RunState, WallGeometry};
+
+/// Disc radius (m).
+pub const R: f64 = 0.1;
+/// Disc mass (kg).
+pub const M: f64 = 2.0;
+/// Gravity (m/s^2).
+pub const G: f64 = 10.0;
+/// Thickness (m).
+pub const T: f64 = 0.5;
+/// Rows.
+pub const ROWS: usize = 3;
+/// The sideways squeeze of each row (N), bottom up.
+pub const P: [f64; ROWS] = [30.0, 20.0, 25.0];
+
+/// The hand-built record.
+pub fn packing() -> RunRecord {
+    let mg = M * G;
+    let mut particles = Vec::new();
+    for k in 0..ROWS {
+        for c in 0..2 {
+            particles.push(ParticleRow {
+                index: (2 * k + c) as u32,
+                position: DVec2::new(R + 2.0 * R * c as f64, R + 2.0 * R * k as f64),
+                angle_rad: 0.0,
+                a_m: R,
+                b_m: R,
+                velocity: DVec2::ZERO,
+                angular_velocity: 0.0,
+                force: DVec2::ZERO,
+                moment: 0.0,
+                mass_kg: M,
+            });
+        }
+    }
+    let mut contacts = Vec::new();
+    for k in 0..ROWS {
+        let y = R + 2.0 * R * k as f64;
+        // Within the row: normal +x from the left disc (i) to the right one,
+        // chord vertical (omega = 90 degrees).
+        contacts.push(ContactRow {
+            i: (2 * k) as u32,
+            j: (2 * k + 1) as u32,
+            point: DVec2::new(2.0 * R, y),
+            width_m: 0.01,
+            omega_rad: std::f64::consts::FRAC_PI_2,
+            normal: DVec2::X,
+            normal_force_n: P[k],
+            shear_force_n: 0.0,
+            force_on_i: DVec2::new(-P[k], 0.0),
+            overlap_m: 1e-4,
+        });
+        if k + 1 < ROWS {
+            // Up the column: normal +y from the lower disc (i), chord
+            // horizontal (omega = 180 degrees, the tangent being -x).
+            let load = (ROWS - 1 - k) as f64 * mg;
+            for c in 0..2 {
+                contacts.push(ContactRow {
+                    i: (2 * k + c) as u32,
+                    j: (2 * (k + 1) + c) as u32,
+                    point: DVec2::new(R + 2.0 * R * c as f64, 2.0 * R * (k + 1) as f64),
+                    width_m: 0.01,
+                    omega_rad: std::f64::consts::PI,
+                    normal: DVec2::Y,
+                    normal_force_n: load,
+                    shear_force_n: 0.0,
+                    force_on_i: DVec2::new(0.0, -load),
+                    overlap_m: 1e-4,
+                });
+            }
+        }
+    }
+    contacts.sort_by_key(|c| (c.i, c.j));
+    let (bottom, left, right) = (0, 1, 2);
+    let mut wall_contacts = Vec::new();
+    for k in 0..ROWS {
+        let y = R + 2.0 * R * k as f64;
+        for c in 0..2 {
+            let p = (2 * k + c) as u32;
+            if k == 0 {
+                wall_contacts.push(WallContactRow {
+                    wall: bottom,
+                    particle: p,
+                    point: DVec2::new(R + 2.0 * R * c as f64, 0.0),
+                    width_m: 0.01,
+                    normal: -DVec2::Y,
+                    normal_force_n: ROWS as f64 * mg,
+                    shear_force_n: 0.0,
+                    force_on_wall: DVec2::new(0.0, -(ROWS as f64) * mg),
+                    overlap_m: 1e-4,
+                });
+            }
+            let (wall, x, n) = if c == 0 {
+                (left, 0.0, -1.0)
+            } else {
+                (right, 4.0 * R, 1.0)
+            };
+            wall_contacts.push(WallContactRow {
+                wall,
+                particle: p,
+                point: DVec2::new(x, y),
+                width_m: 0.01,
+                normal: DVec2::new(n, 0.0),
+                normal_force_n: P[k],
+                shear_force_n: 0.0,
+                force_on_wall: DVec2::new(n * P[k], 0.0),
+                overlap_m: 1e-4,
+            });
+        }
+    }
+    wall_contacts.sort_by_key(|c| (c.particle, c.wall));
+    let wall = |name: &str, a: (f64, f64), b: (f64, f64)| WallGeometry {
+        name: name.into(),
+        segment: Wall::new(DVec2::new(a.0, a.1), DVec2::new(b.0, b.1)).unwrap(),
+    };
+    RunRecord {
+        facts: RunFacts {
+            scenario: "hand-packing".into(),
+            thickness_m: T,
+            gravity_m_per_s2: G,
+            // 30 degrees: Jaky's K0 = 1 - sin 30 = 0.5.
+            friction: 30f64.to_radians().tan(),
+            pressure_bin_m: None,
+        },
+        walls: vec![
+            wall("bottom", (0.0, 0.0), (4.0 * R, 0.0)),
+            wall("left", (0.0, 1.0), (0.0, 0.0)),
+            wall("right", (4.0 * R, 0.0), (4.0 * R, 1.0)),
+        ],
+        state: RunState {
+            time_s: 1.5,
+            particles,
+            contacts,
+            wall_contacts,
+        },
+    }
+}
