@@ -420,7 +420,12 @@ pub fn analyse(record: &RunRecord) -> Analysis {
         }
     }
     let floor_load: f64 = floors.iter().map(|&k| -totals[k].y).sum();
-    let sigma_vmax = floor_load / (bottom_width * t);
+    // Without a floor there is no bottom pressure to measure.
+    let sigma_vmax = if floors.is_empty() {
+        f64::NAN
+    } else {
+        floor_load / (bottom_width * t)
+    };
     let gamma = weight / (bottom_width * height * t);
     let phi = record.facts.friction.atan();
     let k0 = 1.0 - phi.sin();

@@ -110,6 +110,8 @@ pub fn run(args: &RunArgs) -> Result<Report, Failure> {
             .map_err(vtk_err)?;
     }
     let started = Instant::now();
+    // Time spent writing snapshots, left out of the stepping's wall time.
+    let mut snapshot_time = 0.0;
     let mut max_overlap = 0.0f64;
     let end = loop {
         sim.step();
@@ -122,13 +124,15 @@ pub fn run(args: &RunArgs) -> Result<Report, Failure> {
         if let Some(series) = vtk.as_mut()
             && series.due(sim.time().time)
         {
+            let t0 = Instant::now();
             series
                 .write(&dir, &RunState::from_simulation(&mut sim), &walls)
                 .map_err(vtk_err)?;
+            snapshot_time += t0.elapsed().as_secs_f64();
         }
         progress.tick(&sim);
     };
-    let wall_time = started.elapsed().as_secs_f64();
+    let wall_time = started.elapsed().as_secs_f64() - snapshot_time;
     progress.finish();
     let t = sim.time();
     tracing::info!("run ended: {end:?} after {} steps in {wall_time:.2} s", t.step);
@@ -209,10 +213,14 @@ fn print_earth_pressure(s: &output::Summary) {
             &w.earth_pressure_coefficient,
             &w.earth_pressure_coefficient_measured_sigma_v,
         ) {
-            println!(
-                "  wall {:<8} K (eq. 23) = {:.3} +- {:.3} over {} particles; K against measured sigma_v = {:.3} +- {:.3}",
-                w.name, k.mean, k.std_dev, k.count, km.mean, km.std_dev
-            );
+            if k.count == 0 {
+                println!("  wall {:<8} no contacts: no K", w.name);
+            } else {
+                println!(
+                    "  wall {:<8} K (eq. 23) = {:.3} (sd {:.3}) over {} particles; K against measured sigma_v = {:.3} (sd {:.3})",
+                    w.name, k.mean, k.std_dev, k.count, km.mean, km.std_dev
+                );
+            }
         }
     }
     println!("  K0 (Jaky, 1 - sin phi) = {:.3}", s.fill.k0_jaky);
