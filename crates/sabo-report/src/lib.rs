@@ -182,8 +182,9 @@ pub const COMPARISON: &str = "pressure_comparison";
 
 /// Writes the side-wall profiles of several runs (`(label, analysis)`) on
 /// one chart, `pressure_comparison.svg` and `.png`, and the numbers behind
-/// it, `pressure_comparison.csv` (the mean over each run's side walls, bin
-/// by bin); returns the file names.
+/// it, `pressure_comparison.csv` (the mean over each run's side walls, in
+/// bins of [`figures::COMPARE_MERGE`] profile bins); returns the file
+/// names.
 pub fn write_comparison(dir: &ResultsDir, runs: &[(String, Analysis)]) -> Result<Vec<String>, ReportError> {
     let svg = figures::compare(runs);
     let png = figures::to_png(&svg, figures::PNG_SCALE)

@@ -459,18 +459,37 @@ pub fn k_vs_omega(record: &RunRecord, analysis: &Analysis) -> String {
 /// mean pressure (Pa).
 pub type Step = (f64, f64, usize, f64);
 
-/// Each run's side-wall profile, the mean over its side walls bin by bin.
+/// How many of a run's profile bins one bin of the comparison merges: one
+/// particle diameter is too fine to tell runs apart on one chart (a DEM
+/// wall is loaded at points, so every other fine bin is empty).
+pub const COMPARE_MERGE: usize = 3;
+
+/// Each run's side-wall profile for the comparison: its bins merged
+/// [`COMPARE_MERGE`] at a time (the mean pressure of the merged bins), then
+/// the mean over its side walls.
 pub fn side_wall_means(runs: &[(String, Analysis)]) -> Vec<(String, Vec<Step>)> {
     runs.iter()
         .map(|(label, a)| {
             let walls: Vec<_> = side_walls(a).collect();
             let n = walls.iter().map(|w| w.profile.len()).max().unwrap_or(0);
-            let bins = (0..n)
+            let bins = (0..n.div_ceil(COMPARE_MERGE))
                 .filter_map(|k| {
-                    let present: Vec<_> = walls.iter().filter_map(|w| w.profile.get(k)).collect();
-                    let first = present.first()?;
-                    let p = present.iter().map(|b| b.pressure_pa).sum::<f64>() / present.len() as f64;
-                    Some((first.from_m, first.to_m, present.len(), p))
+                    let range = k * COMPARE_MERGE..((k + 1) * COMPARE_MERGE).min(n);
+                    let mut from = f64::INFINITY;
+                    let mut to = f64::NEG_INFINITY;
+                    let mut sum = 0.0;
+                    let mut count = 0;
+                    for w in &walls {
+                        let merged: Vec<_> = w.profile.get(range.clone()).unwrap_or(&[]).iter().collect();
+                        if merged.is_empty() {
+                            continue;
+                        }
+                        from = from.min(merged[0].from_m);
+                        to = to.max(merged[merged.len() - 1].to_m);
+                        sum += merged.iter().map(|b| b.pressure_pa).sum::<f64>() / merged.len() as f64;
+                        count += 1;
+                    }
+                    (count > 0).then(|| (from, to, count, sum / count as f64))
                 })
                 .collect();
             (label.clone(), bins)
@@ -492,9 +511,9 @@ pub fn compare(runs: &[(String, Analysis)]) -> String {
         .iter()
         .flat_map(|(_, b)| b.iter().map(|s| s.3))
         .fold(0.0, f64::max);
-    let y_max = profiles
+    let y_max = runs
         .iter()
-        .flat_map(|(_, b)| b.iter().map(|s| s.1))
+        .flat_map(|(_, a)| side_walls(a).flat_map(|w| w.profile.last().map(|b| b.to_m)))
         .fold(0.0, f64::max);
     let chart = Chart {
         x: nice_range(0.0, if p_max > 0.0 { p_max / 1e3 } else { 1.0 }),
@@ -511,18 +530,23 @@ pub fn compare(runs: &[(String, Analysis)]) -> String {
         "horizontal pressure σ_h (kPa), mean of the side walls",
         "height above the bottom (m)",
         &title,
-        &format!("{} runs; each run's side walls averaged bin by bin", runs.len()),
+        &format!(
+            "{} runs; mean of each run's side walls over bins of {COMPARE_MERGE} profile bins, at the bins' centres",
+            runs.len()
+        ),
     );
     let mut keys: Vec<(String, Key<'_>)> = Vec::new();
     svg.begin_clip("plot", chart.left, chart.top, chart.width, chart.height);
     for (k, (label, bins)) in profiles.iter().enumerate() {
         let color = PALETTE[k % PALETTE.len()];
-        let mut pts = Vec::new();
-        for (from, to, _, p) in bins {
-            pts.push((chart.px(p / 1e3), chart.py(*from)));
-            pts.push((chart.px(p / 1e3), chart.py(*to)));
-        }
+        let pts: Vec<(f64, f64)> = bins
+            .iter()
+            .map(|(from, to, _, p)| (chart.px(p / 1e3), chart.py(0.5 * (from + to))))
+            .collect();
         svg.polyline(&pts, color, 2.2, r#"class="run""#);
+        for &(x, y) in &pts {
+            svg.circle(x, y, 3.5, color, "none", 0.0);
+        }
         keys.push((label.clone(), Key::Line(color, None)));
     }
     svg.end_group();
