@@ -28,9 +28,9 @@
 //!
 //! Why 0.1% for energy. The undamped incremental spring is conservative
 //! along the collision normal; its discretisation error is `O((omega
-//! dt)^2)` (leapfrog) plus the pre-load of the first step (`k delta`, `delta
-//! < v dt`, see `impact.rs`), which is given back on the way out; for the
-//! ellipses the normal also turns during the contact, and the spring
+//! dt)^2)` (leapfrog) plus the part of a step at each end of the contact
+//! (the first step loads the spring by the overlap only, see `impact.rs`);
+//! for the ellipses the normal also turns during the contact, and the spring
 //! accumulated along the turning normal is not exactly a potential. With
 //! `N = 1000` steps per contact time, `(omega dt)^2 = 1e-5`; what is
 //! measured (below 1e-4 for the discs, see the test output) is an order

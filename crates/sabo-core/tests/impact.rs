@@ -14,20 +14,19 @@
 //! - undamped: contact time `pi sqrt(m*/k)` and peak overlap
 //!   `v sqrt(m*/k)`.
 //!
-//! Discretisation. The springs are incremental (eq. 14) and the first
-//! increment of a contact is the whole last step's displacement, so the
-//! spring starts pre-loaded by `k delta` with `0 <= delta < v dt` (here
-//! `delta = v dt / 2`: the gap at the start is half a step's travel), and
-//! the dashpot reads the half-step-old velocity `du / dt`. Both shift the
-//! measured quantities by `O(omega dt)` relative, `omega = sqrt(k/m*)`.
-//! With `N = 1000` steps per contact time, `omega dt = pi / N = 3.1e-3`,
-//! so a 1% tolerance leaves a factor of about 3 over the worst of these
-//! terms (`2 omega dt` for the contact time and peak overlap, `zeta omega
-//! dt` for the restitution) while a wrong law (e.g. the damping on the
-//! wrong mass, which changes `zeta` by `sqrt 2`) misses by 6% (`zeta =
-//! 0.05`) to 80%. Under the paper's rule the pre-load's effect on the
-//! restitution is amplified by `1/e` (see [`spring_rule_steps`]), so `N` is
-//! raised there for the heavier damping.
+//! Discretisation. The springs are incremental (eq. 14); on a contact's
+//! first step only the overlap reached since touching loads them
+//! (`sabo_core::forces::first_step_fraction`), so no spurious pre-load is
+//! left, and the dashpot reads the half-step-old velocity `du / dt`. That
+//! shifts the measured quantities by `O(omega dt)` relative, `omega =
+//! sqrt(k/m*)`. With `N = 1000` steps per contact time, `omega dt = pi / N =
+//! 3.1e-3`, so a 1% tolerance leaves a factor of about 3 over the worst of
+//! these terms (`2 omega dt` for the contact time and peak overlap, `zeta
+//! omega dt` for the restitution) while a wrong law (e.g. the damping on
+//! the wrong mass, which changes `zeta` by `sqrt 2`) misses by 6% (`zeta =
+//! 0.05`) to 80%. Under the paper's rule the restitution is small at heavy
+//! damping and its relative error grows as `1/e` (see
+//! [`spring_rule_steps`]), so `N` is raised there.
 //!
 //! Contact time and peak overlap are read from the run diagnostics, which
 //! are the contact lists' length and largest `geometry.overlap` (checked
@@ -263,13 +262,12 @@ fn reference_cors_agree_with_rk4() {
 
 /// Steps per contact time for the paper's rule at damping `zeta`. Under
 /// this rule the contact ends at zero overlap, where the dashpot is pulling
-/// (`eta v_e`); the spring's pre-load `delta` moves that end by `delta`
-/// along the path, where the pull has decelerated the particle by `2 zeta
-/// omega delta`. Relative to the exit speed `e v` that is `2 zeta omega
-/// delta / (e v) = zeta pi / (N e)` for `delta = v dt / 2`: amplified by
-/// `1/e`, it is 4.8% at `zeta = 0.7` with `N = 1000` (measured 4.3%). So `N`
-/// is chosen to bring this term to 0.5% (half the tolerance), at least 1000
-/// for the `O(omega dt)` terms of the file's comment.
+/// (`eta v_e`); an error `delta` in where that end falls (a fraction of a
+/// step's travel, `v dt / 2`) has decelerated the particle by `2 zeta omega
+/// delta`, which relative to the exit speed `e v` is `zeta pi / (N e)`:
+/// amplified by `1/e` at heavy damping. `N` is chosen to bring this term to
+/// 0.5% (half the tolerance), at least 1000 for the `O(omega dt)` terms of
+/// the file's comment.
 fn spring_rule_steps(zeta: f64) -> f64 {
     (zeta * PI / (0.005 * cor_spring(zeta))).max(1000.0).ceil()
 }
@@ -309,13 +307,12 @@ fn paper_rule_restitution_disc_on_disc() {
 }
 
 /// At and above critical damping the overlap of the continuous model never
-/// returns to zero. In the discrete model the pre-loaded spring (`k delta`,
-/// `delta <= v dt`, see the file's comment) moves the rest point of the
-/// creep to `x = -delta`, so the particle crosses `x = 0` at the creep
-/// speed `s delta`, `s = omega (zeta - sqrt(zeta^2 - 1)) <= omega`: the
-/// separation speed is bounded by `omega dt v`. That bound, not zero, is the
-/// test; with `N = 200` steps per contact time it is `0.016 v`, a third of
-/// the smallest restitution tested above (0.046 at `zeta = 0.7`).
+/// returns to zero: no rebound. In the discrete model the over-damped creep
+/// towards zero overlap is exponentially slow and the first step adds no
+/// spurious pre-load, so within the simulated time the separation speed
+/// stays below `1e-6 v` (measured at most 3e-9 v); the old pre-load of the
+/// whole first step's approach gave 3e-3 to 6.5e-3 v, which this bound
+/// rejects.
 #[test]
 fn paper_rule_no_rebound_at_or_above_critical() {
     let paper = ContactLaw {
@@ -343,7 +340,7 @@ fn paper_rule_no_rebound_at_or_above_critical() {
                 "{target:?} {integrator:?} {name}: e = {:.3e}, bound {:.3e}, ended {}",
                 r.cor, r.omega_dt, r.ended
             );
-            assert!(r.cor < r.omega_dt, "{target:?} {integrator:?} {name}: rebound {r:?}");
+            assert!(r.cor < 1e-6, "{target:?} {integrator:?} {name}: rebound {r:?}");
         }
     }
 }
