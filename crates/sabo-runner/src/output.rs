@@ -17,7 +17,7 @@
 //! reason, steps, wall time, diagnostics) from the earlier `summary.json`.
 
 use std::io;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use sabo_core::{RunEnd, Simulation};
 use sabo_report::results_dir::{CONTACTS_PVD, PARTICLES_PVD};
@@ -153,9 +153,9 @@ pub fn write_results(
     sabo_report::write_report(dir, &record, &meta, &options(s), &extra_files(dir)).map_err(report_err)
 }
 
-/// `sabo report DIR`: rebuilds the tables, figures and summary of the run
-/// in `path` from its files alone.
-pub fn report_dir(path: &Path) -> Result<Summary, String> {
+/// A finished run read back from its folder: the resolved scenario, the
+/// run's own facts (from `summary.json`) and the record (from the tables).
+fn read_run(path: &Path) -> Result<(Scenario, RunMeta, RunRecord), String> {
     let dir = ResultsDir::open(path);
     let resolved = path.join(RESOLVED);
     let src = std::fs::read_to_string(&resolved).map_err(|e| format!("cannot read {}: {e}", resolved.display()))?;
@@ -165,32 +165,27 @@ pub fn report_dir(path: &Path) -> Result<Summary, String> {
     let walls = walls(&sabo_scenario::build::walls(&scenario));
     let record = sabo_report::read_record(&dir, facts(&scenario), walls, meta.info.simulated_time_s)
         .map_err(|e| e.to_string())?;
+    Ok((scenario, meta, record))
+}
+
+/// `sabo report DIR`: rebuilds the tables, figures and summary of the run
+/// in `path` from its files alone.
+pub fn report_dir(path: &Path) -> Result<Summary, String> {
+    let (scenario, meta, record) = read_run(path)?;
+    let dir = ResultsDir::open(path);
     sabo_report::write_report(&dir, &record, &meta, &options(&scenario), &extra_files(&dir)).map_err(|e| e.to_string())
 }
 
 /// `sabo report --compare DIR...`: the side-wall profiles of several runs
 /// on one chart in `out`; returns the files written.
-pub fn compare_dirs(dirs: &[std::path::PathBuf], out: &Path) -> Result<Vec<std::path::PathBuf>, String> {
+pub fn compare_dirs(dirs: &[PathBuf], out: &Path) -> Result<Vec<PathBuf>, String> {
     let mut runs = Vec::new();
     for path in dirs {
-        let dir = ResultsDir::open(path);
-        let resolved = path.join(RESOLVED);
-        let src = std::fs::read_to_string(&resolved).map_err(|e| format!("cannot read {}: {e}", resolved.display()))?;
-        let (scenario, _) =
-            sabo_scenario::parse_str(&src, &resolved.display().to_string()).map_err(|e| e.to_string())?;
-        let meta = sabo_report::read_meta(&dir).map_err(|e| e.to_string())?;
-        let record = sabo_report::read_record(
-            &dir,
-            facts(&scenario),
-            walls(&sabo_scenario::build::walls(&scenario)),
-            meta.info.simulated_time_s,
-        )
-        .map_err(|e| e.to_string())?;
-        runs.push((scenario.name.clone(), sabo_report::analyse(&record)));
+        let (scenario, _, record) = read_run(path)?;
+        runs.push((scenario.name, sabo_report::analyse(&record)));
     }
     std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
-    let out_dir = ResultsDir::open(out);
-    sabo_report::write_comparison(&out_dir, &runs)
+    sabo_report::write_comparison(&ResultsDir::open(out), &runs)
         .map(|names| names.iter().map(|n| out.join(n)).collect())
         .map_err(|e| e.to_string())
 }
