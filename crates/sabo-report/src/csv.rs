@@ -11,9 +11,16 @@ use std::fmt::Write;
 
 use crate::ReportError;
 
-/// A number for a cell: its shortest round-trip form, empty if not finite.
+/// A number for a cell: its shortest round-trip form, empty if not finite,
+/// `0` for both zeros.
 pub fn num(v: f64) -> String {
-    if v.is_finite() { format!("{v}") } else { String::new() }
+    if v == 0.0 {
+        "0".into()
+    } else if v.is_finite() {
+        format!("{v}")
+    } else {
+        String::new()
+    }
 }
 
 /// A text cell, quoted if it must be.
@@ -175,6 +182,7 @@ mod tests {
         assert_eq!(t.str(0, "name").unwrap(), "a,\"b\"");
         assert_eq!(t.f64(0, "x_m").unwrap(), 0.1 + 0.2);
         assert!(t.f64(1, "x_m").unwrap().is_nan());
+        assert_eq!(num(-0.0), "0");
         assert!(t.f64(0, "y_m").is_err());
     }
 }
