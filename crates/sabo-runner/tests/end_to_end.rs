@@ -2,8 +2,11 @@
 //! leaves a complete results folder; failures (divergence, I/O, usage) give
 //! their exit codes and leave nothing that looks like a result.
 
+mod common;
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+
+use common::{os, sabo};
 
 /// Three discs dropped into a small box: a few hundred steps in the debug
 /// profile.
@@ -27,25 +30,9 @@ const DIVERGES: &str = r#"(
 )
 "#;
 
-fn sabo(args: &[&std::ffi::OsStr], cwd: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_sabo"))
-        .args(args)
-        .current_dir(cwd)
-        .env_remove("RUST_LOG")
-        .output()
-        .unwrap()
-}
-
 /// A fresh folder for one test.
 fn workdir(name: &str) -> PathBuf {
-    let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("e2e").join(name);
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn os(s: &str) -> &std::ffi::OsStr {
-    std::ffi::OsStr::new(s)
+    common::workdir("e2e", name)
 }
 
 #[test]

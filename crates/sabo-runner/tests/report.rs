@@ -4,9 +4,12 @@
 //! agree with a sum over the contact table made here; the summary matches
 //! its snapshot; `sabo report --compare` draws several runs on one chart.
 
+mod common;
+
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+
+use common::{os, sabo};
 
 use sabo_runner::cli::RunArgs;
 
@@ -24,24 +27,9 @@ const SMALL: &str = r#"// Twelve discs in a 0.6 m frame, for the report tests.
 )
 "#;
 
-fn sabo(args: &[&std::ffi::OsStr], cwd: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_sabo"))
-        .args(args)
-        .current_dir(cwd)
-        .env_remove("RUST_LOG")
-        .output()
-        .unwrap()
-}
-
+/// A fresh folder for one test.
 fn workdir(name: &str) -> PathBuf {
-    let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("report-e2e").join(name);
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn os(s: &str) -> &std::ffi::OsStr {
-    std::ffi::OsStr::new(s)
+    common::workdir("report-e2e", name)
 }
 
 /// Runs SMALL in `dir` (the binary); returns the results folder.
