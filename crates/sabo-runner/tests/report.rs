@@ -14,7 +14,8 @@ use common::{os, sabo};
 use sabo_runner::cli::RunArgs;
 
 /// Twelve discs of Example 1's kind dropped into a 0.6 m frame, 3 s of
-/// simulated time (3 x 10^4 steps), a snapshot every 0.75 s.
+/// simulated time (3 x 10^4 steps, no rest criterion: it runs the whole
+/// time), a snapshot every 0.75 s.
 const SMALL: &str = r#"// Twelve discs in a 0.6 m frame, for the report tests.
 (
     name: "small-box",
@@ -22,7 +23,7 @@ const SMALL: &str = r#"// Twelve discs in a 0.6 m frame, for the report tests.
     material: (density: "2.69 gf/cm^3", youngs_modulus: "750 kgf/cm^2", poisson_ratio: 0.3, shear_ratio: 0.25, friction: 0.577),
     frame: (rectangle: (width: "0.6 m", height: "2 m")),
     fill: [Lattice(grain: Circle(radius: "7 cm"), arrangement: Square, spacing: Pitch(x: "20 cm", y: "20 cm"), first_row: "20 cm", count: 12, velocity: Random(max: "0.1 m/s"))],
-    end: (time_limit: "3 s"),
+    end: (time_limit: "3 s", rest: None),
     output: (pressure_bin: "14 cm", vtk_interval: "0.75 s"),
 )
 "#;

@@ -581,7 +581,7 @@ impl Default for ClampSettings {
 }
 
 /// Contact-law options (PHYSICS.md section 4).
-#[derive(Clone, Copy, Debug, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 #[serde(rename = "Contact")]
 pub struct ContactSettings {
@@ -603,6 +603,21 @@ pub struct ContactSettings {
     /// Default `Implicit`.
     #[serde(default)]
     pub method: MethodChoice,
+}
+
+/// The defaults of every field, as when the `contact` section is left out
+/// (a derived `Default` would give `damping_ratio: 0`, an undamped law).
+impl Default for ContactSettings {
+    fn default() -> Self {
+        Self {
+            stiffness: StiffnessChoice::default(),
+            damping_ratio: defaults::one(),
+            damping_mass: DampingMassChoice::default(),
+            tension: TensionChoice::default(),
+            clamp: ClampSettings::default(),
+            method: MethodChoice::default(),
+        }
+    }
 }
 
 /// The rest criterion (sabo-core's `RestCriterion`): the kinetic energy

@@ -91,3 +91,32 @@ fn the_complete_example_of_the_reference_loads() {
     let again = load_str(&to_ron_string(&l.scenario), "resolved").unwrap();
     assert_eq!(again.scenario, l.scenario);
 }
+
+/// Leaving a section out gives the same values as writing it with no
+/// fields: every documented default, not a type's zero (a derived
+/// `Default` once made an omitted `contact` section undamped).
+#[test]
+fn an_omitted_section_takes_the_documented_defaults() {
+    let base = r#"(
+    name: "defaults",
+    material: (density: "2690 kg/m^3", youngs_modulus: "73.5 MPa", poisson_ratio: 0.3, shear_ratio: 0.25, friction: 0.5),
+    frame: (rectangle: (width: "0.6 m", height: "1 m")),
+    fill: [Lattice(grain: Circle(radius: "5 cm"), spacing: Gap(x: "3 cm", y: "1 cm"), count: 3)],
+    SECTION
+)"#;
+    let omitted = sabo_scenario::load_str(&base.replace("SECTION", ""), "omitted.ron").expect("loads");
+    let empty = sabo_scenario::load_str(
+        &base.replace("SECTION", "contact: (), time: (), end: (), output: (),"),
+        "empty.ron",
+    )
+    .expect("loads");
+    assert_eq!(omitted.scenario.contact, empty.scenario.contact);
+    assert_eq!(omitted.scenario.contact.damping_ratio, 1.0);
+    assert_eq!(
+        omitted.scenario,
+        sabo_scenario::Scenario {
+            name: omitted.scenario.name.clone(),
+            ..empty.scenario.clone()
+        }
+    );
+}
