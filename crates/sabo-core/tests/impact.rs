@@ -272,15 +272,22 @@ fn spring_rule_steps(zeta: f64) -> f64 {
     (zeta * PI / (0.005 * cor_spring(zeta))).max(1000.0).ceil()
 }
 
-fn check_spring_rule(target: Target) {
+/// Restitution within 1% of `expected(zeta)` for every zeta of `zetas` and
+/// both integrators, with `steps(zeta)` steps per contact time.
+fn check_restitution(
+    target: Target,
+    rule: TensionRule,
+    zetas: &[f64],
+    steps: impl Fn(f64) -> f64,
+    expected: impl Fn(f64) -> f64,
+) {
     for integrator in INTEGRATORS {
-        for zeta in ZETAS {
-            let law = constant_law(K, zeta, TensionRule::Spring);
-            let r = impact(target, law, integrator, spring_rule_steps(zeta), 3.0);
-            let expected = cor_spring(zeta);
+        for &zeta in zetas {
+            let r = impact(target, constant_law(K, zeta, rule), integrator, steps(zeta), 3.0);
+            let expected = expected(zeta);
             let err = (r.cor - expected).abs() / expected;
             eprintln!(
-                "{target:?} {integrator:?} spring zeta {zeta}: e = {:.6} vs {expected:.6} ({err:.2e})",
+                "{target:?} {integrator:?} {rule:?} zeta {zeta}: e = {:.6} vs {expected:.6} ({err:.2e})",
                 r.cor
             );
             assert!(
@@ -294,6 +301,10 @@ fn check_spring_rule(target: Target) {
             );
         }
     }
+}
+
+fn check_spring_rule(target: Target) {
+    check_restitution(target, TensionRule::Spring, &ZETAS, spring_rule_steps, cor_spring);
 }
 
 #[test]
@@ -346,27 +357,8 @@ fn paper_rule_no_rebound_at_or_above_critical() {
 }
 
 fn check_total_force_rule(target: Target) {
-    for integrator in INTEGRATORS {
-        for zeta in ZETAS.into_iter().chain([1.0, 1.5]) {
-            let law = constant_law(K, zeta, TensionRule::TotalForce);
-            let r = impact(target, law, integrator, 1000.0, 3.0);
-            let expected = cor_total_force(zeta);
-            let err = (r.cor - expected).abs() / expected;
-            eprintln!(
-                "{target:?} {integrator:?} total zeta {zeta}: e = {:.6} vs {expected:.6} ({err:.2e})",
-                r.cor
-            );
-            assert!(
-                r.ended,
-                "{target:?} {integrator:?} zeta {zeta}: contact did not end: {r:?}"
-            );
-            assert!(
-                err < 0.01,
-                "{target:?} {integrator:?} zeta {zeta}: e = {} vs {expected}",
-                r.cor
-            );
-        }
-    }
+    let zetas: Vec<f64> = ZETAS.into_iter().chain([1.0, 1.5]).collect();
+    check_restitution(target, TensionRule::TotalForce, &zetas, |_| 1000.0, cor_total_force);
 }
 
 #[test]
