@@ -40,6 +40,9 @@ pub struct BroadPhaseGrid {
     offsets: Vec<u32>,
     /// Candidate partners `j > i` of each `i`, sorted by `j`.
     partners: Vec<u32>,
+    /// Next free slot of each cell while sorting (scratch, kept between
+    /// steps so the rebuild does not allocate).
+    fill: Vec<u32>,
     /// Per-chunk scratch for the parallel candidate search.
     chunks: Vec<Vec<u32>>,
 }
@@ -101,11 +104,12 @@ impl BroadPhaseGrid {
             self.cell_start[c + 1] += self.cell_start[c];
         }
         self.sorted.resize(n, 0);
-        let mut fill = self.cell_start.clone();
+        self.fill.clear();
+        self.fill.extend_from_slice(&self.cell_start);
         for k in 0..n {
             let c = self.cell_of[k] as usize;
-            self.sorted[fill[c] as usize] = k as u32;
-            fill[c] += 1;
+            self.sorted[self.fill[c] as usize] = k as u32;
+            self.fill[c] += 1;
         }
         // Candidate search, by chunks of particles; each chunk writes its
         // own list, concatenated in chunk order: the same result for any
