@@ -338,59 +338,30 @@ mod tests {
         assert!(k1.is_finite() && k1 > 0.0);
     }
 
+    /// One step of [`advance_springs`] with the tests' constants: dt = 1e-4
+    /// s, k_n = 1e6, k_s = 2.5e5, eta_s = 5, mu = 0.5, no first-step
+    /// fraction; `eta_n` given.
+    fn spring(s: &mut SpringState, rule: TensionRule, du_n: f64, du_s: f64, eta_n: f64) -> ContactForce {
+        advance_springs(s, rule, du_n, du_s, 1.0, 1e-4, 1e6, 2.5e5, eta_n, 5.0, 0.5)
+    }
+
     #[test]
     fn springs_follow_eqs_14_to_18() {
         let mut s = SpringState::default();
         // Approach 1 mm with k_n = 1e6: e_n = 1000 N; shear 0.1 mm with k_s = 2.5e5.
-        let f = advance_springs(
-            &mut s,
-            TensionRule::Spring,
-            1e-3,
-            1e-4,
-            1.0,
-            1e-4,
-            1e6,
-            2.5e5,
-            10.0,
-            5.0,
-            0.5,
-        );
+        let f = spring(&mut s, TensionRule::Spring, 1e-3, 1e-4, 10.0);
         assert_eq!(s.normal, 1000.0);
         assert_eq!(s.shear, 25.0);
         assert_eq!(f.normal, 1000.0 + 10.0 * 1e-3 / 1e-4);
         assert_eq!(f.shear, 25.0 + 5.0 * 1e-4 / 1e-4);
         assert!(!f.slipping);
         // A large shear increment slips: e_s = mu e_n, no shear dashpot.
-        let f = advance_springs(
-            &mut s,
-            TensionRule::Spring,
-            0.0,
-            1e-2,
-            1.0,
-            1e-4,
-            1e6,
-            2.5e5,
-            10.0,
-            5.0,
-            0.5,
-        );
+        let f = spring(&mut s, TensionRule::Spring, 0.0, 1e-2, 10.0);
         assert!(f.slipping);
         assert_eq!(s.shear, 500.0);
         assert_eq!(f.shear, 500.0);
         // Separation beyond the spring: all forces vanish (eqs. 15, 17).
-        let f = advance_springs(
-            &mut s,
-            TensionRule::Spring,
-            -2e-3,
-            0.0,
-            1.0,
-            1e-4,
-            1e6,
-            2.5e5,
-            10.0,
-            5.0,
-            0.5,
-        );
+        let f = spring(&mut s, TensionRule::Spring, -2e-3, 0.0, 10.0);
         assert_eq!(f, ContactForce::default());
         assert_eq!(s, SpringState::default());
     }
@@ -403,7 +374,7 @@ mod tests {
                 shear: 0.0,
             };
             // Receding fast: the spring stays compressed, the dashpot pulls.
-            let f = advance_springs(&mut s, rule, -1e-5, 0.0, 1.0, 1e-4, 1e6, 2.5e5, 1e4, 5.0, 0.5);
+            let f = spring(&mut s, rule, -1e-5, 0.0, 1e4);
             assert_eq!(f.normal < 0.0, pulls, "{rule:?}: {f:?}");
         }
     }
