@@ -4,6 +4,10 @@
 //! Tasks:
 //! - `cargo xtask bench`: run the workspace benchmarks in release mode.
 //! - `cargo xtask ci`: the checks CI runs (format, clippy, tests).
+//! - `cargo xtask verify [--quick]`: the paper's examples and the physics
+//!   benchmarks, checked, with a report ([`verify`]).
+
+mod verify;
 
 use std::process::{Command, ExitCode};
 
@@ -11,6 +15,7 @@ fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     match args.first().map(String::as_str) {
         Some("bench") => run_all(&[&["bench", "--workspace"]]),
+        Some("verify") => verify::run(&args[1..]),
         Some("ci") => run_all(&[
             &["fmt", "--all", "--check"],
             &["clippy", "--workspace", "--all-targets", "--", "-D", "warnings"],
@@ -27,7 +32,7 @@ fn main() -> ExitCode {
     }
 }
 
-const USAGE: &str = "usage: cargo xtask <task>\n\ntasks:\n  bench   run the workspace benchmarks (criterion, release)\n  ci      format check, clippy with warnings as errors, tests";
+const USAGE: &str = "usage: cargo xtask <task>\n\ntasks:\n  bench   run the workspace benchmarks (criterion, release)\n  ci      format check, clippy with warnings as errors, tests\n  verify  the paper's examples and physics benchmarks, checked (--quick: the CI subset); report in target/verify/";
 
 /// Runs each cargo invocation in turn, stopping at the first failure.
 fn run_all(commands: &[&[&str]]) -> ExitCode {

@@ -28,7 +28,8 @@
 //! damping and its relative error grows as `1/e` (see
 //! [`spring_rule_steps`]), so `N` is raised there.
 //!
-//! Contact time and peak overlap are read from the run diagnostics, which
+//! The impact world is the shared [`physics::impact`]. Contact time and
+//! peak overlap are read from the run diagnostics, which
 //! are the contact lists' length and largest `geometry.overlap` (checked
 //! against the lists at the first contact).
 
@@ -39,138 +40,9 @@ use std::f64::consts::{FRAC_1_SQRT_2, PI};
 use physics::*;
 use sabo_core::*;
 
-/// Disc radius (m), speed of approach (m/s) and contact stiffness (N/m).
-const R: f64 = 0.05;
-const V0: f64 = 1.0;
-const K: f64 = 1e6;
-
-/// What the impact was against.
-#[derive(Clone, Copy, Debug, PartialEq)]
-enum Target {
-    /// A fixed wall: `m* = m`.
-    Wall,
-    /// An equal disc at rest: `m* = m / 2`.
-    Disc,
-}
-
-impl Target {
-    fn reduced_mass(self) -> f64 {
-        match self {
-            Target::Wall => mass(R, R),
-            Target::Disc => mass(R, R) / 2.0,
-        }
-    }
-
-    /// `omega = sqrt(k / m*)` (rad/s).
-    fn omega(self) -> f64 {
-        (K / self.reduced_mass()).sqrt()
-    }
-}
-
-/// What one impact measured.
-#[derive(Debug)]
-struct Impact {
-    /// Speed of separation over speed of approach at the end (negative
-    /// while still approaching).
-    cor: f64,
-    /// Steps with a contact in the list, times `dt` (s).
-    contact_time: f64,
-    /// Largest `geometry.overlap` seen (m).
-    peak_overlap: f64,
-    /// The contact list emptied again within the time allowed.
-    ended: bool,
-    /// `omega dt`.
-    omega_dt: f64,
-}
-
-/// One impact of a disc at speed [`V0`] against `target` under `law`, with
-/// `steps` steps per undamped contact time `pi / omega`, for at most
-/// `horizon` contact times.
-fn impact(target: Target, law: ContactLaw, integrator: Integrator, steps: f64, horizon: f64) -> Impact {
-    let omega = target.omega();
-    let tc = PI / omega;
-    let dt = tc / steps;
-    let mut sim = Simulation::new(config(dt, DVec2::ZERO, law, integrator), vec![material(0.5)]);
-    // Half a step's travel of gap: the contact starts on the first step.
-    let gap = 0.5 * V0 * dt;
-    match target {
-        Target::Wall => {
-            sim.add_wall(WallSpec::fixed(
-                DVec2::new(-1.0, 0.0),
-                DVec2::new(1.0, 0.0),
-                MaterialId(0),
-            ))
-            .unwrap();
-            let mut s = ParticleSpec::new(Shape::circle(R), DVec2::new(0.0, R + gap), 0.0, MaterialId(0));
-            s.velocity.linear = DVec2::new(0.0, -V0);
-            sim.add_particle(s).unwrap();
-        }
-        Target::Disc => {
-            let mut s = ParticleSpec::new(Shape::circle(R), DVec2::ZERO, 0.0, MaterialId(0));
-            s.velocity.linear = DVec2::new(V0, 0.0);
-            sim.add_particle(s).unwrap();
-            sim.add_particle(ParticleSpec::new(
-                Shape::circle(R),
-                DVec2::new(2.0 * R + gap, 0.0),
-                0.0,
-                MaterialId(0),
-            ))
-            .unwrap();
-        }
-    }
-    let (mut seen, mut ended, mut count, mut peak) = (false, false, 0u32, 0.0f64);
-    let max_steps = (horizon * steps) as u32;
-    for _ in 0..max_steps {
-        sim.step();
-        let d = sim.diagnostics();
-        if d.particle_contacts + d.wall_contacts == 0 {
-            if seen {
-                // No contact force in this step: the velocity is the
-                // free-flight one for both integrators.
-                ended = true;
-                break;
-            }
-        } else {
-            if !seen {
-                // The diagnostics are the contact lists' count and largest
-                // `geometry.overlap`: check that once against the lists.
-                let c = contacts(&mut sim);
-                assert_eq!(c.len(), 1);
-                assert_eq!(c[0].geometry.overlap, sim.diagnostics().max_overlap);
-            }
-            let d = sim.diagnostics();
-            seen = true;
-            count += 1;
-            // The largest `geometry.overlap` of this step's contacts.
-            peak = peak.max(d.max_overlap);
-        }
-    }
-    assert!(seen, "no contact");
-    let states = sim.particle_states();
-    let cor = match target {
-        Target::Wall => states[0].velocity.linear.y / V0,
-        Target::Disc => (states[1].velocity.linear.x - states[0].velocity.linear.x) / V0,
-    };
-    Impact {
-        cor,
-        contact_time: count as f64 * dt,
-        peak_overlap: peak,
-        ended,
-        omega_dt: omega * dt,
-    }
-}
-
-/// The classic coefficient of restitution of the linear dashpot whose
-/// contact ends when the overlap vanishes: `exp(-zeta pi / sqrt(1 -
-/// zeta^2))` for `zeta < 1`, zero (the overlap never returns to zero) for
-/// `zeta >= 1`.
-fn cor_spring(zeta: f64) -> f64 {
-    if zeta < 1.0 {
-        (-zeta * PI / (1.0 - zeta * zeta).sqrt()).exp()
-    } else {
-        0.0
-    }
-}
+/// The shared impact world's approach speed and stiffness.
+const V0: f64 = IMPACT_SPEED;
+const K: f64 = IMPACT_STIFFNESS;
 
 /// The coefficient of restitution of the linear dashpot `m* x'' + 2 beta m*
 /// x' + k x = 0` whose contact ends when the total force `k x + 2 beta m*
@@ -258,18 +130,6 @@ fn reference_cors_agree_with_rk4() {
             "total-force zeta {zeta}: closed form {sp}, RK4 {rk}"
         );
     }
-}
-
-/// Steps per contact time for the paper's rule at damping `zeta`. Under
-/// this rule the contact ends at zero overlap, where the dashpot is pulling
-/// (`eta v_e`); an error `delta` in where that end falls (a fraction of a
-/// step's travel, `v dt / 2`) has decelerated the particle by `2 zeta omega
-/// delta`, which relative to the exit speed `e v` is `zeta pi / (N e)`:
-/// amplified by `1/e` at heavy damping. `N` is chosen to bring this term to
-/// 0.5% (half the tolerance), at least 1000 for the `O(omega dt)` terms of
-/// the file's comment.
-fn spring_rule_steps(zeta: f64) -> f64 {
-    (zeta * PI / (0.005 * cor_spring(zeta))).max(1000.0).ceil()
 }
 
 /// Restitution within 1% of `expected(zeta)` for every zeta of `zetas` and

@@ -15,29 +15,8 @@ use physics::*;
 use sabo_core::*;
 
 const G: f64 = units::STANDARD_GRAVITY;
-/// The paper's step (PHYSICS.md section 7).
-const DT: f64 = 1e-4;
-
-/// A world with a floor from x = -2 to 5 m and one particle of `shape`
-/// touching it at orientation `angle`, at rest, under `law` and friction
-/// `mu`.
-fn on_floor(shape: Shape, angle: f64, law: ContactLaw, mu: f64) -> Simulation {
-    let cfg = config(DT, DVec2::new(0.0, -G), law, Integrator::SymplecticEuler);
-    let mut sim = Simulation::new(cfg, vec![material(mu)]);
-    sim.add_wall(WallSpec::fixed(
-        DVec2::new(-2.0, 0.0),
-        DVec2::new(5.0, 0.0),
-        MaterialId(0),
-    ))
-    .unwrap();
-    // Height of the centre when the lowest point touches y = 0: the support
-    // distance along -y.
-    let (s, c) = angle.sin_cos();
-    let h = (shape.a * shape.a * s * s + shape.b * shape.b * c * c).sqrt();
-    sim.add_particle(ParticleSpec::new(shape, DVec2::new(0.0, h), angle, MaterialId(0)))
-        .unwrap();
-    sim
-}
+/// The paper's step (PHYSICS.md section 7), that of [`on_floor`].
+const DT: f64 = PAPER_DT;
 
 /// The laws the settling tests run under: the paper's (eq. 19 stiffness,
 /// `eta_n = 2 sqrt(m k_n)`, critical at a wall), and a constant stiffness

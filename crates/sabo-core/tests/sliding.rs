@@ -5,7 +5,8 @@
 //! same way cannot roll (its normal force makes a restoring moment) and
 //! slides to a stop after `v0^2 / (2 mu g)`.
 //!
-//! The particle first settles on the floor at rest (0.05 s), so the normal
+//! The worlds are the shared [`physics::launched`]. The particle first
+//! settles on the floor at rest (0.05 s), so the normal
 //! spring carries the weight before the launch and the friction limit `mu
 //! e_n` is `mu m g` from the start; the launch overwrites the stored
 //! velocity, which the symplectic Euler scheme starts its next step from
@@ -21,43 +22,8 @@ use physics::*;
 use sabo_core::*;
 
 const G: f64 = units::STANDARD_GRAVITY;
-const DT: f64 = 1e-4;
+const DT: f64 = PAPER_DT;
 const MU: f64 = 0.5;
-
-/// A particle of `shape`, settled flat on a floor, then launched along +x
-/// at `v0` without spin. Returns the simulation and the launch position.
-fn launched(shape: Shape, v0: f64) -> (Simulation, f64) {
-    let law = ContactLaw {
-        stiffness: Stiffness::Constant { normal: 1e7 },
-        ..ContactLaw::default()
-    };
-    let mut sim = Simulation::new(
-        config(DT, DVec2::new(0.0, -G), law, Integrator::SymplecticEuler),
-        vec![material(MU)],
-    );
-    sim.add_wall(WallSpec::fixed(
-        DVec2::new(-1.0, 0.0),
-        DVec2::new(5.0, 0.0),
-        MaterialId(0),
-    ))
-    .unwrap();
-    sim.add_particle(ParticleSpec::new(shape, DVec2::new(0.0, shape.b), 0.0, MaterialId(0)))
-        .unwrap();
-    for _ in 0..500 {
-        sim.step();
-    }
-    let s = sim.particle_states()[0];
-    assert!(s.velocity.linear.length() < 1e-9, "not settled: {:?}", s.velocity);
-    set_velocity(
-        &mut sim,
-        0,
-        Velocity {
-            linear: DVec2::new(v0, 0.0),
-            angular: 0.0,
-        },
-    );
-    (sim, s.pose.position.x)
-}
 
 /// While the contact slips, the spring is held at `mu e_n = mu m g` (eq.
 /// 18) and the disc decelerates at `mu g` while spinning up at `2 mu g /
@@ -78,7 +44,7 @@ fn launched(shape: Shape, v0: f64) -> (Simulation, f64) {
 #[test]
 fn disc_slides_then_rolls_at_two_thirds_speed() {
     let (r, v0) = (0.05, 2.0);
-    let (mut sim, _) = launched(Shape::circle(r), v0);
+    let (mut sim, _) = launched(Shape::circle(r), v0, MU);
     let t_star = v0 / (3.0 * MU * G);
     let mut last_slip = None;
     let steps = (0.3 / DT) as usize;
@@ -128,7 +94,7 @@ fn disc_slides_then_rolls_at_two_thirds_speed() {
 #[test]
 fn flat_ellipse_slides_to_a_stop() {
     let v0 = 3.0;
-    let (mut sim, x0) = launched(Shape { a: 0.09, b: 0.03 }, v0);
+    let (mut sim, x0) = launched(Shape { a: 0.09, b: 0.03 }, v0, MU);
     let (d_exp, t_exp) = (v0 * v0 / (2.0 * MU * G), v0 / (MU * G));
     let mut stop = None;
     let mut worst_tilt = 0.0f64;

@@ -155,7 +155,7 @@ pub fn write_results(
 
 /// A finished run read back from its folder: the resolved scenario, the
 /// run's own facts (from `summary.json`) and the record (from the tables).
-fn read_run(path: &Path) -> Result<(Scenario, RunMeta, RunRecord), String> {
+pub fn read_run(path: &Path) -> Result<(Scenario, RunMeta, RunRecord), String> {
     let dir = ResultsDir::open(path);
     let resolved = path.join(RESOLVED);
     let src = std::fs::read_to_string(&resolved).map_err(|e| format!("cannot read {}: {e}", resolved.display()))?;

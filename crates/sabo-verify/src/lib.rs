@@ -1,0 +1,86 @@
+//! `cargo xtask verify`: the paper's examples and the physics benchmarks
+//! re-run, each claim checked against its expected value, and one report
+//! (`target/verify/REPORT.md`, `target/verify/report.html`).
+//!
+//! - [`case`]: a [`Case`](case::Case) is one checked claim: what is
+//!   checked, the expected value and its source, the measured value, the
+//!   tolerance and why, pass or fail; a [`Section`](case::Section) groups
+//!   the cases of one benchmark or example with its tables, figures and
+//!   findings.
+//! - [`bench`]: the physics benchmarks, each against an analytic or
+//!   published reference.
+//! - [`paper`]: the paper's Examples 1-3.
+//! - [`report`]: writes the two reports.
+//!
+//! The small worlds of the benchmarks are the core tests' own (the shared
+//! helper `crates/sabo-core/tests/physics/mod.rs`, included here as the
+//! private module `physics`), so a benchmark and its test build the same
+//! scene.
+
+pub mod base64;
+pub mod bench;
+pub mod case;
+pub mod paper;
+pub mod report;
+pub mod runs;
+
+#[path = "../../sabo-core/tests/physics/mod.rs"]
+mod physics;
+
+use std::path::Path;
+use std::time::Instant;
+
+use case::{Case, Claim, Section};
+
+/// Which cases run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Mode {
+    /// The CI-sized subset: the physics benchmarks and Example 1.
+    Quick,
+    /// Everything.
+    Full,
+}
+
+/// Runs `f`, timing it; a panic inside becomes a failed case of a section
+/// titled `title`, so one broken benchmark cannot hide the others.
+pub fn timed(title: &str, f: impl FnOnce() -> Section) -> Section {
+    let start = Instant::now();
+    let mut sec = match std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)) {
+        Ok(s) => s,
+        Err(panic) => {
+            let msg = panic
+                .downcast_ref::<String>()
+                .cloned()
+                .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()))
+                .unwrap_or_else(|| "unknown panic".into());
+            let mut s = Section::new(title, "");
+            s.cases.push(Case::error(
+                Claim {
+                    name: "runs",
+                    checked: "the section runs to the end",
+                    source: "-",
+                    why: "-",
+                },
+                &format!("panicked: {msg}"),
+            ));
+            s
+        }
+    };
+    sec.wall_time_s = start.elapsed().as_secs_f64();
+    eprintln!(
+        "verify: {} ({}/{} pass, {:.1} s)",
+        sec.title,
+        sec.passed().0,
+        sec.passed().1,
+        sec.wall_time_s
+    );
+    sec
+}
+
+/// Every section of `mode`, scenario runs written under `out/runs`.
+pub fn sections(mode: Mode, out: &Path) -> Vec<Section> {
+    let runs = out.join("runs");
+    let mut all = bench::sections(mode, &runs);
+    all.extend(paper::sections(mode, &runs));
+    all
+}
