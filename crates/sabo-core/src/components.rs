@@ -199,6 +199,9 @@ pub struct WallBody {
     pub velocity: DVec2,
     /// Displacement over the last step (m).
     pub displacement: DVec2,
+    /// False once the wall is removed (e.g. at a stage start): it touches
+    /// no particle and carries no load, but keeps its index.
+    pub active: bool,
 }
 
 /// The load the fill puts on a wall in the last step (the earth pressure,

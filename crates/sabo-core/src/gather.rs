@@ -4,8 +4,8 @@
 use bevy_ecs::prelude::*;
 
 use crate::{
-    Diagnostics, Force, Gravity, MassProperties, ParticleIndex, Pose, RunControl, RunEnd, Shape, SimTime, TimeStep,
-    Velocity, WallContacts, WallIndex, WallLoad,
+    Diagnostics, Force, Gravity, LoadsUnsettled, MassProperties, ParticleIndex, Pose, RunControl, RunEnd, Shape,
+    SimTime, TimeStep, Velocity, WallContacts, WallIndex, WallLoad,
 };
 
 /// Sums, per wall, the forces the particles apply to it (`-F_i` of each
@@ -29,8 +29,9 @@ pub fn gather_wall_loads(
     }
 }
 
-/// Kinetic and potential energy, then the rest criterion and the time
-/// limit; advances the clock by one step.
+/// Kinetic and potential energy, then the rest criterion (not while a load
+/// says it is unsettled, [`LoadsUnsettled`]) and the time limit; advances
+/// the clock by one step.
 #[allow(clippy::too_many_arguments)]
 pub fn gather_energy_and_clock(
     gravity: Res<Gravity>,
@@ -38,8 +39,10 @@ pub fn gather_energy_and_clock(
     control: Res<RunControl>,
     mut time: ResMut<SimTime>,
     mut diagnostics: ResMut<Diagnostics>,
+    mut unsettled: ResMut<LoadsUnsettled>,
     particles: Query<(&MassProperties, &Velocity, &Pose, &Shape, &Force)>,
 ) {
+    let loads_unsettled = std::mem::take(&mut unsettled.bypass_change_detection().0);
     let g = gravity.0;
     let (mut ke, mut pe, mut reference, mut unbalanced, mut weight) = (0.0, 0.0, 0.0, 0.0, 0.0);
     for (m, v, pose, shape, f) in &particles {
@@ -66,7 +69,7 @@ pub fn gather_energy_and_clock(
         return;
     }
     if let Some(rest) = control.rest {
-        let still = ke <= rest.energy_ratio * reference && unbalanced <= rest.force_ratio * weight;
+        let still = ke <= rest.energy_ratio * reference && unbalanced <= rest.force_ratio * weight && !loads_unsettled;
         if still && time.time >= rest.min_time {
             let since = *d.rest_since.get_or_insert(time.time);
             if time.time - since >= rest.hold_time {

@@ -17,6 +17,7 @@ pub mod forces;
 pub mod gather;
 pub mod integrate;
 pub mod law;
+pub mod loads;
 pub mod material;
 pub mod narrow_phase;
 pub mod parallel;
@@ -28,6 +29,7 @@ pub mod units;
 
 pub use components::*;
 pub use law::{ContactLaw, DampingMass, Stiffness, StiffnessClamp, TensionRule};
+pub use loads::{BackPressure, LoadLabel, LoadRecord, Ramp, ServoWall, ServoWallState, Side};
 pub use material::{Material, MaterialId};
 pub use parallel::{DEFAULT_PARALLEL_THRESHOLD, ParallelThreshold};
 pub use resources::*;

@@ -72,8 +72,8 @@ fn update_wall_contacts(
         while old < list.len() && list[old].partner < w {
             old += 1;
         }
-        // Bounding-circle rejection before the exact test.
-        if wall.segment.signed_distance(e.center) >= reach {
+        // Removed walls, then bounding-circle rejection before the exact test.
+        if !wall.active || wall.segment.signed_distance(e.center) >= reach {
             continue;
         }
         if let Some(g) = ellipse_wall(e, &wall.segment) {

@@ -122,6 +122,13 @@ impl Default for RunControl {
     }
 }
 
+/// Set by a load in [`crate::BoundaryLoads`] while it is not settled (a
+/// ramp still rising, a servo wall off its target): the run is not at rest
+/// in a step where it is set. The Gather set reads it and clears it for
+/// the next step.
+#[derive(Resource, Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct LoadsUnsettled(pub bool);
+
 /// Why a run ended.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum RunEnd {

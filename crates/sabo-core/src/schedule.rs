@@ -9,7 +9,7 @@
 use bevy_ecs::prelude::*;
 use bevy_ecs::schedule::{ScheduleLabel, SingleThreadedExecutor};
 
-use crate::{broad_phase, forces, gather, integrate, narrow_phase, snapshot};
+use crate::{broad_phase, forces, gather, integrate, loads, narrow_phase, snapshot};
 
 /// The five stages of a step, run in this order.
 #[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -73,6 +73,8 @@ pub fn step_schedule() -> Schedule {
             .in_set(SimSet::Forces)
             .before(BoundaryLoads),
     );
+    // The core's own loads; each does nothing without a load entity.
+    schedule.add_systems((loads::apply_back_pressure, loads::control_servo_walls).in_set(BoundaryLoads));
     schedule.add_systems(integrate::integrate.in_set(SimSet::Integrate));
     schedule.add_systems((gather::gather_wall_loads, gather::gather_energy_and_clock).in_set(SimSet::Gather));
     schedule

@@ -189,6 +189,7 @@ impl Simulation {
         world.insert_resource(GeometryMethod(config.method));
         world.insert_resource(config.control);
         world.insert_resource(Diagnostics::default());
+        world.insert_resource(crate::LoadsUnsettled::default());
         world.insert_resource(BodySnapshot::default());
         world.insert_resource(WallSnapshot::default());
         world.insert_resource(BroadPhaseGrid::default());
@@ -282,8 +283,49 @@ impl Simulation {
             effective_length: spec.effective_length,
             velocity: spec.velocity,
             displacement: DVec2::ZERO,
+            active: true,
         };
         Ok(self.world.spawn((index, body, WallLoad::default())).id())
+    }
+
+    /// Removes the wall of index `index` from the contact detection (e.g.
+    /// at a stage start): from the next step on it touches no particle and
+    /// carries no load; it keeps its index, so other walls' indices and
+    /// contacts are unchanged. Returns false if there is no such wall.
+    pub fn remove_wall(&mut self, index: u32) -> bool {
+        let mut q = self.world.query::<(&WallIndex, &mut WallBody)>();
+        for (i, mut body) in q.iter_mut(&mut self.world) {
+            if i.0 == index {
+                body.active = false;
+                body.velocity = DVec2::ZERO;
+                return true;
+            }
+        }
+        false
+    }
+
+    /// Every wall's body as it is now (moved, removed), by wall index.
+    pub fn wall_bodies(&mut self) -> Vec<WallBody> {
+        let mut q = self.world.query::<(&WallIndex, &WallBody)>();
+        let mut out: Vec<_> = q.iter(&self.world).map(|(i, b)| (i.0, *b)).collect();
+        out.sort_by_key(|(i, _)| *i);
+        out.into_iter().map(|(_, b)| b).collect()
+    }
+
+    /// Every particle's ellipse at its current pose, by index.
+    pub fn particle_ellipses(&mut self) -> Vec<sabo_geom::Ellipse> {
+        self.particle_states()
+            .iter()
+            .map(|p| p.pose.ellipse(&p.shape))
+            .collect()
+    }
+
+    /// Every load's label and record of the last step, in label order.
+    pub fn load_records(&mut self) -> Vec<(crate::LoadLabel, crate::LoadRecord)> {
+        let mut q = self.world.query::<(&crate::LoadLabel, &crate::LoadRecord)>();
+        let mut out: Vec<_> = q.iter(&self.world).map(|(l, r)| (l.clone(), *r)).collect();
+        out.sort_by(|a, b| a.0.0.cmp(&b.0.0));
+        out
     }
 
     /// Adds systems to the step schedule: the plugin point. Put a load in

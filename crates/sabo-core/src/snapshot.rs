@@ -90,5 +90,6 @@ fn placeholder_wall() -> WallBody {
         effective_length: None,
         velocity: DVec2::ZERO,
         displacement: DVec2::ZERO,
+        active: false,
     }
 }

@@ -23,6 +23,7 @@
 pub mod analysis;
 pub mod csv;
 pub mod figures;
+pub mod front_pressure;
 pub mod record;
 pub mod results_dir;
 pub mod stress;
@@ -33,7 +34,7 @@ pub mod vtk;
 pub use analysis::{Analysis, analyse};
 pub use record::{RunFacts, RunRecord, RunState, WallGeometry};
 pub use results_dir::ResultsDir;
-pub use summary::{DiagnosticsSummary, EndReason, RunInfo, RunMeta, Summary};
+pub use summary::{DiagnosticsSummary, EndReason, LoadSummary, RunInfo, RunMeta, ServoSummary, StageSummary, Summary};
 
 use results_dir as names;
 
@@ -119,12 +120,26 @@ pub fn write_report(
         tables::earth_pressure_coefficient_csv(&analysis).as_bytes(),
     )?;
     write(names::STRESS_PROFILE, tables::stress_profile_csv(&analysis).as_bytes())?;
+    let fronts = front_pressure::front_pressure(&analysis, &meta.loads);
+    if !fronts.is_empty() {
+        write(
+            names::FRONT_PRESSURE_TABLE,
+            front_pressure::front_pressure_csv(&analysis, &fronts).as_bytes(),
+        )?;
+    }
     if options.figures {
-        for (stem, svg) in [
+        let mut figures = vec![
             (names::FORCE_CHAINS, figures::force_chains(record, &analysis)),
             (names::WALL_PRESSURE_FIGURE, figures::wall_pressure(record, &analysis)),
             (names::K_VS_OMEGA, figures::k_vs_omega(record, &analysis)),
-        ] {
+        ];
+        if !fronts.is_empty() {
+            figures.push((
+                names::FRONT_PRESSURE_FIGURE,
+                figures::front_pressure(record, &analysis, &fronts),
+            ));
+        }
+        for (stem, svg) in figures {
             let png = figures::to_png(&svg, figures::PNG_SCALE)
                 .map_err(|e| ReportError::Format(format!("cannot render {stem}.png: {e}")))?;
             write(&format!("{stem}.svg"), svg.as_bytes())?;

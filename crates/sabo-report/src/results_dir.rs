@@ -29,6 +29,10 @@ pub const FORCE_CHAINS: &str = "force_chains";
 pub const WALL_PRESSURE_FIGURE: &str = "wall_pressure";
 /// K against omega (`.svg`, `.png`).
 pub const K_VS_OMEGA: &str = "k_vs_omega";
+/// The front wall's pressure per back pressure (Fig. 8 (c)), with loads.
+pub const FRONT_PRESSURE_TABLE: &str = "front_pressure.csv";
+/// Its figure (`.svg`, `.png`).
+pub const FRONT_PRESSURE_FIGURE: &str = "front_pressure";
 /// The ParaView folder.
 pub const VTK_DIR: &str = "vtk";
 /// The ParaView time index of the particle snapshots.
@@ -51,11 +55,12 @@ pub fn all_files() -> Vec<String> {
         PARTICLES_PVD,
         CONTACTS_PVD,
         RESOLVED,
+        FRONT_PRESSURE_TABLE,
     ]
     .iter()
     .map(|s| s.to_string())
     .collect();
-    for f in [FORCE_CHAINS, WALL_PRESSURE_FIGURE, K_VS_OMEGA] {
+    for f in [FORCE_CHAINS, WALL_PRESSURE_FIGURE, K_VS_OMEGA, FRONT_PRESSURE_FIGURE] {
         v.push(format!("{f}.svg"));
         v.push(format!("{f}.png"));
     }

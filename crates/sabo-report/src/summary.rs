@@ -100,6 +100,69 @@ pub struct RunMeta {
     pub info: RunInfo,
     /// Its diagnostics.
     pub diagnostics: DiagnosticsSummary,
+    /// The boundary loads acting at the end (none: left out).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub loads: Vec<LoadSummary>,
+    /// The stages of a staged run, in order (none: left out).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub stages: Vec<StageSummary>,
+}
+
+/// A boundary load at the end of a run (or stage).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct LoadSummary {
+    /// Its label: `loads[k]`, `stages[i].loads[k]`, or a user load's own.
+    pub label: String,
+    /// `back_pressure`, `servo_wall` or the registered name of a user's load.
+    pub kind: String,
+    /// The pressure applied (Pa): `p`, or a varying load's mean; for a
+    /// servo wall the target pressure.
+    pub pressure_pa: f64,
+    /// Total force applied to the particles, x (N); zero for a servo wall
+    /// (it acts through its contacts).
+    pub force_x_n: f64,
+    /// The same, y (N).
+    pub force_y_n: f64,
+    /// The exposed height (m): the loaded bands' heights summed; for a
+    /// servo wall its loaded height.
+    pub exposed_height_m: f64,
+    /// Loaded bands (back pressure).
+    pub bands: u32,
+    /// Distinct particles loaded (back pressure).
+    pub particles: u32,
+    /// A servo wall's wall, target and measured normal force (N).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub servo: Option<ServoSummary>,
+}
+
+/// A servo wall at the end.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ServoSummary {
+    /// The wall's name.
+    pub wall: String,
+    /// Target normal force (N).
+    pub target_n: f64,
+    /// Measured normal force (N).
+    pub measured_n: f64,
+    /// `(measured - target) / target`.
+    pub relative_error: f64,
+}
+
+/// One stage of a staged run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct StageSummary {
+    /// The stage's name.
+    pub name: String,
+    /// Its results folder, relative to the run's.
+    pub folder: String,
+    /// Simulated time at its start (s).
+    pub start_time_s: f64,
+    /// Simulated time at its end (s).
+    pub end_time_s: f64,
+    /// Why it ended.
+    pub end_reason: EndReason,
+    /// Steps it took.
+    pub steps: u64,
 }
 
 /// One wall in the summary.
@@ -143,12 +206,74 @@ pub struct Summary {
     pub walls: Vec<WallSummary>,
     /// The conservation checks.
     pub conservation: Conservation,
+    /// The boundary loads (none: left out).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub loads: Vec<LoadSummary>,
+    /// With loads that push on particles: the fill's horizontal balance,
+    /// the applied force against the walls' shares.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub horizontal_equilibrium: Option<HorizontalEquilibrium>,
+    /// The front wall's pressure under each back pressure (Fig. 8 (c)).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub front_pressure: Vec<crate::front_pressure::FrontPressure>,
+    /// The stages (none: left out).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub stages: Vec<StageSummary>,
     /// Diagnostics.
     pub diagnostics: DiagnosticsSummary,
     /// The definitions behind the numbers (docs/outputs.md).
     pub definitions: Definitions,
     /// The files of this run in the folder.
     pub files: Vec<String>,
+}
+
+/// The fill's horizontal balance under loads: at rest, the force the loads
+/// apply to the particles equals the sum of the forces the particles apply
+/// to the walls (the front wall's push and the bottom's friction).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct HorizontalEquilibrium {
+    /// Sum of the loads' x forces on the particles (N).
+    pub applied_x_n: f64,
+    /// Each wall's x force from the fill and its share of the applied force.
+    pub walls: Vec<EquilibriumShare>,
+    /// `(applied - sum of the walls' x forces) / applied`: zero at rest.
+    pub residual_over_applied: f64,
+}
+
+/// One wall's part in [`HorizontalEquilibrium`].
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct EquilibriumShare {
+    /// The wall's name.
+    pub wall: String,
+    /// The x force the fill applies to it (N): a side wall's push, a
+    /// floor's friction.
+    pub force_x_n: f64,
+    /// `force_x_n / applied_x_n`.
+    pub share: f64,
+}
+
+/// The horizontal balance of `analysis`'s walls against the loads' x
+/// forces; `None` without a load that pushes on particles.
+pub fn horizontal_equilibrium(analysis: &Analysis, loads: &[LoadSummary]) -> Option<HorizontalEquilibrium> {
+    let applied: f64 = loads.iter().map(|l| l.force_x_n).sum();
+    if applied == 0.0 {
+        return None;
+    }
+    let walls: Vec<EquilibriumShare> = analysis
+        .walls
+        .iter()
+        .map(|w| EquilibriumShare {
+            wall: w.name.clone(),
+            force_x_n: w.force.x,
+            share: w.force.x / applied,
+        })
+        .collect();
+    let held: f64 = walls.iter().map(|w| w.force_x_n).sum();
+    Some(HorizontalEquilibrium {
+        applied_x_n: applied,
+        walls,
+        residual_over_applied: (applied - held) / applied,
+    })
 }
 
 /// The definitions behind the numbers, in words, so the summary stands on
@@ -206,6 +331,10 @@ pub fn summary(meta: &RunMeta, analysis: &Analysis, files: Vec<String>) -> Summa
         fill: analysis.fill,
         walls,
         conservation: analysis.conservation,
+        loads: meta.loads.clone(),
+        horizontal_equilibrium: horizontal_equilibrium(analysis, &meta.loads),
+        front_pressure: crate::front_pressure::front_pressure(analysis, &meta.loads),
+        stages: meta.stages.clone(),
         diagnostics: meta.diagnostics.clone(),
         definitions: DEFINITIONS,
         files,

@@ -35,6 +35,8 @@ fn meta() -> RunMeta {
             dt_s: 1e-4,
             critical_time_step_s: 1e-3,
         },
+        loads: Vec::new(),
+        stages: Vec::new(),
         diagnostics: DiagnosticsSummary {
             kinetic_energy_j: 0.0,
             rest_reference_energy_j: 24.0,

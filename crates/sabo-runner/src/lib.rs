@@ -10,6 +10,7 @@ pub mod logging;
 pub mod output;
 pub mod progress;
 pub mod run;
+pub mod stages;
 
 use std::ffi::OsString;
 
@@ -25,35 +26,84 @@ pub mod exit {
     pub const BAD_INPUT: u8 = 2;
 }
 
-/// Runs the command line `args` (program name first) and returns the exit
-/// code.
-pub fn main_with_args(args: impl IntoIterator<Item = OsString>) -> u8 {
-    let cli = match cli::Cli::try_parse_from(args) {
-        Ok(c) => c,
-        Err(e) => {
-            let _ = e.print();
-            // Help and version are not errors.
-            return if e.use_stderr() { exit::BAD_INPUT } else { exit::OK };
+pub use sabo_scenario::loads::{CustomLoad, LoadContext, LoadRegistry};
+
+/// The `sabo` program with the loads of a program's own: build a binary
+/// of your own that registers them and hands over to the runner,
+///
+/// ```no_run
+/// # use sabo_runner::Runner;
+/// # fn my_load() -> std::sync::Arc<dyn sabo_runner::CustomLoad> { unimplemented!() }
+/// fn main() -> std::process::ExitCode {
+///     Runner::new().with_load("hydrostatic", my_load()).main()
+/// }
+/// ```
+///
+/// and a scenario names the load as `Custom(name: "hydrostatic", params:
+/// (..))` (docs/writing-a-system.md).
+#[derive(Clone, Debug, Default)]
+pub struct Runner {
+    loads: LoadRegistry,
+}
+
+impl Runner {
+    /// The runner with no loads of its own (the `sabo` binary).
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Registers `load` under `name`.
+    pub fn with_load(mut self, name: impl Into<String>, load: std::sync::Arc<dyn CustomLoad>) -> Self {
+        self.loads.register(name, load);
+        self
+    }
+
+    /// The loads registered.
+    pub fn loads(&self) -> &LoadRegistry {
+        &self.loads
+    }
+
+    /// Runs the process's command line and returns its exit code.
+    pub fn main(&self) -> std::process::ExitCode {
+        std::process::ExitCode::from(self.main_with_args(std::env::args_os()))
+    }
+
+    /// Runs the command line `args` (program name first) and returns the
+    /// exit code.
+    pub fn main_with_args(&self, args: impl IntoIterator<Item = OsString>) -> u8 {
+        let cli = match cli::Cli::try_parse_from(args) {
+            Ok(c) => c,
+            Err(e) => {
+                let _ = e.print();
+                // Help and version are not errors.
+                return if e.use_stderr() { exit::BAD_INPUT } else { exit::OK };
+            }
+        };
+        logging::init(cli.verbose, cli.quiet);
+        match cli.command {
+            Some(cli::Command::Check(args)) => run::check(&args, &self.loads),
+            Some(cli::Command::Run(args)) => self.run_command(&args),
+            Some(cli::Command::Report(args)) => run::report(&args),
+            None => self.run_command(&cli::RunArgs::default()),
         }
-    };
-    logging::init(cli.verbose, cli.quiet);
-    match cli.command {
-        Some(cli::Command::Check(args)) => run::check(&args),
-        Some(cli::Command::Run(args)) => run_command(&args),
-        Some(cli::Command::Report(args)) => run::report(&args),
-        None => run_command(&cli::RunArgs::default()),
+    }
+
+    fn run_command(&self, args: &cli::RunArgs) -> u8 {
+        match run::run_with(args, &self.loads) {
+            Ok(report) => {
+                run::print_report(&report);
+                exit::OK
+            }
+            Err(e) => {
+                eprintln!("{e}");
+                e.code()
+            }
+        }
     }
 }
 
-fn run_command(args: &cli::RunArgs) -> u8 {
-    match run::run(args) {
-        Ok(report) => {
-            run::print_report(&report);
-            exit::OK
-        }
-        Err(e) => {
-            eprintln!("{e}");
-            e.code()
-        }
-    }
+/// Runs the command line `args` (program name first) of the plain `sabo`
+/// binary and returns the exit code.
+pub fn main_with_args(args: impl IntoIterator<Item = OsString>) -> u8 {
+    Runner::new().main_with_args(args)
 }

@@ -27,7 +27,9 @@ use sabo_scenario::{LoadedScenario, NamedWall, Scenario};
 use serde::Serialize;
 
 pub use sabo_report::results_dir::{FAILURE, RESOLVED, SUMMARY};
-pub use sabo_report::{DiagnosticsSummary, EndReason, ResultsDir, RunInfo, RunMeta, Summary};
+pub use sabo_report::{
+    DiagnosticsSummary, EndReason, LoadSummary, ResultsDir, RunInfo, RunMeta, ServoSummary, StageSummary, Summary,
+};
 
 /// The scenario facts the report needs.
 pub fn facts(s: &Scenario) -> RunFacts {
@@ -71,6 +73,101 @@ pub struct Timing {
     pub max_overlap_run_m: f64,
 }
 
+/// Every load acting now: the back pressures and user loads (their
+/// [`sabo_core::LoadRecord`]) and the servo walls, in label order.
+pub fn load_summaries(loaded: &LoadedScenario, sim: &mut Simulation) -> Vec<LoadSummary> {
+    use sabo_core::bevy_ecs::prelude::*;
+    use sabo_core::{BackPressure, LoadLabel, LoadRecord, ServoWall, ServoWallState};
+    let world = sim.world_mut();
+    let mut out = Vec::new();
+    {
+        let mut q = world.query::<(&LoadLabel, &LoadRecord, Has<BackPressure>)>();
+        for (label, r, is_back) in q.iter(world) {
+            let kind = if is_back {
+                "back_pressure".to_string()
+            } else {
+                custom_kind(&loaded.scenario, &label.0)
+            };
+            out.push(LoadSummary {
+                label: label.0.clone(),
+                kind,
+                pressure_pa: r.pressure_pa,
+                force_x_n: r.force_n.x,
+                force_y_n: r.force_n.y,
+                exposed_height_m: r.exposed_height_m,
+                bands: r.bands,
+                particles: r.particles,
+                servo: None,
+            });
+        }
+    }
+    {
+        let mut q = world.query::<(&LoadLabel, &ServoWall, &ServoWallState)>();
+        for (label, servo, state) in q.iter(world) {
+            let wall = loaded
+                .walls
+                .get(servo.wall as usize)
+                .map_or_else(String::new, |w| w.name.clone());
+            let target = servo.target_n.to;
+            let t = loaded.scenario.thickness.si();
+            let pressure = servo_pressure(&loaded.scenario, &label.0);
+            out.push(LoadSummary {
+                label: label.0.clone(),
+                kind: "servo_wall".to_string(),
+                pressure_pa: pressure,
+                force_x_n: 0.0,
+                force_y_n: 0.0,
+                exposed_height_m: if pressure > 0.0 { target / (pressure * t) } else { 0.0 },
+                bands: 0,
+                particles: 0,
+                servo: Some(ServoSummary {
+                    wall,
+                    target_n: state.target_n,
+                    measured_n: state.measured_n,
+                    relative_error: (state.measured_n - state.target_n) / state.target_n,
+                }),
+            });
+        }
+    }
+    out.sort_by(|a, b| a.label.cmp(&b.label));
+    out
+}
+
+/// The registered name of the user load labelled `label`, or `custom`.
+fn custom_kind(s: &Scenario, label: &str) -> String {
+    sabo_scenario::loads::labelled(s)
+        .into_iter()
+        .find_map(|(l, load)| match load {
+            sabo_scenario::schema::Load::Custom(c) if l == label => Some(c.name.clone()),
+            _ => None,
+        })
+        .unwrap_or_else(|| "custom".to_string())
+}
+
+/// The target pressure of the servo wall labelled `label` (Pa).
+fn servo_pressure(s: &Scenario, label: &str) -> f64 {
+    sabo_scenario::loads::labelled(s)
+        .into_iter()
+        .find_map(|(l, load)| match load {
+            sabo_scenario::schema::Load::ServoWall(w) if l == label => Some(w.pressure.si()),
+            _ => None,
+        })
+        .unwrap_or(0.0)
+}
+
+/// The walls as they are now in `sim` (moved by a servo), named, for the
+/// report.
+pub fn walls_now(named: &[NamedWall], sim: &mut Simulation) -> Vec<WallGeometry> {
+    named
+        .iter()
+        .zip(sim.wall_bodies())
+        .map(|(w, b)| WallGeometry {
+            name: w.name.clone(),
+            segment: b.segment,
+        })
+        .collect()
+}
+
 /// The run's own facts for the summary.
 pub fn meta(loaded: &LoadedScenario, sim: &Simulation, end: RunEnd, timing: Timing) -> RunMeta {
     let (end_reason, _) = EndReason::of(end);
@@ -99,6 +196,8 @@ pub fn meta(loaded: &LoadedScenario, sim: &Simulation, end: RunEnd, timing: Timi
             dt_s: loaded.scenario.time.dt.si(),
             critical_time_step_s: loaded.critical_time_step,
         },
+        loads: Vec::new(),
+        stages: Vec::new(),
         diagnostics: DiagnosticsSummary {
             kinetic_energy_j: d.kinetic_energy,
             rest_reference_energy_j: d.rest_reference_energy,
@@ -143,13 +242,17 @@ pub fn write_results(
     end: RunEnd,
     timing: Timing,
     vtk: Option<&mut VtkSeries>,
+    stages: Vec<StageSummary>,
 ) -> io::Result<Summary> {
     let s = &loaded.scenario;
-    let record = RunRecord::from_simulation(sim, facts(s), walls(&loaded.walls));
+    let walls = walls_now(&loaded.walls, sim);
+    let record = RunRecord::from_simulation(sim, facts(s), walls);
     if let Some(series) = vtk {
         series.write(dir, &record.state, &record.walls)?;
     }
-    let meta = meta(loaded, sim, end, timing);
+    let mut meta = meta(loaded, sim, end, timing);
+    meta.loads = load_summaries(loaded, sim);
+    meta.stages = stages;
     sabo_report::write_report(dir, &record, &meta, &options(s), &extra_files(dir)).map_err(report_err)
 }
 

@@ -6,7 +6,8 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use sabo_core::RunEnd;
-use sabo_scenario::{LoadedScenario, ScenarioError};
+use sabo_scenario::loads::LoadRegistry;
+use sabo_scenario::{LoadOptions, LoadedScenario, ScenarioError};
 
 use sabo_report::RunState;
 use sabo_report::vtk::VtkSeries;
@@ -15,6 +16,7 @@ use crate::cli::{CheckArgs, ReportArgs, RunArgs};
 use crate::exit;
 use crate::output::{self, ResultsDir, Timing};
 use crate::progress::Progress;
+use crate::stages;
 
 /// The paper's Example 1, built into the binary.
 pub const EXAMPLE1: &str = include_str!("../../../scenarios/example1-179-circles.ron");
@@ -51,11 +53,16 @@ impl std::fmt::Display for Failure {
     }
 }
 
-/// Loads the scenario at `path`, or the built-in Example 1.
-pub fn load(path: Option<&Path>) -> Result<LoadedScenario, ScenarioError> {
+/// Loads the scenario at `path`, or the built-in Example 1, with the
+/// program's own loads `registry`.
+pub fn load(path: Option<&Path>, registry: &LoadRegistry) -> Result<LoadedScenario, ScenarioError> {
+    let options = LoadOptions {
+        custom_loads: registry.clone(),
+        ..LoadOptions::default()
+    };
     match path {
-        Some(p) => sabo_scenario::load_file(p),
-        None => sabo_scenario::load_str(EXAMPLE1, EXAMPLE1_NAME),
+        Some(p) => sabo_scenario::load_file_with(p, &options),
+        None => sabo_scenario::load_str_with(EXAMPLE1, EXAMPLE1_NAME, &options),
     }
 }
 
@@ -68,9 +75,17 @@ pub struct Report {
     pub summary: output::Summary,
 }
 
-/// `sabo run`.
+/// `sabo run` of the plain `sabo` binary (no loads of its own): see
+/// [`run_with`].
 pub fn run(args: &RunArgs) -> Result<Report, Failure> {
-    let loaded = load(args.scenario.as_deref()).map_err(Failure::Scenario)?;
+    run_with(args, &LoadRegistry::new())
+}
+
+/// `sabo run` with the program's own loads `registry`: the stages in
+/// order (one without `stages`), each to its end condition, with its
+/// results in its own folder (staged runs), then the run's results.
+pub fn run_with(args: &RunArgs, registry: &LoadRegistry) -> Result<Report, Failure> {
+    let loaded = load(args.scenario.as_deref(), registry).map_err(Failure::Scenario)?;
     let s = &loaded.scenario;
     let dir_path = args
         .out
@@ -82,25 +97,21 @@ pub fn run(args: &RunArgs) -> Result<Report, Failure> {
         |what: &str, e: std::io::Error| Failure::Io(format!("cannot write {what} in {}: {e}", dir_path.display()));
     dir.write_atomic(output::RESOLVED, sabo_scenario::to_ron_string(s).as_bytes())
         .map_err(|e| io_err(output::RESOLVED, e))?;
+    let plan = stages::plan(s);
     tracing::info!(
-        "{}: {} particles, {} walls, dt = {:e} s ({:.3} of the critical step), to rest or {} s; results in {}",
+        "{}: {} particles, {} walls, dt = {:e} s ({:.3} of the critical step), {} stage(s); results in {}",
         s.name,
         loaded.particles.len(),
         loaded.walls.len(),
         s.time.dt.si(),
         s.time.dt.si() / loaded.critical_time_step,
-        s.end.time_limit.si(),
+        plan.len(),
         dir_path.display()
     );
     let mut sim = loaded
         .simulation(args.threads.map(|n| n as usize))
         .map_err(|e| Failure::Io(format!("cannot build the world: {e}")))?;
-    let mut progress = Progress::new(
-        s.time.dt.si(),
-        s.end.time_limit.si(),
-        s.end.rest.map(|r| (r.energy_ratio, r.force_ratio)),
-        !args.no_progress,
-    );
+    sabo_scenario::loads::add_custom_systems(s, registry, &mut sim);
     let walls = output::walls(&loaded.walls);
     let mut vtk = s.output.vtk_interval.map(|i| VtkSeries::new(i.si()));
     let vtk_err = |e: std::io::Error| io_err("a ParaView snapshot", e);
@@ -109,66 +120,129 @@ pub fn run(args: &RunArgs) -> Result<Report, Failure> {
             .write(&dir, &RunState::from_simulation(&mut sim), &walls)
             .map_err(vtk_err)?;
     }
-    let started = Instant::now();
     // Time spent writing snapshots, left out of the stepping's wall time.
     let mut snapshot_time = 0.0;
     let mut max_overlap = 0.0f64;
-    let end = loop {
-        sim.step();
-        let d = sim.diagnostics();
-        max_overlap = max_overlap.max(d.max_overlap);
-        if let Some(end) = d.end {
-            break end;
+    let mut stage_summaries = Vec::new();
+    let started = Instant::now();
+    let mut end = RunEnd::TimeLimit { time: 0.0 };
+    for k in 0..plan.len() {
+        let state = stages::begin(&mut sim, &loaded, registry, &plan, k)
+            .map_err(|e| Failure::Io(format!("{}: stage {}: {e}", s.name, k + 1)))?;
+        let stage = &plan[k];
+        if let Some(name) = stage.name {
+            tracing::info!("stage {} `{name}` starts at t = {} s", k + 1, state.start_time_s);
         }
-        // Snapshots go between steps, never inside one.
-        if let Some(series) = vtk.as_mut()
-            && series.due(sim.time().time)
-        {
-            let t0 = Instant::now();
-            series
-                .write(&dir, &RunState::from_simulation(&mut sim), &walls)
-                .map_err(vtk_err)?;
-            snapshot_time += t0.elapsed().as_secs_f64();
+        let mut progress = Progress::new(
+            s.time.dt.si(),
+            state.start_time_s + stage.end.time_limit.si(),
+            stage.end.rest.map(|r| (r.energy_ratio, r.force_ratio)),
+            !args.no_progress,
+        );
+        end = loop {
+            sim.step();
+            let d = sim.diagnostics();
+            max_overlap = max_overlap.max(d.max_overlap);
+            if let Some(end) = d.end {
+                break end;
+            }
+            // Snapshots go between steps, never inside one.
+            if let Some(series) = vtk.as_mut()
+                && series.due(sim.time().time)
+            {
+                let t0 = Instant::now();
+                series
+                    .write(&dir, &RunState::from_simulation(&mut sim), &walls)
+                    .map_err(vtk_err)?;
+                snapshot_time += t0.elapsed().as_secs_f64();
+            }
+            progress.tick(&sim);
+        };
+        progress.finish();
+        let t = sim.time();
+        tracing::info!(
+            "stage {} ended: {end:?} after {} steps",
+            k + 1,
+            t.step - state.start_step
+        );
+        if let RunEnd::Diverged { time } = end {
+            return Err(diverged(&dir, &dir_path, &loaded, &sim, time, max_overlap));
         }
-        progress.tick(&sim);
-    };
+        if let Some(name) = stage.name {
+            let folder = stages::folder(k, name);
+            let stage_path = dir_path.join(&folder);
+            let stage_dir = ResultsDir::prepare(&stage_path)
+                .map_err(|e| Failure::Io(format!("cannot prepare {}: {e}", stage_path.display())))?;
+            let timing = Timing {
+                wall_time_s: started.elapsed().as_secs_f64() - snapshot_time,
+                max_overlap_run_m: max_overlap,
+            };
+            let (end_reason, end_time) = output::EndReason::of(end);
+            stage_summaries.push(output::StageSummary {
+                name: name.to_string(),
+                folder,
+                start_time_s: state.start_time_s,
+                end_time_s: end_time,
+                end_reason,
+                steps: t.step - state.start_step,
+            });
+            output::write_results(&stage_dir, &loaded, &mut sim, end, timing, None, Vec::new())
+                .map_err(|e| io_err("the stage results", e))?;
+        }
+    }
     let wall_time = started.elapsed().as_secs_f64() - snapshot_time;
-    progress.finish();
     let t = sim.time();
     tracing::info!("run ended: {end:?} after {} steps in {wall_time:.2} s", t.step);
-    if let RunEnd::Diverged { time } = end {
-        let failure = output::Failure {
-            scenario: s.name.clone(),
-            reason: output::EndReason::Diverged,
-            simulated_time_s: time,
-            steps: t.step,
-            dt_s: s.time.dt.si(),
-            critical_time_step_s: loaded.critical_time_step,
-            max_overlap_run_m: max_overlap,
-            warnings: sim.diagnostics().warnings.clone(),
-            advice: "the state stopped being finite; try a smaller dt (time.dt), check the material \
-                     constants, or drop time.force_time_step"
-                .into(),
-        };
-        output::write_failure(&dir, &failure).map_err(|e| io_err(output::FAILURE, e))?;
-        return Err(Failure::Diverged(format!(
-            "{}: the run diverged at t = {time} s (step {}): positions or velocities stopped being finite \
-             (largest overlap seen {max_overlap:e} m, dt = {:e} s = {:.3} of the critical step). No results were \
-             written; see {}. Try a smaller `time.dt`.",
-            s.name,
-            t.step,
-            s.time.dt.si(),
-            s.time.dt.si() / loaded.critical_time_step,
-            dir_path.join(output::FAILURE).display()
-        )));
-    }
     let timing = Timing {
         wall_time_s: wall_time,
         max_overlap_run_m: max_overlap,
     };
-    let summary = output::write_results(&dir, &loaded, &mut sim, end, timing, vtk.as_mut())
+    let summary = output::write_results(&dir, &loaded, &mut sim, end, timing, vtk.as_mut(), stage_summaries)
         .map_err(|e| io_err("the results", e))?;
     Ok(Report { dir: dir_path, summary })
+}
+
+/// Writes `failure.json` for a run that diverged at `time` and says so.
+fn diverged(
+    dir: &ResultsDir,
+    dir_path: &Path,
+    loaded: &LoadedScenario,
+    sim: &sabo_core::Simulation,
+    time: f64,
+    max_overlap: f64,
+) -> Failure {
+    let s = &loaded.scenario;
+    let t = sim.time();
+    let failure = output::Failure {
+        scenario: s.name.clone(),
+        reason: output::EndReason::Diverged,
+        simulated_time_s: time,
+        steps: t.step,
+        dt_s: s.time.dt.si(),
+        critical_time_step_s: loaded.critical_time_step,
+        max_overlap_run_m: max_overlap,
+        warnings: sim.diagnostics().warnings.clone(),
+        advice: "the state stopped being finite; try a smaller dt (time.dt), check the material \
+                 constants, or drop time.force_time_step"
+            .into(),
+    };
+    if let Err(e) = output::write_failure(dir, &failure) {
+        return Failure::Io(format!(
+            "cannot write {} in {}: {e}",
+            output::FAILURE,
+            dir_path.display()
+        ));
+    }
+    Failure::Diverged(format!(
+        "{}: the run diverged at t = {time} s (step {}): positions or velocities stopped being finite \
+         (largest overlap seen {max_overlap:e} m, dt = {:e} s = {:.3} of the critical step). No results were \
+         written; see {}. Try a smaller `time.dt`.",
+        s.name,
+        t.step,
+        s.time.dt.si(),
+        s.time.dt.si() / loaded.critical_time_step,
+        dir_path.join(output::FAILURE).display()
+    ))
 }
 
 /// Prints the short account of a finished run to stdout.
@@ -263,11 +337,12 @@ pub fn report(args: &ReportArgs) -> u8 {
     code
 }
 
-/// `sabo check`: validates each file; the exit code is the worst.
-pub fn check(args: &CheckArgs) -> u8 {
+/// `sabo check`: validates each file (custom loads against `registry`);
+/// the exit code is the worst.
+pub fn check(args: &CheckArgs, registry: &LoadRegistry) -> u8 {
     let mut code = exit::OK;
     for path in &args.scenarios {
-        match sabo_scenario::load_file(path) {
+        match load(Some(path), registry) {
             Ok(l) => {
                 let s = &l.scenario;
                 println!(

@@ -283,11 +283,11 @@ const CASES: &[Case] = &[
         line: Line::Edited,
     },
     Case {
-        name: "a load (not supported yet)",
+        name: "a load of the user's own that this program does not have",
         from: "    time:",
-        to: "    loads: [BackPressure(pressure: \"10 kPa\")],\n    time:",
-        path: "loads[0]",
-        says: "not supported yet",
+        to: "    loads: [Custom(name: \"hydrostatic\")],\n    time:",
+        path: "loads[0].name",
+        says: "no load `hydrostatic` is registered",
         line: Line::Of("loads:"),
     },
     Case {

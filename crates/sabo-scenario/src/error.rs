@@ -173,15 +173,6 @@ pub(crate) fn describe_ron_error(e: &ron::Error) -> (String, Option<String>) {
             Some((*field).to_string()),
         ),
         E::NoSuchEnumVariant { expected, found, outer } => {
-            if expected.is_empty() && outer.as_deref() == Some("Load") {
-                return (
-                    format!(
-                        "load `{found}` is not supported yet: no boundary loads are implemented in this version \
-                         (the back pressure of Example 3 comes with the boundary-loads work); allowed: `loads: []`"
-                    ),
-                    None,
-                );
-            }
             let mut m = match outer {
                 Some(o) => format!("unknown variant `{found}` of `{o}`"),
                 None => format!("unknown variant `{found}`"),

@@ -35,6 +35,12 @@ pub fn field_help(name: &str) -> Option<&'static str> {
         "particles" => "a list of particles, e.g. [(position: (\"0.5 m\", \"0.2 m\"), a: \"7 cm\", b: \"7 cm\")]",
         "min" | "max" | "mean" | "std_dev" => "a value of the distributed quantity (with its unit where it has one)",
         "normal" => "a stiffness with its unit, > 0, e.g. \"1e7 N/m\"",
+        "side" => "the open side loaded, `Left` or `Right`",
+        "pressure" => "a pressure with its unit, >= 0, e.g. \"10 kPa\"",
+        "band_height" => "a length with its unit, > 0, e.g. \"2 cm\" (about a quarter of a particle)",
+        "wall" => "the name of a wall, e.g. \"right\"",
+        "max_speed" => "a speed with its unit, > 0, e.g. \"2 mm/s\"",
+        "time" => "a duration with its unit, >= 0, e.g. \"1 s\"",
         _ => return None,
     })
 }

@@ -25,6 +25,7 @@
 pub mod build;
 pub mod error;
 pub mod help;
+pub mod loads;
 pub mod packing;
 pub mod resolve;
 pub mod rng;
@@ -50,11 +51,13 @@ pub fn ron_extensions() -> ron::extensions::Extensions {
     ron::extensions::Extensions::IMPLICIT_SOME | ron::extensions::Extensions::UNWRAP_VARIANT_NEWTYPES
 }
 
-/// Limits of a load.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// Limits of a load, and the program's own boundary loads.
+#[derive(Clone, Debug)]
 pub struct LoadOptions {
     /// Most particles a scenario may generate.
     pub max_particles: usize,
+    /// The loads of the program's own that `Custom(name: ..)` may name.
+    pub custom_loads: loads::LoadRegistry,
 }
 
 /// Default limit on the particle count: a million, beyond what a run on
@@ -65,6 +68,7 @@ impl Default for LoadOptions {
     fn default() -> Self {
         Self {
             max_particles: DEFAULT_MAX_PARTICLES,
+            custom_loads: loads::LoadRegistry::new(),
         }
     }
 }
@@ -238,7 +242,8 @@ pub fn load_str_with(src: &str, file: &str, options: &LoadOptions) -> Result<Loa
         }
         ScenarioError::invalid(file, ds)
     };
-    let problems = validate::check_values(&raw);
+    let mut problems = validate::check_values(&raw);
+    problems.extend(validate::check_loads_and_stages(&raw, &options.custom_loads));
     if !problems.is_empty() {
         return Err(fail(problems));
     }

@@ -8,6 +8,9 @@
 //! - A packing's `seed` defaults to the scenario's `seed` plus the packing's
 //!   index in `fill` (wrapping), so packings differ but stay reproducible.
 //!
+//! - A stage's `end` defaults to the scenario's `end`.
+//! - A back pressure's `bottom` defaults to the frame rectangle's bottom.
+//!
 //! The context-free defaults (thickness, time step, ...) come from serde
 //! when the file is read ([`crate::schema::defaults`]).
 
@@ -55,6 +58,17 @@ pub fn resolve(s: &Scenario) -> Scenario {
             }
             Packing::Explicit(_) => {}
         }
+    }
+    let bottom = s.frame.rectangle.as_ref().map(|r| r.origin.1);
+    let resolve_load = |l: &mut Load| {
+        if let Load::BackPressure(b) = l {
+            b.bottom = b.bottom.or(bottom);
+        }
+    };
+    out.loads.iter_mut().for_each(resolve_load);
+    for st in &mut out.stages {
+        st.end = st.end.or(Some(s.end));
+        st.loads.iter_mut().for_each(resolve_load);
     }
     out
 }

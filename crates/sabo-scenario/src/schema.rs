@@ -50,10 +50,15 @@ pub struct Scenario {
     pub frame: Frame,
     /// How particles are generated: a list of packings, all in one world.
     pub fill: Vec<Packing>,
-    /// Boundary loads (e.g. the back storage sand pressure of Example 3).
-    /// Default: none. No load kinds exist yet.
+    /// Boundary loads acting from the start (e.g. a servo wall); loads
+    /// that switch on later go in a stage. Default: none.
     #[serde(default)]
     pub loads: Vec<Load>,
+    /// The run in stages, each with its own end condition, walls removed
+    /// and loads switched on at its start, and its own results. Default:
+    /// none, one run to `end`.
+    #[serde(default)]
+    pub stages: Vec<Stage>,
     /// Time step and integrator.
     #[serde(default)]
     pub time: TimeSettings,
@@ -464,11 +469,144 @@ pub struct ParticleDef {
     pub angular_velocity: AngularVelocity,
 }
 
-/// A boundary load. No kinds exist yet: the boundary-loads work adds them
-/// (e.g. a back pressure on the back-side particles, a servo-controlled
-/// wall, in stages); until then any load is rejected with a message.
+/// A boundary load (docs/scenario.md, "loads"). Once switched on (at the
+/// start, or at the start of the stage that lists it), a load acts to the
+/// end of the run.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub enum Load {}
+pub enum Load {
+    /// A uniform pressure on an open side, applied to the exposed
+    /// particles (sabo-core's `BackPressure`).
+    BackPressure(BackPressureDef),
+    /// A wall moved to keep the fill's normal force on it at a target
+    /// (sabo-core's `ServoWall`).
+    ServoWall(ServoWallDef),
+    /// A load of the user's own, registered by name with the runner
+    /// (docs/writing-a-system.md).
+    Custom(CustomLoadDef),
+}
+
+/// An open side of the frame.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename = "Side")]
+pub enum SideChoice {
+    /// The side towards -x; the load pushes towards +x.
+    Left,
+    /// The side towards +x; the load pushes towards -x.
+    Right,
+}
+
+/// A uniform pressure `p` on an open side: in each band of `band_height`
+/// the outermost particle on that side gets the horizontal force `p h t`
+/// at its extreme point in the band (sabo-core's `loads::back_pressure`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[serde(rename = "BackPressure")]
+pub struct BackPressureDef {
+    /// The side loaded.
+    pub side: SideChoice,
+    /// The pressure `p` (>= 0).
+    pub pressure: Pressure,
+    /// Height of the bands (> 0), e.g. a quarter of the particle size.
+    pub band_height: Length,
+    /// Lower end of the loaded range. Default: the frame rectangle's
+    /// bottom (required without a rectangle).
+    #[serde(default)]
+    pub bottom: Option<Length>,
+    /// Upper end of the loaded range (> `bottom`). Default none: the fill's
+    /// top, each step.
+    #[serde(default)]
+    pub top: Option<Length>,
+    /// How the pressure switches on. Default none: at once.
+    #[serde(default)]
+    pub ramp: Option<RampDef>,
+}
+
+/// A servo wall: wall `wall` moves along its normal, at most `max_speed`,
+/// to hold the fill's normal force on it at `pressure` times its loaded
+/// height times the thickness; the loaded height is the wall's vertical
+/// extent below the fill's top when the load switches on.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[serde(rename = "ServoWall")]
+pub struct ServoWallDef {
+    /// The wall's name.
+    pub wall: String,
+    /// The target pressure (>= 0).
+    pub pressure: Pressure,
+    /// Speed limit of the wall (> 0).
+    pub max_speed: Velocity,
+    /// Relative force error at which the wall moves at full speed (> 0).
+    /// Default 0.1.
+    #[serde(default = "defaults::full_speed_error")]
+    pub full_speed_error: f64,
+    /// The run is not at rest while the wall's force is off the target by
+    /// more than this fraction (> 0). Default 0.01.
+    #[serde(default = "defaults::servo_tolerance")]
+    pub tolerance: f64,
+    /// How the target switches on. Default none: at once.
+    #[serde(default)]
+    pub ramp: Option<RampDef>,
+}
+
+/// A load of the user's own: `name` is the name it was registered with
+/// (`sabo_runner::Runner::with_load`), `params` whatever it reads.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[serde(rename = "Custom")]
+pub struct CustomLoadDef {
+    /// The registered name.
+    pub name: String,
+    /// The load's parameters, as the load defines them. Default `()`.
+    #[serde(default = "defaults::unit_value")]
+    pub params: ron::Value,
+}
+
+/// A linear ramp from a start value to the load's value over `time`
+/// after the load switches on.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[serde(rename = "Ramp")]
+pub struct RampDef {
+    /// Duration of the ramp (>= 0).
+    pub time: Time,
+    /// Where it starts. Default `Zero`.
+    #[serde(default)]
+    pub from: RampFrom,
+}
+
+/// The start of a ramp.
+#[derive(Clone, Debug, PartialEq, Default, Serialize, Deserialize)]
+pub enum RampFrom {
+    /// From nothing.
+    #[default]
+    Zero,
+    /// From the at-rest load of the named wall when the load switches on
+    /// (measured before the stage removes any wall): its normal force for
+    /// a servo wall, that force over the exposed height and the thickness
+    /// for a back pressure.
+    WallAtRest(String),
+}
+
+/// One stage of a run: at its start the walls of `remove_walls` are taken
+/// away and the `loads` switched on; it ends by its own end condition and
+/// writes its own results.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Stage {
+    /// Name, unique among the stages; its results folder is
+    /// `stage-<k>-<name>/` (k from 1). Letters, digits, `-`, `_`.
+    pub name: String,
+    /// When the stage ends, times counted from the stage's start. Default:
+    /// the scenario's `end`.
+    #[serde(default)]
+    pub end: Option<EndCondition>,
+    /// Walls removed at the stage start. Default none.
+    #[serde(default)]
+    pub remove_walls: Vec<String>,
+    /// Loads switched on at the stage start. Default none.
+    #[serde(default)]
+    pub loads: Vec<Load>,
+}
 
 /// The time-stepping scheme (PHYSICS.md section 5).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -782,6 +920,18 @@ pub mod defaults {
     /// 0.1 s (sabo-core's default).
     pub fn min_time() -> Time {
         Time::from_si(sabo_core::RestCriterion::default().min_time)
+    }
+    /// 0.1: full speed at a tenth of the target off.
+    pub fn full_speed_error() -> f64 {
+        0.1
+    }
+    /// 0.01: at rest within 1% of the target.
+    pub fn servo_tolerance() -> f64 {
+        0.01
+    }
+    /// `()`.
+    pub fn unit_value() -> ron::Value {
+        ron::Value::Unit
     }
     /// 1e-6 (sabo-core's default).
     pub fn energy_ratio() -> f64 {

@@ -447,31 +447,188 @@ fn check_packing(c: &mut Checks, path: &str, p: &Packing) {
     }
 }
 
-fn check_time(c: &mut Checks, s: &Scenario) {
-    c.positive("time.dt", s.time.dt);
-    c.positive("end.time_limit", s.end.time_limit);
-    if s.end.time_limit.si() < s.time.dt.si() {
+fn check_end(c: &mut Checks, path: &str, end: &EndCondition, dt: f64) {
+    c.positive(&format!("{path}.time_limit"), end.time_limit);
+    if end.time_limit.si() < dt {
         c.push(
-            "end.time_limit",
+            format!("{path}.time_limit"),
             "is shorter than one time step; allowed: time_limit >= dt",
         );
     }
-    if let Some(r) = &s.end.rest {
+    if let Some(r) = &end.rest {
         if !(r.energy_ratio > 0.0 && r.energy_ratio.is_finite()) {
             c.push(
-                "end.rest.energy_ratio",
+                format!("{path}.rest.energy_ratio"),
                 format!("{} is out of range; allowed: a ratio > 0", r.energy_ratio),
             );
         }
         if !(r.force_ratio > 0.0 && r.force_ratio.is_finite()) {
             c.push(
-                "end.rest.force_ratio",
+                format!("{path}.rest.force_ratio"),
                 format!("{} is out of range; allowed: a ratio > 0", r.force_ratio),
             );
         }
-        c.non_negative("end.rest.hold_time", r.hold_time);
-        c.non_negative("end.rest.min_time", r.min_time);
+        c.non_negative(&format!("{path}.rest.hold_time"), r.hold_time);
+        c.non_negative(&format!("{path}.rest.min_time"), r.min_time);
     }
+}
+
+/// The names of the scenario's walls, in world order.
+fn wall_names(s: &Scenario) -> Vec<String> {
+    crate::build::walls(s).into_iter().map(|w| w.name).collect()
+}
+
+/// Checks the scenario's loads and stages: values in range, walls and
+/// custom loads that exist, stage names fit for folders, walls removed
+/// once. Custom load names are checked against `custom` (the registered
+/// loads), their parameters by the loads themselves.
+pub fn check_loads_and_stages(s: &Scenario, custom: &crate::loads::LoadRegistry) -> Vec<Diagnostic> {
+    let mut c = Checks::default();
+    let walls = wall_names(s);
+    let mut removed: BTreeSet<String> = BTreeSet::new();
+    for (k, l) in s.loads.iter().enumerate() {
+        check_load(&mut c, s, &format!("loads[{k}]"), l, &walls, &removed, custom);
+    }
+    let mut names = BTreeSet::new();
+    for (k, st) in s.stages.iter().enumerate() {
+        let p = format!("stages[{k}]");
+        if st.name.is_empty()
+            || !st
+                .name
+                .chars()
+                .all(|ch| ch.is_ascii_alphanumeric() || "-_".contains(ch))
+            || !names.insert(st.name.clone())
+        {
+            c.push(
+                format!("{p}.name"),
+                format!(
+                    "`{}` is empty, already used or unfit for a folder name; allowed: a unique name of letters, \
+                     digits, `-` and `_`",
+                    st.name
+                ),
+            );
+        }
+        if let Some(end) = &st.end {
+            check_end(&mut c, &format!("{p}.end"), end, s.time.dt.si());
+        }
+        for (j, w) in st.remove_walls.iter().enumerate() {
+            let wp = format!("{p}.remove_walls[{j}]");
+            if !walls.contains(w) {
+                c.push(wp, format!("wall `{w}` does not exist; allowed: {}", walls.join(", ")));
+            } else if !removed.insert(w.clone()) {
+                c.push(wp, format!("wall `{w}` is already removed"));
+            }
+        }
+        for (j, l) in st.loads.iter().enumerate() {
+            check_load(&mut c, s, &format!("{p}.loads[{j}]"), l, &walls, &removed, custom);
+        }
+    }
+    c.out
+}
+
+fn check_ramp(c: &mut Checks, path: &str, ramp: &Option<RampDef>, walls: &[String]) {
+    let Some(r) = ramp else { return };
+    c.non_negative(&format!("{path}.ramp.time"), r.time);
+    if let RampFrom::WallAtRest(w) = &r.from
+        && !walls.contains(w)
+    {
+        c.push(
+            format!("{path}.ramp.from"),
+            format!("wall `{w}` does not exist; allowed: {}", walls.join(", ")),
+        );
+    }
+}
+
+fn check_load(
+    c: &mut Checks,
+    s: &Scenario,
+    path: &str,
+    load: &Load,
+    walls: &[String],
+    removed: &BTreeSet<String>,
+    custom: &crate::loads::LoadRegistry,
+) {
+    match load {
+        Load::BackPressure(b) => {
+            c.non_negative(&format!("{path}.pressure"), b.pressure);
+            c.positive(&format!("{path}.band_height"), b.band_height);
+            if b.bottom.is_none() && s.frame.rectangle.is_none() {
+                c.push(
+                    format!("{path}.bottom"),
+                    "is missing and the frame has no rectangle to take it from; allowed: a height, e.g. `bottom: \
+                     \"0 m\"`",
+                );
+            }
+            let bottom = b
+                .bottom
+                .map(|l| l.si())
+                .or_else(|| s.frame.rectangle.as_ref().map(|r| r.origin.1.si()));
+            if let (Some(top), Some(bottom)) = (b.top, bottom)
+                && !(top.si() > bottom)
+            {
+                c.push(
+                    format!("{path}.top"),
+                    format!(
+                        "{top} is not above the bottom {} m; allowed: top > bottom",
+                        short(bottom)
+                    ),
+                );
+            }
+            check_ramp(c, path, &b.ramp, walls);
+        }
+        Load::ServoWall(w) => {
+            if !walls.contains(&w.wall) {
+                c.push(
+                    format!("{path}.wall"),
+                    format!("wall `{}` does not exist; allowed: {}", w.wall, walls.join(", ")),
+                );
+            } else if removed.contains(&w.wall) {
+                c.push(
+                    format!("{path}.wall"),
+                    format!(
+                        "wall `{}` is removed by this or an earlier stage; allowed: a wall in place",
+                        w.wall
+                    ),
+                );
+            }
+            c.non_negative(&format!("{path}.pressure"), w.pressure);
+            c.positive(&format!("{path}.max_speed"), w.max_speed);
+            if !(w.full_speed_error > 0.0 && w.full_speed_error.is_finite()) {
+                c.push(
+                    format!("{path}.full_speed_error"),
+                    format!("{} is out of range; allowed: a ratio > 0", w.full_speed_error),
+                );
+            }
+            if !(w.tolerance > 0.0 && w.tolerance.is_finite()) {
+                c.push(
+                    format!("{path}.tolerance"),
+                    format!("{} is out of range; allowed: a ratio > 0", w.tolerance),
+                );
+            }
+            check_ramp(c, path, &w.ramp, walls);
+        }
+        Load::Custom(u) => match custom.get(&u.name) {
+            None => c.push(
+                format!("{path}.name"),
+                format!(
+                    "no load `{}` is registered with this program; allowed: {} (a program registers its own \
+                     loads with `sabo_runner::Runner::with_load`, docs/writing-a-system.md)",
+                    u.name,
+                    custom.describe_names()
+                ),
+            ),
+            Some(l) => {
+                if let Err(e) = l.check(&u.params) {
+                    c.push(format!("{path}.params"), format!("load `{}`: {e}", u.name));
+                }
+            }
+        },
+    }
+}
+
+fn check_time(c: &mut Checks, s: &Scenario) {
+    c.positive("time.dt", s.time.dt);
+    check_end(c, "end", &s.end, s.time.dt.si());
     let k = &s.contact;
     if let StiffnessChoice::Constant { normal } = k.stiffness {
         c.positive("contact.stiffness.normal", normal);

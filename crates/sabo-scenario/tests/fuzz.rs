@@ -9,7 +9,10 @@ use sabo_scenario::{LoadOptions, load_str_with, to_ron_string};
 
 /// A particle budget small enough that a mutation into a huge fill fails
 /// fast in the debug profile.
-const OPTIONS: LoadOptions = LoadOptions { max_particles: 5_000 };
+const OPTIONS: LoadOptions = LoadOptions {
+    max_particles: 5_000,
+    custom_loads: sabo_scenario::loads::LoadRegistry::new(),
+};
 
 const EXAMPLE1: &str = include_str!("../../../scenarios/example1-179-circles.ron");
 const PATTERN_B: &str = include_str!("../../../scenarios/example2-pattern-b.ron");

@@ -386,6 +386,88 @@ pub fn wall_pressure(record: &RunRecord, analysis: &Analysis) -> String {
     svg.finish(&format!("Wall pressure: {}", record.facts.scenario))
 }
 
+/// The front wall's pressure per back pressure against height (Fig. 8
+/// (c)): each front wall's bins over the load's pressure.
+pub fn front_pressure(
+    record: &RunRecord,
+    analysis: &Analysis,
+    fronts: &[crate::front_pressure::FrontPressure],
+) -> String {
+    let h = analysis.fill.height_m;
+    let walls: Vec<_> = fronts
+        .iter()
+        .filter_map(|f| analysis.walls.iter().find(|w| w.name == f.wall).map(|w| (f, w)))
+        .collect();
+    let x_max = walls
+        .iter()
+        .flat_map(|(f, w)| w.profile.iter().map(move |b| b.pressure_pa / f.back_pressure_pa))
+        .filter(|v| v.is_finite())
+        .fold(1.0, f64::max);
+    let y_hi = walls
+        .iter()
+        .flat_map(|(_, w)| w.profile.last().map(|b| b.to_m))
+        .fold(h, f64::max);
+    let chart = Chart {
+        x: nice_range(0.0, x_max),
+        x_step: None,
+        y: nice_range(0.0, y_hi),
+        left: PLOT.0,
+        top: PLOT.1,
+        width: PLOT.2,
+        height: PLOT.3,
+    };
+    let mut svg = Svg::new(CHART_SIZE.0, CHART_SIZE.1);
+    let subtitle = fronts
+        .iter()
+        .map(|f| {
+            format!(
+                "{} wall: p = {:.2} kPa, lower/upper third = {:.2}",
+                f.wall,
+                f.back_pressure_pa / 1e3,
+                f.lower_over_upper
+            )
+        })
+        .collect::<Vec<_>>()
+        .join("; ");
+    chart.axes(
+        &mut svg,
+        "front wall pressure / back pressure",
+        "height above the bottom (m)",
+        &format!("Front wall pressure per back pressure: {}", record.facts.scenario),
+        &format!(
+            "H = {h:.3} m, bins of {:.3} m; {subtitle}",
+            analysis.fill.pressure_bin_m
+        ),
+    );
+    let mut keys: Vec<(String, Key<'_>)> = Vec::new();
+    svg.begin_clip("plot", chart.left, chart.top, chart.width, chart.height);
+    // The uniform back pressure itself, for reference.
+    svg.polyline(
+        &[(chart.px(1.0), chart.py(0.0)), (chart.px(1.0), chart.py(h))],
+        "#000000",
+        1.5,
+        r#"stroke-dasharray="7 4""#,
+    );
+    keys.push(("back pressure p".into(), Key::Line("#000000", Some("7 4"))));
+    for (k, (f, w)) in walls.iter().enumerate() {
+        let color = PALETTE[k % PALETTE.len()];
+        let mut pts = Vec::new();
+        for b in &w.profile {
+            let x = chart.px(b.pressure_pa / f.back_pressure_pa);
+            pts.push((x, chart.py(b.from_m)));
+            pts.push((x, chart.py(b.to_m)));
+        }
+        svg.polyline(&pts, color, 2.2, "");
+        keys.push((format!("{} wall under {}", w.name, f.load), Key::Line(color, None)));
+    }
+    svg.end_group();
+    legend(&mut svg, chart.left + chart.width, chart.top, &keys);
+    svg.finish(&format!(
+        "Front wall pressure per back pressure: {}",
+        record.facts.scenario
+    ))
+}
+
 /// K of every side-wall particle against its omega (Fig. 7).
 pub fn k_vs_omega(record: &RunRecord, analysis: &Analysis) -> String {
     let pts: Vec<_> = analysis

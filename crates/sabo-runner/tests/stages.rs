@@ -1,0 +1,113 @@
+//! Staged runs: a fill settles with all walls, then the back wall is taken
+//! away and a back pressure (or a servo wall) takes its place; each stage
+//! ends at rest and writes its own results, and at the new rest the fill
+//! is in horizontal equilibrium.
+
+mod common;
+
+use std::path::PathBuf;
+
+use sabo_runner::cli::RunArgs;
+use sabo_runner::output::{EndReason, Summary};
+
+/// Twenty discs in a 0.6 m frame: settle, then `STAGE2`.
+const STAGED: &str = r#"(
+    name: "staged-box",
+    seed: 1,
+    material: (density: "2.69 gf/cm^3", youngs_modulus: "750 kgf/cm^2", poisson_ratio: 0.3, shear_ratio: 0.25, friction: 0.577),
+    frame: (rectangle: (width: "0.6 m", height: "2 m")),
+    fill: [Lattice(grain: Circle(radius: "7 cm"), arrangement: Staggered, spacing: Gap(x: "0.5 cm", y: "1 cm"), count: 20, velocity: Random(max: "0.05 m/s"))],
+    end: (time_limit: "20 s"),
+    output: (figures: false),
+    stages: [
+        (name: "fill"),
+        STAGE2,
+    ],
+)"#;
+
+/// Runs STAGED with `stage2` in a fresh folder `name`; returns the folder
+/// and the summary.
+fn run(name: &str, stage2: &str) -> (PathBuf, Summary) {
+    let dir = common::workdir("stages", name);
+    let path = dir.join("staged.ron");
+    std::fs::write(&path, STAGED.replace("STAGE2", stage2)).unwrap();
+    let out = dir.join("out");
+    let report = sabo_runner::run::run(&RunArgs {
+        scenario: Some(path),
+        out: Some(out.clone()),
+        threads: Some(1),
+        no_progress: true,
+    })
+    .unwrap_or_else(|e| panic!("{e}"));
+    (out, report.summary)
+}
+
+#[test]
+fn back_pressure_stage_reaches_horizontal_equilibrium() {
+    let p = 5000.0;
+    let (out, s) = run(
+        "back-pressure",
+        r#"(name: "back-pressure", remove_walls: ["left"], loads: [
+            BackPressure(side: Left, pressure: "5 kPa", band_height: "2 cm", ramp: (time: "0.5 s", from: WallAtRest("left"))),
+        ])"#,
+    );
+    // Both stages ended at rest, one after the other, each with its folder.
+    assert_eq!(s.stages.len(), 2);
+    for st in &s.stages {
+        assert_eq!(st.end_reason, EndReason::Rest, "stage {}", st.name);
+        assert!(out.join(&st.folder).join("summary.json").is_file());
+    }
+    assert_eq!(s.stages[0].end_time_s, s.stages[1].start_time_s);
+    // Rest is not declared before the ramp is done.
+    assert!(s.stages[1].end_time_s - s.stages[1].start_time_s >= 0.5);
+    let load = &s.loads[0];
+    assert_eq!(load.kind, "back_pressure");
+    // Applied = p times the exposed height times the thickness (1 m), to
+    // round-off of the band sum.
+    assert!((load.force_x_n - p * load.exposed_height_m).abs() <= 1e-9 * load.force_x_n);
+    // The exposed height is the fill's height (no gap at the open side of
+    // a settled fill): within one band of H.
+    assert!(
+        (load.exposed_height_m - s.fill.height_m).abs() <= 0.02,
+        "{}",
+        load.exposed_height_m
+    );
+    // Horizontal equilibrium of the fill at rest: the rest criterion bounds
+    // the unbalanced force by 1e-4 of the weight, far inside the 1% asked.
+    let eq = s.horizontal_equilibrium.as_ref().expect("an equilibrium with a load");
+    let share = |w: &str| eq.walls.iter().find(|x| x.wall == w).unwrap().share;
+    assert!(eq.residual_over_applied.abs() <= 0.01, "{eq:?}");
+    assert!((share("right") + share("bottom") - 1.0).abs() <= 0.01, "{eq:?}");
+    assert_eq!(share("left"), 0.0, "the removed wall carries nothing");
+    assert!(share("right") > 0.5, "the front wall holds most of it: {eq:?}");
+    // Fig. 8 (c): the front wall's profile per back pressure is reported.
+    assert_eq!(s.front_pressure.len(), 1);
+    assert_eq!(s.front_pressure[0].wall, "right");
+    assert!(out.join("front_pressure.csv").is_file());
+    // The first stage has no load, hence no equilibrium entry.
+    let first: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("stage-1-fill/summary.json")).unwrap()).unwrap();
+    assert!(first.get("loads").is_none() && first.get("horizontal_equilibrium").is_none());
+}
+
+#[test]
+fn servo_wall_holds_its_target_at_rest() {
+    let (_, s) = run(
+        "servo",
+        r#"(name: "servo", loads: [
+            ServoWall(wall: "right", pressure: "8 kPa", max_speed: "2 mm/s", ramp: (time: "0.5 s", from: WallAtRest("right"))),
+        ])"#,
+    );
+    assert_eq!(s.stages[1].end_reason, EndReason::Rest);
+    let servo = s.loads[0].servo.as_ref().expect("a servo wall");
+    // Target: 8 kPa times the fill height on the wall times t = 1 m.
+    assert!((servo.target_n - 8000.0 * s.loads[0].exposed_height_m).abs() <= 1e-9 * servo.target_n);
+    assert!(servo.relative_error.abs() <= 0.02, "{servo:?}");
+    // The fill's own account agrees: the wall's normal force from the
+    // contact table is the servo's measured force.
+    let right = s.walls.iter().find(|w| w.name == "right").unwrap();
+    assert!(
+        (right.normal_force_n - servo.target_n).abs() <= 0.02 * servo.target_n,
+        "{right:?}"
+    );
+}

@@ -1,0 +1,259 @@
+//! Loads of a scenario in a world: the registry of a program's own loads
+//! ([`CustomLoad`], [`LoadRegistry`]) and switching a scenario's loads on
+//! ([`switch_on`]) at the start of the run or of a stage.
+//!
+//! Switching on spawns the load's entity in the core (settings, a
+//! [`LoadLabel`] and, for loads that push on particles, a [`LoadRecord`]).
+//! A ramp starts at the switch-on time; a ramp `from: WallAtRest(wall)`
+//! starts from the wall's load at that moment, measured before the stage
+//! removes any wall (the runner's stage driver passes it in).
+
+use std::collections::BTreeMap;
+use std::sync::Arc;
+
+use sabo_core::loads::{BackPressure, Ramp, ServoWall, ServoWallState, Side};
+use sabo_core::{LoadLabel, LoadRecord, Simulation, WallLoad};
+use sabo_geom::Ellipse;
+
+use crate::LoadedScenario;
+use crate::build::NamedWall;
+use crate::schema::*;
+
+/// What a load of a user's own gets when it is switched on.
+pub struct LoadContext<'a> {
+    /// The load's label in reports (`loads[0]`, `stages[1].loads[0]`).
+    pub label: &'a str,
+    /// The resolved scenario.
+    pub scenario: &'a Scenario,
+    /// The walls, in world order (a wall's index is its position here).
+    pub walls: &'a [NamedWall],
+    /// Each wall's load in the last step, before this stage removed any.
+    pub at_rest: &'a [WallLoad],
+    /// Simulated time of the switch-on (s): the start of its ramps.
+    pub time_s: f64,
+}
+
+/// A load of a user's own, registered by name with the runner and named in
+/// a scenario as `Custom(name: "...", params: ...)` (docs/writing-a-system.md).
+pub trait CustomLoad: Send + Sync {
+    /// Checks the parameters; the error says what is wrong and what is
+    /// allowed. Called by `sabo check` and before a run.
+    fn check(&self, params: &ron::Value) -> Result<(), String>;
+    /// Adds the load's systems (in [`sabo_core::BoundaryLoads`]) to a new
+    /// world, once per run, before the first step, whether or not a load of
+    /// this kind is switched on yet.
+    fn add_systems(&self, sim: &mut Simulation);
+    /// Switches one load on: spawns its entity (with the settings from
+    /// `params`, `LoadLabel(ctx.label)` and a `LoadRecord` to fill each step).
+    fn switch_on(&self, params: &ron::Value, ctx: &LoadContext, sim: &mut Simulation) -> Result<(), String>;
+}
+
+/// The loads a program registered, by name.
+#[derive(Clone, Default)]
+pub struct LoadRegistry {
+    loads: BTreeMap<String, Arc<dyn CustomLoad>>,
+}
+
+impl std::fmt::Debug for LoadRegistry {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_set().entries(self.loads.keys()).finish()
+    }
+}
+
+impl LoadRegistry {
+    /// No loads.
+    pub const fn new() -> Self {
+        Self { loads: BTreeMap::new() }
+    }
+
+    /// Registers `load` under `name` (a later one replaces an earlier).
+    pub fn register(&mut self, name: impl Into<String>, load: Arc<dyn CustomLoad>) {
+        self.loads.insert(name.into(), load);
+    }
+
+    /// The load registered as `name`.
+    pub fn get(&self, name: &str) -> Option<&dyn CustomLoad> {
+        self.loads.get(name).map(|l| l.as_ref())
+    }
+
+    /// Every registered load, by name.
+    pub fn iter(&self) -> impl Iterator<Item = (&str, &dyn CustomLoad)> {
+        self.loads.iter().map(|(n, l)| (n.as_str(), l.as_ref()))
+    }
+
+    /// The registered names for messages: `` `a`, `b` `` or "none".
+    pub fn describe_names(&self) -> String {
+        if self.loads.is_empty() {
+            "none (this program registers no loads of its own)".to_string()
+        } else {
+            self.loads
+                .keys()
+                .map(|k| format!("`{k}`"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        }
+    }
+}
+
+/// Every load of the scenario with its label: the scenario's own
+/// (`loads[k]`), then each stage's (`stages[i].loads[k]`).
+pub fn labelled(s: &Scenario) -> Vec<(String, &Load)> {
+    let mut out: Vec<(String, &Load)> = s
+        .loads
+        .iter()
+        .enumerate()
+        .map(|(k, l)| (format!("loads[{k}]"), l))
+        .collect();
+    for (i, st) in s.stages.iter().enumerate() {
+        out.extend(
+            st.loads
+                .iter()
+                .enumerate()
+                .map(|(k, l)| (format!("stages[{i}].loads[{k}]"), l)),
+        );
+    }
+    out
+}
+
+/// Adds the systems of every registered load the scenario uses, once.
+pub fn add_custom_systems(s: &Scenario, registry: &LoadRegistry, sim: &mut Simulation) {
+    for (name, load) in registry.iter() {
+        let used = labelled(s)
+            .iter()
+            .any(|(_, l)| matches!(l, Load::Custom(c) if c.name == name));
+        if used {
+            load.add_systems(sim);
+        }
+    }
+}
+
+/// The fill's top: the highest particle top (m).
+pub fn fill_top(ellipses: &[Ellipse]) -> f64 {
+    ellipses
+        .iter()
+        .map(|e| e.center.y + e.support_distance(sabo_core::DVec2::Y))
+        .fold(f64::NEG_INFINITY, f64::max)
+}
+
+/// The normal force of the fill on a wall: its load along the wall's
+/// outward normal (N).
+pub fn normal_force(wall: &NamedWall, load: &WallLoad) -> f64 {
+    -load.force.dot(wall.segment.normal)
+}
+
+fn wall_index(walls: &[NamedWall], name: &str) -> Result<usize, String> {
+    walls
+        .iter()
+        .position(|w| w.name == name)
+        .ok_or_else(|| format!("wall `{name}` does not exist"))
+}
+
+/// The core's back pressure for `b` (its ramp still to set).
+pub fn back_pressure(s: &Scenario, b: &BackPressureDef) -> BackPressure {
+    BackPressure {
+        side: match b.side {
+            SideChoice::Left => Side::Left,
+            SideChoice::Right => Side::Right,
+        },
+        pressure_pa: Ramp::constant(b.pressure.si()),
+        band_height_m: b.band_height.si(),
+        bottom_m: b
+            .bottom
+            .map(|l| l.si())
+            .or_else(|| s.frame.rectangle.as_ref().map(|r| r.origin.1.si()))
+            .unwrap_or(0.0),
+        top_m: b.top.map(|l| l.si()),
+    }
+}
+
+/// The ramp from `ramp` to `target` starting at `time_s`, its start value
+/// `at_rest(wall)` for `from: WallAtRest(wall)`.
+fn ramp(
+    ramp: &Option<RampDef>,
+    target: f64,
+    time_s: f64,
+    walls: &[NamedWall],
+    at_rest: impl Fn(usize) -> f64,
+) -> Result<Ramp, String> {
+    let Some(r) = ramp else {
+        return Ok(Ramp::constant(target));
+    };
+    let from = match &r.from {
+        RampFrom::Zero => 0.0,
+        RampFrom::WallAtRest(name) => at_rest(wall_index(walls, name)?),
+    };
+    Ok(Ramp {
+        start_s: time_s,
+        duration_s: r.time.si(),
+        from,
+        to: target,
+    })
+}
+
+/// Switches `load` on in `sim` now, labelled `label`; `at_rest` is every
+/// wall's load in the last step before this stage removed any.
+pub fn switch_on(
+    load: &Load,
+    label: &str,
+    sim: &mut Simulation,
+    loaded: &LoadedScenario,
+    registry: &LoadRegistry,
+    at_rest: &[WallLoad],
+) -> Result<(), String> {
+    let s = &loaded.scenario;
+    let walls = &loaded.walls;
+    let time_s = sim.time().time;
+    let thickness = s.thickness.si();
+    let rest_force = |k: usize| at_rest.get(k).map_or(0.0, |l| normal_force(&walls[k], l));
+    match load {
+        Load::BackPressure(b) => {
+            let mut core = back_pressure(s, b);
+            let ellipses = sim.particle_ellipses();
+            let mut scratch = sabo_core::loads::back_pressure::ExposureScratch::default();
+            sabo_core::loads::back_pressure::expose(&core, &ellipses, &mut scratch);
+            let height: f64 = scratch.exposed.iter().map(|e| e.height_m).sum();
+            // The wall's at-rest force as a pressure on the exposed height.
+            let start_pressure = |k: usize| {
+                if height > 0.0 {
+                    rest_force(k) / (height * thickness)
+                } else {
+                    0.0
+                }
+            };
+            core.pressure_pa = ramp(&b.ramp, b.pressure.si(), time_s, walls, start_pressure)?;
+            sim.world_mut()
+                .spawn((core, LoadRecord::default(), LoadLabel(label.to_string())));
+        }
+        Load::ServoWall(w) => {
+            let k = wall_index(walls, &w.wall)?;
+            let seg = walls[k].segment;
+            let top = fill_top(&sim.particle_ellipses());
+            let (lo, hi) = (seg.start.y.min(seg.end.y), seg.start.y.max(seg.end.y));
+            let height = (top.min(hi) - lo).max(0.0);
+            let target = w.pressure.si() * height * thickness;
+            let servo = ServoWall {
+                wall: k as u32,
+                target_n: ramp(&w.ramp, target, time_s, walls, rest_force)?,
+                max_speed_m_per_s: w.max_speed.si(),
+                full_speed_error: w.full_speed_error,
+                tolerance: w.tolerance,
+            };
+            sim.world_mut()
+                .spawn((servo, ServoWallState::default(), LoadLabel(label.to_string())));
+        }
+        Load::Custom(c) => {
+            let custom = registry
+                .get(&c.name)
+                .ok_or_else(|| format!("no load `{}` is registered", c.name))?;
+            let ctx = LoadContext {
+                label,
+                scenario: s,
+                walls,
+                at_rest,
+                time_s,
+            };
+            custom.switch_on(&c.params, &ctx, sim)?;
+        }
+    }
+    Ok(())
+}
