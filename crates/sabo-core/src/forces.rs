@@ -7,6 +7,7 @@ use bevy_ecs::prelude::*;
 use glam::DVec2;
 use sabo_geom::{ContactKind, cross, perp};
 
+use crate::guards::OverlapContact;
 use crate::law::{ClampCount, Side, advance_springs};
 use crate::parallel::{ParallelThreshold, for_each_mut};
 use crate::snapshot::{BodySnapshot, WallSnapshot};
@@ -205,6 +206,7 @@ pub struct ForceAccumulator(pub Vec<(DVec2, f64)>);
 /// [`Force`] (overwriting last step's) and counts contacts for the
 /// diagnostics.
 pub fn accumulate_contact_forces(
+    bodies: Res<BodySnapshot>,
     mut acc: ResMut<ForceAccumulator>,
     mut diagnostics: ResMut<Diagnostics>,
     owners: Query<(&ParticleIndex, &ParticleContacts, &WallContacts)>,
@@ -216,8 +218,13 @@ pub fn accumulate_contact_forces(
     let d = diagnostics.bypass_change_detection();
     let (mut pp, mut pw, mut slipping, mut abnormal) = (0usize, 0usize, 0usize, 0u64);
     let mut max_overlap: f64 = 0.0;
+    // The deepest contact relative to the smaller semi-minor axis, for the
+    // overlap guard: compared by multiplication, divided once at the end.
+    let (mut deepest, mut deepest_overlap, mut deepest_size) = (None, 0.0, 1.0);
     for (i, pc, wc) in &owners {
+        let owner = i.0;
         let i = i.0 as usize;
+        let b_i = bodies.ellipse[i].b.min(bodies.ellipse[i].a);
         for c in &pc.0 {
             let j = c.partner as usize;
             acc[i].0 += c.force_on_owner;
@@ -229,10 +236,26 @@ pub fn accumulate_contact_forces(
             acc[i].0 += c.force_on_owner;
             acc[i].1 += c.moment_on_owner;
         }
-        for c in pc.0.iter().chain(&wc.0) {
+        for (k, c) in pc.0.iter().chain(&wc.0).enumerate() {
             slipping += usize::from(c.force.slipping);
             abnormal += u64::from(c.geometry.kind != ContactKind::Lens);
-            max_overlap = max_overlap.max(c.geometry.overlap);
+            let overlap = c.geometry.overlap;
+            max_overlap = max_overlap.max(overlap);
+            let wall = k >= pc.0.len();
+            let size = if wall {
+                b_i
+            } else {
+                let e = &bodies.ellipse[c.partner as usize];
+                b_i.min(e.b.min(e.a))
+            };
+            if overlap * deepest_size > deepest_overlap * size {
+                (deepest_overlap, deepest_size) = (overlap, size);
+                deepest = Some(OverlapContact {
+                    owner,
+                    partner: c.partner,
+                    wall,
+                });
+            }
         }
         pp += pc.0.len();
         pw += wc.0.len();
@@ -242,6 +265,8 @@ pub fn accumulate_contact_forces(
     d.slipping_contacts = slipping;
     d.abnormal_contacts += abnormal;
     d.max_overlap = max_overlap;
+    d.max_overlap_ratio = deepest_overlap / deepest_size;
+    d.max_overlap_contact = deepest;
     for (i, mut f) in &mut forces {
         let (force, moment) = acc[i.0 as usize];
         let f = f.bypass_change_detection();

@@ -3,35 +3,53 @@
 
 use bevy_ecs::prelude::*;
 
+use glam::DVec2;
+
+use crate::Gravity;
+use crate::forces::ForceAccumulator;
+use crate::guards::{GuardParticles, Guards, StepFacts, StepSums};
+use crate::snapshot::WallSnapshot;
 use crate::{
-    Diagnostics, Force, Gravity, LoadsUnsettled, MassProperties, ParticleIndex, Pose, RunControl, RunEnd, Shape,
-    SimTime, TimeStep, Velocity, WallContacts, WallIndex, WallLoad,
+    Diagnostics, LoadsUnsettled, ParticleIndex, RunControl, RunEnd, SimTime, TimeStep, WallBody, WallContacts,
+    WallIndex, WallLoad,
 };
 
 /// Sums, per wall, the forces the particles apply to it (`-F_i` of each
 /// wall contact), in particle order.
+///
+/// Also adds the work of the moving walls on the particles this step,
+/// `sum F_i . dx_wall` over the wall contacts, to the energy guard's
+/// [`Guards::external_work`].
 pub fn gather_wall_loads(
     particles: Query<(&ParticleIndex, &WallContacts)>,
     mut walls: Query<(&WallIndex, &mut WallLoad)>,
+    wall_snapshot: Res<WallSnapshot>,
+    mut guards: ResMut<Guards>,
     mut scratch: Local<Vec<WallLoad>>,
 ) {
     scratch.clear();
     scratch.resize(walls.iter().len(), WallLoad::default());
+    let mut work = 0.0;
     for (_, wc) in &particles {
         for c in &wc.0 {
             let l = &mut scratch[c.partner as usize];
             l.force -= c.force_on_owner;
             l.contacts += 1;
+            // The displacement a moving wall makes this step is its
+            // velocity times dt, as at the start of the step.
+            work += c.force_on_owner.dot(wall_snapshot.0[c.partner as usize].displacement);
         }
     }
     for (w, mut load) in &mut walls {
         *load.bypass_change_detection() = scratch[w.0 as usize].clone();
     }
+    guards.bypass_change_detection().external_work += work;
 }
 
-/// Kinetic and potential energy, then the rest criterion (not while a load
-/// says it is unsettled, [`LoadsUnsettled`]) and the time limit; advances
-/// the clock by one step.
+/// Kinetic and potential energy, then the numerical guards
+/// ([`crate::guards`]), the rest criterion (not while a load says it is
+/// unsettled, [`LoadsUnsettled`]) and the time limit; advances the clock by
+/// one step.
 #[allow(clippy::too_many_arguments)]
 pub fn gather_energy_and_clock(
     gravity: Res<Gravity>,
@@ -40,34 +58,61 @@ pub fn gather_energy_and_clock(
     mut time: ResMut<SimTime>,
     mut diagnostics: ResMut<Diagnostics>,
     mut unsettled: ResMut<LoadsUnsettled>,
-    particles: Query<(&MassProperties, &Velocity, &Pose, &Shape, &Force)>,
+    mut guards: ResMut<Guards>,
+    particles: GuardParticles,
+    walls: Query<&WallBody>,
+    contact_sums: Res<ForceAccumulator>,
 ) {
     let loads_unsettled = std::mem::take(&mut unsettled.bypass_change_detection().0);
     let g = gravity.0;
-    let (mut ke, mut pe, mut reference, mut unbalanced, mut weight) = (0.0, 0.0, 0.0, 0.0, 0.0);
-    for (m, v, pose, shape, f) in &particles {
-        ke += 0.5 * (m.mass * v.linear.length_squared() + m.inertia * v.angular * v.angular);
-        pe -= m.mass * g.dot(pose.position);
-        reference += m.mass * g.length() * 2.0 * shape.b.min(shape.a);
-        unbalanced += f.force.length();
+    let mut sums = StepSums::new();
+    let (mut weight, mut load_work) = (0.0, 0.0);
+    for (i, m, v, pose, shape, f, disp) in &particles {
+        // The boundary loads: the force less the contacts' and the weight.
+        let (contact_force, contact_moment) = contact_sums.0[i.0 as usize];
+        load_work +=
+            (f.force - contact_force - g * m.mass).dot(disp.linear) + (f.moment - contact_moment) * disp.angular;
+        sums.kinetic += 0.5 * (m.mass * v.linear.length_squared() + m.inertia * v.angular * v.angular);
+        sums.potential -= m.mass * g.dot(pose.position);
+        sums.reference += m.mass * g.length() * 2.0 * shape.b.min(shape.a);
+        sums.unbalanced += f.force.length();
+        sums.lo = sums.lo.min(pose.position);
+        sums.hi = sums.hi.max(pose.position);
+        sums.count += 1;
         weight += m.mass * g.length();
     }
     let time = time.bypass_change_detection();
     time.step += 1;
     time.time = time.step as f64 * dt.0;
+    guards.bypass_change_detection().external_work += load_work;
     let d = diagnostics.bypass_change_detection();
-    d.kinetic_energy = ke;
-    d.potential_energy = pe;
-    d.rest_reference_energy = reference;
-    d.unbalanced_force = unbalanced;
+    d.kinetic_energy = sums.kinetic;
+    d.potential_energy = sums.potential;
+    d.rest_reference_energy = sums.reference;
+    d.unbalanced_force = sums.unbalanced;
     d.weight = weight;
     if d.end.is_some() {
         return;
     }
-    if !(ke.is_finite() && pe.is_finite()) {
+    let frame = walls.iter().fold(None, |b: Option<(DVec2, DVec2)>, w| {
+        let (s, e) = (w.segment.start, w.segment.end);
+        let (lo, hi) = b.unwrap_or((s, s));
+        Some((lo.min(s).min(e), hi.max(s).max(e)))
+    });
+    let facts = StepFacts {
+        step: time.step,
+        time: time.time,
+        dt: dt.0,
+        frame,
+        deepest: d.max_overlap_contact.map(|c| (c, d.max_overlap_ratio)),
+    };
+    if let Some(trip) = guards.bypass_change_detection().check(&sums, &facts, &particles) {
+        tracing::error!("{}", trip.message);
+        d.guard = Some(trip);
         d.end = Some(RunEnd::Diverged { time: time.time });
         return;
     }
+    let (ke, reference, unbalanced) = (sums.kinetic, sums.reference, sums.unbalanced);
     if let Some(rest) = control.rest {
         let still = ke <= rest.energy_ratio * reference && unbalanced <= rest.force_ratio * weight && !loads_unsettled;
         if still && time.time >= rest.min_time {

@@ -12,9 +12,11 @@
 //! taken afterwards in a fixed order.
 
 pub mod broad_phase;
+pub mod checkpoint;
 pub mod components;
 pub mod forces;
 pub mod gather;
+pub mod guards;
 pub mod integrate;
 pub mod law;
 pub mod loads;
@@ -27,7 +29,9 @@ pub mod simulation;
 pub mod snapshot;
 pub mod units;
 
+pub use checkpoint::{Checkpoint, CheckpointError};
 pub use components::*;
+pub use guards::{GuardKind, GuardLimits, GuardTrip};
 pub use law::{ContactLaw, DampingMass, Stiffness, StiffnessClamp, TensionRule};
 pub use loads::{BackPressure, LoadLabel, LoadRecord, Ramp, ServoWall, ServoWallState, Side};
 pub use material::{Material, MaterialId};

@@ -142,9 +142,10 @@ pub enum RunEnd {
         /// Simulated time (s).
         time: f64,
     },
-    /// The state stopped being finite (NaN or infinity in the kinetic
-    /// energy): the run went numerically wrong and its state is not a
-    /// result.
+    /// A numerical guard tripped ([`crate::guards`]: a non-finite state,
+    /// too deep an overlap, a particle leaving the frame, kinetic energy
+    /// growing without bound; [`Diagnostics::guard`] says which): the run
+    /// went numerically wrong and its state is not a result.
     Diverged {
         /// Simulated time at which it was detected (s).
         time: f64,
@@ -166,6 +167,12 @@ pub struct Diagnostics {
     pub weight: f64,
     /// Largest overlap depth of any contact this step (m).
     pub max_overlap: f64,
+    /// Largest overlap of any contact this step as a fraction of the
+    /// semi-minor axis `b` of the smaller body (the wall's partner alone for
+    /// a wall contact).
+    pub max_overlap_ratio: f64,
+    /// The contact of [`Diagnostics::max_overlap_ratio`], if any.
+    pub max_overlap_contact: Option<crate::guards::OverlapContact>,
     /// Particle-particle contacts this step.
     pub particle_contacts: usize,
     /// Particle-wall contacts this step.
@@ -181,6 +188,8 @@ pub struct Diagnostics {
     pub rest_since: Option<f64>,
     /// Set once the run has ended.
     pub end: Option<RunEnd>,
+    /// The guard that ended the run, if one did.
+    pub guard: Option<crate::guards::GuardTrip>,
     /// Warnings raised while setting up or running (also logged).
     pub warnings: Vec<String>,
 }

@@ -76,6 +76,12 @@ pub fn step_schedule() -> Schedule {
     // The core's own loads; each does nothing without a load entity.
     schedule.add_systems((loads::apply_back_pressure, loads::control_servo_walls).in_set(BoundaryLoads));
     schedule.add_systems(integrate::integrate.in_set(SimSet::Integrate));
-    schedule.add_systems((gather::gather_wall_loads, gather::gather_energy_and_clock).in_set(SimSet::Gather));
+    // Chained: the wall loads add the walls' work to the energy guard before
+    // the guards check the step.
+    schedule.add_systems(
+        (gather::gather_wall_loads, gather::gather_energy_and_clock)
+            .chain()
+            .in_set(SimSet::Gather),
+    );
     schedule
 }

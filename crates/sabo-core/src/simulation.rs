@@ -7,7 +7,9 @@ use glam::DVec2;
 use sabo_geom::ContactMethod;
 
 use crate::broad_phase::BroadPhaseGrid;
+use crate::checkpoint::{CORE_SECTION, Checkpoint, CheckpointError};
 use crate::forces::ForceAccumulator;
+use crate::guards::{GuardLimits, Guards};
 use crate::narrow_phase::GeometryMethod;
 use crate::parallel::ParallelThreshold;
 use crate::snapshot::{BodySnapshot, WallSnapshot};
@@ -44,6 +46,8 @@ pub struct SimulationConfig {
     pub threads: Option<usize>,
     /// Problem size above which loops go parallel.
     pub parallel_threshold: usize,
+    /// The numerical guards' thresholds.
+    pub guards: GuardLimits,
 }
 
 impl Default for SimulationConfig {
@@ -58,6 +62,7 @@ impl Default for SimulationConfig {
             control: RunControl::default(),
             threads: None,
             parallel_threshold: crate::DEFAULT_PARALLEL_THRESHOLD,
+            guards: GuardLimits::default(),
         }
     }
 }
@@ -165,6 +170,19 @@ pub struct ParticleState {
     pub force: Force,
 }
 
+/// Saves a plugin's state into its checkpoint section.
+pub type SavePart = fn(&mut World) -> Vec<u8>;
+/// Restores a plugin's state from its checkpoint section.
+pub type LoadPart = fn(&mut World, &[u8]) -> Result<(), String>;
+
+/// A plugin's checkpoint section: its name and how to save and load it.
+#[derive(Clone, Copy, Debug)]
+struct CheckpointPart {
+    name: &'static str,
+    save: SavePart,
+    load: LoadPart,
+}
+
 /// A DEM world and its step schedule.
 pub struct Simulation {
     world: World,
@@ -173,6 +191,7 @@ pub struct Simulation {
     particles: u32,
     walls: u32,
     checked: bool,
+    parts: Vec<CheckpointPart>,
 }
 
 impl Simulation {
@@ -194,6 +213,10 @@ impl Simulation {
         world.insert_resource(WallSnapshot::default());
         world.insert_resource(BroadPhaseGrid::default());
         world.insert_resource(ForceAccumulator::default());
+        world.insert_resource(Guards {
+            limits: config.guards,
+            ..Guards::default()
+        });
         let mut threshold = config.parallel_threshold;
         let mut builder = rayon::ThreadPoolBuilder::new();
         if let Some(n) = config.threads {
@@ -218,6 +241,7 @@ impl Simulation {
             particles: 0,
             walls: 0,
             checked: false,
+            parts: Vec::new(),
         }
     }
 
@@ -426,6 +450,7 @@ impl Simulation {
     fn check_time_step(&mut self) {
         self.checked = true;
         let crit = self.critical_time_step();
+        self.world.resource_mut::<Guards>().critical_time_step = crit;
         let dt = self.world.resource::<TimeStep>().0;
         if dt > DT_WARN_FRACTION * crit {
             let msg = format!(
@@ -461,6 +486,59 @@ impl Simulation {
                 return end;
             }
         }
+    }
+
+    /// Registers a plugin's state for checkpoints: `save` writes it into
+    /// the section `name`, `load` reads it back on restore (a plugin whose
+    /// systems keep state of their own, e.g. a load controller or a random
+    /// generator, must register it, or a resumed run departs from an
+    /// uninterrupted one). The core's own section is
+    /// [`crate::checkpoint::CORE_SECTION`].
+    pub fn add_checkpoint_part(&mut self, name: &'static str, save: SavePart, load: LoadPart) -> &mut Self {
+        self.parts.retain(|p| p.name != name);
+        self.parts.push(CheckpointPart { name, save, load });
+        self
+    }
+
+    /// A checkpoint of everything that decides the world's future: the
+    /// core's section ([`crate::checkpoint::world`]) and every registered
+    /// plugin part. Take it between steps.
+    pub fn checkpoint(&mut self) -> Result<Checkpoint, CheckpointError> {
+        let mut c = Checkpoint::new();
+        c.insert(CORE_SECTION, crate::checkpoint::world::capture(&mut self.world)?);
+        for p in &self.parts {
+            c.insert(p.name, (p.save)(&mut self.world));
+        }
+        Ok(c)
+    }
+
+    /// Restores `checkpoint` into this world, which must have been built
+    /// from the same settings and bodies (the same scenario, with the same
+    /// plugins). From then on it steps bit for bit as the world the
+    /// checkpoint was taken from. Every registered part must have a
+    /// section.
+    pub fn restore(&mut self, checkpoint: &Checkpoint) -> Result<(), CheckpointError> {
+        let core = checkpoint
+            .get(CORE_SECTION)
+            .ok_or_else(|| CheckpointError::Malformed(format!("no `{CORE_SECTION}` section")))?;
+        for p in &self.parts {
+            if checkpoint.get(p.name).is_none() {
+                return Err(CheckpointError::Mismatch(format!(
+                    "no section `{}` for the plugin that registered it",
+                    p.name
+                )));
+            }
+        }
+        crate::checkpoint::world::restore(&mut self.world, core)?;
+        for p in &self.parts {
+            let bytes = checkpoint.get(p.name).unwrap_or_default();
+            (p.load)(&mut self.world, bytes)
+                .map_err(|e| CheckpointError::Malformed(format!("section `{}`: {e}", p.name)))?;
+        }
+        // The time-step check runs before the first step; a restored world
+        // past it has its warning in the restored diagnostics already.
+        self.checked = self.time().step > 0;
+        Ok(())
     }
 
     /// Every particle's state, by index.

@@ -5,8 +5,8 @@
 use std::collections::BTreeMap;
 
 use sabo_core::{
-    BuildError, ContactLaw, DVec2, DampingMass, Integrator, Material, MaterialId, RestCriterion, RunControl,
-    Simulation, SimulationConfig, Stiffness, StiffnessClamp, TensionRule, WallSpec,
+    BuildError, ContactLaw, DVec2, DampingMass, GuardLimits, Integrator, Material, MaterialId, RestCriterion,
+    RunControl, Simulation, SimulationConfig, Stiffness, StiffnessClamp, TensionRule, WallSpec,
 };
 use sabo_geom::ContactMethod;
 
@@ -156,6 +156,11 @@ pub fn simulation_config(s: &Scenario, threads: Option<usize>) -> SimulationConf
             time_limit: s.end.time_limit.si(),
         },
         threads,
+        guards: GuardLimits {
+            max_overlap_ratio: s.guards.max_overlap_ratio,
+            frame_margin: s.guards.frame_margin,
+            energy_growth: s.guards.energy_growth,
+        },
         ..SimulationConfig::default()
     }
 }

@@ -71,6 +71,12 @@ pub struct Scenario {
     /// What the run writes.
     #[serde(default)]
     pub output: OutputSettings,
+    /// When the run saves checkpoints (`sabo resume` continues from them).
+    #[serde(default)]
+    pub checkpoint: CheckpointSettings,
+    /// The numerical guards that stop a run going wrong.
+    #[serde(default)]
+    pub guards: GuardSettings,
 }
 
 /// The particle material (PHYSICS.md section 4, section 7). All fields are
@@ -861,6 +867,70 @@ impl Default for OutputSettings {
     }
 }
 
+/// When the run writes a checkpoint into `checkpoints/` of the results
+/// folder (`sabo resume DIR` continues from the newest valid one): every
+/// `interval` of simulated time, every `wall_interval` of wall-clock time,
+/// whichever comes first; one more when the run is interrupted or a guard
+/// stops it. Checkpoints do not change the run: a resumed run gives the
+/// same results, bit for bit.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[serde(rename = "Checkpoint")]
+pub struct CheckpointSettings {
+    /// Simulated time between checkpoints (> 0). Default none.
+    #[serde(default)]
+    pub interval: Option<Time>,
+    /// Wall-clock time between checkpoints (> 0). Default 60 s: a crash
+    /// loses at most a minute of a run.
+    #[serde(default = "defaults::checkpoint_wall_interval")]
+    pub wall_interval: Option<Time>,
+    /// How many checkpoints are kept, the newest (>= 1). Default 3.
+    #[serde(default = "defaults::checkpoint_keep")]
+    pub keep: u32,
+}
+
+impl Default for CheckpointSettings {
+    fn default() -> Self {
+        Self {
+            interval: None,
+            wall_interval: defaults::checkpoint_wall_interval(),
+            keep: defaults::checkpoint_keep(),
+        }
+    }
+}
+
+/// The numerical guards (sabo-core's `GuardLimits`): a run that trips one
+/// stops with a diagnostic (step, time, particles, likely cause), a final
+/// checkpoint and a summary marked failed. `None` turns a guard off; NaN
+/// and infinity always stop a run.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[serde(rename = "Guards")]
+pub struct GuardSettings {
+    /// Largest overlap of a contact as a fraction of the semi-minor axis of
+    /// the smaller body (> 0). Default 0.5.
+    #[serde(default = "defaults::max_overlap_ratio")]
+    pub max_overlap_ratio: Option<f64>,
+    /// How far beyond the walls' bounding box a particle centre may go, as
+    /// a fraction of the box's larger side (>= 0). Default 0.5.
+    #[serde(default = "defaults::frame_margin")]
+    pub frame_margin: Option<f64>,
+    /// The factor on the energy balance the kinetic energy may not pass
+    /// (> 0; docs/scenario.md). Default 10.
+    #[serde(default = "defaults::energy_growth")]
+    pub energy_growth: Option<f64>,
+}
+
+impl Default for GuardSettings {
+    fn default() -> Self {
+        Self {
+            max_overlap_ratio: defaults::max_overlap_ratio(),
+            frame_margin: defaults::frame_margin(),
+            energy_growth: defaults::energy_growth(),
+        }
+    }
+}
+
 /// The defaults of the schema, one function each (serde's `default = ..`).
 pub mod defaults {
     use super::*;
@@ -944,6 +1014,26 @@ pub mod defaults {
     /// The default rest criterion.
     pub fn rest() -> Option<RestSettings> {
         Some(RestSettings::default())
+    }
+    /// 60 s.
+    pub fn checkpoint_wall_interval() -> Option<Time> {
+        Some(Time::from_si(60.0))
+    }
+    /// 3.
+    pub fn checkpoint_keep() -> u32 {
+        3
+    }
+    /// 0.5 (sabo-core's default).
+    pub fn max_overlap_ratio() -> Option<f64> {
+        sabo_core::GuardLimits::default().max_overlap_ratio
+    }
+    /// 0.5 (sabo-core's default).
+    pub fn frame_margin() -> Option<f64> {
+        sabo_core::GuardLimits::default().frame_margin
+    }
+    /// 10 (sabo-core's default).
+    pub fn energy_growth() -> Option<f64> {
+        sabo_core::GuardLimits::default().energy_growth
     }
     /// 2 (sabo-core's default).
     pub fn clamp_min() -> f64 {

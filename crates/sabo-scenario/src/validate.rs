@@ -163,7 +163,40 @@ pub fn check_values(s: &Scenario) -> Vec<Diagnostic> {
     }
     check_time(&mut c, s);
     check_output(&mut c, s);
+    check_checkpoint_and_guards(&mut c, s);
     c.out
+}
+
+fn check_checkpoint_and_guards(c: &mut Checks, s: &Scenario) {
+    let k = &s.checkpoint;
+    if let Some(dt) = k.interval {
+        c.positive("checkpoint.interval", dt);
+    }
+    if let Some(dt) = k.wall_interval {
+        c.positive("checkpoint.wall_interval", dt);
+    }
+    if k.keep == 0 {
+        c.push(
+            "checkpoint.keep",
+            "is 0; allowed: a whole number >= 1 of checkpoints to keep",
+        );
+    }
+    let g = &s.guards;
+    for (path, v, zero_ok) in [
+        ("guards.max_overlap_ratio", g.max_overlap_ratio, false),
+        ("guards.frame_margin", g.frame_margin, true),
+        ("guards.energy_growth", g.energy_growth, false),
+    ] {
+        if let Some(v) = v
+            && !(v.is_finite() && (v > 0.0 || (zero_ok && v == 0.0)))
+        {
+            let allowed = if zero_ok { ">= 0" } else { "> 0" };
+            c.push(
+                path,
+                format!("{v} is out of range; allowed: a finite number {allowed}, or None to turn the guard off"),
+            );
+        }
+    }
 }
 
 fn check_output(c: &mut Checks, s: &Scenario) {

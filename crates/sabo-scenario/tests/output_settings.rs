@@ -1,5 +1,6 @@
 //! The `output` section: defaults, units, ranges of `pressure_bin` and
-//! `vtk_interval`, and the `figures` switch.
+//! `vtk_interval`, and the `figures` switch; the `checkpoint` and `guards`
+//! sections: defaults, round trip, ranges.
 
 use sabo_scenario::{load_str, to_ron_string};
 
@@ -51,4 +52,54 @@ fn a_bin_or_interval_that_is_not_positive_is_refused_with_its_field() {
     // A length where a time belongs names the unit problem.
     let e = load_str(&scenario(r#"output: (vtk_interval: "1 m"),"#), "out.ron").unwrap_err();
     assert!(e.to_string().contains("vtk_interval"), "{e}");
+}
+
+#[test]
+fn checkpoint_and_guard_defaults_reach_the_core_and_survive_the_resolved_form() {
+    let l = load_str(&scenario(""), "out.ron").unwrap_or_else(|e| panic!("{e}"));
+    let k = l.scenario.checkpoint;
+    assert_eq!(k.interval, None);
+    assert_eq!(k.wall_interval.map(|t| t.si()), Some(60.0));
+    assert_eq!(k.keep, 3);
+    let sim = l.simulation(Some(1)).unwrap();
+    let limits = sim.world().resource::<sabo_core::guards::Guards>().limits;
+    assert_eq!(limits, sabo_core::GuardLimits::default());
+    let src = scenario(
+        r#"checkpoint: (interval: "50 ms", wall_interval: None, keep: 5),
+    guards: (max_overlap_ratio: 0.25, frame_margin: None, energy_growth: 100),"#,
+    );
+    let l = load_str(&src, "out.ron").unwrap_or_else(|e| panic!("{e}"));
+    let again = load_str(&to_ron_string(&l.scenario), "resolved").unwrap();
+    assert_eq!(again.scenario.checkpoint, l.scenario.checkpoint);
+    assert_eq!(again.scenario.guards, l.scenario.guards);
+    let sim = again.simulation(Some(1)).unwrap();
+    let limits = sim.world().resource::<sabo_core::guards::Guards>().limits;
+    assert_eq!(limits.max_overlap_ratio, Some(0.25));
+    assert_eq!(limits.frame_margin, None);
+    assert_eq!(limits.energy_growth, Some(100.0));
+}
+
+#[test]
+fn bad_checkpoint_and_guard_values_are_refused_with_their_field() {
+    for (field, text, section) in [
+        (
+            "checkpoint.interval",
+            "not positive",
+            r#"checkpoint: (interval: "0 s"),"#,
+        ),
+        (
+            "checkpoint.wall_interval",
+            "not positive",
+            r#"checkpoint: (wall_interval: "-1 s"),"#,
+        ),
+        ("checkpoint.keep", ">= 1", "checkpoint: (keep: 0),"),
+        ("guards.max_overlap_ratio", "> 0", "guards: (max_overlap_ratio: 0),"),
+        ("guards.frame_margin", ">= 0", "guards: (frame_margin: -1),"),
+        ("guards.energy_growth", "None to turn", "guards: (energy_growth: inf),"),
+    ] {
+        let e = load_str(&scenario(section), "out.ron").expect_err(section);
+        let msg = e.to_string();
+        assert!(msg.contains(field) && msg.contains(text), "{section}: {msg}");
+        assert_eq!(e.exit_code(), 2);
+    }
 }
