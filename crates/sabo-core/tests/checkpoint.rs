@@ -145,9 +145,9 @@ fn a_checkpoint_from_other_settings_is_refused() {
 
 /// A plugin's state: a push that grows with a counter the plugin keeps.
 #[derive(Resource, Default)]
-struct Ramp(u64);
+struct Counter(u64);
 
-fn ramp(mut r: ResMut<Ramp>, mut q: Query<(&ParticleIndex, &mut Force)>) {
+fn ramp(mut r: ResMut<Counter>, mut q: Query<(&ParticleIndex, &mut Force)>) {
     r.0 += 1;
     for (i, mut f) in &mut q {
         if i.0 == 0 {
@@ -158,14 +158,14 @@ fn ramp(mut r: ResMut<Ramp>, mut q: Query<(&ParticleIndex, &mut Force)>) {
 
 fn with_ramp() -> Simulation {
     let mut sim = common::lattice_of_discs(SimulationConfig::default(), 10, 18, 179, 3);
-    sim.world_mut().insert_resource(Ramp::default());
+    sim.world_mut().insert_resource(Counter::default());
     sim.add_systems(ramp.in_set(BoundaryLoads));
     sim.add_checkpoint_part(
         "ramp",
-        |w| w.resource::<Ramp>().0.to_le_bytes().to_vec(),
+        |w| w.resource::<Counter>().0.to_le_bytes().to_vec(),
         |w, b| {
             let b: [u8; 8] = b.try_into().map_err(|_| "8 bytes expected".to_string())?;
-            w.resource_mut::<Ramp>().0 = u64::from_le_bytes(b);
+            w.resource_mut::<Counter>().0 = u64::from_le_bytes(b);
             Ok(())
         },
     );
@@ -193,4 +193,65 @@ fn a_plugin_part_is_saved_and_restored() {
     resumed.restore(&c).unwrap();
     steps(&mut resumed, 500);
     assert!(state(&mut resumed) != state(&mut straight));
+}
+
+/// The Example 1 box with a back pressure ramping up on the left and the
+/// right wall (index 2) servo-controlled towards a ramping target; the
+/// loads can be left out, as a resumed run's freshly built world has none
+/// (they are switched on at a stage start).
+fn with_loads(loads: bool) -> Simulation {
+    let mut sim = common::lattice_of_discs(SimulationConfig::default(), 10, 18, 179, 3);
+    if loads {
+        sim.world_mut().spawn((
+            BackPressure {
+                side: Side::Left,
+                pressure_pa: Ramp {
+                    start_s: 0.05,
+                    duration_s: 0.1,
+                    from: 0.0,
+                    to: 2000.0,
+                },
+                band_height_m: 0.15,
+                bottom_m: 0.0,
+                top_m: None,
+            },
+            LoadRecord::default(),
+            LoadLabel("back".into()),
+        ));
+        sim.world_mut().spawn((
+            ServoWall {
+                wall: 2,
+                target_n: Ramp {
+                    start_s: 0.0,
+                    duration_s: 0.2,
+                    from: 0.0,
+                    to: 5000.0,
+                },
+                max_speed_m_per_s: 0.05,
+                full_speed_error: 0.5,
+                tolerance: 0.01,
+            },
+            ServoWallState::default(),
+            LoadLabel("servo".into()),
+        ));
+    }
+    sim
+}
+
+#[test]
+fn boundary_loads_and_a_servo_wall_resume_bitwise() {
+    let mut straight = with_loads(true);
+    steps(&mut straight, 2500);
+    let mut first = with_loads(true);
+    steps(&mut first, 1700);
+    let c = Checkpoint::from_bytes(&first.checkpoint().unwrap().to_bytes()).unwrap();
+    let mut resumed = with_loads(false);
+    resumed.restore(&c).unwrap();
+    steps(&mut resumed, 800);
+    assert!(state(&mut resumed) == state(&mut straight));
+    assert_eq!(resumed.load_records(), straight.load_records());
+    // The loads acted: the servo wall moved and the back pressure pushed.
+    let wall = resumed.wall_bodies()[2];
+    assert!(wall.segment.start.x < 2.0, "{wall:?}");
+    assert!(resumed.load_records().iter().any(|(_, r)| r.force_n.x > 0.0));
 }

@@ -4,7 +4,7 @@
 //! A [`Checkpoint`] is a list of named sections. The core writes one,
 //! `core` ([`world`]): every particle's components with its contact lists
 //! in their order (spring history, warm starts, ages), every wall with its
-//! motion, the clock, the run control, the diagnostics and the guards'
+//! motion, the core's boundary loads, the clock, the run control, the diagnostics and the guards'
 //! state. Plugins add their own sections through
 //! [`crate::Simulation::add_checkpoint_part`]; the runner adds its own (output
 //! schedules) with [`Checkpoint::insert`]. Restoring a checkpoint into a
@@ -25,6 +25,7 @@
 //! [`Checkpoint::from_bytes`] says which.
 
 pub mod codec;
+pub mod loads;
 pub mod world;
 
 pub use codec::{Decoder, Encoder};

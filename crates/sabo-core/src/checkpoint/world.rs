@@ -12,6 +12,7 @@
 //! - every wall by index: segment, material, effective length, velocity,
 //!   last displacement, whether it is still there (stages remove walls),
 //!   load;
+//! - the core's boundary loads ([`super::loads`]);
 //! - the clock, gravity, the time step, the run control, the diagnostics
 //!   (energies, counters, rest timer, warnings, end) and the guards'
 //!   state.
@@ -447,6 +448,7 @@ pub fn capture(world: &mut World) -> Result<Vec<u8>, CheckpointError> {
         e.vec2(load.force);
         e.u32(load.contacts);
     }
+    super::loads::capture(world, &mut e);
     Ok(e.into_bytes())
 }
 
@@ -541,8 +543,9 @@ pub fn restore(world: &mut World, bytes: &[u8]) -> Result<(), CheckpointError> {
         };
         walls.push((body, load));
     }
+    let apply_loads = super::loads::decode(&mut d)?;
     if !d.is_done() {
-        return Err(d.error("bytes after the last wall"));
+        return Err(d.error("bytes after the last load"));
     }
     // Everything decoded: only now touch the world.
     let particle_ids = by_index::<ParticleIndex>(world, |i| i.0)?;
@@ -564,6 +567,7 @@ pub fn restore(world: &mut World, bytes: &[u8]) -> Result<(), CheckpointError> {
     for (id, (body, load)) in wall_ids.into_iter().zip(walls) {
         world.entity_mut(id).insert((body, load));
     }
+    apply_loads(world);
     world.insert_resource(time);
     world.insert_resource(gravity);
     world.insert_resource(dt);
