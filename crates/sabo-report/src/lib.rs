@@ -34,7 +34,9 @@ pub mod vtk;
 pub use analysis::{Analysis, analyse};
 pub use record::{RunFacts, RunRecord, RunState, WallGeometry};
 pub use results_dir::ResultsDir;
-pub use summary::{DiagnosticsSummary, EndReason, LoadSummary, RunInfo, RunMeta, ServoSummary, StageSummary, Summary};
+pub use summary::{
+    DiagnosticsSummary, EndReason, LoadSummary, MovedWall, RunInfo, RunMeta, ServoSummary, StageSummary, Summary,
+};
 
 use results_dir as names;
 

@@ -106,6 +106,21 @@ pub struct RunMeta {
     /// The stages of a staged run, in order (none: left out).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub stages: Vec<StageSummary>,
+    /// Walls that a servo moved, where they are at the end (none: left
+    /// out), so `sabo report DIR` analyses them where they were.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub moved_walls: Vec<MovedWall>,
+}
+
+/// A wall's segment at the end of a run, when it moved.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct MovedWall {
+    /// The wall's name.
+    pub name: String,
+    /// Its start point `(x, y)` (m).
+    pub start_m: [f64; 2],
+    /// Its end point `(x, y)` (m).
+    pub end_m: [f64; 2],
 }
 
 /// A boundary load at the end of a run (or stage).
@@ -219,6 +234,9 @@ pub struct Summary {
     /// The stages (none: left out).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub stages: Vec<StageSummary>,
+    /// Walls a servo moved, at the end (none: left out).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub moved_walls: Vec<MovedWall>,
     /// Diagnostics.
     pub diagnostics: DiagnosticsSummary,
     /// The definitions behind the numbers (docs/outputs.md).
@@ -335,6 +353,7 @@ pub fn summary(meta: &RunMeta, analysis: &Analysis, files: Vec<String>) -> Summa
         horizontal_equilibrium: horizontal_equilibrium(analysis, &meta.loads),
         front_pressure: crate::front_pressure::front_pressure(analysis, &meta.loads),
         stages: meta.stages.clone(),
+        moved_walls: meta.moved_walls.clone(),
         diagnostics: meta.diagnostics.clone(),
         definitions: DEFINITIONS,
         files,

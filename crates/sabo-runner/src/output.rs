@@ -133,26 +133,27 @@ pub fn load_summaries(loaded: &LoadedScenario, sim: &mut Simulation) -> Vec<Load
     out
 }
 
-/// The registered name of the user load labelled `label`, or `custom`.
-fn custom_kind(s: &Scenario, label: &str) -> String {
+/// The scenario's load labelled `label`.
+fn load_labelled<'a>(s: &'a Scenario, label: &str) -> Option<&'a sabo_scenario::schema::Load> {
     sabo_scenario::loads::labelled(s)
         .into_iter()
-        .find_map(|(l, load)| match load {
-            sabo_scenario::schema::Load::Custom(c) if l == label => Some(c.name.clone()),
-            _ => None,
-        })
-        .unwrap_or_else(|| "custom".to_string())
+        .find_map(|(l, load)| (l == label).then_some(load))
+}
+
+/// The registered name of the user load labelled `label`, or `custom`.
+fn custom_kind(s: &Scenario, label: &str) -> String {
+    match load_labelled(s, label) {
+        Some(sabo_scenario::schema::Load::Custom(c)) => c.name.clone(),
+        _ => "custom".to_string(),
+    }
 }
 
 /// The target pressure of the servo wall labelled `label` (Pa).
 fn servo_pressure(s: &Scenario, label: &str) -> f64 {
-    sabo_scenario::loads::labelled(s)
-        .into_iter()
-        .find_map(|(l, load)| match load {
-            sabo_scenario::schema::Load::ServoWall(w) if l == label => Some(w.pressure.si()),
-            _ => None,
-        })
-        .unwrap_or(0.0)
+    match load_labelled(s, label) {
+        Some(sabo_scenario::schema::Load::ServoWall(w)) => w.pressure.si(),
+        _ => 0.0,
+    }
 }
 
 /// The walls as they are now in `sim` (moved by a servo), named, for the
@@ -198,6 +199,7 @@ pub fn meta(loaded: &LoadedScenario, sim: &Simulation, end: RunEnd, timing: Timi
         },
         loads: Vec::new(),
         stages: Vec::new(),
+        moved_walls: Vec::new(),
         diagnostics: DiagnosticsSummary {
             kinetic_energy_j: d.kinetic_energy,
             rest_reference_energy_j: d.rest_reference_energy,
@@ -253,6 +255,17 @@ pub fn write_results(
     let mut meta = meta(loaded, sim, end, timing);
     meta.loads = load_summaries(loaded, sim);
     meta.stages = stages;
+    meta.moved_walls = loaded
+        .walls
+        .iter()
+        .zip(&record.walls)
+        .filter(|(w, now)| w.segment != now.segment)
+        .map(|(_, now)| sabo_report::MovedWall {
+            name: now.name.clone(),
+            start_m: now.segment.start.to_array(),
+            end_m: now.segment.end.to_array(),
+        })
+        .collect();
     sabo_report::write_report(dir, &record, &meta, &options(s), &extra_files(dir)).map_err(report_err)
 }
 
@@ -265,7 +278,13 @@ pub fn read_run(path: &Path) -> Result<(Scenario, RunMeta, RunRecord), String> {
     let (scenario, _) = sabo_scenario::parse_str(&src, &resolved.display().to_string()).map_err(|e| e.to_string())?;
     let meta = sabo_report::read_meta(&dir)
         .map_err(|e| format!("{e} (a folder without a summary is not a complete run: run the scenario again)"))?;
-    let walls = walls(&sabo_scenario::build::walls(&scenario));
+    let mut walls = walls(&sabo_scenario::build::walls(&scenario));
+    for m in &meta.moved_walls {
+        let moved = sabo_core::sabo_geom::Wall::new(m.start_m.into(), m.end_m.into());
+        if let (Some(w), Some(segment)) = (walls.iter_mut().find(|w| w.name == m.name), moved) {
+            w.segment = segment;
+        }
+    }
     let record = sabo_report::read_record(&dir, facts(&scenario), walls, meta.info.simulated_time_s)
         .map_err(|e| e.to_string())?;
     Ok((scenario, meta, record))

@@ -173,6 +173,11 @@ pub fn run_with(args: &RunArgs, registry: &LoadRegistry) -> Result<Report, Failu
             let stage_path = dir_path.join(&folder);
             let stage_dir = ResultsDir::prepare(&stage_path)
                 .map_err(|e| Failure::Io(format!("cannot prepare {}: {e}", stage_path.display())))?;
+            // The resolved scenario beside the stage's results, so `sabo
+            // report` rebuilds the stage's folder too.
+            stage_dir
+                .write_atomic(output::RESOLVED, sabo_scenario::to_ron_string(s).as_bytes())
+                .map_err(|e| io_err(output::RESOLVED, e))?;
             let timing = Timing {
                 wall_time_s: started.elapsed().as_secs_f64() - snapshot_time,
                 max_overlap_run_m: max_overlap,

@@ -92,7 +92,7 @@ fn back_pressure_stage_reaches_horizontal_equilibrium() {
 
 #[test]
 fn servo_wall_holds_its_target_at_rest() {
-    let (_, s) = run(
+    let (out, s) = run(
         "servo",
         r#"(name: "servo", loads: [
             ServoWall(wall: "right", pressure: "8 kPa", max_speed: "2 mm/s", ramp: (time: "0.5 s", from: WallAtRest("right"))),
@@ -110,4 +110,19 @@ fn servo_wall_holds_its_target_at_rest() {
         (right.normal_force_n - servo.target_n).abs() <= 0.02 * servo.target_n,
         "{right:?}"
     );
+    // The wall moved; `sabo report` rebuilds the run's and the stage's
+    // folders byte for byte, the wall where it ended.
+    assert_eq!(s.moved_walls.len(), 1);
+    for folder in [out.clone(), out.join(&s.stages[1].folder)] {
+        let before = std::fs::read(folder.join("summary.json")).unwrap();
+        let pressure = std::fs::read(folder.join("wall_pressure.csv")).unwrap();
+        sabo_runner::output::report_dir(&folder).unwrap();
+        assert_eq!(
+            std::fs::read(folder.join("summary.json")).unwrap(),
+            before,
+            "{}",
+            folder.display()
+        );
+        assert_eq!(std::fs::read(folder.join("wall_pressure.csv")).unwrap(), pressure);
+    }
 }

@@ -74,6 +74,12 @@ impl Checks {
         }
     }
 
+    fn positive_ratio(&mut self, path: &str, v: f64) {
+        if !(v > 0.0 && v.is_finite()) {
+            self.push(path, format!("{v} is out of range; allowed: a ratio > 0"));
+        }
+    }
+
     fn poisson(&mut self, path: &str, v: f64) {
         self.ratio(
             path,
@@ -489,18 +495,8 @@ fn check_end(c: &mut Checks, path: &str, end: &EndCondition, dt: f64) {
         );
     }
     if let Some(r) = &end.rest {
-        if !(r.energy_ratio > 0.0 && r.energy_ratio.is_finite()) {
-            c.push(
-                format!("{path}.rest.energy_ratio"),
-                format!("{} is out of range; allowed: a ratio > 0", r.energy_ratio),
-            );
-        }
-        if !(r.force_ratio > 0.0 && r.force_ratio.is_finite()) {
-            c.push(
-                format!("{path}.rest.force_ratio"),
-                format!("{} is out of range; allowed: a ratio > 0", r.force_ratio),
-            );
-        }
+        c.positive_ratio(&format!("{path}.rest.energy_ratio"), r.energy_ratio);
+        c.positive_ratio(&format!("{path}.rest.force_ratio"), r.force_ratio);
         c.non_negative(&format!("{path}.rest.hold_time"), r.hold_time);
         c.non_negative(&format!("{path}.rest.min_time"), r.min_time);
     }
@@ -626,18 +622,8 @@ fn check_load(
             }
             c.non_negative(&format!("{path}.pressure"), w.pressure);
             c.positive(&format!("{path}.max_speed"), w.max_speed);
-            if !(w.full_speed_error > 0.0 && w.full_speed_error.is_finite()) {
-                c.push(
-                    format!("{path}.full_speed_error"),
-                    format!("{} is out of range; allowed: a ratio > 0", w.full_speed_error),
-                );
-            }
-            if !(w.tolerance > 0.0 && w.tolerance.is_finite()) {
-                c.push(
-                    format!("{path}.tolerance"),
-                    format!("{} is out of range; allowed: a ratio > 0", w.tolerance),
-                );
-            }
+            c.positive_ratio(&format!("{path}.full_speed_error"), w.full_speed_error);
+            c.positive_ratio(&format!("{path}.tolerance"), w.tolerance);
             check_ramp(c, path, &w.ramp, walls);
         }
         Load::Custom(u) => match custom.get(&u.name) {

@@ -288,6 +288,20 @@ const PLOT: (f64, f64, f64, f64) = (78.0, 62.0, 560.0, 520.0);
 /// The charts' size (px).
 const CHART_SIZE: (f64, f64) = (680.0, 650.0);
 
+/// The chart of a profile against height: x from 0 to `x_max`, height
+/// from 0 to `y_max`, in the standard plot rectangle.
+fn profile_chart(x_max: f64, y_max: f64) -> Chart {
+    Chart {
+        x: nice_range(0.0, x_max),
+        x_step: None,
+        y: nice_range(0.0, y_max),
+        left: PLOT.0,
+        top: PLOT.1,
+        width: PLOT.2,
+        height: PLOT.3,
+    }
+}
+
 /// Pressure against wall height for the side walls (Figs. 6b, 8c).
 pub fn wall_pressure(record: &RunRecord, analysis: &Analysis) -> String {
     let fill = &analysis.fill;
@@ -311,15 +325,7 @@ pub fn wall_pressure(record: &RunRecord, analysis: &Analysis) -> String {
     let y_hi = side_walls(analysis)
         .flat_map(|w| w.profile.last().map(|b| b.to_m))
         .fold(h, f64::max);
-    let chart = Chart {
-        x: nice_range(0.0, p_max / 1e3),
-        x_step: None,
-        y: nice_range(0.0, y_hi),
-        left: PLOT.0,
-        top: PLOT.1,
-        width: PLOT.2,
-        height: PLOT.3,
-    };
+    let chart = profile_chart(p_max / 1e3, y_hi);
     let mut svg = Svg::new(CHART_SIZE.0, CHART_SIZE.1);
     chart.axes(
         &mut svg,
@@ -407,15 +413,7 @@ pub fn front_pressure(
         .iter()
         .flat_map(|(_, w)| w.profile.last().map(|b| b.to_m))
         .fold(h, f64::max);
-    let chart = Chart {
-        x: nice_range(0.0, x_max),
-        x_step: None,
-        y: nice_range(0.0, y_hi),
-        left: PLOT.0,
-        top: PLOT.1,
-        width: PLOT.2,
-        height: PLOT.3,
-    };
+    let chart = profile_chart(x_max, y_hi);
     let mut svg = Svg::new(CHART_SIZE.0, CHART_SIZE.1);
     let subtitle = fronts
         .iter()

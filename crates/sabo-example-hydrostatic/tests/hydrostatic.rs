@@ -1,0 +1,109 @@
+//! The worked example changes the result as expected: with the
+//! hydrostatic load registered and named in stage 2, the fill gets the
+//! force of a linear pressure over its exposed height, and the front wall
+//! takes it up. Fails if the system is not scheduled (the record stays
+//! zero, the front wall keeps its at-rest force).
+
+use std::sync::Arc;
+
+use sabo_example_hydrostatic::{Hydrostatic, NAME};
+use sabo_runner::cli::RunArgs;
+
+/// Twenty discs in a 0.6 m frame; stage 2 takes the left wall away and
+/// puts the hydrostatic load on the left side, surface above the fill.
+const SCENARIO: &str = r#"(
+    name: "hydrostatic-box",
+    seed: 1,
+    material: (density: "2.69 gf/cm^3", youngs_modulus: "750 kgf/cm^2", poisson_ratio: 0.3, shear_ratio: 0.25, friction: 0.577),
+    frame: (rectangle: (width: "0.6 m", height: "2 m")),
+    fill: [Lattice(grain: Circle(radius: "7 cm"), arrangement: Staggered, spacing: Gap(x: "0.5 cm", y: "1 cm"), count: 20, velocity: Random(max: "0.05 m/s"))],
+    end: (time_limit: "20 s"),
+    output: (figures: false),
+    stages: [
+        (name: "fill", remove_walls: []),
+        (name: "water", remove_walls: ["left"], loads: [
+            Custom(name: "hydrostatic", params: (side: "left", pressure_at_bottom: "8 kPa", surface: "1 m", band_height: "2 cm")),
+        ]),
+    ],
+)"#;
+
+#[test]
+fn hydrostatic_load_pushes_the_fill_against_the_front_wall() {
+    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("hydrostatic");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("hydrostatic.ron");
+    std::fs::write(&path, SCENARIO).unwrap();
+    let runner = sabo_runner::Runner::new().with_load(NAME, Arc::new(Hydrostatic));
+    let args = RunArgs {
+        scenario: Some(path),
+        out: Some(dir.join("out")),
+        threads: Some(1),
+        no_progress: true,
+    };
+    let s = sabo_runner::run::run_with(&args, runner.loads())
+        .unwrap_or_else(|e| panic!("{e}"))
+        .summary;
+    let load = &s.loads[0];
+    assert_eq!(load.kind, NAME);
+    // The fill is below the surface, so every band is loaded: the force is
+    // the integral of p_b (1 - y / S) over [0, h], h the exposed height;
+    // the band midpoints integrate a linear pressure exactly, so only
+    // round-off remains.
+    let (pb, surface, h) = (8000.0, 1.0, load.exposed_height_m);
+    assert!(h > 0.5 && h < surface, "exposed height {h}");
+    let expected = pb * (h - h * h / (2.0 * surface));
+    assert!(
+        (load.force_x_n - expected).abs() <= 1e-9 * expected,
+        "applied {} vs {expected}",
+        load.force_x_n
+    );
+    // At rest the front wall and the bottom's friction hold it (horizontal
+    // equilibrium to the rest criterion's 1e-4 of the weight).
+    let eq = s.horizontal_equilibrium.as_ref().expect("a load that pushes");
+    assert!(eq.residual_over_applied.abs() <= 0.01, "{eq:?}");
+    // The load replaces the left wall's at-rest push: the front wall's push
+    // grows by most of the difference (the rest goes into the bottom's
+    // friction).
+    let stage1: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("out/stage-1-fill/summary.json")).unwrap()).unwrap();
+    let wall_fx = |name: &str| {
+        stage1["walls"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|w| w["name"] == name)
+            .unwrap()["force_x_n"]
+            .as_f64()
+            .unwrap()
+    };
+    let (before, left_before) = (wall_fx("right"), -wall_fx("left"));
+    let after = s.walls.iter().find(|w| w.name == "right").unwrap().force_x_n;
+    assert!(expected > left_before, "the test needs a load above the at-rest push");
+    assert!(
+        after - before > 0.5 * (expected - left_before),
+        "front wall {before} N -> {after} N; load {expected} N replaces {left_before} N"
+    );
+}
+
+#[test]
+fn bad_parameters_are_a_scenario_error_naming_the_place() {
+    let bad = SCENARIO.replace("band_height: \"2 cm\"))", "band_height: \"0 cm\"))");
+    let options = sabo_scenario::LoadOptions {
+        custom_loads: sabo_runner::Runner::new()
+            .with_load(NAME, Arc::new(Hydrostatic))
+            .loads()
+            .clone(),
+        ..Default::default()
+    };
+    let e = sabo_scenario::load_str_with(&bad, "bad.ron", &options).unwrap_err();
+    let text = e.to_string();
+    assert!(
+        text.contains("stages[1].loads[0].params") && text.contains("band_height"),
+        "{text}"
+    );
+    // Without the registration the name is unknown, and the message lists
+    // what is registered.
+    let e = sabo_scenario::load_str(SCENARIO, "plain.ron").unwrap_err().to_string();
+    assert!(e.contains("no load `hydrostatic` is registered"), "{e}");
+}
