@@ -106,3 +106,48 @@ pub fn front_pressure_csv(analysis: &Analysis, fronts: &[FrontPressure]) -> Stri
     }
     w.finish()
 }
+
+/// The comparison's file stem (`.svg`, `.png`, `.csv`).
+pub const FRONT_COMPARISON: &str = "front_pressure_comparison";
+
+/// The thirds of one front wall as `(from, to, pressure per p)` in
+/// fractions of `H`, bottom up.
+pub fn thirds(f: &FrontPressure) -> [(f64, f64, f64); 3] {
+    let p = f.back_pressure_pa;
+    [
+        (0.0, 1.0 / 3.0, f.lower_third_pa / p),
+        (1.0 / 3.0, 2.0 / 3.0, f.middle_third_pa / p),
+        (2.0 / 3.0, 1.0, f.upper_third_pa / p),
+    ]
+}
+
+/// `front_pressure_comparison.csv`: each run's front walls in thirds of
+/// the fill height, per back pressure.
+pub fn comparison_csv(runs: &[(String, Vec<FrontPressure>)]) -> String {
+    use crate::csv;
+    let mut w = csv::Writer::new(&[
+        "run",
+        "load",
+        "wall",
+        "from_over_h",
+        "to_over_h",
+        "pressure_per_back_pressure",
+        "lower_over_upper",
+    ]);
+    for (label, fronts) in runs {
+        for f in fronts {
+            for (from, to, ratio) in thirds(f) {
+                w.row(&[
+                    csv::text(label),
+                    csv::text(&f.load),
+                    csv::text(&f.wall),
+                    csv::num(from),
+                    csv::num(to),
+                    csv::num(ratio),
+                    csv::num(f.lower_over_upper),
+                ]);
+            }
+        }
+    }
+    w.finish()
+}

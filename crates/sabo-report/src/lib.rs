@@ -194,6 +194,32 @@ pub fn read_record(
     Ok(RunRecord { facts, walls, state })
 }
 
+/// Writes several runs' front wall pressure per back pressure
+/// (`front_pressure_comparison.svg`, `.png`, `.csv`, Fig. 8 (c)) when any
+/// run has a pressure load; returns the file names (none without).
+pub fn write_front_comparison(
+    dir: &ResultsDir,
+    runs: &[(String, Vec<front_pressure::FrontPressure>)],
+) -> Result<Vec<String>, ReportError> {
+    if runs.iter().all(|(_, f)| f.is_empty()) {
+        return Ok(Vec::new());
+    }
+    let stem = front_pressure::FRONT_COMPARISON;
+    let svg = figures::front_comparison(runs);
+    let png = figures::to_png(&svg, figures::PNG_SCALE)
+        .map_err(|e| ReportError::Format(format!("cannot render {stem}.png: {e}")))?;
+    let files = [
+        (format!("{stem}.svg"), svg.into_bytes()),
+        (format!("{stem}.png"), png),
+        (format!("{stem}.csv"), front_pressure::comparison_csv(runs).into_bytes()),
+    ];
+    for (name, bytes) in &files {
+        dir.write_atomic(name, bytes)
+            .map_err(|e| ReportError::Io(format!("cannot write {}", dir.path().join(name).display()), e))?;
+    }
+    Ok(files.into_iter().map(|(n, _)| n).collect())
+}
+
 /// The comparison chart's file stem (`.svg`, `.png`) and table.
 pub const COMPARISON: &str = "pressure_comparison";
 

@@ -299,17 +299,25 @@ pub fn report_dir(path: &Path) -> Result<Summary, String> {
 }
 
 /// `sabo report --compare DIR...`: the side-wall profiles of several runs
-/// on one chart in `out`; returns the files written.
+/// on one chart in `out`, and, for runs with a back pressure, their front
+/// wall pressure per back pressure (Fig. 8 (c)); returns the files written.
 pub fn compare_dirs(dirs: &[PathBuf], out: &Path) -> Result<Vec<PathBuf>, String> {
     let mut runs = Vec::new();
+    let mut fronts = Vec::new();
     for path in dirs {
-        let (scenario, _, record) = read_run(path)?;
-        runs.push((scenario.name, sabo_report::analyse(&record)));
+        let (scenario, meta, record) = read_run(path)?;
+        let analysis = sabo_report::analyse(&record);
+        fronts.push((
+            scenario.name.clone(),
+            sabo_report::front_pressure::front_pressure(&analysis, &meta.loads),
+        ));
+        runs.push((scenario.name, analysis));
     }
     std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
-    sabo_report::write_comparison(&ResultsDir::open(out), &runs)
-        .map(|names| names.iter().map(|n| out.join(n)).collect())
-        .map_err(|e| e.to_string())
+    let dir = ResultsDir::open(out);
+    let mut names = sabo_report::write_comparison(&dir, &runs).map_err(|e| e.to_string())?;
+    names.extend(sabo_report::write_front_comparison(&dir, &fronts).map_err(|e| e.to_string())?);
+    Ok(names.iter().map(|n| out.join(n)).collect())
 }
 
 /// What `failure.json` says about a diverged run.

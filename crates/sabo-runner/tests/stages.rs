@@ -84,6 +84,15 @@ fn back_pressure_stage_reaches_horizontal_equilibrium() {
     assert_eq!(s.front_pressure.len(), 1);
     assert_eq!(s.front_pressure[0].wall, "right");
     assert!(out.join("front_pressure.csv").is_file());
+    // `sabo report --compare` draws the front walls of several runs in
+    // thirds of H per p: here the same run twice, its summary's thirds.
+    let cmp = out.join("compare");
+    sabo_runner::output::compare_dirs(&[out.clone(), out.clone()], &cmp).unwrap();
+    let table = std::fs::read_to_string(cmp.join("front_pressure_comparison.csv")).unwrap();
+    let rows: Vec<&str> = table.lines().skip(1).collect();
+    assert_eq!(rows.len(), 6, "{table}");
+    let lower: f64 = rows[0].rsplit(',').nth(1).unwrap().parse().unwrap();
+    assert_eq!(lower, s.front_pressure[0].lower_third_pa / p, "{table}");
     // The first stage has no load, hence no equilibrium entry.
     let first: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("stage-1-fill/summary.json")).unwrap()).unwrap();

@@ -288,6 +288,9 @@ const PLOT: (f64, f64, f64, f64) = (78.0, 62.0, 560.0, 520.0);
 /// The charts' size (px).
 const CHART_SIZE: (f64, f64) = (680.0, 650.0);
 
+/// Room left right of a profile's largest value (a fraction of it).
+const PROFILE_HEADROOM: f64 = 1.05;
+
 /// The chart of a profile against height: x from 0 to `x_max`, height
 /// from 0 to `y_max`, in the standard plot rectangle.
 fn profile_chart(x_max: f64, y_max: f64) -> Chart {
@@ -464,6 +467,57 @@ pub fn front_pressure(
         "Front wall pressure per back pressure: {}",
         record.facts.scenario
     ))
+}
+
+/// Several runs' front wall pressure per back pressure in thirds of the
+/// fill height, against the relative height (Fig. 8 (c) for all patterns).
+pub fn front_comparison(runs: &[(String, Vec<crate::front_pressure::FrontPressure>)]) -> String {
+    use crate::front_pressure::thirds;
+    let x_max = runs
+        .iter()
+        .flat_map(|(_, fs)| fs.iter().flat_map(|f| thirds(f).map(|t| t.2)))
+        .filter(|v| v.is_finite())
+        .fold(1.0, f64::max);
+    // A little room right of the largest value, so no line sits on the frame.
+    let chart = profile_chart(x_max * PROFILE_HEADROOM, 1.0);
+    let mut svg = Svg::new(CHART_SIZE.0, CHART_SIZE.1);
+    let title = "Front wall pressure per back pressure";
+    chart.axes(
+        &mut svg,
+        "front wall pressure / back pressure (mean over a third of H)",
+        "height / fill height H",
+        title,
+        "each run's front wall: sum P_h of the contacts in each third of H over (H/3) t p",
+    );
+    let mut keys: Vec<(String, Key<'_>)> = Vec::new();
+    svg.begin_clip("plot", chart.left, chart.top, chart.width, chart.height);
+    svg.polyline(
+        &[(chart.px(1.0), chart.py(0.0)), (chart.px(1.0), chart.py(1.0))],
+        "#000000",
+        1.5,
+        r#"stroke-dasharray="7 4""#,
+    );
+    keys.push(("back pressure p".into(), Key::Line("#000000", Some("7 4"))));
+    let mut k = 0;
+    for (label, fronts) in runs {
+        for f in fronts {
+            let color = PALETTE[k % PALETTE.len()];
+            k += 1;
+            let mut pts = Vec::new();
+            for (from, to, ratio) in thirds(f) {
+                pts.push((chart.px(ratio), chart.py(from)));
+                pts.push((chart.px(ratio), chart.py(to)));
+            }
+            svg.polyline(&pts, color, 2.2, "");
+            keys.push((
+                format!("{label} ({} wall), lower/upper {:.2}", f.wall, f.lower_over_upper),
+                Key::Line(color, None),
+            ));
+        }
+    }
+    svg.end_group();
+    legend(&mut svg, chart.left + chart.width, chart.top, &keys);
+    svg.finish(title)
 }
 
 /// K of every side-wall particle against its omega (Fig. 7).
