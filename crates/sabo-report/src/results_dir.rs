@@ -67,6 +67,26 @@ pub fn all_files() -> Vec<String> {
     v
 }
 
+/// True for the name of a temporary file of [`ResultsDir::write_atomic`].
+pub fn is_temporary(name: &str) -> bool {
+    name.starts_with('.') && name.contains(".tmp-")
+}
+
+/// Removes the temporary files an interrupted [`ResultsDir::write_atomic`]
+/// may have left in `path` (not in subfolders).
+pub fn remove_temporaries(path: &Path) -> io::Result<()> {
+    if !path.is_dir() {
+        return Ok(());
+    }
+    for e in fs::read_dir(path)? {
+        let e = e?;
+        if is_temporary(&e.file_name().to_string_lossy()) {
+            remove(&e.path())?;
+        }
+    }
+    Ok(())
+}
+
 /// A results folder.
 #[derive(Clone, Debug)]
 pub struct ResultsDir {
@@ -120,8 +140,11 @@ impl ResultsDir {
     }
 
     /// Writes `name` (a path relative to the folder, whose parent exists)
-    /// atomically: to a temporary file beside it, synced, then renamed over
-    /// `name`.
+    /// atomically: to a temporary file beside it (`.NAME.tmp-PID`), synced,
+    /// then renamed over `name`, and the folder synced so the rename
+    /// survives a power cut. A crash at any moment leaves the old file or
+    /// the new one, never part of one (a stray temporary file at worst,
+    /// which [`remove_temporaries`] clears).
     pub fn write_atomic(&self, name: &str, bytes: &[u8]) -> io::Result<()> {
         let target = self.path.join(name);
         let dir = target.parent().unwrap_or(&self.path).to_path_buf();
@@ -135,7 +158,12 @@ impl ResultsDir {
             f.write_all(bytes)?;
             f.sync_all()?;
             drop(f);
-            fs::rename(&tmp, &target)
+            fs::rename(&tmp, &target)?;
+            // Not every file system can sync a folder; the rename is done.
+            if let Ok(d) = fs::File::open(&dir) {
+                let _ = d.sync_all();
+            }
+            Ok(())
         })();
         if result.is_err() {
             let _ = fs::remove_file(&tmp);

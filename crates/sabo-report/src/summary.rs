@@ -18,8 +18,28 @@ pub enum EndReason {
     Rest,
     /// The time limit came first.
     TimeLimit,
-    /// The state stopped being finite.
+    /// A numerical guard stopped it (the state stopped being finite, too
+    /// deep an overlap, a particle left the frame, energy grew without
+    /// bound).
     Diverged,
+    /// It was interrupted (Ctrl-C, SIGTERM) before its end; `sabo resume`
+    /// continues it.
+    Interrupted,
+}
+
+/// Whether `summary.json` is that of a finished run (the first field).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RunStatus {
+    /// The run reached its end condition and wrote all its results.
+    #[default]
+    Finished,
+    /// Interrupted: a partial summary, the state in a checkpoint; `sabo
+    /// resume DIR` continues the run.
+    Interrupted,
+    /// Stopped by a numerical guard: a partial summary with the
+    /// diagnostic, the state in a checkpoint for inspection, no results.
+    Failed,
 }
 
 impl EndReason {
@@ -36,6 +56,10 @@ impl EndReason {
 /// What the run itself says: the first fields of `summary.json`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RunInfo {
+    /// Finished, interrupted or failed (summaries of before this field:
+    /// finished).
+    #[serde(default)]
+    pub status: RunStatus,
     /// The sabo version that ran it.
     pub sabo_version: String,
     /// The scenario's name.
@@ -121,6 +145,60 @@ pub struct MovedWall {
     pub start_m: [f64; 2],
     /// Its end point `(x, y)` (m).
     pub end_m: [f64; 2],
+}
+
+/// The `summary.json` of a run that did not finish: its own facts so far,
+/// what stopped it and the checkpoint it left.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PartialSummary {
+    /// The run so far (status interrupted or failed).
+    #[serde(flatten)]
+    pub meta: RunMeta,
+    /// What stopped it, in words.
+    pub message: String,
+    /// The checkpoint written when it stopped, relative to the folder.
+    pub checkpoint: Option<String>,
+    /// The guard that stopped it, if one did.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub guard: Option<GuardSummary>,
+}
+
+/// A numerical guard's diagnostic (sabo-core's `GuardTrip`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct GuardSummary {
+    /// `non_finite`, `overlap`, `left_frame` or `energy_growth`.
+    pub kind: String,
+    /// The step in which it tripped.
+    pub step: u64,
+    /// Simulated time (s).
+    pub time_s: f64,
+    /// The particles concerned (the first few).
+    pub particles: Vec<u32>,
+    /// How many particles are concerned.
+    pub particle_count: usize,
+    /// The measured value (overlap ratio, distance outside (m), kinetic
+    /// energy (J); null for a non-finite state).
+    pub value: f64,
+    /// The limit passed.
+    pub limit: f64,
+    /// The diagnostic with the likely cause.
+    pub message: String,
+}
+
+impl GuardSummary {
+    /// The summary of a core guard trip.
+    pub fn of(t: &sabo_core::GuardTrip) -> Self {
+        Self {
+            kind: t.kind.name().to_string(),
+            step: t.step,
+            time_s: t.time,
+            particles: t.particles.clone(),
+            particle_count: t.particle_count,
+            value: t.value,
+            limit: t.limit,
+            message: t.message.clone(),
+        }
+    }
 }
 
 /// A boundary load at the end of a run (or stage).

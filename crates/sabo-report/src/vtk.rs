@@ -205,14 +205,17 @@ pub fn pvd(entries: &[(f64, String)]) -> String {
 /// The snapshot series of a run: when the next one is due, and the index
 /// so far. The runner calls [`VtkSeries::due`] between steps and
 /// [`VtkSeries::write`] when it says so, and once more at the end.
-#[derive(Clone, Debug)]
+/// It is serializable, so a checkpoint can carry it and a resumed run
+/// continues the same series.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct VtkSeries {
     interval: f64,
     /// The next snapshot is due at `next * interval`.
     next: u64,
     particles: Vec<(f64, String)>,
     contacts: Vec<(f64, String)>,
-    last_time: f64,
+    /// Time of the last snapshot (none yet: `None`).
+    last_time: Option<f64>,
 }
 
 impl VtkSeries {
@@ -224,7 +227,7 @@ impl VtkSeries {
             next: 0,
             particles: Vec::new(),
             contacts: Vec::new(),
-            last_time: f64::NEG_INFINITY,
+            last_time: None,
         }
     }
 
@@ -248,11 +251,12 @@ impl VtkSeries {
     /// already. The walls go into `vtk/frame.vtp` with the first one.
     pub fn write(&mut self, dir: &crate::ResultsDir, state: &RunState, walls: &[WallGeometry]) -> std::io::Result<()> {
         use crate::results_dir::{CONTACTS_PVD, PARTICLES_PVD, VTK_DIR};
-        if state.time_s <= self.last_time {
+        if self.last_time.is_some_and(|t| state.time_s <= t) {
             return Ok(());
         }
+        // Every time: a resumed series may find the folder gone.
+        std::fs::create_dir_all(dir.path().join(VTK_DIR))?;
         if self.is_empty() {
-            std::fs::create_dir_all(dir.path().join(VTK_DIR))?;
             dir.write_atomic(&format!("{VTK_DIR}/frame.vtp"), frame_vtp(walls).as_bytes())?;
         }
         let k = self.len();
@@ -262,7 +266,7 @@ impl VtkSeries {
         dir.write_atomic(&c, contacts_vtp(state).as_bytes())?;
         self.particles.push((state.time_s, p));
         self.contacts.push((state.time_s, c));
-        self.last_time = state.time_s;
+        self.last_time = Some(state.time_s);
         self.next = (state.time_s / self.interval + 1e-9).floor() as u64 + 1;
         dir.write_atomic(PARTICLES_PVD, pvd(&self.particles).as_bytes())?;
         dir.write_atomic(CONTACTS_PVD, pvd(&self.contacts).as_bytes())?;

@@ -11,7 +11,7 @@ use std::path::PathBuf;
 use sabo_report::figures::{self, PNG_SCALE};
 use sabo_report::results_dir::{self as names, ResultsDir};
 use sabo_report::vtk::{self, VtkSeries};
-use sabo_report::{DiagnosticsSummary, EndReason, ReportOptions, RunInfo, RunMeta, analyse, tables};
+use sabo_report::{DiagnosticsSummary, EndReason, ReportOptions, RunInfo, RunMeta, RunStatus, analyse, tables};
 
 fn workdir(name: &str) -> PathBuf {
     let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("report").join(name);
@@ -23,6 +23,7 @@ fn workdir(name: &str) -> PathBuf {
 fn meta() -> RunMeta {
     RunMeta {
         info: RunInfo {
+            status: RunStatus::Finished,
             sabo_version: "test".into(),
             scenario: "hand-packing".into(),
             scenario_file: "hand-packing.ron".into(),

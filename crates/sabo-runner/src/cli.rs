@@ -1,4 +1,4 @@
-//! The command line: `sabo run [SCENARIO] [--out DIR]`, `sabo check
+//! The command line: `sabo run [SCENARIO] [--out DIR]`, `sabo resume DIR`, `sabo check
 //! SCENARIO...`, `sabo report DIR...`, `sabo report --compare DIR...`;
 //! `sabo` alone runs the paper's Example 1.
 
@@ -27,6 +27,10 @@ pub struct Cli {
 pub enum Command {
     /// Run a scenario to its end condition and write its results.
     Run(RunArgs),
+    /// Continue an interrupted or killed run from the newest valid
+    /// checkpoint in its results folder, to the same results as a run
+    /// that was never stopped.
+    Resume(ResumeArgs),
     /// Validate scenarios without running them (exit code 2 if any is bad).
     Check(CheckArgs),
     /// Rebuild the tables, figures and summary of finished runs from their
@@ -44,6 +48,21 @@ pub struct RunArgs {
     #[arg(short, long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// Worker threads. Default: all cores.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..))]
+    pub threads: Option<u32>,
+    /// Do not draw the progress bar.
+    #[arg(long)]
+    pub no_progress: bool,
+}
+
+/// Arguments of `sabo resume`.
+#[derive(Debug, Args)]
+pub struct ResumeArgs {
+    /// The results folder of the run (with its scenario.resolved.ron and
+    /// checkpoints/).
+    #[arg(value_name = "DIR")]
+    pub dir: PathBuf,
+    /// Worker threads. Default: all cores (the results do not depend on it).
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..))]
     pub threads: Option<u32>,
     /// Do not draw the progress bar.

@@ -5,11 +5,14 @@
 //! Exit codes ([`exit`]): 0 success, 2 bad input (scenario errors, bad
 //! command-line usage), 1 failure at run time (divergence, I/O).
 
+pub mod checkpoint_files;
 pub mod cli;
 pub mod logging;
 pub mod output;
 pub mod progress;
+pub mod resume;
 pub mod run;
+pub mod signals;
 pub mod stages;
 
 use std::ffi::OsString;
@@ -24,6 +27,9 @@ pub mod exit {
     pub const RUNTIME: u8 = 1;
     /// Bad input: an invalid scenario, bad command-line usage.
     pub const BAD_INPUT: u8 = 2;
+    /// Interrupted by Ctrl-C or SIGTERM (128 + SIGINT, the shell's
+    /// convention): a checkpoint was written, `sabo resume` continues.
+    pub const INTERRUPTED: u8 = 130;
 }
 
 pub use sabo_scenario::loads::{CustomLoad, LoadContext, LoadRegistry};
@@ -82,14 +88,15 @@ impl Runner {
         logging::init(cli.verbose, cli.quiet);
         match cli.command {
             Some(cli::Command::Check(args)) => run::check(&args, &self.loads),
-            Some(cli::Command::Run(args)) => self.run_command(&args),
+            Some(cli::Command::Run(args)) => self.finish(run::run_with(&args, &self.loads)),
+            Some(cli::Command::Resume(args)) => self.finish(resume::resume_with(&args, &self.loads)),
             Some(cli::Command::Report(args)) => run::report(&args),
-            None => self.run_command(&cli::RunArgs::default()),
+            None => self.finish(run::run_with(&cli::RunArgs::default(), &self.loads)),
         }
     }
 
-    fn run_command(&self, args: &cli::RunArgs) -> u8 {
-        match run::run_with(args, &self.loads) {
+    fn finish(&self, result: Result<run::Report, run::Failure>) -> u8 {
+        match result {
             Ok(report) => {
                 run::print_report(&report);
                 exit::OK

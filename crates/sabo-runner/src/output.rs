@@ -28,7 +28,8 @@ use serde::Serialize;
 
 pub use sabo_report::results_dir::{FAILURE, RESOLVED, SUMMARY};
 pub use sabo_report::{
-    DiagnosticsSummary, EndReason, LoadSummary, ResultsDir, RunInfo, RunMeta, ServoSummary, StageSummary, Summary,
+    DiagnosticsSummary, EndReason, GuardSummary, LoadSummary, PartialSummary, ResultsDir, RunInfo, RunMeta, RunStatus,
+    ServoSummary, StageSummary, Summary,
 };
 
 /// The scenario facts the report needs.
@@ -64,13 +65,16 @@ pub fn options(s: &Scenario) -> ReportOptions {
     }
 }
 
-/// Timing of a run, measured by the runner.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// Timing of a run, measured by the runner, and the facts a resumed run
+/// carries over from its start.
+#[derive(Clone, Debug, PartialEq)]
 pub struct Timing {
-    /// Wall-clock seconds of stepping.
+    /// Wall-clock seconds of stepping (all sessions of a resumed run).
     pub wall_time_s: f64,
     /// Largest overlap at any step (m).
     pub max_overlap_run_m: f64,
+    /// The scenario file as the run was started with.
+    pub scenario_file: String,
 }
 
 /// Every load acting now: the back pressures and user loads (their
@@ -169,9 +173,8 @@ pub fn walls_now(named: &[NamedWall], sim: &mut Simulation) -> Vec<WallGeometry>
         .collect()
 }
 
-/// The run's own facts for the summary.
-pub fn meta(loaded: &LoadedScenario, sim: &Simulation, end: RunEnd, timing: Timing) -> RunMeta {
-    let (end_reason, _) = EndReason::of(end);
+/// The run's own facts for the summary (status finished).
+pub fn meta(loaded: &LoadedScenario, sim: &Simulation, end_reason: EndReason, timing: Timing) -> RunMeta {
     let t = sim.time();
     let d = sim.diagnostics().clone();
     let min_b = loaded.particles.iter().map(|p| p.shape.b).fold(f64::INFINITY, f64::min);
@@ -185,9 +188,10 @@ pub fn meta(loaded: &LoadedScenario, sim: &Simulation, end: RunEnd, timing: Timi
     }
     RunMeta {
         info: RunInfo {
+            status: RunStatus::Finished,
             sabo_version: env!("CARGO_PKG_VERSION").to_string(),
             scenario: loaded.scenario.name.clone(),
-            scenario_file: loaded.file.clone(),
+            scenario_file: timing.scenario_file.clone(),
             particles: loaded.particles.len(),
             end_reason,
             simulated_time_s: t.time,
@@ -252,7 +256,7 @@ pub fn write_results(
     if let Some(series) = vtk {
         series.write(dir, &record.state, &record.walls)?;
     }
-    let mut meta = meta(loaded, sim, end, timing);
+    let mut meta = meta(loaded, sim, EndReason::of(end).0, timing);
     meta.loads = load_summaries(loaded, sim);
     meta.stages = stages;
     meta.moved_walls = loaded
@@ -278,6 +282,14 @@ pub fn read_run(path: &Path) -> Result<(Scenario, RunMeta, RunRecord), String> {
     let (scenario, _) = sabo_scenario::parse_str(&src, &resolved.display().to_string()).map_err(|e| e.to_string())?;
     let meta = sabo_report::read_meta(&dir)
         .map_err(|e| format!("{e} (a folder without a summary is not a complete run: run the scenario again)"))?;
+    if meta.info.status != RunStatus::Finished {
+        return Err(format!(
+            "{}: the run did not finish (status {:?} in {SUMMARY}); continue it with `sabo resume {}`",
+            path.display(),
+            meta.info.status,
+            path.display()
+        ));
+    }
     let mut walls = walls(&sabo_scenario::build::walls(&scenario));
     for m in &meta.moved_walls {
         let moved = sabo_core::sabo_geom::Wall::new(m.start_m.into(), m.end_m.into());
@@ -339,8 +351,20 @@ pub struct Failure {
     pub max_overlap_run_m: f64,
     /// Clamps and warnings so far.
     pub warnings: Vec<String>,
+    /// The guard that stopped the run: step, particles, likely cause.
+    pub guard: Option<GuardSummary>,
+    /// The checkpoint of the state when it stopped, for inspection.
+    pub checkpoint: Option<String>,
     /// What to try.
     pub advice: String,
+}
+
+/// Writes the `summary.json` of a run that did not finish (interrupted or
+/// stopped by a guard), last, as a finished run's: its facts so far with
+/// `status` set, what stopped it and the checkpoint it left.
+pub fn write_partial_summary(dir: &ResultsDir, summary: &PartialSummary) -> io::Result<()> {
+    let json = serde_json::to_string_pretty(summary).map_err(io::Error::other)?;
+    dir.write_atomic(SUMMARY, format!("{json}\n").as_bytes())
 }
 
 /// Writes `failure.json` for a diverged run.

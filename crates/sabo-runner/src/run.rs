@@ -5,17 +5,20 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use sabo_core::RunEnd;
+use sabo_core::{RunEnd, Simulation};
 use sabo_scenario::loads::LoadRegistry;
 use sabo_scenario::{LoadOptions, LoadedScenario, ScenarioError};
 
 use sabo_report::RunState;
 use sabo_report::vtk::VtkSeries;
 
+use crate::checkpoint_files::{self, CheckpointClock};
 use crate::cli::{CheckArgs, ReportArgs, RunArgs};
 use crate::exit;
 use crate::output::{self, ResultsDir, Timing};
 use crate::progress::Progress;
+use crate::resume::{RUNNER_SECTION, RunnerState};
+use crate::signals::StopRequest;
 use crate::stages;
 
 /// The paper's Example 1, built into the binary.
@@ -30,8 +33,10 @@ pub enum Failure {
     Scenario(ScenarioError),
     /// A file could not be written or the world not built.
     Io(String),
-    /// The run diverged.
+    /// A numerical guard stopped the run.
     Diverged(String),
+    /// Ctrl-C or SIGTERM stopped the run (a checkpoint was written).
+    Interrupted(String),
 }
 
 impl Failure {
@@ -40,6 +45,7 @@ impl Failure {
         match self {
             Failure::Scenario(e) => e.exit_code(),
             Failure::Io(_) | Failure::Diverged(_) => exit::RUNTIME,
+            Failure::Interrupted(_) => exit::INTERRUPTED,
         }
     }
 }
@@ -48,7 +54,7 @@ impl std::fmt::Display for Failure {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             Failure::Scenario(e) => write!(f, "{e}"),
-            Failure::Io(s) | Failure::Diverged(s) => f.write_str(s),
+            Failure::Io(s) | Failure::Diverged(s) | Failure::Interrupted(s) => f.write_str(s),
         }
     }
 }
@@ -91,13 +97,12 @@ pub fn run_with(args: &RunArgs, registry: &LoadRegistry) -> Result<Report, Failu
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("results").join(&s.name));
-    let dir = ResultsDir::prepare(&dir_path)
-        .map_err(|e| Failure::Io(format!("cannot prepare the results folder {}: {e}", dir_path.display())))?;
-    let io_err =
-        |what: &str, e: std::io::Error| Failure::Io(format!("cannot write {what} in {}: {e}", dir_path.display()));
+    let prepare_err =
+        |e: std::io::Error| Failure::Io(format!("cannot prepare the results folder {}: {e}", dir_path.display()));
+    let dir = ResultsDir::prepare(&dir_path).map_err(prepare_err)?;
+    checkpoint_files::clear(&dir_path).map_err(prepare_err)?;
     dir.write_atomic(output::RESOLVED, sabo_scenario::to_ron_string(s).as_bytes())
-        .map_err(|e| io_err(output::RESOLVED, e))?;
-    let plan = stages::plan(s);
+        .map_err(|e| io_failure(&dir_path, output::RESOLVED, e))?;
     tracing::info!(
         "{}: {} particles, {} walls, dt = {:e} s ({:.3} of the critical step), {} stage(s); results in {}",
         s.name,
@@ -105,68 +110,180 @@ pub fn run_with(args: &RunArgs, registry: &LoadRegistry) -> Result<Report, Failu
         loaded.walls.len(),
         s.time.dt.si(),
         s.time.dt.si() / loaded.critical_time_step,
-        plan.len(),
+        stages::plan(s).len(),
         dir_path.display()
     );
-    let mut sim = loaded
-        .simulation(args.threads.map(|n| n as usize))
-        .map_err(|e| Failure::Io(format!("cannot build the world: {e}")))?;
-    sabo_scenario::loads::add_custom_systems(s, registry, &mut sim);
-    let walls = output::walls(&loaded.walls);
+    let mut sim = build(&loaded, registry, args.threads)?;
     let mut vtk = s.output.vtk_interval.map(|i| VtkSeries::new(i.si()));
-    let vtk_err = |e: std::io::Error| io_err("a ParaView snapshot", e);
     if let Some(series) = vtk.as_mut() {
         series
-            .write(&dir, &RunState::from_simulation(&mut sim), &walls)
-            .map_err(vtk_err)?;
+            .write(
+                &dir,
+                &RunState::from_simulation(&mut sim),
+                &output::walls(&loaded.walls),
+            )
+            .map_err(|e| io_failure(&dir_path, "a ParaView snapshot", e))?;
     }
-    // Time spent writing snapshots, left out of the stepping's wall time.
-    let mut snapshot_time = 0.0;
-    let mut max_overlap = 0.0f64;
-    let mut stage_summaries = Vec::new();
-    let started = Instant::now();
-    let mut end = RunEnd::TimeLimit { time: 0.0 };
-    for k in 0..plan.len() {
-        let state = stages::begin(&mut sim, &loaded, registry, &plan, k)
-            .map_err(|e| Failure::Io(format!("{}: stage {}: {e}", s.name, k + 1)))?;
-        let stage = &plan[k];
-        if let Some(name) = stage.name {
-            tracing::info!("stage {} `{name}` starts at t = {} s", k + 1, state.start_time_s);
+    let session = Session {
+        loaded: &loaded,
+        registry,
+        dir,
+        dir_path,
+        no_progress: args.no_progress,
+    };
+    let mut state = RunnerState::start(loaded.file.clone(), vtk);
+    // A checkpoint before the first step: a run killed at any moment after
+    // it resumes to the same results.
+    save_checkpoint(&session, &mut sim, &mut state)?;
+    drive(&session, sim, state)
+}
+
+/// The world of `loaded` with the program's own load systems, on
+/// `threads` threads.
+pub fn build(loaded: &LoadedScenario, registry: &LoadRegistry, threads: Option<u32>) -> Result<Simulation, Failure> {
+    let mut sim = loaded
+        .simulation(threads.map(|n| n as usize))
+        .map_err(|e| Failure::Io(format!("cannot build the world: {e}")))?;
+    sabo_scenario::loads::add_custom_systems(&loaded.scenario, registry, &mut sim);
+    Ok(sim)
+}
+
+/// A failure to write `what` in the results folder `dir`.
+fn io_failure(dir: &Path, what: &str, e: std::io::Error) -> Failure {
+    Failure::Io(format!("cannot write {what} in {}: {e}{}", dir.display(), io_hint(&e)))
+}
+
+/// What to do about an I/O error, where there is something to say.
+fn io_hint(e: &std::io::Error) -> &'static str {
+    use std::io::ErrorKind as K;
+    match e.kind() {
+        K::StorageFull | K::FileTooLarge | K::QuotaExceeded => {
+            " (the disk or a file-size limit is full: free space, then `sabo resume` the folder to continue from \
+             its last checkpoint)"
         }
+        K::PermissionDenied | K::ReadOnlyFilesystem => " (the folder is not writable: choose another with --out)",
+        _ => "",
+    }
+}
+
+/// What a run (started or resumed) works with.
+pub struct Session<'a> {
+    /// The scenario.
+    pub loaded: &'a LoadedScenario,
+    /// The program's own loads.
+    pub registry: &'a LoadRegistry,
+    /// The results folder.
+    pub dir: ResultsDir,
+    /// Its path, for messages.
+    pub dir_path: PathBuf,
+    /// Hide the progress bar.
+    pub no_progress: bool,
+}
+
+/// Writes a checkpoint of `sim` and `state` now, keeping the scenario's
+/// number of them; returns its name.
+fn save_checkpoint(session: &Session, sim: &mut Simulation, state: &mut RunnerState) -> Result<String, Failure> {
+    let step = sim.time().step;
+    let mut c = sim
+        .checkpoint()
+        .map_err(|e| Failure::Io(format!("cannot take a checkpoint at step {step}: {e}")))?;
+    c.insert(RUNNER_SECTION, state.to_bytes());
+    let keep = session.loaded.scenario.checkpoint.keep as usize;
+    checkpoint_files::write(&session.dir, step, &c, keep).map_err(|e| {
+        let last = checkpoint_files::list(&session.dir_path)
+            .ok()
+            .and_then(|l| l.into_iter().next())
+            .map(|(_, p)| format!("; the last good checkpoint, {}, is intact", p.display()))
+            .unwrap_or_default();
+        Failure::Io(format!(
+            "cannot write the checkpoint {} in {}: {e}{}{last}",
+            checkpoint_files::name(step),
+            session.dir_path.display(),
+            io_hint(&e)
+        ))
+    })
+}
+
+/// Steps the world through the stages from where `state` stands, with
+/// snapshots and checkpoints between steps, to the run's results; stops
+/// cleanly on Ctrl-C (a checkpoint and a summary marked interrupted) and
+/// on a tripped guard (a checkpoint, `failure.json` and a summary marked
+/// failed).
+pub fn drive(session: &Session, mut sim: Simulation, mut state: RunnerState) -> Result<Report, Failure> {
+    let loaded = session.loaded;
+    let s = &loaded.scenario;
+    let (dir, dir_path) = (&session.dir, &session.dir_path);
+    let plan = stages::plan(s);
+    let stop = StopRequest::install();
+    let walls = output::walls(&loaded.walls);
+    let mut clock = CheckpointClock::new(&s.checkpoint, state.next_checkpoint);
+    // Time spent writing snapshots and checkpoints, left out of the
+    // stepping's wall time.
+    let (mut snapshot_time, mut checkpoint_time, mut checkpoints) = (0.0, 0.0, 0u32);
+    let started = Instant::now();
+    let wall_time_before = state.wall_time_s;
+    let wall_time = |snapshot_time: f64| wall_time_before + started.elapsed().as_secs_f64() - snapshot_time;
+    let mut end = RunEnd::TimeLimit { time: 0.0 };
+    while state.stage < plan.len() {
+        let k = state.stage;
+        let stage = &plan[k];
+        if !state.stage_begun {
+            let st = stages::begin(&mut sim, loaded, session.registry, &plan, k)
+                .map_err(|e| Failure::Io(format!("{}: stage {}: {e}", s.name, k + 1)))?;
+            if let Some(name) = stage.name {
+                tracing::info!("stage {} `{name}` starts at t = {} s", k + 1, st.start_time_s);
+            }
+            state.stage_state = Some(st);
+            state.stage_begun = true;
+        }
+        let Some(st) = state.stage_state else {
+            return Err(Failure::Io(format!("stage {} has begun without a start", k + 1)));
+        };
         let mut progress = Progress::new(
             s.time.dt.si(),
-            state.start_time_s + stage.end.time_limit.si(),
+            st.start_time_s + stage.end.time_limit.si(),
             stage.end.rest.map(|r| (r.energy_ratio, r.force_ratio)),
-            !args.no_progress,
+            !session.no_progress,
         );
         end = loop {
+            if stop.requested() {
+                progress.finish();
+                state.wall_time_s = wall_time(snapshot_time + checkpoint_time);
+                return Err(interrupted(session, &mut sim, &mut state));
+            }
             sim.step();
             let d = sim.diagnostics();
-            max_overlap = max_overlap.max(d.max_overlap);
+            state.max_overlap_run_m = state.max_overlap_run_m.max(d.max_overlap);
             if let Some(end) = d.end {
                 break end;
             }
-            // Snapshots go between steps, never inside one.
-            if let Some(series) = vtk.as_mut()
-                && series.due(sim.time().time)
+            // Snapshots and checkpoints go between steps, never inside one.
+            let t = sim.time();
+            if let Some(series) = state.vtk.as_mut()
+                && series.due(t.time)
             {
                 let t0 = Instant::now();
                 series
-                    .write(&dir, &RunState::from_simulation(&mut sim), &walls)
-                    .map_err(vtk_err)?;
+                    .write(dir, &RunState::from_simulation(&mut sim), &walls)
+                    .map_err(|e| io_failure(dir_path, "a ParaView snapshot", e))?;
                 snapshot_time += t0.elapsed().as_secs_f64();
+            }
+            if clock.due(t.step, t.time) {
+                let t0 = Instant::now();
+                state.next_checkpoint = clock.next;
+                state.wall_time_s = wall_time(snapshot_time + checkpoint_time);
+                save_checkpoint(session, &mut sim, &mut state)?;
+                checkpoint_time += t0.elapsed().as_secs_f64();
+                checkpoints += 1;
             }
             progress.tick(&sim);
         };
         progress.finish();
         let t = sim.time();
-        tracing::info!(
-            "stage {} ended: {end:?} after {} steps",
-            k + 1,
-            t.step - state.start_step
-        );
+        tracing::info!("stage {} ended: {end:?} after {} steps", k + 1, t.step - st.start_step);
         if let RunEnd::Diverged { time } = end {
-            return Err(diverged(&dir, &dir_path, &loaded, &sim, time, max_overlap));
+            state.wall_time_s = wall_time(snapshot_time + checkpoint_time);
+            return Err(failed(session, &mut sim, &mut state, time));
         }
         if let Some(name) = stage.name {
             let folder = stages::folder(k, name);
@@ -179,45 +296,125 @@ pub fn run_with(args: &RunArgs, registry: &LoadRegistry) -> Result<Report, Failu
                 .write_atomic(output::RESOLVED, sabo_scenario::to_ron_string(s).as_bytes())
                 .map_err(|e| io_err(output::RESOLVED, e))?;
             let timing = Timing {
-                wall_time_s: started.elapsed().as_secs_f64() - snapshot_time,
-                max_overlap_run_m: max_overlap,
+                wall_time_s: wall_time(snapshot_time + checkpoint_time),
+                max_overlap_run_m: state.max_overlap_run_m,
+                scenario_file: state.scenario_file.clone(),
             };
             let (end_reason, end_time) = output::EndReason::of(end);
-            stage_summaries.push(output::StageSummary {
+            state.stage_summaries.push(output::StageSummary {
                 name: name.to_string(),
                 folder,
-                start_time_s: state.start_time_s,
+                start_time_s: st.start_time_s,
                 end_time_s: end_time,
                 end_reason,
-                steps: t.step - state.start_step,
+                steps: t.step - st.start_step,
             });
-            output::write_results(&stage_dir, &loaded, &mut sim, end, timing, None, Vec::new())
-                .map_err(|e| io_err("the stage results", e))?;
+            output::write_results(&stage_dir, loaded, &mut sim, end, timing, None, Vec::new())
+                .map_err(|e| io_failure(dir_path, "the stage results", e))?;
         }
+        state.stage += 1;
+        state.stage_begun = false;
     }
-    let wall_time = started.elapsed().as_secs_f64() - snapshot_time;
+    let wall_time = wall_time(snapshot_time + checkpoint_time);
     let t = sim.time();
     tracing::info!("run ended: {end:?} after {} steps in {wall_time:.2} s", t.step);
+    let elapsed = started.elapsed().as_secs_f64();
+    tracing::info!(
+        "{checkpoints} checkpoint(s) written in {checkpoint_time:.3} s: {:.2}% of this session's {elapsed:.2} s",
+        100.0 * checkpoint_time / elapsed.max(1e-9)
+    );
     let timing = Timing {
         wall_time_s: wall_time,
-        max_overlap_run_m: max_overlap,
+        max_overlap_run_m: state.max_overlap_run_m,
+        scenario_file: state.scenario_file.clone(),
     };
-    let summary = output::write_results(&dir, &loaded, &mut sim, end, timing, vtk.as_mut(), stage_summaries)
-        .map_err(|e| io_err("the results", e))?;
-    Ok(Report { dir: dir_path, summary })
+    let summary = output::write_results(
+        dir,
+        loaded,
+        &mut sim,
+        end,
+        timing,
+        state.vtk.as_mut(),
+        std::mem::take(&mut state.stage_summaries),
+    )
+    .map_err(|e| io_failure(dir_path, "the results", e))?;
+    Ok(Report {
+        dir: dir_path.clone(),
+        summary,
+    })
 }
 
-/// Writes `failure.json` for a run that diverged at `time` and says so.
-fn diverged(
-    dir: &ResultsDir,
-    dir_path: &Path,
-    loaded: &LoadedScenario,
-    sim: &sabo_core::Simulation,
-    time: f64,
-    max_overlap: f64,
-) -> Failure {
+/// The summary of a run that stops before its end: its facts so far.
+fn partial(
+    session: &Session,
+    sim: &Simulation,
+    state: &RunnerState,
+    status: output::RunStatus,
+    reason: output::EndReason,
+    message: String,
+    checkpoint: Option<String>,
+) -> output::PartialSummary {
+    let timing = Timing {
+        wall_time_s: state.wall_time_s,
+        max_overlap_run_m: state.max_overlap_run_m,
+        scenario_file: state.scenario_file.clone(),
+    };
+    let mut meta = output::meta(session.loaded, sim, reason, timing);
+    meta.info.status = status;
+    meta.stages = state.stage_summaries.clone();
+    output::PartialSummary {
+        meta,
+        message,
+        checkpoint,
+        guard: sim.diagnostics().guard.as_ref().map(output::GuardSummary::of),
+    }
+}
+
+/// Ctrl-C or SIGTERM: a checkpoint, a summary marked interrupted, and the
+/// failure that says how to continue.
+fn interrupted(session: &Session, sim: &mut Simulation, state: &mut RunnerState) -> Failure {
+    let t = sim.time();
+    let checkpoint = match save_checkpoint(session, sim, state) {
+        Ok(name) => name,
+        Err(e) => return e,
+    };
+    let message = format!(
+        "{}: interrupted at t = {} s (step {}); the state is in {}; continue with `sabo resume {}`",
+        session.loaded.scenario.name,
+        t.time,
+        t.step,
+        session.dir_path.join(&checkpoint).display(),
+        session.dir_path.display()
+    );
+    let summary = partial(
+        session,
+        sim,
+        state,
+        output::RunStatus::Interrupted,
+        output::EndReason::Interrupted,
+        message.clone(),
+        Some(checkpoint),
+    );
+    match output::write_partial_summary(&session.dir, &summary) {
+        Ok(()) => Failure::Interrupted(message),
+        Err(e) => io_failure(&session.dir_path, output::SUMMARY, e),
+    }
+}
+
+/// A tripped guard at `time`: a checkpoint for inspection, `failure.json`,
+/// a summary marked failed, and the diagnostic.
+fn failed(session: &Session, sim: &mut Simulation, state: &mut RunnerState, time: f64) -> Failure {
+    let (loaded, dir_path) = (session.loaded, &session.dir_path);
     let s = &loaded.scenario;
     let t = sim.time();
+    let checkpoint = match save_checkpoint(session, sim, state) {
+        Ok(name) => name,
+        Err(e) => return e,
+    };
+    let guard = sim.diagnostics().guard.clone();
+    let what = guard
+        .as_ref()
+        .map_or_else(|| "the state stopped being finite".to_string(), |g| g.message.clone());
     let failure = output::Failure {
         scenario: s.name.clone(),
         reason: output::EndReason::Diverged,
@@ -225,29 +422,37 @@ fn diverged(
         steps: t.step,
         dt_s: s.time.dt.si(),
         critical_time_step_s: loaded.critical_time_step,
-        max_overlap_run_m: max_overlap,
+        max_overlap_run_m: state.max_overlap_run_m,
         warnings: sim.diagnostics().warnings.clone(),
-        advice: "the state stopped being finite; try a smaller dt (time.dt), check the material \
-                 constants, or drop time.force_time_step"
+        guard: guard.as_ref().map(output::GuardSummary::of),
+        checkpoint: Some(checkpoint.clone()),
+        advice: "see the guard's likely cause; try a smaller dt (time.dt), check the material constants and loads, \
+                 or drop time.force_time_step"
             .into(),
     };
-    if let Err(e) = output::write_failure(dir, &failure) {
-        return Failure::Io(format!(
-            "cannot write {} in {}: {e}",
-            output::FAILURE,
-            dir_path.display()
-        ));
+    if let Err(e) = output::write_failure(&session.dir, &failure) {
+        return io_failure(dir_path, output::FAILURE, e);
     }
-    Failure::Diverged(format!(
-        "{}: the run diverged at t = {time} s (step {}): positions or velocities stopped being finite \
-         (largest overlap seen {max_overlap:e} m, dt = {:e} s = {:.3} of the critical step). No results were \
-         written; see {}. Try a smaller `time.dt`.",
+    let message = format!(
+        "{}: the run diverged: a numerical guard stopped it at {what}. No results were written; see {} (the \
+         state at the stop is in {}).",
         s.name,
-        t.step,
-        s.time.dt.si(),
-        s.time.dt.si() / loaded.critical_time_step,
-        dir_path.join(output::FAILURE).display()
-    ))
+        dir_path.join(output::FAILURE).display(),
+        dir_path.join(&checkpoint).display()
+    );
+    let summary = partial(
+        session,
+        sim,
+        state,
+        output::RunStatus::Failed,
+        output::EndReason::Diverged,
+        message.clone(),
+        Some(checkpoint),
+    );
+    match output::write_partial_summary(&session.dir, &summary) {
+        Ok(()) => Failure::Diverged(message),
+        Err(e) => io_failure(dir_path, output::SUMMARY, e),
+    }
 }
 
 /// Prints the short account of a finished run to stdout.
@@ -257,6 +462,7 @@ pub fn print_report(r: &Report) {
         output::EndReason::Rest => "at rest",
         output::EndReason::TimeLimit => "TIME LIMIT reached before rest",
         output::EndReason::Diverged => "diverged",
+        output::EndReason::Interrupted => "interrupted",
     };
     println!(
         "{}: {how} at t = {:.4} s after {} steps ({:.2} s wall, {:.0} steps/s)",

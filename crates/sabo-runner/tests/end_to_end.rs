@@ -139,7 +139,7 @@ fn sabo_run_writes_a_complete_results_folder() {
 }
 
 #[test]
-fn a_diverged_run_exits_1_and_leaves_no_summary() {
+fn a_diverged_run_exits_1_and_leaves_a_failed_summary_and_no_results() {
     let dir = workdir("diverge");
     std::fs::write(dir.join("div.ron"), DIVERGES).unwrap();
     let res = dir.join("out");
@@ -152,7 +152,11 @@ fn a_diverged_run_exits_1_and_leaves_no_summary() {
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{stderr}");
     assert!(stderr.contains("diverged"), "{stderr}");
-    assert!(!res.join("summary.json").exists());
+    // The summary says the run failed, and why.
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(res.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(s["status"], "failed");
+    assert_eq!(s["guard"]["kind"], "non_finite");
     assert!(!res.join("particles.csv").exists());
     assert!(res.join("failure.json").is_file());
     assert!(res.join("scenario.resolved.ron").is_file());

@@ -1,0 +1,154 @@
+//! `sabo resume DIR`: continue a run from the newest valid checkpoint in
+//! its results folder, to the same results, bit for bit, as a run that was
+//! never stopped; and the runner's own section of a checkpoint
+//! ([`RunnerState`]): where the stage driver and the output schedules
+//! stand.
+//!
+//! The world is rebuilt from the folder's `scenario.resolved.ron` (the
+//! same particles, walls and settings), then the checkpoint overwrites its
+//! state. Checkpoints that are truncated or corrupt are skipped with a
+//! message naming them and why; without any valid one the run starts again
+//! from t = 0.
+
+use std::path::PathBuf;
+
+use sabo_report::results_dir::{VTK_DIR, remove_temporaries};
+use sabo_report::vtk::VtkSeries;
+use sabo_report::{ResultsDir, StageSummary};
+use sabo_scenario::LoadOptions;
+use sabo_scenario::loads::LoadRegistry;
+use serde::{Deserialize, Serialize};
+
+use crate::checkpoint_files::{self, CHECKPOINT_DIR};
+use crate::cli::{ResumeArgs, RunArgs};
+use crate::output::{self, RESOLVED, RunStatus};
+use crate::run::{self, Failure, Report, Session};
+use crate::stages::StageState;
+
+/// The name of the runner's section in a checkpoint.
+pub const RUNNER_SECTION: &str = "runner";
+
+/// What the run loop carries besides the world: the runner's section of
+/// every checkpoint (JSON; `f64` values round-trip exactly).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RunnerState {
+    /// The scenario file as the run was started with (for the summary).
+    pub scenario_file: String,
+    /// The stage in progress (index into the plan).
+    pub stage: usize,
+    /// Whether that stage has begun (its walls removed, loads on).
+    pub stage_begun: bool,
+    /// Its start, once begun.
+    pub stage_state: Option<StageState>,
+    /// The stages finished, for the summary.
+    pub stage_summaries: Vec<StageSummary>,
+    /// Largest overlap at any step so far (m).
+    pub max_overlap_run_m: f64,
+    /// The ParaView series so far.
+    pub vtk: Option<VtkSeries>,
+    /// The next simulated-time checkpoint's number.
+    pub next_checkpoint: u64,
+    /// Wall-clock seconds of stepping so far, all sessions.
+    pub wall_time_s: f64,
+}
+
+impl RunnerState {
+    /// The state of a run about to start.
+    pub fn start(scenario_file: String, vtk: Option<VtkSeries>) -> Self {
+        Self {
+            scenario_file,
+            stage: 0,
+            stage_begun: false,
+            stage_state: None,
+            stage_summaries: Vec::new(),
+            max_overlap_run_m: 0.0,
+            vtk,
+            next_checkpoint: 1,
+            wall_time_s: 0.0,
+        }
+    }
+
+    /// The section's bytes.
+    pub fn to_bytes(&self) -> Vec<u8> {
+        // A struct of numbers, strings and lists: serialization cannot fail.
+        serde_json::to_vec(self).unwrap_or_default()
+    }
+
+    /// Reads the section back.
+    pub fn from_bytes(bytes: &[u8]) -> Result<Self, String> {
+        serde_json::from_slice(bytes).map_err(|e| format!("the `{RUNNER_SECTION}` section does not read: {e}"))
+    }
+}
+
+/// `sabo resume DIR` with the program's own loads `registry`.
+pub fn resume_with(args: &ResumeArgs, registry: &LoadRegistry) -> Result<Report, Failure> {
+    let path = &args.dir;
+    let resolved = path.join(RESOLVED);
+    if !resolved.is_file() {
+        return Err(Failure::Io(format!(
+            "{}: not a sabo results folder (no {RESOLVED}); allowed: the folder a `sabo run` wrote",
+            path.display()
+        )));
+    }
+    let dir = ResultsDir::open(path);
+    if let Ok(meta) = sabo_report::read_meta(&dir)
+        && meta.info.status == RunStatus::Finished
+    {
+        return Err(Failure::Io(format!(
+            "{}: the run finished already ({} says so); nothing to resume",
+            path.display(),
+            output::SUMMARY
+        )));
+    }
+    let options = LoadOptions {
+        custom_loads: registry.clone(),
+        ..LoadOptions::default()
+    };
+    let loaded = sabo_scenario::load_file_with(&resolved, &options).map_err(Failure::Scenario)?;
+    let io = |e: std::io::Error| Failure::Io(format!("cannot tidy the results folder {}: {e}", path.display()));
+    for d in [path.clone(), path.join(VTK_DIR), path.join(CHECKPOINT_DIR)] {
+        remove_temporaries(&d).map_err(io)?;
+    }
+    let found = checkpoint_files::newest_valid(path, |file, why| {
+        tracing::warn!("skipping checkpoint {}: {why}", file.display());
+    })
+    .map_err(|e| Failure::Io(format!("cannot list the checkpoints in {}: {e}", path.display())))?;
+    let Some((file, checkpoint)) = found else {
+        tracing::warn!(
+            "no valid checkpoint in {}: running {} again from t = 0",
+            path.join(CHECKPOINT_DIR).display(),
+            resolved.display()
+        );
+        let again = RunArgs {
+            scenario: Some(resolved),
+            out: Some(path.clone()),
+            threads: args.threads,
+            no_progress: args.no_progress,
+        };
+        return run::run_with(&again, registry);
+    };
+    let state = checkpoint
+        .get(RUNNER_SECTION)
+        .ok_or_else(|| format!("no `{RUNNER_SECTION}` section"))
+        .and_then(RunnerState::from_bytes)
+        .map_err(|e| Failure::Io(format!("{}: {e}", file.display())))?;
+    let mut sim = run::build(&loaded, registry, args.threads)?;
+    sim.restore(&checkpoint)
+        .map_err(|e| Failure::Io(format!("{}: {e}", file.display())))?;
+    let t = sim.time();
+    tracing::info!(
+        "resuming {} from {} (t = {} s, step {})",
+        loaded.scenario.name,
+        file.display(),
+        t.time,
+        t.step
+    );
+    let session = Session {
+        loaded: &loaded,
+        registry,
+        dir,
+        dir_path: PathBuf::from(path),
+        no_progress: args.no_progress,
+    };
+    run::drive(&session, sim, state)
+}

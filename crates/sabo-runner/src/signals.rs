@@ -1,0 +1,69 @@
+//! Ctrl-C and SIGTERM: the first asks the run to stop cleanly (the run
+//! loop sees it between steps, writes a checkpoint and a summary marked
+//! interrupted, and exits with [`crate::exit::INTERRUPTED`]); a second one
+//! exits at once with the same code.
+//!
+//! The handlers only set a flag (signal-hook's `flag` module, safe in a
+//! signal handler); the run loop reads it with one relaxed atomic load a
+//! step.
+
+use std::sync::Arc;
+use std::sync::OnceLock;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use signal_hook::consts::{SIGINT, SIGTERM};
+
+/// The flag the handlers set, installed once a process.
+static FLAG: OnceLock<Arc<AtomicBool>> = OnceLock::new();
+
+/// Whether a stop has been asked for.
+#[derive(Clone, Debug)]
+pub struct StopRequest {
+    flag: Arc<AtomicBool>,
+}
+
+impl StopRequest {
+    /// Installs the SIGINT and SIGTERM handlers (once a process) and
+    /// clears any earlier request. Without handlers (their installation
+    /// failed) a run cannot be stopped cleanly, which is said once.
+    pub fn install() -> Self {
+        let flag = FLAG
+            .get_or_init(|| {
+                let flag = Arc::new(AtomicBool::new(false));
+                for sig in [SIGINT, SIGTERM] {
+                    // The conditional shutdown first: it exits when the
+                    // flag is already set, i.e. on the second signal.
+                    let code = i32::from(crate::exit::INTERRUPTED);
+                    let installed = signal_hook::flag::register_conditional_shutdown(sig, code, Arc::clone(&flag))
+                        .and_then(|_| signal_hook::flag::register(sig, Arc::clone(&flag)));
+                    if let Err(e) = installed {
+                        tracing::warn!(
+                            "cannot handle signal {sig} ({e}): Ctrl-C will stop the run without a checkpoint"
+                        );
+                    }
+                }
+                flag
+            })
+            .clone();
+        flag.store(false, Ordering::Relaxed);
+        Self { flag }
+    }
+
+    /// A request that is never set (runs driven from code).
+    pub fn never() -> Self {
+        Self {
+            flag: Arc::new(AtomicBool::new(false)),
+        }
+    }
+
+    /// True once a stop has been asked for.
+    #[inline]
+    pub fn requested(&self) -> bool {
+        self.flag.load(Ordering::Relaxed)
+    }
+
+    /// Asks for a stop, as a signal does (for tests and embedding programs).
+    pub fn request(&self) {
+        self.flag.store(true, Ordering::Relaxed);
+    }
+}
