@@ -35,8 +35,8 @@ pub use analysis::{Analysis, analyse};
 pub use record::{RunFacts, RunRecord, RunState, WallGeometry};
 pub use results_dir::ResultsDir;
 pub use summary::{
-    DiagnosticsSummary, EndReason, GuardSummary, LoadSummary, MovedWall, PartialSummary, RunInfo, RunMeta,
-    RunStatus, ServoSummary, StageSummary, Summary,
+    DiagnosticsSummary, EndReason, GuardSummary, LoadSummary, MovedWall, PartialSummary, RunInfo, RunMeta, RunStatus,
+    ServoSummary, StageSummary, Summary,
 };
 
 use results_dir as names;

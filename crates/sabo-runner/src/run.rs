@@ -294,7 +294,7 @@ pub fn drive(session: &Session, mut sim: Simulation, mut state: RunnerState) -> 
             // report` rebuilds the stage's folder too.
             stage_dir
                 .write_atomic(output::RESOLVED, sabo_scenario::to_ron_string(s).as_bytes())
-                .map_err(|e| io_err(output::RESOLVED, e))?;
+                .map_err(|e| io_failure(&stage_path, output::RESOLVED, e))?;
             let timing = Timing {
                 wall_time_s: wall_time(snapshot_time + checkpoint_time),
                 max_overlap_run_m: state.max_overlap_run_m,
