@@ -9,23 +9,17 @@ use std::sync::Arc;
 use sabo_example_hydrostatic::{Hydrostatic, NAME};
 use sabo_runner::cli::RunArgs;
 
-/// Twenty discs in a 0.6 m frame; stage 2 takes the left wall away and
-/// puts the hydrostatic load on the left side, surface above the fill.
-const SCENARIO: &str = r#"(
-    name: "hydrostatic-box",
-    seed: 1,
-    material: (density: "2.69 gf/cm^3", youngs_modulus: "750 kgf/cm^2", poisson_ratio: 0.3, shear_ratio: 0.25, friction: 0.577),
-    frame: (rectangle: (width: "0.6 m", height: "2 m")),
-    fill: [Lattice(grain: Circle(radius: "7 cm"), arrangement: Staggered, spacing: Gap(x: "0.5 cm", y: "1 cm"), count: 20, velocity: Random(max: "0.05 m/s"))],
-    end: (time_limit: "20 s"),
-    output: (figures: false),
-    stages: [
-        (name: "fill", remove_walls: []),
-        (name: "water", remove_walls: ["left"], loads: [
+/// The runner's staged test frame (twenty discs in a 0.6 m frame, settled
+/// with all walls); stage 2 takes the left wall away and puts the
+/// hydrostatic load on the left side, surface above the fill.
+fn scenario() -> String {
+    include_str!("../../sabo-runner/tests/data/staged-box.ron").replace(
+        "STAGE2",
+        r#"(name: "water", remove_walls: ["left"], loads: [
             Custom(name: "hydrostatic", params: (side: "left", pressure_at_bottom: "8 kPa", surface: "1 m", band_height: "2 cm")),
-        ]),
-    ],
-)"#;
+        ])"#,
+    )
+}
 
 #[test]
 fn hydrostatic_load_pushes_the_fill_against_the_front_wall() {
@@ -33,7 +27,7 @@ fn hydrostatic_load_pushes_the_fill_against_the_front_wall() {
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("hydrostatic.ron");
-    std::fs::write(&path, SCENARIO).unwrap();
+    std::fs::write(&path, scenario()).unwrap();
     let runner = sabo_runner::Runner::new().with_load(NAME, Arc::new(Hydrostatic));
     let args = RunArgs {
         scenario: Some(path),
@@ -88,7 +82,7 @@ fn hydrostatic_load_pushes_the_fill_against_the_front_wall() {
 
 #[test]
 fn bad_parameters_are_a_scenario_error_naming_the_place() {
-    let bad = SCENARIO.replace("band_height: \"2 cm\"))", "band_height: \"0 cm\"))");
+    let bad = scenario().replace("band_height: \"2 cm\"))", "band_height: \"0 cm\"))");
     let options = sabo_scenario::LoadOptions {
         custom_loads: sabo_runner::Runner::new()
             .with_load(NAME, Arc::new(Hydrostatic))
@@ -104,6 +98,8 @@ fn bad_parameters_are_a_scenario_error_naming_the_place() {
     );
     // Without the registration the name is unknown, and the message lists
     // what is registered.
-    let e = sabo_scenario::load_str(SCENARIO, "plain.ron").unwrap_err().to_string();
+    let e = sabo_scenario::load_str(&scenario(), "plain.ron")
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("no load `hydrostatic` is registered"), "{e}");
 }

@@ -10,20 +10,9 @@ use std::path::PathBuf;
 use sabo_runner::cli::RunArgs;
 use sabo_runner::output::{EndReason, Summary};
 
-/// Twenty discs in a 0.6 m frame: settle, then `STAGE2`.
-const STAGED: &str = r#"(
-    name: "staged-box",
-    seed: 1,
-    material: (density: "2.69 gf/cm^3", youngs_modulus: "750 kgf/cm^2", poisson_ratio: 0.3, shear_ratio: 0.25, friction: 0.577),
-    frame: (rectangle: (width: "0.6 m", height: "2 m")),
-    fill: [Lattice(grain: Circle(radius: "7 cm"), arrangement: Staggered, spacing: Gap(x: "0.5 cm", y: "1 cm"), count: 20, velocity: Random(max: "0.05 m/s"))],
-    end: (time_limit: "20 s"),
-    output: (figures: false),
-    stages: [
-        (name: "fill"),
-        STAGE2,
-    ],
-)"#;
+/// Twenty discs in a 0.6 m frame: settle, then `STAGE2` (shared with the
+/// worked example's test).
+const STAGED: &str = include_str!("data/staged-box.ron");
 
 /// Runs STAGED with `stage2` in a fresh folder `name`; returns the folder
 /// and the summary.
