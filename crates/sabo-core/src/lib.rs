@@ -27,6 +27,7 @@ pub mod resources;
 pub mod schedule;
 pub mod simulation;
 pub mod snapshot;
+pub mod timing;
 pub mod units;
 
 pub use checkpoint::{Checkpoint, CheckpointError};

@@ -13,6 +13,7 @@ use crate::guards::{GuardLimits, Guards};
 use crate::narrow_phase::GeometryMethod;
 use crate::parallel::ParallelThreshold;
 use crate::snapshot::{BodySnapshot, WallSnapshot};
+use crate::timing::SetTiming;
 use crate::{
     ContactLaw, ContactLawParams, Diagnostics, Displacement, Force, Gravity, Integrator, IntegratorKind,
     MassProperties, Material, MaterialId, Materials, ParticleContacts, ParticleIndex, Pose, RunControl, RunEnd, Shape,
@@ -367,6 +368,22 @@ impl Simulation {
     ) -> &mut Self {
         self.schedule.configure_sets(sets);
         self
+    }
+
+    /// Measures the wall-clock time of each system set from now on, read
+    /// with [`Simulation::set_timing`] (benchmarks; off by default). Calling
+    /// it again only resets the totals.
+    pub fn enable_set_timing(&mut self) {
+        if self.world.get_resource::<SetTiming>().is_none() {
+            crate::timing::add_stamps(&mut self.schedule);
+        }
+        self.world.insert_resource(SetTiming::default());
+    }
+
+    /// The time per system set since [`Simulation::enable_set_timing`] (or
+    /// the last reset), `None` when timing is off.
+    pub fn set_timing(&self) -> Option<&SetTiming> {
+        self.world.get_resource::<SetTiming>()
     }
 
     /// Adds a plugin.
