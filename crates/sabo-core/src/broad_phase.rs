@@ -2,12 +2,22 @@
 //! "The step", 1; the paper's "contact judgement is limited on the
 //! neighbouring elements").
 //!
-//! The cell size is at least the largest particle diameter, so every pair
-//! whose bounding circles overlap lies in the same or adjacent cells. The
-//! grid is rebuilt every step by a counting sort of the particles into
-//! cells (O(N), no allocation once warm). Candidates are stored as a
-//! compressed list per particle `i` of partners `j > i`, sorted by `j`, the
-//! order the narrow phase merges with the contact history.
+//! A Verlet list: the candidates are the pairs whose bounding circles,
+//! grown by a skin, overlap, and they stay valid while no particle has
+//! moved more than half the skin since they were found (two particles
+//! each moving less than `skin / 2` cannot close a gap of `skin`). So the
+//! list is rebuilt only when a particle has moved that far (or a particle
+//! was added or grew); in between, the broad phase only compares positions.
+//! The narrow phase (sabo-geom's `ellipse_ellipse`) rejects each candidate
+//! whose bounding circles do not overlap now before anything else, so the
+//! contacts are the same as with a list rebuilt every step.
+//!
+//! A rebuild sorts the particles into a uniform cell grid by a counting
+//! sort (O(N), no allocation once warm); the cell size is at least the
+//! largest particle diameter plus the skin, so every candidate pair lies in
+//! the same or adjacent cells. Candidates are stored as a compressed list
+//! per particle `i` of partners `j > i`, sorted by `j`, the order the
+//! narrow phase merges with the contact history.
 
 use bevy_ecs::prelude::*;
 use glam::DVec2;
@@ -20,6 +30,18 @@ use crate::snapshot::BodySnapshot;
 /// (a particle flung away) gets coarser cells rather than a huge grid.
 const MAX_CELLS_PER_PARTICLE: usize = 4;
 const MAX_CELLS_EXTRA: usize = 1024;
+
+/// The skin of the Verlet list as a fraction of the largest particle
+/// diameter (LAMMPS's granular examples use 0.1-0.3 diameters; 0.15
+/// rebuilds about every 25 steps of a fall at 4 m/s with dt = 1e-4 s and
+/// almost never at rest, for a third more candidates than no skin).
+pub const SKIN_FRACTION: f64 = 0.15;
+
+/// A particle may move this fraction of the skin before the list is
+/// rebuilt: a little under the 1/2 that the argument of the module docs
+/// allows, so that rounding in the distance tests can never let a pair
+/// slip through.
+const MOVE_FRACTION: f64 = 0.49;
 
 /// The uniform cell grid and the candidate pairs it produced.
 #[derive(Resource, Clone, Debug, Default)]
@@ -45,6 +67,14 @@ pub struct BroadPhaseGrid {
     fill: Vec<u32>,
     /// Per-chunk scratch for the parallel candidate search.
     chunks: Vec<Vec<u32>>,
+    /// Skin of the current list (m).
+    skin: f64,
+    /// Each particle's centre when the list was built.
+    built_at: Vec<DVec2>,
+    /// Each particle's bounding radius when the list was built.
+    built_radius: Vec<f64>,
+    /// Rebuilds so far.
+    rebuilds: u64,
 }
 
 impl BroadPhaseGrid {
@@ -59,9 +89,51 @@ impl BroadPhaseGrid {
         self.partners.len()
     }
 
+    /// Times the candidate list has been rebuilt.
+    pub fn rebuilds(&self) -> u64 {
+        self.rebuilds
+    }
+
+    /// True when the list no longer covers every pair whose bounding
+    /// circles overlap: the particle count changed, a particle grew, or one
+    /// has moved more than [`MOVE_FRACTION`] of the skin (a little under
+    /// half) since the list was built.
+    pub fn is_stale(&self, snapshot: &BodySnapshot) -> bool {
+        if snapshot.len() != self.built_at.len() {
+            return true;
+        }
+        let limit = (MOVE_FRACTION * self.skin).powi(2);
+        snapshot
+            .ellipse
+            .iter()
+            .zip(self.built_at.iter().zip(&self.built_radius))
+            .any(|(e, (&p, &r))| (e.center - p).length_squared() > limit || e.bounding_radius() > r)
+    }
+
+    /// Rebuilds the list only if it is stale.
+    pub fn update(&mut self, snapshot: &BodySnapshot, threshold: usize) {
+        if self.is_stale(snapshot) {
+            self.rebuild(snapshot, threshold);
+        }
+    }
+
     /// Rebuilds the grid and the candidate lists for the bodies of
-    /// `snapshot` (pairs whose bounding circles overlap).
+    /// `snapshot`: pairs whose bounding circles grown by [`SKIN_FRACTION`]
+    /// of the largest diameter (together) overlap.
     pub fn rebuild(&mut self, snapshot: &BodySnapshot, threshold: usize) {
+        let r_max = snapshot.ellipse.iter().map(|e| e.bounding_radius()).fold(0.0, f64::max);
+        self.rebuild_with_skin(snapshot, threshold, SKIN_FRACTION * 2.0 * r_max);
+    }
+
+    /// [`BroadPhaseGrid::rebuild`] with a given skin (m).
+    pub fn rebuild_with_skin(&mut self, snapshot: &BodySnapshot, threshold: usize, skin: f64) {
+        self.rebuilds += 1;
+        self.skin = skin;
+        self.built_at.clear();
+        self.built_at.extend(snapshot.ellipse.iter().map(|e| e.center));
+        self.built_radius.clear();
+        self.built_radius
+            .extend(snapshot.ellipse.iter().map(|e| e.bounding_radius()));
         let n = snapshot.len();
         self.offsets.clear();
         self.offsets.resize(n + 1, 0);
@@ -78,7 +150,7 @@ impl BroadPhaseGrid {
             r_max = r_max.max(e.bounding_radius());
         }
         let extent = (hi - lo).max(DVec2::splat(0.0));
-        let mut h = (2.0 * r_max).max(f64::MIN_POSITIVE);
+        let mut h = (2.0 * r_max + skin).max(f64::MIN_POSITIVE);
         let max_cells = MAX_CELLS_PER_PARTICLE * n + MAX_CELLS_EXTRA;
         let dims = loop {
             let nx = (extent.x / h).floor() as usize + 1;
@@ -157,7 +229,8 @@ impl BroadPhaseGrid {
         cy * self.dims.0 + cx
     }
 
-    /// Appends the partners `j > i` whose bounding circle overlaps `i`'s.
+    /// Appends the partners `j > i` whose bounding circle overlaps `i`'s
+    /// with the skin between them.
     fn search(&self, snapshot: &BodySnapshot, i: usize, out: &mut Vec<u32>) {
         let ei = &snapshot.ellipse[i];
         let ri = ei.bounding_radius();
@@ -177,7 +250,7 @@ impl BroadPhaseGrid {
                     continue;
                 }
                 let ej = &snapshot.ellipse[j as usize];
-                let reach = ri + ej.bounding_radius();
+                let reach = ri + ej.bounding_radius() + self.skin;
                 if (ej.center - ei.center).length_squared() < reach * reach {
                     out.push(j);
                 }
@@ -186,16 +259,22 @@ impl BroadPhaseGrid {
     }
 }
 
-/// Rebuilds [`BroadPhaseGrid`] from the snapshot (system of
-/// [`crate::SimSet::BroadPhase`]).
+/// Updates [`BroadPhaseGrid`] from the snapshot, rebuilding it when stale
+/// (system of [`crate::SimSet::BroadPhase`]).
 pub fn broad_phase(snapshot: Res<BodySnapshot>, mut grid: ResMut<BroadPhaseGrid>, threshold: Res<ParallelThreshold>) {
-    grid.bypass_change_detection().rebuild(&snapshot, threshold.0);
+    grid.bypass_change_detection().update(&snapshot, threshold.0);
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use sabo_geom::Ellipse;
+
+    /// True when the bounding circles of `a` and `b` overlap.
+    fn bounding_circles_overlap(a: &Ellipse, b: &Ellipse) -> bool {
+        let reach = a.bounding_radius() + b.bounding_radius();
+        (b.center - a.center).length_squared() < reach * reach
+    }
 
     /// The grid finds exactly the pairs whose bounding circles overlap, as
     /// a brute-force O(N^2) scan does, for mixed sizes, a spread-out world
@@ -223,15 +302,11 @@ mod tests {
             }
             for threshold in [usize::MAX, 1] {
                 let mut grid = BroadPhaseGrid::default();
-                grid.rebuild(&snap, threshold);
+                grid.rebuild_with_skin(&snap, threshold, 0.0);
                 let mut count = 0;
                 for i in 0..n {
                     let expect: Vec<u32> = (i + 1..n)
-                        .filter(|&j| {
-                            let (ei, ej) = (&snap.ellipse[i], &snap.ellipse[j]);
-                            let reach = ei.bounding_radius() + ej.bounding_radius();
-                            (ej.center - ei.center).length_squared() < reach * reach
-                        })
+                        .filter(|&j| bounding_circles_overlap(&snap.ellipse[i], &snap.ellipse[j]))
                         .map(|j| j as u32)
                         .collect();
                     assert_eq!(grid.candidates(i), &expect[..], "n {n}, particle {i}");
@@ -241,5 +316,42 @@ mod tests {
                 assert!(count > 0);
             }
         }
+    }
+
+    /// With the skin, the list stays a superset of the overlapping pairs
+    /// while every particle moves less than half the skin, and goes stale
+    /// as soon as one moves further; a particle moved just inside the
+    /// limit towards a neighbour still finds it.
+    #[test]
+    fn verlet_list_covers_moves_within_half_the_skin() {
+        let mut snap = BodySnapshot::default();
+        snap.resize(3);
+        // Gap of 0.02 between the first two circles of radius 0.07; the
+        // third far away.
+        snap.ellipse[0] = Ellipse::circle(DVec2::new(0.0, 0.0), 0.07);
+        snap.ellipse[1] = Ellipse::circle(DVec2::new(0.16, 0.0), 0.07);
+        snap.ellipse[2] = Ellipse::circle(DVec2::new(5.0, 0.0), 0.07);
+        let mut grid = BroadPhaseGrid::default();
+        grid.update(&snap, usize::MAX);
+        assert_eq!(grid.rebuilds(), 1);
+        // Skin 0.15 * 0.14 = 0.021 > the gap: the pair is a candidate.
+        assert_eq!(grid.candidates(0), &[1]);
+        assert!(!grid.is_stale(&snap));
+        // Each moves 0.0102 towards the other (< 0.49 skin = 0.01029): the
+        // circles now overlap, the list is not stale and holds the pair.
+        snap.ellipse[0].center.x += 0.0102;
+        snap.ellipse[1].center.x -= 0.0102;
+        assert!(bounding_circles_overlap(&snap.ellipse[0], &snap.ellipse[1]));
+        grid.update(&snap, usize::MAX);
+        assert_eq!(grid.rebuilds(), 1);
+        assert_eq!(grid.candidates(0), &[1]);
+        // A move past 0.49 skin: stale, rebuilt.
+        snap.ellipse[2].center.x -= 0.011;
+        assert!(grid.is_stale(&snap));
+        grid.update(&snap, usize::MAX);
+        assert_eq!(grid.rebuilds(), 2);
+        // A particle that grows makes the list stale too.
+        snap.ellipse[2].a = 0.08;
+        assert!(grid.is_stale(&snap));
     }
 }
