@@ -4,7 +4,7 @@
 //! and is dropped when it separates.
 
 use bevy_ecs::prelude::*;
-use sabo_geom::{ContactMethod, ellipse_ellipse, ellipse_wall};
+use sabo_geom::{Contact, ContactMethod, WarmStart, ellipse_ellipse, ellipse_wall};
 
 use crate::broad_phase::BroadPhaseGrid;
 use crate::parallel::{ParallelThreshold, for_each_mut_init};
@@ -16,71 +16,104 @@ use crate::{ContactState, ParticleContacts, ParticleIndex, WallContacts};
 #[derive(Resource, Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct GeometryMethod(pub ContactMethod);
 
-/// Carries `prev` (the same pair's contact of the last step, if any) over
-/// to the new geometry, or starts a new contact.
-#[inline]
-fn carry(prev: Option<&ContactState>, partner: u32, geometry: sabo_geom::Contact) -> ContactState {
-    match prev {
-        Some(p) => ContactState {
-            geometry,
-            age: p.age.saturating_add(1),
-            ..*p
-        },
-        None => ContactState::new(partner, geometry),
+/// Updates a contact list sorted by partner in place: `partners` are the
+/// possible partners in increasing order, `query(j, warm)` the geometry of
+/// the pair with `j` (given the old contact's warm start), `None` when they
+/// do not touch. A contact that goes on keeps its history (age + 1), a new
+/// one starts without, the others are dropped; the list stays sorted.
+///
+/// Contacts that go on are updated where they are and only shifted over
+/// the dropped ones, and new ones are merged in from `added`: in the steady
+/// state nothing is copied, and a list's capacity is only ever its own
+/// largest count (grown exactly, not doubled), so no step allocates once
+/// warm and memory stays near the contacts' own size.
+fn update_sorted(
+    list: &mut Vec<ContactState>,
+    added: &mut Vec<ContactState>,
+    partners: impl Iterator<Item = u32>,
+    mut query: impl FnMut(u32, Option<WarmStart>) -> Option<Contact>,
+) {
+    added.clear();
+    let (mut read, mut write) = (0, 0);
+    for j in partners {
+        while read < list.len() && list[read].partner < j {
+            read += 1;
+        }
+        let prev = (read < list.len() && list[read].partner == j).then_some(read);
+        match (query(j, prev.map(|k| list[k].warm())), prev) {
+            (Some(g), Some(k)) => {
+                let c = &mut list[k];
+                c.geometry = g;
+                c.age = c.age.saturating_add(1);
+                if write != k {
+                    list[write] = list[k];
+                }
+                write += 1;
+                read += 1;
+            }
+            (Some(g), None) => added.push(ContactState::new(j, g)),
+            (None, Some(_)) => read += 1,
+            (None, None) => {}
+        }
+    }
+    list.truncate(write);
+    if added.is_empty() {
+        return;
+    }
+    // Merge the new contacts in from the back (both runs sorted, partners
+    // distinct).
+    let kept = list.len();
+    list.reserve_exact(added.len());
+    list.extend_from_slice(added);
+    let (mut a, mut b, mut out) = (kept, added.len(), list.len());
+    while b > 0 {
+        out -= 1;
+        if a > 0 && list[a - 1].partner > added[b - 1].partner {
+            list[out] = list[a - 1];
+            a -= 1;
+        } else {
+            list[out] = added[b - 1];
+            b -= 1;
+        }
     }
 }
 
-/// Rebuilds one owner's particle contacts from its candidates, merging with
-/// the old list (both sorted by partner).
+/// Updates one owner's particle contacts from its candidates.
 fn update_particle_contacts(
     i: usize,
     list: &mut Vec<ContactState>,
-    scratch: &mut Vec<ContactState>,
+    added: &mut Vec<ContactState>,
     candidates: &[u32],
     bodies: &BodySnapshot,
     method: ContactMethod,
 ) {
-    scratch.clear();
     let ei = &bodies.ellipse[i];
-    let mut old = 0;
-    for &j in candidates {
-        while old < list.len() && list[old].partner < j {
-            old += 1;
-        }
-        let prev = list.get(old).filter(|c| c.partner == j);
-        if let Some(g) = ellipse_ellipse(ei, &bodies.ellipse[j as usize], method, prev.map(ContactState::warm)) {
-            scratch.push(carry(prev, j, g));
-        }
-    }
-    std::mem::swap(list, scratch);
+    // The Verlet list's candidates include pairs within the skin;
+    // `ellipse_ellipse` rejects those whose bounding circles do not overlap
+    // before anything else.
+    update_sorted(list, added, candidates.iter().copied(), |j, warm| {
+        ellipse_ellipse(ei, &bodies.ellipse[j as usize], method, warm)
+    });
 }
 
-/// Rebuilds one particle's wall contacts.
+/// Updates one particle's wall contacts.
 fn update_wall_contacts(
     i: usize,
     list: &mut Vec<ContactState>,
-    scratch: &mut Vec<ContactState>,
+    added: &mut Vec<ContactState>,
     bodies: &BodySnapshot,
     walls: &WallSnapshot,
 ) {
-    scratch.clear();
     let e = &bodies.ellipse[i];
     let reach = e.bounding_radius();
-    let mut old = 0;
-    for (w, wall) in walls.0.iter().enumerate() {
-        let w = w as u32;
-        while old < list.len() && list[old].partner < w {
-            old += 1;
-        }
+    update_sorted(list, added, 0..walls.0.len() as u32, |w, _| {
+        let wall = &walls.0[w as usize];
         // Removed walls, then bounding-circle rejection before the exact test.
         if !wall.active || wall.segment.signed_distance(e.center) >= reach {
-            continue;
+            return None;
         }
-        if let Some(g) = ellipse_wall(e, &wall.segment) {
-            scratch.push(carry(list.get(old).filter(|c| c.partner == w), w, g));
-        }
-    }
-    std::mem::swap(list, scratch);
+        ellipse_wall(e, &wall.segment)
+    });
 }
 
 /// The narrow-phase system: every particle's contact lists, in parallel
@@ -98,10 +131,10 @@ pub fn narrow_phase(
         .map(|(i, p, w)| (i.0 as usize, p.into_inner(), w.into_inner()))
         .collect();
     let method = method.0;
-    // The scratch list swaps buffers with each particle's list in turn, so
-    // once warm no step allocates.
-    for_each_mut_init(&mut items, threshold.0, Vec::new, |scratch, (i, pc, wc)| {
-        update_particle_contacts(*i, &mut pc.0, scratch, grid.candidates(*i), &bodies, method);
-        update_wall_contacts(*i, &mut wc.0, scratch, &bodies, &walls);
+    // `added` (one per thread) holds each list's new contacts until they
+    // are merged in.
+    for_each_mut_init(&mut items, threshold.0, Vec::new, |added, (i, pc, wc)| {
+        update_particle_contacts(*i, &mut pc.0, added, grid.candidates(*i), &bodies, method);
+        update_wall_contacts(*i, &mut wc.0, added, &bodies, &walls);
     });
 }
