@@ -9,7 +9,7 @@ use sabo_geom::{ContactKind, cross, perp};
 
 use crate::guards::OverlapContact;
 use crate::law::{ClampCount, Side, advance_springs};
-use crate::parallel::{ParallelThreshold, for_each_mut};
+use crate::parallel::{OwnerQuery, ParallelThreshold, for_each_owner};
 use crate::snapshot::{BodySnapshot, WallSnapshot};
 use crate::{
     ContactLawParams, ContactState, Diagnostics, Force, Gravity, MassProperties, Materials, ParticleContacts,
@@ -132,7 +132,7 @@ pub fn contact_forces(
     thickness: Res<Thickness>,
     threshold: Res<ParallelThreshold>,
     mut diagnostics: ResMut<Diagnostics>,
-    mut owners: Query<(&ParticleIndex, &mut ParticleContacts, &mut WallContacts)>,
+    mut owners: OwnerQuery,
 ) {
     let (long_chord, short_chord) = (AtomicU64::new(0), AtomicU64::new(0));
     let ctx = LawContext {
@@ -143,54 +143,55 @@ pub fn contact_forces(
         long_chord: &long_chord,
         short_chord: &short_chord,
     };
-    let mut items: Vec<_> = owners
-        .iter_mut()
-        .map(|(i, p, w)| (i.0 as usize, p.into_inner(), w.into_inner()))
-        .collect();
-    for_each_mut(&mut items, threshold.0, |(i, pc, wc)| {
-        let i = *i;
-        let di = bodies.displacement[i];
-        let mat_i = &ctx.materials[bodies.material[i].0 as usize];
-        let m_i = bodies.mass[i];
-        for c in pc.0.iter_mut() {
-            let j = c.partner as usize;
-            let dj = bodies.displacement[j];
-            let du = contact_displacement(
-                di.linear,
-                di.angular,
-                c.geometry.lever_i,
-                dj.linear,
-                dj.angular,
-                c.geometry.lever_j,
-            );
-            let mat_j = &ctx.materials[bodies.material[j].0 as usize];
-            let clamps = ctx.apply(
-                c,
-                du,
-                mat_i,
-                mat_j,
-                c.geometry.curvature_radius_j,
-                m_i,
-                Some(bodies.mass[j]),
-            );
-            ctx.count(clamps);
-        }
-        for c in wc.0.iter_mut() {
-            let w = &walls.0[c.partner as usize];
-            let du = contact_displacement(
-                di.linear,
-                di.angular,
-                c.geometry.lever_i,
-                w.displacement,
-                0.0,
-                DVec2::ZERO,
-            );
-            let mat_w = &ctx.materials[w.material.0 as usize];
-            let radius_w = w.effective_length.unwrap_or(c.geometry.curvature_radius_i);
-            let clamps = ctx.apply(c, du, mat_i, mat_w, radius_w, m_i, None);
-            ctx.count(clamps);
-        }
-    });
+    for_each_owner(
+        &mut owners,
+        threshold.0,
+        &mut (),
+        || (),
+        |_, i, pc, wc| {
+            let di = bodies.displacement[i];
+            let mat_i = &ctx.materials[bodies.material[i].0 as usize];
+            let m_i = bodies.mass[i];
+            for c in pc.0.iter_mut() {
+                let j = c.partner as usize;
+                let dj = bodies.displacement[j];
+                let du = contact_displacement(
+                    di.linear,
+                    di.angular,
+                    c.geometry.lever_i,
+                    dj.linear,
+                    dj.angular,
+                    c.geometry.lever_j,
+                );
+                let mat_j = &ctx.materials[bodies.material[j].0 as usize];
+                let clamps = ctx.apply(
+                    c,
+                    du,
+                    mat_i,
+                    mat_j,
+                    c.geometry.curvature_radius_j,
+                    m_i,
+                    Some(bodies.mass[j]),
+                );
+                ctx.count(clamps);
+            }
+            for c in wc.0.iter_mut() {
+                let w = &walls.0[c.partner as usize];
+                let du = contact_displacement(
+                    di.linear,
+                    di.angular,
+                    c.geometry.lever_i,
+                    w.displacement,
+                    0.0,
+                    DVec2::ZERO,
+                );
+                let mat_w = &ctx.materials[w.material.0 as usize];
+                let radius_w = w.effective_length.unwrap_or(c.geometry.curvature_radius_i);
+                let clamps = ctx.apply(c, du, mat_i, mat_w, radius_w, m_i, None);
+                ctx.count(clamps);
+            }
+        },
+    );
     let d = diagnostics.bypass_change_detection();
     d.clamps.long_chord += long_chord.into_inner();
     d.clamps.short_chord += short_chord.into_inner();

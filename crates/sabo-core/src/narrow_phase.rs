@@ -6,10 +6,10 @@
 use bevy_ecs::prelude::*;
 use sabo_geom::{Contact, ContactMethod, WarmStart, ellipse_ellipse, ellipse_wall};
 
+use crate::ContactState;
 use crate::broad_phase::BroadPhaseGrid;
-use crate::parallel::{ParallelThreshold, for_each_mut_init};
+use crate::parallel::{OwnerQuery, ParallelThreshold, for_each_owner};
 use crate::snapshot::{BodySnapshot, WallSnapshot};
-use crate::{ContactState, ParticleContacts, ParticleIndex, WallContacts};
 
 /// The ellipse-ellipse contact method in force (circles always take the
 /// exact closed form).
@@ -124,17 +124,20 @@ pub fn narrow_phase(
     grid: Res<BroadPhaseGrid>,
     method: Res<GeometryMethod>,
     threshold: Res<ParallelThreshold>,
-    mut owners: Query<(&ParticleIndex, &mut ParticleContacts, &mut WallContacts)>,
+    mut owners: OwnerQuery,
+    mut serial_added: Local<Vec<ContactState>>,
 ) {
-    let mut items: Vec<_> = owners
-        .iter_mut()
-        .map(|(i, p, w)| (i.0 as usize, p.into_inner(), w.into_inner()))
-        .collect();
     let method = method.0;
-    // `added` (one per thread) holds each list's new contacts until they
-    // are merged in.
-    for_each_mut_init(&mut items, threshold.0, Vec::new, |added, (i, pc, wc)| {
-        update_particle_contacts(*i, &mut pc.0, added, grid.candidates(*i), &bodies, method);
-        update_wall_contacts(*i, &mut wc.0, added, &bodies, &walls);
-    });
+    // `added` (one per thread, kept between steps on the serial path)
+    // holds each list's new contacts until they are merged in.
+    for_each_owner(
+        &mut owners,
+        threshold.0,
+        &mut *serial_added,
+        Vec::new,
+        |added, i, pc, wc| {
+            update_particle_contacts(i, &mut pc.0, added, grid.candidates(i), &bodies, method);
+            update_wall_contacts(i, &mut wc.0, added, &bodies, &walls);
+        },
+    );
 }
