@@ -1,5 +1,7 @@
 //! The numerical guards stop a run that goes wrong, in the step it does,
-//! and say what, where and why.
+//! and say what, where and why. (That a load's work is not taken for
+//! energy from nowhere is shown by the plugin test: its constant push from
+//! rest without gravity runs its full second under the default guards.)
 
 mod common;
 
@@ -59,17 +61,20 @@ fn a_time_step_far_too_large_stops_with_the_cause() {
     eprintln!("dt = 3 x critical: {}", t.message);
 }
 
-#[test]
-fn a_soft_contact_sinking_deep_trips_the_overlap_guard() {
-    // k_n = 1e3 N/m under a 7 cm disc's weight (about 406 N per m of
-    // thickness): a static overlap of 0.4 m, far past half the radius, with
-    // a critical step of 0.4 s, so nothing else goes wrong first.
-    let law = ContactLaw {
+/// k_n = 1e3 N/m under a 7 cm disc's weight (about 406 N per m of
+/// thickness): a static overlap of 0.4 m, far past half the radius, with a
+/// critical step of 0.4 s, so nothing else goes wrong first.
+fn soft_law() -> ContactLaw {
+    ContactLaw {
         stiffness: Stiffness::Constant { normal: 1e3 },
         ..ContactLaw::default()
-    };
+    }
+}
+
+#[test]
+fn a_soft_contact_sinking_deep_trips_the_overlap_guard() {
     let config = SimulationConfig {
-        law,
+        law: soft_law(),
         ..SimulationConfig::default()
     };
     let mut sim = common::lattice_of_discs(config, 10, 1, 10, 3);
@@ -135,47 +140,14 @@ fn energy_from_nowhere_trips_the_energy_guard() {
     assert_eq!(t.particles, vec![0]);
 }
 
-/// A load doing work is not energy from nowhere: a constant push from rest
-/// (no gravity) puts in exactly the kinetic energy it gives.
-fn push(mut q: Query<&mut Force>) {
-    for mut f in &mut q {
-        f.force.x += 100.0;
-    }
-}
-
-#[test]
-fn the_work_of_a_load_does_not_trip_the_energy_guard() {
-    let config = SimulationConfig {
-        gravity: DVec2::ZERO,
-        control: RunControl {
-            rest: None,
-            time_limit: 1.0,
-        },
-        ..SimulationConfig::default()
-    };
-    let mut sim = Simulation::new(config, vec![Material::paper_fill()]);
-    sim.add_particle(ParticleSpec::new(Shape::circle(0.07), DVec2::ZERO, 0.0, MaterialId(0)))
-        .unwrap();
-    sim.add_systems(push.in_set(BoundaryLoads));
-    assert!(
-        matches!(sim.run(), RunEnd::TimeLimit { .. }),
-        "{:?}",
-        sim.diagnostics().guard
-    );
-}
-
 #[test]
 fn a_guard_turned_off_does_not_trip() {
-    let law = ContactLaw {
-        stiffness: Stiffness::Constant { normal: 1e3 },
-        ..ContactLaw::default()
-    };
     let control = RunControl {
         rest: None,
         time_limit: 0.3,
     };
     let config = SimulationConfig {
-        law,
+        law: soft_law(),
         control,
         guards: GuardLimits {
             max_overlap_ratio: None,

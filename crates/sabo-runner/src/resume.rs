@@ -105,6 +105,15 @@ pub fn resume_with(args: &ResumeArgs, registry: &LoadRegistry) -> Result<Report,
         ..LoadOptions::default()
     };
     let loaded = sabo_scenario::load_file_with(&resolved, &options).map_err(Failure::Scenario)?;
+    for (label, load) in sabo_scenario::loads::labelled(&loaded.scenario) {
+        if let sabo_scenario::schema::Load::Custom(c) = load {
+            tracing::warn!(
+                "{label} is the program's own load `{}`: it resumes exactly only if it saves its state in a \
+                 checkpoint part (Simulation::add_checkpoint_part)",
+                c.name
+            );
+        }
+    }
     let io = |e: std::io::Error| Failure::Io(format!("cannot tidy the results folder {}: {e}", path.display()));
     for d in [path.clone(), path.join(VTK_DIR), path.join(CHECKPOINT_DIR)] {
         remove_temporaries(&d).map_err(io)?;

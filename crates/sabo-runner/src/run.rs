@@ -344,30 +344,34 @@ pub fn drive(session: &Session, mut sim: Simulation, mut state: RunnerState) -> 
     })
 }
 
-/// The summary of a run that stops before its end: its facts so far.
-fn partial(
-    session: &Session,
-    sim: &Simulation,
-    state: &RunnerState,
+/// How a run stopped before its end.
+struct Stop {
     status: output::RunStatus,
     reason: output::EndReason,
+    /// What stopped it, in words.
     message: String,
-    checkpoint: Option<String>,
-) -> output::PartialSummary {
+    /// The checkpoint written at the stop.
+    checkpoint: String,
+}
+
+/// Writes the summary of a run that stops before its end: its facts so
+/// far, what stopped it and the checkpoint it left.
+fn write_stop_summary(session: &Session, sim: &Simulation, state: &RunnerState, stop: Stop) -> Result<(), Failure> {
     let timing = Timing {
         wall_time_s: state.wall_time_s,
         max_overlap_run_m: state.max_overlap_run_m,
         scenario_file: state.scenario_file.clone(),
     };
-    let mut meta = output::meta(session.loaded, sim, reason, timing);
-    meta.info.status = status;
+    let mut meta = output::meta(session.loaded, sim, stop.reason, timing);
+    meta.info.status = stop.status;
     meta.stages = state.stage_summaries.clone();
-    output::PartialSummary {
+    let summary = output::PartialSummary {
         meta,
-        message,
-        checkpoint,
+        message: stop.message,
+        checkpoint: Some(stop.checkpoint),
         guard: sim.diagnostics().guard.as_ref().map(output::GuardSummary::of),
-    }
+    };
+    output::write_partial_summary(&session.dir, &summary).map_err(|e| io_failure(&session.dir_path, output::SUMMARY, e))
 }
 
 /// Ctrl-C or SIGTERM: a checkpoint, a summary marked interrupted, and the
@@ -386,18 +390,15 @@ fn interrupted(session: &Session, sim: &mut Simulation, state: &mut RunnerState)
         session.dir_path.join(&checkpoint).display(),
         session.dir_path.display()
     );
-    let summary = partial(
-        session,
-        sim,
-        state,
-        output::RunStatus::Interrupted,
-        output::EndReason::Interrupted,
-        message.clone(),
-        Some(checkpoint),
-    );
-    match output::write_partial_summary(&session.dir, &summary) {
+    let stop = Stop {
+        status: output::RunStatus::Interrupted,
+        reason: output::EndReason::Interrupted,
+        message: message.clone(),
+        checkpoint,
+    };
+    match write_stop_summary(session, sim, state, stop) {
         Ok(()) => Failure::Interrupted(message),
-        Err(e) => io_failure(&session.dir_path, output::SUMMARY, e),
+        Err(e) => e,
     }
 }
 
@@ -440,18 +441,15 @@ fn failed(session: &Session, sim: &mut Simulation, state: &mut RunnerState, time
         dir_path.join(output::FAILURE).display(),
         dir_path.join(&checkpoint).display()
     );
-    let summary = partial(
-        session,
-        sim,
-        state,
-        output::RunStatus::Failed,
-        output::EndReason::Diverged,
-        message.clone(),
-        Some(checkpoint),
-    );
-    match output::write_partial_summary(&session.dir, &summary) {
+    let stop = Stop {
+        status: output::RunStatus::Failed,
+        reason: output::EndReason::Diverged,
+        message: message.clone(),
+        checkpoint,
+    };
+    match write_stop_summary(session, sim, state, stop) {
         Ok(()) => Failure::Diverged(message),
-        Err(e) => io_failure(dir_path, output::SUMMARY, e),
+        Err(e) => e,
     }
 }
 

@@ -89,7 +89,7 @@ fn assert_same_results(a: &BTreeMap<String, Vec<u8>>, b: &BTreeMap<String, Vec<u
     assert!(b.contains_key("summary.json") && b.contains_key("particles.csv"));
     for (name, bytes) in b {
         let reference = a.get(name).unwrap_or_else(|| panic!("{name} is not in the reference"));
-        if name == "summary.json" {
+        if name.ends_with("summary.json") {
             assert_eq!(
                 summary_without_timing(bytes),
                 summary_without_timing(reference),
@@ -426,4 +426,49 @@ fn one_and_three_threads_write_the_same_bytes() {
         results.push(files(&dir.join(&o)));
     }
     assert_same_results(&results[0], &results[1], true);
+}
+
+/// The stages test's scene: twenty discs settle, then the left wall goes
+/// and a back pressure ramps up in its place; a checkpoint every 0.25 s,
+/// all kept.
+fn staged() -> String {
+    let stage2 = r#"(name: "back-pressure", remove_walls: ["left"], loads: [
+            BackPressure(side: Left, pressure: "5 kPa", band_height: "2 cm", ramp: (time: "0.5 s", from: WallAtRest("left"))),
+        ])"#;
+    let src = include_str!("data/staged-box.ron").replace("STAGE2", stage2).replace(
+        "output: (figures: false),",
+        r#"output: (figures: false), checkpoint: (interval: "0.25 s", wall_interval: None, keep: 1000),"#,
+    );
+    assert!(src.contains("keep: 1000"), "the stages scene changed");
+    src
+}
+
+#[test]
+fn a_staged_run_resumed_in_its_first_stage_crosses_into_the_second_identically() {
+    let dir = workdir("staged");
+    std::fs::write(dir.join("staged.ron"), staged()).unwrap();
+    let run = sabo(
+        &[os("run"), os("staged.ron"), os("--out"), os("ref"), os("--no-progress")],
+        &dir,
+    );
+    assert_eq!(run.status.code(), Some(0), "{}", stderr(&run));
+    let reference = files(&dir.join("ref"));
+    let s: serde_json::Value = serde_json::from_slice(&reference["summary.json"]).unwrap();
+    let stage2_step = (s["stages"][1]["start_time_s"].as_f64().unwrap() / 1e-4).round() as u64;
+    // The last checkpoint of the first stage, alone with the resolved
+    // scenario, as a run killed then would leave it.
+    let (step, file) = sabo_runner::checkpoint_files::list(&dir.join("ref"))
+        .unwrap()
+        .into_iter()
+        .find(|(s, _)| *s < stage2_step)
+        .unwrap();
+    assert!(step > 0);
+    let out = dir.join("out");
+    std::fs::create_dir_all(out.join("checkpoints")).unwrap();
+    std::fs::copy(dir.join("ref/scenario.resolved.ron"), out.join("scenario.resolved.ron")).unwrap();
+    std::fs::copy(&file, out.join("checkpoints").join(file.file_name().unwrap())).unwrap();
+    let done = sabo(&[os("resume"), os("out"), os("--no-progress")], &dir);
+    assert_eq!(done.status.code(), Some(0), "{}", stderr(&done));
+    // Both stages' folders and the run's results, as the run never stopped.
+    assert_same_results(&reference, &files(&out), true);
 }
