@@ -52,7 +52,8 @@ pub enum State {
 /// One benchmark case.
 #[derive(Clone, Debug)]
 pub struct Case {
-    /// `discs` or `ellipses`.
+    /// `discs`, `ellipses` or `discs-paper` (discs under the paper's eq. 19
+    /// law, resting only: the cost of the full model on circles).
     pub shape: &'static str,
     /// Falling or resting.
     pub state: State,
@@ -72,6 +73,11 @@ impl Case {
         format!("{}-{state}-{}", self.shape, self.n)
     }
 
+    /// The shape of the bed it tiles: the paper-law discs reuse the discs'.
+    fn bed_shape(&self) -> &'static str {
+        if self.shape == "ellipses" { "ellipses" } else { "discs" }
+    }
+
     /// The bed it tiles and how many times (resting cases).
     fn bed(&self) -> Option<(usize, usize)> {
         (self.state == State::Resting).then(|| {
@@ -86,7 +92,7 @@ impl Case {
         match self.bed() {
             Some((bed, tile)) => {
                 let scene = root.join(SCENES).join(format!("{}-{bed}.ron", self.shape));
-                let file = root.join(SCENES).join(format!("bed-{}-{bed}.csv", self.shape));
+                let file = root.join(SCENES).join(format!("bed-{}-{bed}.csv", self.bed_shape()));
                 args.extend(["--scenario".into(), scene.display().to_string()]);
                 args.extend(["--bed".into(), file.display().to_string()]);
                 args.extend(["--tile".into(), tile.to_string()]);
@@ -108,11 +114,12 @@ impl Case {
 /// and pile up while the upper ones still fall), the larger ones only the
 /// free fall of the first 0.05 s or less; resting cases start after
 /// [`RESTING_WARM_STEPS`] untimed steps; ellipses, dearer per step, run
-/// half the steps.
+/// half the steps. The paper-law discs run the resting cases from 2,000
+/// to 200,000 only.
 pub fn cases(large: bool) -> Vec<Case> {
     let mut out = Vec::new();
-    for shape in ["discs", "ellipses"] {
-        let div = if shape == "discs" { 1 } else { 2 };
+    for shape in ["discs", "discs-paper", "ellipses"] {
+        let div = if shape == "ellipses" { 2 } else { 1 };
         let mut sizes: Vec<(State, usize, u64)> = vec![
             (State::Falling, 179, 5000),
             (State::Falling, 2000, 5000),
@@ -126,6 +133,9 @@ pub fn cases(large: bool) -> Vec<Case> {
         if large {
             sizes.push((State::Falling, 1_000_000, 10));
             sizes.push((State::Resting, 1_000_000, 10));
+        }
+        if shape == "discs-paper" {
+            sizes.retain(|&(state, n, _)| state == State::Resting && (2000..=200_000).contains(&n));
         }
         for (state, n, steps) in sizes {
             out.push(Case {
@@ -176,7 +186,7 @@ pub struct Row {
     pub ns_per_particle_step: f64,
     /// Contacts per particle (particle-particle, once per pair, plus wall).
     pub contacts_per_particle: f64,
-    /// ns per contact-step.
+    /// ns per contact-step (infinite without contacts; `-` in the table).
     pub ns_per_contact: f64,
     /// Peak RSS above the process's baseline, per particle (bytes).
     pub peak_bytes_per_particle: f64,
@@ -543,7 +553,7 @@ pub fn markdown(rows: &[Row]) -> String {
             .map(|n| format!("{:.0}", 100.0 * r.set_share.get(n).copied().unwrap_or(0.0)))
             .collect();
         s.push_str(&format!(
-            "| {} | {} | {} | {} | {:.3e} | {:.1} | {:.2} | {:.1} | {:.0} | {} | {} | {} | {} |\n",
+            "| {} | {} | {} | {} | {:.3e} | {:.1} | {:.2} | {} | {:.0} | {} | {} | {} | {} |\n",
             r.case,
             r.particles,
             r.threads,
@@ -551,7 +561,11 @@ pub fn markdown(rows: &[Row]) -> String {
             r.particle_steps_per_s,
             r.ns_per_particle_step,
             r.contacts_per_particle,
-            r.ns_per_contact,
+            if r.contacts_per_particle > 0.0 {
+                format!("{:.1}", r.ns_per_contact)
+            } else {
+                "-".into()
+            },
             r.peak_bytes_per_particle,
             opt(r.lammps_particle_steps_per_s, |v| format!("{v:.3e}")),
             opt(r.ratio_to_lammps, |v| format!("{v:.2}")),
@@ -632,5 +646,16 @@ Loop time of 0.437981 on 1 procs for 20000 steps with 179 atoms
             ..c
         };
         assert_eq!(falling.bed(), None);
+        // The paper-law discs tile the discs' bed, in the paper-law scene.
+        let paper = cases(false)
+            .into_iter()
+            .filter(|c| c.shape == "discs-paper")
+            .collect::<Vec<_>>();
+        assert_eq!(paper.iter().map(|c| c.n).collect::<Vec<_>>(), [2000, 20_000, 200_000]);
+        let args = paper[1].worker_args(Path::new("/r")).join(" ");
+        assert!(
+            args.contains("discs-paper-2000.ron") && args.contains("bed-discs-2000.csv --tile 10"),
+            "{args}"
+        );
     }
 }
