@@ -131,11 +131,7 @@ pub fn run_with(args: &RunArgs, registry: &LoadRegistry) -> Result<Report, Failu
         dir_path,
         no_progress: args.no_progress,
     };
-    let mut state = RunnerState::start(loaded.file.clone(), vtk);
-    // A checkpoint before the first step: a run killed at any moment after
-    // it resumes to the same results.
-    save_checkpoint(&session, &mut sim, &mut state)?;
-    drive(&session, sim, state)
+    drive(&session, sim, RunnerState::start(loaded.file.clone(), vtk))
 }
 
 /// The world of `loaded` with the program's own load systems, on
@@ -223,6 +219,14 @@ pub fn drive(session: &Session, mut sim: Simulation, mut state: RunnerState) -> 
     let started = Instant::now();
     let wall_time_before = state.wall_time_s;
     let wall_time = |snapshot_time: f64| wall_time_before + started.elapsed().as_secs_f64() - snapshot_time;
+    if sim.time().step == 0 {
+        // A checkpoint before the first step: a run killed at any moment
+        // after it resumes to the same results.
+        let t0 = Instant::now();
+        save_checkpoint(session, &mut sim, &mut state)?;
+        checkpoint_time += t0.elapsed().as_secs_f64();
+        checkpoints += 1;
+    }
     let mut end = RunEnd::TimeLimit { time: 0.0 };
     while state.stage < plan.len() {
         let k = state.stage;
