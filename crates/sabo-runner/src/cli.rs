@@ -1,5 +1,6 @@
 //! The command line: `sabo run [SCENARIO] [--out DIR]`, `sabo resume DIR`, `sabo check
-//! SCENARIO...`, `sabo report DIR...`, `sabo report --compare DIR...`;
+//! SCENARIO...`, `sabo report DIR...`, `sabo report --compare DIR...`, `sabo sweep
+//! SWEEP [--out DIR] [--jobs N]`;
 //! `sabo` alone runs the paper's Example 1.
 
 use std::path::PathBuf;
@@ -36,6 +37,26 @@ pub enum Command {
     /// Rebuild the tables, figures and summary of finished runs from their
     /// results folders, or compare several runs' wall pressure (--compare).
     Report(ReportArgs),
+    /// Run every variant of a parameter sweep (docs/sweeps.md), several at
+    /// once, resumable; then the aggregate sweep.csv and design charts.
+    Sweep(SweepArgs),
+}
+
+/// Arguments of `sabo sweep`.
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    /// The sweep file (RON).
+    #[arg(value_name = "SWEEP")]
+    pub sweep: PathBuf,
+    /// The sweep's results folder. Default: results/NAME/, NAME being the sweep's name.
+    #[arg(short, long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Variants run at once (each on one thread). Default: all cores.
+    #[arg(short, long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..))]
+    pub jobs: Option<u32>,
+    /// Do not draw the progress bar.
+    #[arg(long)]
+    pub no_progress: bool,
 }
 
 /// Arguments of `sabo run`.

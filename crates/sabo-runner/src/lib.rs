@@ -1,6 +1,6 @@
 //! The headless `sabo` binary: command line ([`cli`]), logging
-//! ([`logging`]), progress ([`progress`]), the run ([`run`]) and the
-//! results folder ([`output`]).
+//! ([`logging`]), progress ([`progress`]), the run ([`run`]), the
+//! results folder ([`output`]) and parameter sweeps ([`sweep`]).
 //!
 //! Exit codes ([`exit`]): 0 success, 2 bad input (scenario errors, bad
 //! command-line usage), 1 failure at run time (divergence, I/O).
@@ -14,6 +14,7 @@ pub mod resume;
 pub mod run;
 pub mod signals;
 pub mod stages;
+pub mod sweep;
 
 use std::ffi::OsString;
 
@@ -91,6 +92,7 @@ impl Runner {
             Some(cli::Command::Run(args)) => self.finish(run::run_with(&args, &self.loads)),
             Some(cli::Command::Resume(args)) => self.finish(resume::resume_with(&args, &self.loads)),
             Some(cli::Command::Report(args)) => run::report(&args),
+            Some(cli::Command::Sweep(args)) => sweep::sweep(&args, &self.loads),
             None => self.finish(run::run_with(&cli::RunArgs::default(), &self.loads)),
         }
     }

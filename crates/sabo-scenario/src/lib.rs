@@ -336,6 +336,20 @@ pub fn load_file_with(path: &Path, options: &LoadOptions) -> Result<LoadedScenar
 /// The resolved scenario as RON text: every field written, SI units, with a
 /// header saying so. Loading it gives the same resolved scenario.
 pub fn to_ron_string(s: &Scenario) -> String {
+    to_ron_text(
+        s,
+        &format!(
+            "// The resolved scenario `{}`, written by sabo {}: every default filled in, all\n\
+             // quantities in SI units. `sabo run` on this file reproduces the run.\n",
+            s.name,
+            env!("CARGO_PKG_VERSION")
+        ),
+    )
+}
+
+/// `s` as RON text (every field written) after the comment lines
+/// `header`; loading it gives `s` back.
+pub fn to_ron_text(s: &Scenario, header: &str) -> String {
     let config = ron::ser::PrettyConfig::new()
         .extensions(ron_extensions())
         .struct_names(false)
@@ -346,10 +360,5 @@ pub fn to_ron_string(s: &Scenario) -> String {
         // enums: serialization cannot fail; say so if it ever does.
         Err(e) => format!("// serialization failed: {e}\n"),
     };
-    format!(
-        "// The resolved scenario `{}`, written by sabo {}: every default filled in, all\n\
-         // quantities in SI units. `sabo run` on this file reproduces the run.\n{body}\n",
-        s.name,
-        env!("CARGO_PKG_VERSION")
-    )
+    format!("{header}{body}\n")
 }

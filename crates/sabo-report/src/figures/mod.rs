@@ -10,12 +10,15 @@
 //!   measured vertical stress;
 //! - [`k_vs_omega`] (Fig. 7): K of every side-wall particle against its
 //!   contact angle omega;
-//! - [`compare`]: several runs' side-wall profiles on one chart.
+//! - [`compare`]: several runs' side-wall profiles on one chart;
+//! - [`design_chart::design_chart`]: a result of a parameter sweep against
+//!   one parameter, one line per value of another.
 //!
 //! Text is drawn as outlines of a bundled font ([`font`]), so the SVG and
 //! the PNG look the same on a machine without fonts.
 
 pub mod chart;
+pub mod design_chart;
 pub mod font;
 pub mod svg;
 

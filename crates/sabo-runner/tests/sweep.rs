@@ -1,0 +1,233 @@
+//! `sabo sweep` end to end: a small sweep's folders and aggregate, resume
+//! after unfinished variants, a bad value failing alone.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+
+use common::{os, sabo, workdir};
+use serde_json::Value;
+
+/// Six equal-area ellipses dropped in a 0.6 m box for 1 s: they land and
+/// touch the side walls, so K exists, in 10 000 steps of a tiny world.
+const BASE: &str = r#"(
+    name: "sweep-box",
+    seed: 1,
+    material: (density: "2.69 gf/cm^3", youngs_modulus: "750 kgf/cm^2", poisson_ratio: 0.3, shear_ratio: 0.25, friction: 0.577),
+    frame: (rectangle: (width: "0.6 m", height: "2 m")),
+    fill: [Lattice(grain: EqualArea(radius: "7 cm", aspect_ratio: 1.0), arrangement: Square, spacing: Pitch(x: "20 cm", y: "20 cm"), first_row: "20 cm", count: 6, velocity: Random(max: "0.1 m/s"))],
+    end: (time_limit: "1 s", rest: None),
+    output: (pressure_bin: "14 cm"),
+)
+"#;
+
+/// Friction x orientation, two seeds: eight variants.
+const SWEEP: &str = r#"(
+    name: "small",
+    base: "base.ron",
+    axes: [
+        (name: "friction", path: "material.friction", values: [0.3, 0.6]),
+        (name: "orientation", path: "fill[0].angle.Fixed", values: ["0 deg", "90 deg"], labels: ["flat", "upright"]),
+        (name: "aspect", path: "fill[0].grain.aspect_ratio", values: [1.5]),
+    ],
+    replicates: (seeds: [1, 2]),
+    figures: [(y: "k_mean_side", x: "friction", lines: "orientation")],
+)
+"#;
+
+/// Writes the base and `sweep` in a fresh folder; returns it.
+fn setup(name: &str, sweep: &str) -> PathBuf {
+    let dir = workdir("sweep-e2e", name);
+    std::fs::write(dir.join("base.ron"), BASE).unwrap();
+    std::fs::write(dir.join("sweep.ron"), sweep).unwrap();
+    dir
+}
+
+/// `sabo sweep sweep.ron --out out --jobs N` in `dir`; returns the exit
+/// code and stdout.
+fn run_sweep(dir: &Path, jobs: &str) -> (i32, String) {
+    let out = sabo(
+        &[
+            os("sweep"),
+            os("sweep.ron"),
+            os("--out"),
+            os("out"),
+            os("--jobs"),
+            os(jobs),
+            os("--no-progress"),
+        ],
+        dir,
+    );
+    let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    (out.status.code().unwrap_or(-1), format!("{stdout}\n{stderr}"))
+}
+
+/// `sweep.csv` as a header and rows of cells (no quoted cells here).
+fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<String>>) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text
+        .lines()
+        .map(|l| l.split(',').map(str::to_string).collect::<Vec<_>>());
+    let header = lines.next().unwrap();
+    (header, lines.collect())
+}
+
+fn json(path: &Path) -> Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+/// A cell as the number it holds (empty: NaN).
+fn cell(row: &[String], header: &[String], name: &str) -> f64 {
+    let k = header
+        .iter()
+        .position(|h| h == name)
+        .unwrap_or_else(|| panic!("no column {name}"));
+    if row[k].is_empty() {
+        f64::NAN
+    } else {
+        row[k].parse().unwrap()
+    }
+}
+
+/// Equal as numbers, NaN equal to NaN (an empty cell and a `null`).
+fn same(a: f64, b: f64) -> bool {
+    a == b || (a.is_nan() && b.is_nan())
+}
+
+#[test]
+fn small_sweep_writes_every_variant_and_an_aggregate_equal_to_the_summaries() {
+    let dir = setup("small", SWEEP);
+    let (code, text) = run_sweep(&dir, "2");
+    assert_eq!(code, 0, "{text}");
+    let out = dir.join("out");
+    let (header, rows) = read_csv(&out.join("sweep.csv"));
+    assert_eq!(rows.len(), 8, "{header:?}");
+    assert!(out.join("k_mean_side_vs_friction_by_orientation.svg").is_file());
+    assert!(out.join("k_mean_side_vs_friction_by_orientation.png").is_file());
+    let mut with_k = 0;
+    for row in &rows {
+        let folder = out.join(&row[1]);
+        let summary = json(&folder.join("summary.json"));
+        // The axis values went into the variant's resolved scenario.
+        let src = std::fs::read_to_string(folder.join("scenario.resolved.ron")).unwrap();
+        let (s, _) = sabo_scenario::parse_str(&src, "resolved").unwrap();
+        assert_eq!(s.material.friction, cell(row, &header, "friction"));
+        assert_eq!(s.seed as f64, cell(row, &header, "seed"));
+        // The aggregate holds the summary's numbers exactly.
+        for k in ["wall_time_s", "simulated_time_s", "steps", "particles"] {
+            assert_eq!(cell(row, &header, k), summary[k].as_f64().unwrap(), "{k}");
+        }
+        let k_col = header.iter().position(|h| h == "end_reason").unwrap();
+        assert_eq!(row[k_col], summary["end_reason"].as_str().unwrap());
+        let mut means = Vec::new();
+        for w in summary["walls"].as_array().unwrap() {
+            let Some(k) = w.get("earth_pressure_coefficient") else {
+                continue;
+            };
+            let name = w["name"].as_str().unwrap();
+            let mean = k["mean"].as_f64().unwrap_or(f64::NAN);
+            assert!(same(cell(row, &header, &format!("k_mean_{name}")), mean));
+            assert!(same(
+                cell(row, &header, &format!("k_sd_{name}")),
+                k["std_dev"].as_f64().unwrap_or(f64::NAN)
+            ));
+            means.push(mean);
+        }
+        assert_eq!(means.len(), 2, "two side walls");
+        let side = means.iter().sum::<f64>() / 2.0;
+        assert!(same(cell(row, &header, "k_mean_side"), side));
+        with_k += usize::from(side.is_finite());
+    }
+    // The fill touches the side walls in most variants (otherwise the
+    // comparison above compared empty cells only).
+    assert!(with_k >= 4, "{with_k} of 8 variants with K");
+}
+
+/// Columns that differ between two runs of the same variant (clock time).
+const CLOCK_COLUMNS: [&str; 1] = ["wall_time_s"];
+
+/// The table without its clock columns.
+fn without_clock(header: &[String], rows: &[Vec<String>]) -> Vec<Vec<String>> {
+    let keep: Vec<usize> = (0..header.len())
+        .filter(|&k| !CLOCK_COLUMNS.contains(&header[k].as_str()))
+        .collect();
+    rows.iter()
+        .map(|r| keep.iter().map(|&k| r[k].clone()).collect())
+        .collect()
+}
+
+#[test]
+fn a_resumed_sweep_runs_only_the_unfinished_variants_and_aggregates_alike() {
+    let whole = setup("resume-whole", SWEEP);
+    assert_eq!(run_sweep(&whole, "2").0, 0);
+    let dir = setup("resume-parts", SWEEP);
+    assert_eq!(run_sweep(&dir, "1").0, 0);
+    let out = dir.join("out");
+    // Unfinished variants: one killed before its summary, one interrupted.
+    std::fs::remove_file(out.join("v001/summary.json")).unwrap();
+    let path = out.join("v006/summary.json");
+    let mut s = json(&path);
+    s["status"] = "interrupted".into();
+    std::fs::write(&path, serde_json::to_string(&s).unwrap()).unwrap();
+    let before: Vec<(String, Vec<u8>)> = (0..8)
+        .filter(|k| ![1, 6].contains(k))
+        .map(|k| {
+            let f = format!("v{k:03}/summary.json");
+            let bytes = std::fs::read(out.join(&f)).unwrap();
+            (f, bytes)
+        })
+        .collect();
+    let (code, text) = run_sweep(&dir, "2");
+    assert_eq!(code, 0, "{text}");
+    let report = json(&out.join("sweep_report.json"));
+    assert_eq!(report["finished"], 2, "{report}");
+    assert_eq!(report["skipped"], 6, "{report}");
+    for k in [1, 6] {
+        assert_eq!(report["outcomes"][k]["outcome"], "finished", "{report}");
+    }
+    // The finished ones were not run again: their summaries are the same
+    // bytes (their wall time included).
+    for (f, bytes) in before {
+        assert_eq!(std::fs::read(out.join(&f)).unwrap(), bytes, "{f} was rewritten");
+    }
+    let (h1, r1) = read_csv(&whole.join("out/sweep.csv"));
+    let (h2, r2) = read_csv(&out.join("sweep.csv"));
+    assert_eq!(h1, h2);
+    // Bitwise the same results, with 2 workers at once and with 1 then
+    // 2: only the clock differs.
+    assert_eq!(without_clock(&h1, &r1), without_clock(&h2, &r2));
+}
+
+#[test]
+fn a_variant_with_a_bad_value_fails_alone_with_its_error_in_the_report() {
+    let sweep = r#"(
+        name: "bad",
+        base: "base.ron",
+        axes: [(name: "aspect", path: "fill[0].grain.aspect_ratio", values: [1.5, 20.0, "abc"])],
+    )"#;
+    let dir = setup("bad-value", sweep);
+    let (code, text) = run_sweep(&dir, "2");
+    assert_eq!(code, 2, "{text}");
+    let out = dir.join("out");
+    let report = json(&out.join("sweep_report.json"));
+    assert_eq!(report["failed"], 2, "{report}");
+    assert_eq!(report["outcomes"][0]["outcome"], "finished", "{report}");
+    assert!(out.join("v000/summary.json").is_file());
+    for k in [1, 2] {
+        let why = report["outcomes"][k]["outcome"]["failed"].as_str().unwrap();
+        assert!(
+            why.contains(&format!("variant v00{k}")) && why.contains("aspect_ratio") && why.contains("allowed"),
+            "{why}"
+        );
+        assert!(text.contains(&format!("FAILED v00{k}")), "{text}");
+        assert!(!out.join(format!("v00{k}/summary.json")).exists());
+    }
+    // The loader's own range check names the variant's scenario file.
+    let why = report["outcomes"][1]["outcome"]["failed"].as_str().unwrap();
+    assert!(why.contains("v001/scenario.ron") && why.contains("[1, 10]"), "{why}");
+    let (header, rows) = read_csv(&out.join("sweep.csv"));
+    let status = header.iter().position(|h| h == "status").unwrap();
+    let statuses: Vec<&str> = rows.iter().map(|r| r[status].as_str()).collect();
+    assert_eq!(statuses, ["finished", "invalid", "invalid"]);
+}

@@ -1,0 +1,32 @@
+//! Parameter sweeps of sabo scenarios: many runs of one base scenario
+//! with some of its fields changed, and the table and design chart of
+//! their results.
+//!
+//! A sweep file ([`schema::SweepFile`], RON; reference in
+//! docs/sweeps.md) names a base scenario and axes: a scenario field by
+//! its path (`material.friction`, `fill[0].grain.aspect_ratio`,
+//! `loads[0].pressure`, `seed`) with a list or a range of values,
+//! combined as a product or as explicit rows, each combination repeated
+//! for a list of seeds. [`plan::plan`] expands it into variants: each
+//! variant's scenario is the base with the axis values written into its
+//! parsed field tree ([`field_path`]), so every field works without a
+//! table of fields, and is then checked by the normal scenario loader.
+//! A bad value is that variant's own error (file, variant, path, what is
+//! allowed); the other variants are not affected.
+//!
+//! Running the variants is the runner's job (`sabo sweep`); this crate
+//! then reads each finished run's `summary.json` into one row of
+//! `sweep.csv` and draws the design charts ([`aggregate`]).
+
+pub mod aggregate;
+pub mod field_path;
+pub mod plan;
+pub mod schema;
+
+pub use aggregate::{SWEEP_CSV, Table};
+pub use plan::{Sweep, Variant, plan_file};
+pub use schema::SweepFile;
+
+/// The name of a variant's scenario file in its folder (the input that
+/// `sabo run` reads; the run writes its resolved form beside it).
+pub const VARIANT_SCENARIO: &str = "scenario.ron";

@@ -1,0 +1,391 @@
+//! A sweep file expanded into its variants: the combinations of the axes'
+//! values (product or rows), each once per replicate seed, each with its
+//! scenario text or the reason it is bad.
+//!
+//! A variant's scenario is the base scenario as parsed (serde defaults
+//! applied, nothing resolved, so defaults that depend on a changed field
+//! follow it), as a field tree ([`crate::field_path`]) with the axis
+//! values set, read back into the schema and written as RON; then loaded
+//! by the normal loader, which checks it as it checks any scenario file.
+
+use std::path::{Path, PathBuf};
+
+use sabo_scenario::{LoadOptions, Scenario};
+use serde_json::Value;
+
+use crate::field_path;
+use crate::schema::{Combine, SweepFile};
+
+/// One variant of a sweep.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Variant {
+    /// Its place in the sweep, from 0.
+    pub index: usize,
+    /// Its folder's name in the sweep's results folder (`v001`, ...).
+    pub folder: String,
+    /// The axis values, in the axes' order.
+    pub settings: Vec<Setting>,
+    /// The replicate seed, with replicates.
+    pub seed: Option<u64>,
+    /// The scenario file's text, unless the values could not be set.
+    pub scenario: Option<String>,
+    /// Why the variant cannot run (a bad value), if it cannot.
+    pub error: Option<String>,
+}
+
+/// One axis's value in a variant.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Setting {
+    /// The axis's name.
+    pub axis: String,
+    /// The value's label (`labels`, or the value as written).
+    pub label: String,
+    /// The value as a number (a quantity's number in the unit written),
+    /// if it is one.
+    pub number: Option<f64>,
+}
+
+impl Variant {
+    /// `aspect = 2, orientation = flat, seed = 3`.
+    pub fn describe(&self) -> String {
+        let mut parts: Vec<String> = self
+            .settings
+            .iter()
+            .map(|s| format!("{} = {}", s.axis, s.label))
+            .collect();
+        if let Some(seed) = self.seed {
+            parts.push(format!("seed = {seed}"));
+        }
+        parts.join(", ")
+    }
+}
+
+/// A planned sweep.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Sweep {
+    /// The sweep file, as named.
+    pub file: PathBuf,
+    /// Its content.
+    pub def: SweepFile,
+    /// The variants, in order.
+    pub variants: Vec<Variant>,
+}
+
+impl Sweep {
+    /// The axes' names, in order.
+    pub fn axis_names(&self) -> Vec<String> {
+        self.def.axes.iter().map(|a| a.label().to_string()).collect()
+    }
+}
+
+/// A number in its shortest round-trip form.
+fn number_text(v: f64) -> String {
+    format!("{v}")
+}
+
+/// The label of a value as written: a string's text, a number's digits,
+/// anything else its RON form.
+fn value_label(v: &ron::Value) -> String {
+    match v {
+        ron::Value::String(s) => s.clone(),
+        ron::Value::Number(n) => number_text(n.into_f64()),
+        other => ron::to_string(other).unwrap_or_else(|_| "?".into()),
+    }
+}
+
+/// The number a value stands for: a number, or the leading number of a
+/// quantity (`"10 kPa"` gives 10).
+fn value_number(v: &ron::Value) -> Option<f64> {
+    match v {
+        ron::Value::Number(n) => Some(n.into_f64()),
+        ron::Value::String(s) => s.split_whitespace().next()?.parse().ok(),
+        _ => None,
+    }
+}
+
+/// Reads and parses a sweep file; errors name the file, line, column and
+/// field.
+pub fn read(path: &Path) -> Result<SweepFile, String> {
+    let file = path.display().to_string();
+    let src = std::fs::read_to_string(path).map_err(|e| format!("{file}: cannot read the sweep file: {e}"))?;
+    parse_str(&src, &file)
+}
+
+/// Parses the text of a sweep file named `file`.
+pub fn parse_str(src: &str, file: &str) -> Result<SweepFile, String> {
+    let options = ron::Options::default().with_default_extension(sabo_scenario::ron_extensions());
+    let at = |p: ron::error::Position| format!("{file}:{}:{}", p.line, p.col);
+    let mut de = ron::Deserializer::from_str_with_options(src, &options)
+        .map_err(|e| format!("{}: {}", at(e.span.start), e.code))?;
+    let def: SweepFile = serde_path_to_error::deserialize(&mut de).map_err(|e| {
+        let path = e.path().to_string();
+        let inner = e.into_inner();
+        let spanned = de.span_error(inner.clone());
+        format!(
+            "{}: {path}: {inner}; allowed: see docs/sweeps.md for the sweep file",
+            at(spanned.span.start)
+        )
+    })?;
+    de.end().map_err(|e| {
+        let spanned = de.span_error(e);
+        format!("{}: {}", at(spanned.span.start), spanned.code)
+    })?;
+    check(&def).map_err(|e| format!("{file}: {e}"))?;
+    Ok(def)
+}
+
+/// The checks of a sweep file that need no scenario.
+fn check(def: &SweepFile) -> Result<(), String> {
+    let name_ok = !def.name.is_empty()
+        && def
+            .name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.'));
+    if !name_ok {
+        return Err(format!(
+            "name: `{}` is not a sweep name; allowed: letters, digits, `-`, `_`, `.`",
+            def.name
+        ));
+    }
+    let rows = match &def.combine {
+        Combine::Product => None,
+        Combine::Rows(rows) => Some(rows),
+    };
+    for (k, a) in def.axes.iter().enumerate() {
+        let at = format!("axes[{k}] (`{}`)", a.label());
+        field_path::parse(&a.path).map_err(|e| format!("{at}: {e}"))?;
+        if def.axes[..k].iter().any(|b| b.label() == a.label()) {
+            return Err(format!("{at}: a second axis of this name; allowed: one axis per name"));
+        }
+        let given = usize::from(!a.values.is_empty()) + usize::from(a.range.is_some());
+        match (rows, given) {
+            (None, 1) => {}
+            (None, _) => {
+                return Err(format!(
+                    "{at}: give either `values: [..]` or `range: (from: .., to: .., count: ..)`"
+                ));
+            }
+            (Some(_), 0) => {}
+            (Some(_), _) => {
+                return Err(format!(
+                    "{at}: with `combine: Rows(..)` the rows hold the values; allowed: no `values` or `range` on the \
+                     axis"
+                ));
+            }
+        }
+        if let Some(r) = &a.range
+            && (r.count == 0 || !r.from.is_finite() || !r.to.is_finite())
+        {
+            return Err(format!("{at}: range: allowed: finite `from` and `to`, `count` >= 1"));
+        }
+        let n = axis_values(a).len();
+        if !a.labels.is_empty() && rows.is_none() && a.labels.len() != n {
+            return Err(format!(
+                "{at}: {} label(s) for {n} value(s); allowed: one label per value, or none",
+                a.labels.len()
+            ));
+        }
+    }
+    if let Some(rows) = rows {
+        for (k, r) in rows.iter().enumerate() {
+            if r.len() != def.axes.len() {
+                return Err(format!(
+                    "combine: row {k} has {} value(s); allowed: one per axis ({})",
+                    r.len(),
+                    def.axes.len()
+                ));
+            }
+        }
+    }
+    if let Some(r) = &def.replicates {
+        field_path::parse(&r.path).map_err(|e| format!("replicates: {e}"))?;
+        if r.seeds.is_empty() {
+            return Err("replicates: no seeds; allowed: a list of one or more seeds".into());
+        }
+    }
+    let names: Vec<&str> = def.axes.iter().map(|a| a.label()).collect();
+    for (k, f) in def.figures.iter().enumerate() {
+        for axis in std::iter::once(&f.x).chain(&f.lines) {
+            if !names.contains(&axis.as_str()) {
+                return Err(format!(
+                    "figures[{k}]: no axis `{axis}`; allowed: one of {}",
+                    names.join(", ")
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// An axis's values: its list, or its range's numbers.
+fn axis_values(a: &crate::schema::Axis) -> Vec<ron::Value> {
+    match &a.range {
+        None => a.values.clone(),
+        Some(r) => (0..r.count)
+            .map(|i| {
+                let v = if r.count == 1 {
+                    r.from
+                } else {
+                    r.from + (r.to - r.from) * f64::from(i) / f64::from(r.count - 1)
+                };
+                match &r.unit {
+                    Some(u) => ron::Value::String(format!("{} {u}", number_text(v))),
+                    None => ron::Value::Number(ron::Number::F64(v.into())),
+                }
+            })
+            .collect(),
+    }
+}
+
+/// The combinations: for each, the value of each axis and its label.
+fn combinations(def: &SweepFile) -> Vec<Vec<(ron::Value, String)>> {
+    match &def.combine {
+        Combine::Rows(rows) => rows
+            .iter()
+            .map(|r| r.iter().map(|v| (v.clone(), value_label(v))).collect::<Vec<_>>())
+            .collect(),
+        Combine::Product => {
+            let mut out: Vec<Vec<(ron::Value, String)>> = vec![Vec::new()];
+            for a in &def.axes {
+                let values = axis_values(a);
+                let labelled: Vec<_> = values
+                    .iter()
+                    .enumerate()
+                    .map(|(i, v)| (v.clone(), a.labels.get(i).cloned().unwrap_or_else(|| value_label(v))))
+                    .collect();
+                out = out
+                    .into_iter()
+                    .flat_map(|prefix| {
+                        labelled.iter().map(move |lv| {
+                            let mut c = prefix.clone();
+                            c.push(lv.clone());
+                            c
+                        })
+                    })
+                    .collect();
+            }
+            out
+        }
+    }
+}
+
+/// Plans the sweep in the file `path`, whose variants' folders go under
+/// `out` (named in the variants' messages), checked with `options`.
+pub fn plan_file(path: &Path, out: &Path, options: &LoadOptions) -> Result<Sweep, String> {
+    plan(path, read(path)?, out, options)
+}
+
+/// Plans the sweep `def` read from `path` (see [`plan_file`]).
+pub fn plan(path: &Path, def: SweepFile, out: &Path, options: &LoadOptions) -> Result<Sweep, String> {
+    let base_path = path.parent().unwrap_or(Path::new(".")).join(&def.base);
+    let base_name = base_path.display().to_string();
+    let src = std::fs::read_to_string(&base_path).map_err(|e| {
+        format!(
+            "{}: base: cannot read the base scenario {base_name}: {e}; allowed: a scenario file, relative to the \
+             sweep file's folder",
+            path.display()
+        )
+    })?;
+    let (base, _) = sabo_scenario::parse_str(&src, &base_name).map_err(|e| e.to_string())?;
+    let tree = serde_json::to_value(&base).map_err(|e| format!("{base_name}: cannot take the scenario apart: {e}"))?;
+    let combos = combinations(&def);
+    let seeds: Vec<Option<u64>> = match &def.replicates {
+        Some(r) => r.seeds.iter().copied().map(Some).collect(),
+        None => vec![None],
+    };
+    let total = combos.len() * seeds.len();
+    let width = total.to_string().len().max(3);
+    let mut variants = Vec::with_capacity(total);
+    for combo in &combos {
+        for &seed in &seeds {
+            let index = variants.len();
+            let folder = format!("v{index:0width$}");
+            let settings = def
+                .axes
+                .iter()
+                .zip(combo)
+                .map(|(a, (v, label))| Setting {
+                    axis: a.label().to_string(),
+                    label: label.clone(),
+                    number: value_number(v),
+                })
+                .collect();
+            let mut variant = Variant {
+                index,
+                folder,
+                settings,
+                seed,
+                scenario: None,
+                error: None,
+            };
+            let file = out.join(&variant.folder).join(crate::VARIANT_SCENARIO);
+            match variant_scenario(&def, &tree, combo, seed, &variant) {
+                Ok(text) => {
+                    let loaded = sabo_scenario::load_str_with(&text, &file.display().to_string(), options);
+                    if let Err(e) = loaded {
+                        variant.error = Some(format!("variant {} ({}): {e}", variant.folder, variant.describe()));
+                    }
+                    variant.scenario = Some(text);
+                }
+                Err(e) => {
+                    variant.error = Some(format!(
+                        "{}: variant {} ({}): {e}",
+                        path.display(),
+                        variant.folder,
+                        variant.describe()
+                    ))
+                }
+            }
+            variants.push(variant);
+        }
+    }
+    Ok(Sweep {
+        file: path.to_path_buf(),
+        def,
+        variants,
+    })
+}
+
+/// The scenario text of one variant: `tree` with the values set.
+fn variant_scenario(
+    def: &SweepFile,
+    tree: &Value,
+    combo: &[(ron::Value, String)],
+    seed: Option<u64>,
+    variant: &Variant,
+) -> Result<String, String> {
+    let mut t = tree.clone();
+    field_path::set(
+        &mut t,
+        "name",
+        Value::String(format!("{}-{}", def.name, variant.folder)),
+    )?;
+    for (a, (v, _)) in def.axes.iter().zip(combo) {
+        let json = serde_json::to_value(v).map_err(|e| format!("`{}`: the value {v:?} cannot be set: {e}", a.path))?;
+        field_path::set(&mut t, &a.path, json)?;
+    }
+    if let (Some(r), Some(seed)) = (&def.replicates, seed) {
+        field_path::set(&mut t, &r.path, Value::from(seed))?;
+    }
+    let scenario: Scenario = serde_path_to_error::deserialize(&t).map_err(|e| {
+        let path = e.path().to_string();
+        let last = path.rsplit(['.', ']']).next().unwrap_or("").to_string();
+        let message = e.into_inner().to_string();
+        let help = if message.contains("allowed") {
+            String::new()
+        } else {
+            let h = sabo_scenario::help::field_help(&last).unwrap_or("see docs/scenario.md for the field's type");
+            format!("; allowed: {h}")
+        };
+        format!("{path}: {message}{help}")
+    })?;
+    let header = format!(
+        "// Variant {} of the sweep `{}`: {}.\n// The base scenario {} with these values, written by sabo {}.\n",
+        variant.folder,
+        def.name,
+        variant.describe(),
+        def.base,
+        env!("CARGO_PKG_VERSION")
+    );
+    Ok(sabo_scenario::to_ron_text(&scenario, &header))
+}

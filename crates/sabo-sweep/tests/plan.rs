@@ -1,0 +1,120 @@
+//! Planning a sweep: the variants' order, values and labels, and the
+//! sweep file's own errors.
+
+use std::path::PathBuf;
+
+use sabo_scenario::LoadOptions;
+use sabo_sweep::plan::{parse_str, plan_file};
+
+/// A fresh folder with the runner tests' small base scenario.
+fn folder(name: &str, sweep: &str) -> PathBuf {
+    let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("sweep-plan").join(name);
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    let base = r#"(
+        name: "b",
+        material: (density: "2.69 gf/cm^3", youngs_modulus: "750 kgf/cm^2", poisson_ratio: 0.3, shear_ratio: 0.25, friction: 0.577),
+        frame: (rectangle: (width: "0.6 m", height: "2 m", right: false)),
+        fill: [Lattice(grain: Circle(radius: "7 cm"), arrangement: Square, spacing: Pitch(x: "20 cm", y: "20 cm"), first_row: "20 cm", count: 4)],
+        loads: [BackPressure(side: Right, pressure: "1 kPa", band_height: "14 cm")],
+        end: (time_limit: "1 s"),
+    )"#;
+    std::fs::write(d.join("base.ron"), base).unwrap();
+    std::fs::write(d.join("sweep.ron"), sweep).unwrap();
+    d
+}
+
+#[test]
+fn product_order_ranges_with_units_rows_and_seeds() {
+    let d = folder(
+        "product",
+        r#"(name: "p", base: "base.ron",
+            axes: [(name: "mu", path: "material.friction", values: [0.2, 0.4]),
+                   (name: "p", path: "loads[0].pressure", range: (from: 5, to: 15, count: 3, unit: "kPa"))],
+            replicates: (seeds: [7, 8]))"#,
+    );
+    let s = plan_file(&d.join("sweep.ron"), &d.join("out"), &LoadOptions::default()).unwrap();
+    assert_eq!(s.variants.len(), 12);
+    let described: Vec<String> = s.variants.iter().take(3).map(|v| v.describe()).collect();
+    assert_eq!(
+        described,
+        [
+            "mu = 0.2, p = 5 kPa, seed = 7",
+            "mu = 0.2, p = 5 kPa, seed = 8",
+            "mu = 0.2, p = 10 kPa, seed = 7"
+        ]
+    );
+    assert_eq!(s.variants[11].describe(), "mu = 0.4, p = 15 kPa, seed = 8");
+    assert_eq!(s.variants[11].folder, "v011");
+    // The values are in the variant's scenario, which loads.
+    let v = &s.variants[11];
+    assert!(v.error.is_none(), "{:?}", v.error);
+    let l = sabo_scenario::load_str(v.scenario.as_ref().unwrap(), "v").unwrap();
+    assert_eq!(l.scenario.material.friction, 0.4);
+    assert_eq!(l.scenario.seed, 8);
+    assert_eq!(l.scenario.name, "p-v011");
+    let sabo_scenario::schema::Load::BackPressure(bp) = &l.scenario.loads[0] else {
+        panic!("not a back pressure")
+    };
+    assert_eq!(bp.pressure.si(), 15e3);
+
+    let d = folder(
+        "rows",
+        r#"(name: "r", base: "base.ron",
+            axes: [(path: "material.friction"), (path: "fill[0].count")],
+            combine: Rows([[0.3, 2], [0.5, 3]]))"#,
+    );
+    let s = plan_file(&d.join("sweep.ron"), &d.join("out"), &LoadOptions::default()).unwrap();
+    let described: Vec<String> = s.variants.iter().map(|v| v.describe()).collect();
+    assert_eq!(
+        described,
+        [
+            "material.friction = 0.3, fill[0].count = 2",
+            "material.friction = 0.5, fill[0].count = 3"
+        ]
+    );
+}
+
+#[test]
+fn a_bad_sweep_file_is_an_error_naming_the_place() {
+    let cases = [
+        (
+            r#"(name: "x", base: "b.ron", axes: [(path: "a", values: [1], colour: 2)])"#,
+            "1:",
+        ),
+        (r#"(name: "x y", base: "b.ron")"#, "not a sweep name"),
+        (r#"(name: "x", base: "b.ron", axes: [(path: "a")])"#, "either `values"),
+        (
+            r#"(name: "x", base: "b.ron", axes: [(path: "a[", values: [1])])"#,
+            "without `]`",
+        ),
+        (
+            r#"(name: "x", base: "b.ron", axes: [(path: "a")], combine: Rows([[1, 2]]))"#,
+            "row 0 has 2",
+        ),
+        (
+            r#"(name: "x", base: "b.ron", axes: [(path: "a", values: [1], labels: ["u", "v"])])"#,
+            "2 label(s) for 1",
+        ),
+        (
+            r#"(name: "x", base: "b.ron", axes: [(path: "a", values: [1])], figures: [(y: "k", x: "b")])"#,
+            "no axis `b`",
+        ),
+        (r#"(name: "x", base: "b.ron", replicates: (seeds: []))"#, "no seeds"),
+    ];
+    for (src, want) in cases {
+        let e = parse_str(src, "s.ron").unwrap_err();
+        assert!(e.starts_with("s.ron") && e.contains(want), "{src}: {e}");
+    }
+    // A path that goes nowhere is the variant's error, naming what is there.
+    let d = folder(
+        "nowhere",
+        r#"(name: "n", base: "base.ron", axes: [(path: "materal.friction", values: [0.3])])"#,
+    );
+    let s = plan_file(&d.join("sweep.ron"), &d.join("out"), &LoadOptions::default()).unwrap();
+    let e = s.variants[0].error.as_deref().unwrap();
+    assert!(
+        e.contains("variant v000") && e.contains("no field `materal`") && e.contains("material"),
+        "{e}"
+    );
+}
