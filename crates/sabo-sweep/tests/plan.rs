@@ -118,3 +118,16 @@ fn a_bad_sweep_file_is_an_error_naming_the_place() {
         "{e}"
     );
 }
+
+#[test]
+fn the_sweeps_of_the_scenarios_folder_plan_without_a_bad_variant() {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/sweeps");
+    let out = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("sweep-plan/folder");
+    for (file, variants) in [("design-chart.ron", 30), ("friction.ron", 12)] {
+        let s = plan_file(&dir.join(file), &out, &LoadOptions::default()).unwrap();
+        assert_eq!(s.variants.len(), variants, "{file}");
+        for v in &s.variants {
+            assert!(v.error.is_none(), "{file}: {:?}", v.error);
+        }
+    }
+}

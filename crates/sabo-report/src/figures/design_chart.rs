@@ -3,9 +3,9 @@
 //! the seed replicates with an error bar of one sample standard
 //! deviation.
 
-use super::chart::{Chart, Key, PALETTE, legend, nice_range};
+use super::chart::{Key, PALETTE, legend, nice_range};
 use super::svg::Svg;
-use super::{CHART_SIZE, PLOT};
+use super::{CHART_SIZE, plot_chart};
 
 /// Half the width of an error bar's cap (px).
 const CAP_HALF_WIDTH: f64 = 5.0;
@@ -58,15 +58,7 @@ pub fn design_chart(title: &str, x_label: &str, y_label: &str, lines: &[Line]) -
     let (y0, y1) = if y0.is_finite() { (y0, y1) } else { (0.0, 1.0) };
     let pad = HEADROOM * (y1 - y0).max(y1.abs() * 1e-3).max(f64::MIN_POSITIVE);
     let x_pad = HEADROOM * (x1 - x0);
-    let chart = Chart {
-        x: nice_range(x0 - x_pad, x1 + x_pad),
-        x_step: None,
-        y: nice_range(y0 - pad, y1 + pad),
-        left: PLOT.0,
-        top: PLOT.1,
-        width: PLOT.2,
-        height: PLOT.3,
-    };
+    let chart = plot_chart(nice_range(x0 - x_pad, x1 + x_pad), nice_range(y0 - pad, y1 + pad));
     let mut svg = Svg::new(CHART_SIZE.0, CHART_SIZE.1);
     chart.axes(
         &mut svg,

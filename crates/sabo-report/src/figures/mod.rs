@@ -297,10 +297,16 @@ const PROFILE_HEADROOM: f64 = 1.05;
 /// The chart of a profile against height: x from 0 to `x_max`, height
 /// from 0 to `y_max`, in the standard plot rectangle.
 fn profile_chart(x_max: f64, y_max: f64) -> Chart {
+    plot_chart(nice_range(0.0, x_max), nice_range(0.0, y_max))
+}
+
+/// A chart of the data ranges `x` and `y` in the standard plot rectangle,
+/// ticks every 1-2-5 step.
+fn plot_chart(x: (f64, f64), y: (f64, f64)) -> Chart {
     Chart {
-        x: nice_range(0.0, x_max),
+        x,
         x_step: None,
-        y: nice_range(0.0, y_max),
+        y,
         left: PLOT.0,
         top: PLOT.1,
         width: PLOT.2,
@@ -652,15 +658,10 @@ pub fn compare(runs: &[(String, Analysis)]) -> String {
         .iter()
         .flat_map(|(_, a)| side_walls(a).flat_map(|w| w.profile.last().map(|b| b.to_m)))
         .fold(0.0, f64::max);
-    let chart = Chart {
-        x: nice_range(0.0, if p_max > 0.0 { p_max / 1e3 } else { 1.0 }),
-        x_step: None,
-        y: nice_range(0.0, if y_max > 0.0 { y_max } else { 1.0 }),
-        left: PLOT.0,
-        top: PLOT.1,
-        width: PLOT.2,
-        height: PLOT.3,
-    };
+    let chart = profile_chart(
+        if p_max > 0.0 { p_max / 1e3 } else { 1.0 },
+        if y_max > 0.0 { y_max } else { 1.0 },
+    );
     let mut svg = Svg::new(CHART_SIZE.0, CHART_SIZE.1);
     chart.axes(
         &mut svg,
