@@ -31,8 +31,11 @@ pub fn parse(path: &str) -> Result<Vec<Segment>, String> {
     };
     let mut out = Vec::new();
     for part in path.split('.') {
-        let (name, mut rest) = part.split_once('[').map_or((part, ""), |(n, r)| (n, r));
-        if name.is_empty() && (out.is_empty() || rest.is_empty()) {
+        let (name, indices) = match part.split_once('[') {
+            Some((n, r)) => (n, Some(r)),
+            None => (part, None),
+        };
+        if name.is_empty() && (out.is_empty() || indices.is_none()) {
             return Err(bad("has an empty field name"));
         }
         if !name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
@@ -41,17 +44,19 @@ pub fn parse(path: &str) -> Result<Vec<Segment>, String> {
         if !name.is_empty() {
             out.push(Segment::Field(name.to_string()));
         }
-        while !rest.is_empty() {
+        let Some(mut rest) = indices else {
+            continue;
+        };
+        loop {
             let (index, after) = rest.split_once(']').ok_or_else(|| bad("has a `[` without `]`"))?;
             let i = index
                 .parse::<usize>()
                 .map_err(|_| bad(&format!("has the index `[{index}]`")))?;
             out.push(Segment::Index(i));
-            rest = match after.strip_prefix('[') {
-                Some(r) => r,
-                None if after.is_empty() => "",
-                None => return Err(bad("has text after `]`")),
-            };
+            if after.is_empty() {
+                break;
+            }
+            rest = after.strip_prefix('[').ok_or_else(|| bad("has text after `]`"))?;
         }
     }
     Ok(out)
