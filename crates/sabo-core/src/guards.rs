@@ -223,16 +223,22 @@ pub struct StepFacts {
 
 /// The likely cause as far as the time step goes.
 fn dt_cause(dt: f64, critical: f64) -> String {
-    let r = dt / critical;
-    if r > crate::simulation::DT_WARN_FRACTION {
+    let ratio = dt / critical;
+    // Three decimals where they show the ratio, else two digits of it.
+    let r = if ratio >= 0.01 {
+        format!("{ratio:.3}")
+    } else {
+        format!("{ratio:.1e}")
+    };
+    if ratio > crate::simulation::DT_WARN_FRACTION {
         format!(
-            "dt = {dt:.3e} s is {r:.3} of the critical step {critical:.3e} s (stable up to about {}): \
+            "dt = {dt:.3e} s is {r} of the critical step {critical:.3e} s (stable up to about {}): \
              dt is too large for the stiffness, reduce `time.dt`",
             crate::simulation::DT_WARN_FRACTION
         )
     } else {
         format!(
-            "dt = {dt:.3e} s is {r:.3} of the critical step {critical:.3e} s, inside the stable range: not \
+            "dt = {dt:.3e} s is {r} of the critical step {critical:.3e} s, inside the stable range: not \
              the time step"
         )
     }
