@@ -80,7 +80,7 @@ pub fn timed(title: &str, f: impl FnOnce() -> Section) -> Section {
 /// Every section of `mode`, scenario runs written under `out/runs`.
 pub fn sections(mode: Mode, out: &Path) -> Vec<Section> {
     let runs = out.join("runs");
-    let mut all = bench::sections(mode, &runs);
+    let mut all = bench::sections(mode);
     all.extend(paper::sections(mode, &runs));
     all
 }

@@ -4,7 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
-use sabo_report::{Analysis, EndReason, Summary};
+use sabo_report::{Analysis, EndReason, RunRecord, Summary};
 use sabo_runner::cli::RunArgs;
 
 use crate::case::Figure;
@@ -18,6 +18,8 @@ pub struct FinishedRun {
     pub dir: PathBuf,
     /// What `summary.json` says.
     pub summary: Summary,
+    /// Its final state, read back from the folder.
+    pub record: RunRecord,
     /// The analysis of its final state.
     pub analysis: Analysis,
 }
@@ -68,5 +70,6 @@ pub fn run_scenario(file: &str, out: &Path) -> Result<FinishedRun, String> {
         dir,
         summary: report.summary,
         analysis: sabo_report::analyse(&record),
+        record,
     })
 }

@@ -11,67 +11,140 @@
 //! the column (Love-Weber slices), and the fitted saturation with
 //! `gamma B / (2 mu_w)` for the friction the walls actually carry.
 
-use std::path::Path;
-
+use sabo_core::{DVec2, RunEnd, Simulation, WallBody, WallIndex};
 use sabo_report::analysis::WallRole;
+use sabo_report::{Analysis, RunRecord, WallGeometry};
 
-use crate::case::{Case, Claim, Section, Table, num};
-use crate::runs::run_scenario;
+use crate::case::{Case, Claim, Figure, Section, Table, num};
+use crate::runs::scenarios_dir;
 
 /// The scenario, under `scenarios/`.
 pub const SCENARIO: &str = "verify/janssen-tall-box.ron";
+/// Speed at which the floor is lowered after the deposition (m/s): slow
+/// against the particles' own dynamics (the fall of one diameter under
+/// gravity takes 0.09 s at 0.9 m/s), so the column follows quasi-statically.
+pub const PULL_SPEED: f64 = 0.01;
+/// How long the floor is lowered (s): 5 mm, an eighth of a diameter, enough
+/// for every wall contact to slide and reach the Coulomb limit.
+pub const PULL_TIME: f64 = 0.5;
+/// Settling after the floor stops (s).
+pub const SETTLE_TIME: f64 = 0.2;
 
-/// Janssen's profile `sigma_inf (1 - exp(-z / lambda))` fitted to `(z, p)`
-/// by least squares: `sigma_inf` in closed form for each `lambda`, `lambda`
-/// by a scan and golden-section refinement. Returns `(sigma_inf, lambda,
-/// standard errors of both)` from the residuals and the Jacobian.
-pub fn fit(points: &[(f64, f64)]) -> Option<(f64, f64, f64, f64)> {
-    if points.len() < 3 {
-        return None;
-    }
-    let sigma_for = |lambda: f64| {
-        let (mut pg, mut gg) = (0.0, 0.0);
-        for &(z, p) in points {
-            let g = 1.0 - (-z / lambda).exp();
-            pg += p * g;
-            gg += g * g;
+/// Sets the velocity of wall `index`.
+fn set_wall_velocity(sim: &mut Simulation, index: u32, velocity: DVec2) {
+    let mut q = sim.world_mut().query::<(&WallIndex, &mut WallBody)>();
+    for (i, mut w) in q.iter_mut(sim.world_mut()) {
+        if i.0 == index {
+            w.velocity = velocity;
         }
-        pg / gg
-    };
-    let sse = |lambda: f64| {
-        let s = sigma_for(lambda);
-        points
-            .iter()
-            .map(|&(z, p)| (p - s * (1.0 - (-z / lambda).exp())).powi(2))
-            .sum::<f64>()
-    };
-    // Scan lambda over 1 mm to 1 km, then refine the best bracket.
+    }
+}
+
+/// The walls where they are now, named as in `named`.
+fn current_walls(sim: &mut Simulation, named: &[sabo_scenario::NamedWall]) -> Vec<WallGeometry> {
+    let mut q = sim.world_mut().query::<(&WallIndex, &WallBody)>();
+    let mut segs: Vec<_> = q.iter(sim.world()).map(|(i, w)| (i.0, w.segment)).collect();
+    segs.sort_by_key(|s| s.0);
+    named
+        .iter()
+        .zip(segs)
+        .map(|(n, (_, segment))| WallGeometry {
+            name: n.name.clone(),
+            segment,
+        })
+        .collect()
+}
+
+/// The column: deposited to rest, then the floor lowered by [`PULL_SPEED`]
+/// for [`PULL_TIME`] so the walls' friction is mobilised, then settled.
+/// Returns the end of the deposition, the record and its analysis.
+fn column() -> Result<(RunEnd, RunRecord, Analysis), String> {
+    let path = scenarios_dir().join(SCENARIO);
+    let loaded = sabo_scenario::load_file(&path).map_err(|e| e.to_string())?;
+    let mut sim = loaded.simulation(None).map_err(|e| e.to_string())?;
+    let deposited = sim.run();
+    let dt = loaded.scenario.time.dt.si();
+    let floor = loaded
+        .walls
+        .iter()
+        .position(|w| w.name == "bottom")
+        .ok_or("the scenario has no bottom wall")? as u32;
+    set_wall_velocity(&mut sim, floor, DVec2::new(0.0, -PULL_SPEED));
+    for _ in 0..(PULL_TIME / dt).round() as usize {
+        sim.step();
+    }
+    set_wall_velocity(&mut sim, floor, DVec2::ZERO);
+    for _ in 0..(SETTLE_TIME / dt).round() as usize {
+        sim.step();
+    }
+    let walls = current_walls(&mut sim, &loaded.walls);
+    let record = RunRecord::from_simulation(&mut sim, sabo_runner::output::facts(&loaded.scenario), walls);
+    let analysis = sabo_report::analyse(&record);
+    Ok((deposited, record, analysis))
+}
+
+/// The minimum of `f` over `lambda` in 1 mm to 1 km: a logarithmic scan,
+/// then golden-section refinement of the best bracket.
+fn minimise(f: impl Fn(f64) -> f64) -> f64 {
     let grid: Vec<f64> = (0..=120).map(|k| 1e-3 * 10f64.powf(k as f64 / 20.0)).collect();
-    let best = (0..grid.len()).min_by(|&a, &b| sse(grid[a]).total_cmp(&sse(grid[b])))?;
+    let best = (0..grid.len())
+        .min_by(|&a, &b| f(grid[a]).total_cmp(&f(grid[b])))
+        .unwrap_or(0);
     let (mut lo, mut hi) = (grid[best.saturating_sub(1)], grid[(best + 1).min(grid.len() - 1)]);
     let phi = 0.5 * (5f64.sqrt() - 1.0);
     for _ in 0..100 {
         let (x1, x2) = (hi - phi * (hi - lo), lo + phi * (hi - lo));
-        if sse(x1) < sse(x2) {
+        if f(x1) < f(x2) {
             hi = x2;
         } else {
             lo = x1;
         }
     }
-    let lambda = 0.5 * (lo + hi);
-    let sigma = sigma_for(lambda);
-    // Covariance s^2 (J^T J)^-1 with J = [g, sigma dg/dlambda].
-    let (mut a, mut b, mut c) = (0.0, 0.0, 0.0);
-    for &(z, _) in points {
-        let e = (-z / lambda).exp();
-        let (j0, j1) = (1.0 - e, -sigma * z / (lambda * lambda) * e);
-        a += j0 * j0;
-        b += j0 * j1;
-        c += j1 * j1;
+    0.5 * (lo + hi)
+}
+
+/// Janssen's `1 - exp(-z / lambda)`.
+fn shape(z: f64, lambda: f64) -> f64 {
+    1.0 - (-z / lambda).exp()
+}
+
+/// Janssen's vertical stress `sigma_v(z) = gamma lambda (1 - exp(-z /
+/// lambda))` fitted to `(z, sigma_v)` by least squares for `lambda`
+/// (`gamma` known). Returns `lambda` and its standard error (residuals
+/// over the Jacobian), `None` with fewer than three points.
+pub fn fit_lambda(points: &[(f64, f64)], gamma: f64) -> Option<(f64, f64)> {
+    if points.len() < 3 {
+        return None;
     }
-    let s2 = sse(lambda) / (points.len() - 2) as f64;
-    let det = a * c - b * b;
-    Some((sigma, lambda, (s2 * c / det).sqrt(), (s2 * a / det).sqrt()))
+    let model = |z: f64, l: f64| gamma * l * shape(z, l);
+    let sse = |l: f64| points.iter().map(|&(z, s)| (s - model(z, l)).powi(2)).sum::<f64>();
+    let lambda = minimise(sse);
+    // d model / d lambda = gamma (g - z/lambda exp(-z/lambda)).
+    let jj: f64 = points
+        .iter()
+        .map(|&(z, _)| (gamma * (shape(z, lambda) - z / lambda * (-z / lambda).exp())).powi(2))
+        .sum();
+    let s2 = sse(lambda) / (points.len() - 1) as f64;
+    Some((lambda, (s2 / jj).sqrt()))
+}
+
+/// The saturation `sigma_inf` of Janssen's wall pressure `sigma_inf (1 -
+/// exp(-z / lambda))` fitted to `(z, p)` with `lambda` fixed: linear least
+/// squares, with its standard error. `None` with fewer than two points.
+pub fn fit_saturation(points: &[(f64, f64)], lambda: f64) -> Option<(f64, f64)> {
+    if points.len() < 2 {
+        return None;
+    }
+    let (pg, gg) = points.iter().fold((0.0, 0.0), |acc, &(z, p)| {
+        let g = shape(z, lambda);
+        (acc.0 + p * g, acc.1 + g * g)
+    });
+    let sigma = pg / gg;
+    let sse: f64 = points
+        .iter()
+        .map(|&(z, p)| (p - sigma * shape(z, lambda)).powi(2))
+        .sum();
+    Some((sigma, (sse / (points.len() - 1) as f64 / gg).sqrt()))
 }
 
 /// Mean and standard error of the mean.
@@ -82,14 +155,19 @@ fn mean_se(v: &[f64]) -> (f64, f64) {
     (m, (var / n).sqrt())
 }
 
-/// The section; the run goes to `out`.
-pub fn run(out: &Path) -> Section {
+/// The section.
+pub fn run() -> Section {
     let mut sec = Section::new(
         "Janssen's tall narrow box and Jaky's K0",
         "scenarios/verify/janssen-tall-box.ron: 700 discs (r = 1.6-2.4 cm) deposited by gravity in a box 0.4 m \
-         wide, the paper's material (friction 0.577 between particles and at the walls), run to rest. Janssen's \
+         wide, the paper's material (friction 0.577 between particles and at the walls), run to rest; then the \
+         floor is lowered by 5 mm at 1 cm/s, so the column slides along the walls and their friction is \
+         mobilised (deposited alone, the wall contacts stick far inside the Coulomb limit and the pressure does \
+         not saturate within the column), and the column settles for 0.2 s. Janssen's \
          wall pressure sigma_h(z) = sigma_inf (1 - exp(-z/lambda)) is fitted to the side walls' pressure (mean of \
-         the two walls, 10 cm bins); then K_Janssen = sigma_inf / (gamma lambda), which holds whatever friction \
+         the two walls, 10 cm bins); then lambda is fitted first to the measured vertical stress (Love-Weber slices, \
+         sigma_v = gamma lambda (1 - exp(-z/lambda)), smooth across the width), then sigma_inf to the wall \
+         pressure with that lambda; K_Janssen = sigma_inf / (gamma lambda), which holds whatever friction \
          the walls mobilise, is compared with sigma_h / sigma_v measured inside the column (Love-Weber slices, \
          the top and bottom slice left out), and sigma_inf with gamma B / (2 mu_mob), mu_mob the ratio of \
          tangential to normal force the side walls actually carry. Jaky's K0 = 1 - sin(phi), phi = atan(mu), is \
@@ -101,7 +179,7 @@ pub fn run(out: &Path) -> Section {
         source,
         why,
     };
-    let run = match run_scenario(SCENARIO, out) {
+    let (deposited, record, analysis) = match column() {
         Ok(r) => r,
         Err(e) => {
             sec.cases
@@ -109,7 +187,7 @@ pub fn run(out: &Path) -> Section {
             return sec;
         }
     };
-    let a = &run.analysis;
+    let a = &analysis;
     let sides: Vec<_> = a.walls.iter().filter(|w| w.role == WallRole::Side).collect();
     let h = a.fill.height_m;
     let bins = sides.iter().map(|w| w.profile.len()).min().unwrap_or(0);
@@ -139,14 +217,19 @@ pub fn run(out: &Path) -> Section {
     sec.cases.push(Case::holds(
         claim("run", "the column comes to rest", "rest criterion", "-"),
         "rest".into(),
-        format!(
-            "{:?} at {} s",
-            run.summary.run.end_reason,
-            num(run.summary.run.simulated_time_s)
-        ),
-        run.at_rest(),
+        format!("{deposited:?}"),
+        matches!(deposited, RunEnd::Rest { .. }),
     ));
-    match fit(&points) {
+    let vertical: Vec<(f64, f64)> = a
+        .stress
+        .iter()
+        .skip(1)
+        .take(a.stress.len().saturating_sub(2))
+        .map(|s| (h - s.centre_m(), s.sigma_v_pa))
+        .collect();
+    let fitted = fit_lambda(&vertical, gamma)
+        .and_then(|(l, se_l)| fit_saturation(&points, l).map(|(s, se_s)| (s, l, se_s, se_l)));
+    match fitted {
         Some((sigma_inf, lambda, se_s, se_l)) => {
             let k_j = sigma_inf / (gamma * lambda);
             let se_k =
@@ -175,7 +258,8 @@ pub fn run(out: &Path) -> Section {
                 2.0 * se_s,
             ));
             sec.tables.push(Table {
-                caption: "Janssen fit".into(),
+                caption: "Janssen fit: lambda from the measured vertical stress, sigma_inf from the wall pressure"
+                    .into(),
                 header: ["quantity", "value"].map(String::from).to_vec(),
                 rows: vec![
                     vec!["sigma_inf (Pa)".into(), format!("{} +- {}", num(sigma_inf), num(se_s))],
@@ -201,9 +285,17 @@ pub fn run(out: &Path) -> Section {
                 ],
             });
             sec.findings.push(format!(
-                "The walls mobilise a friction ratio of {} against the material's 0.577: deposited without \
-                 any later settlement relative to the walls, most wall contacts stick well inside the Coulomb \
-                 limit. Janssen's K = sigma_inf / (gamma lambda) does not need full mobilisation.",
+                "After the floor was lowered the side walls carry {} of the weight, at a ratio of tangential to \
+                 normal force of {} against the material's 0.577 (deposited alone: 0.21 of the weight, ratio \
+                 0.044, the contacts sticking well inside the Coulomb limit, lambda longer than the column). \
+                 Janssen's K = sigma_inf / (gamma lambda) needs no full mobilisation and agrees with the measured \
+                 sigma_h / sigma_v. Its saturation implies an effective wall friction B / (2 K lambda) = {}, \
+                 against the summed-force ratio {}: Janssen assumes one friction along the whole height, while \
+                 the mobilisation of our walls varies with height, so the saturation check is a test of that \
+                 assumption and may miss.",
+                num(tangential / a.fill.weight_n),
+                num(mu_mob),
+                num(width / (2.0 * k_j * lambda)),
                 num(mu_mob)
             ));
         }
@@ -241,12 +333,16 @@ pub fn run(out: &Path) -> Section {
         profile.rows.push(vec![num(*z), num(*p)]);
     }
     sec.tables.push(profile);
-    sec.figures.extend(run.figure(
-        "wall_pressure",
-        "Janssen box: side-wall pressure against height, with Jaky's K0 lines",
-    ));
-    sec.figures
-        .extend(run.figure("force_chains", "Janssen box: force chains at rest"));
+    sec.figures.push(Figure {
+        file: "janssen-wall-pressure".into(),
+        caption: "Janssen box: side-wall pressure against height, with Jaky's K0 lines".into(),
+        svg: sabo_report::figures::wall_pressure(&record, &analysis),
+    });
+    sec.figures.push(Figure {
+        file: "janssen-force-chains".into(),
+        caption: "Janssen box: force chains after the floor was lowered".into(),
+        svg: sabo_report::figures::force_chains(&record, &analysis),
+    });
     sec
 }
 
@@ -254,17 +350,16 @@ pub fn run(out: &Path) -> Section {
 mod tests {
     use super::*;
 
-    /// The fit recovers the parameters of an exact Janssen profile.
+    /// The fits recover the parameters of exact Janssen profiles.
     #[test]
-    fn fit_recovers_an_exact_profile() {
-        let points: Vec<(f64, f64)> = (1..30)
-            .map(|k| {
-                let z = 0.1 * k as f64;
-                (z, 3e4 * (1.0 - (-z / 0.45).exp()))
-            })
-            .collect();
-        let (s, l, _, _) = fit(&points).unwrap();
-        assert!((s - 3e4).abs() < 1e-3 * 3e4, "{s}");
-        assert!((l - 0.45).abs() < 1e-3 * 0.45, "{l}");
+    fn fits_recover_exact_profiles() {
+        let (gamma, lambda, sat) = (2e4, 0.45, 3e4);
+        let z: Vec<f64> = (1..30).map(|k| 0.1 * k as f64).collect();
+        let v: Vec<(f64, f64)> = z.iter().map(|&z| (z, gamma * lambda * shape(z, lambda))).collect();
+        let (l, _) = fit_lambda(&v, gamma).unwrap();
+        assert!((l - lambda).abs() < 1e-6 * lambda, "{l}");
+        let p: Vec<(f64, f64)> = z.iter().map(|&z| (z, sat * shape(z, lambda))).collect();
+        let (s, se) = fit_saturation(&p, lambda).unwrap();
+        assert!((s - sat).abs() < 1e-9 * sat && se < 1e-6 * sat, "{s} {se}");
     }
 }

@@ -8,14 +8,13 @@ pub mod restitution;
 pub mod sliding;
 pub mod toppling;
 
-use std::path::Path;
-
 use crate::case::Section;
 use crate::{Mode, timed};
 
-/// The benchmarks of `mode`; scenario runs go under `runs`. The Janssen
-/// box (700 particles, about 15 s) runs in the full mode only.
-pub fn sections(mode: Mode, runs: &Path) -> Vec<Section> {
+/// The benchmarks of `mode`. The Janssen box (700 particles, about 20 s)
+/// compares with Jaky's empirical K0, a claim rather than an exact
+/// reference, so it runs in the full mode only.
+pub fn sections(mode: Mode) -> Vec<Section> {
     let mut out = vec![
         timed("Normal impact: restitution", restitution::run),
         timed("Oblique impact on a wall", oblique::run),
@@ -24,7 +23,7 @@ pub fn sections(mode: Mode, runs: &Path) -> Vec<Section> {
         timed("Static hexagonal packing", hex_packing::run),
     ];
     if mode == Mode::Full {
-        out.push(timed("Janssen and Jaky", || janssen::run(runs)));
+        out.push(timed("Janssen and Jaky", janssen::run));
     }
     out
 }
