@@ -16,7 +16,7 @@ pub fn sections(mode: Mode, runs: &Path) -> Vec<Section> {
     let mut out = vec![timed("Example 1", || example1::run(runs))];
     if mode == Mode::Full {
         out.push(timed("Example 2", || example2::run(runs)));
-        out.push(timed("Example 3", example3::run));
+        out.push(timed("Example 3", || example3::run(runs)));
     }
     out
 }
