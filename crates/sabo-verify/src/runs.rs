@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use sabo_report::{Analysis, EndReason, RunRecord, Summary};
 use sabo_runner::cli::RunArgs;
 
-use crate::case::Figure;
+use crate::case::{Case, Claim, Figure, Section, num};
 
 /// A finished run.
 #[derive(Debug)]
@@ -72,4 +72,48 @@ pub fn run_scenario(file: &str, out: &Path) -> Result<FinishedRun, String> {
         analysis: sabo_report::analyse(&record),
         record,
     })
+}
+
+/// Runs every `(label, file)` into `out`; a run that fails is a failed
+/// case of `sec`, the others are returned with their labels.
+pub fn run_patterns<'a>(
+    sec: &mut Section,
+    patterns: impl IntoIterator<Item = (&'a str, &'a str)>,
+    out: &Path,
+) -> Vec<(&'a str, FinishedRun)> {
+    let mut done = vec![];
+    for (label, file) in patterns {
+        match run_scenario(file, out) {
+            Ok(r) => done.push((label, r)),
+            Err(e) => sec.cases.push(Case::error(
+                Claim {
+                    name: label,
+                    checked: "the scenario runs",
+                    source: "-",
+                    why: "-",
+                },
+                &e,
+            )),
+        }
+    }
+    done
+}
+
+/// The case "`run` ended at rest, not at its time limit", named `name`.
+pub fn rest_case(name: &str, checked: &str, run: &FinishedRun) -> Case {
+    Case::holds(
+        Claim {
+            name,
+            checked,
+            source: "paper section 3: run to rest",
+            why: "-",
+        },
+        "rest".into(),
+        format!(
+            "{:?} at {} s",
+            run.summary.run.end_reason,
+            num(run.summary.run.simulated_time_s)
+        ),
+        run.at_rest(),
+    )
 }

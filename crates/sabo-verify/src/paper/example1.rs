@@ -5,7 +5,7 @@
 use std::path::Path;
 
 use crate::case::{Case, Claim, Section};
-use crate::runs::run_scenario;
+use crate::runs::{rest_case, run_scenario};
 
 /// The scenario, under `scenarios/`.
 pub const SCENARIO: &str = "example1-179-circles.ron";
@@ -39,20 +39,10 @@ pub fn run(runs: &Path) -> Section {
         }
     };
     let c = run.analysis.conservation;
-    sec.cases.push(Case::holds(
-        Claim {
-            name: "reaches rest",
-            checked: "the run ends at rest, not at its time limit",
-            source: "paper section 3: run to rest",
-            why: "-",
-        },
-        "rest".into(),
-        format!(
-            "{:?} at {} s",
-            run.summary.run.end_reason,
-            crate::case::num(run.summary.run.simulated_time_s)
-        ),
-        run.at_rest(),
+    sec.cases.push(rest_case(
+        "reaches rest",
+        "the run ends at rest, not at its time limit",
+        &run,
     ));
     let why = "the issue's 0.5%; rest bounds the unbalanced force by 1e-4 of the weight";
     sec.cases.push(Case::absolute(

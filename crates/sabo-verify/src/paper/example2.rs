@@ -11,7 +11,7 @@ use sabo_report::analysis::WallRole;
 use sabo_report::figures;
 
 use crate::case::{Case, Claim, Figure, Section, Table, num};
-use crate::runs::{FinishedRun, run_scenario};
+use crate::runs::{FinishedRun, rest_case, run_patterns};
 
 /// The paper's K range of a pattern (None: the paper gives none).
 pub type PaperRange = Option<(f64, f64)>;
@@ -25,17 +25,16 @@ pub const PATTERNS: [(&str, &str, PaperRange); 5] = [
     ("natural pile", "example2-natural-pile.ron", None),
 ];
 
+/// The side walls of a run.
+fn side_walls(run: &FinishedRun) -> impl Iterator<Item = &sabo_report::analysis::WallResult> {
+    run.analysis.walls.iter().filter(|w| w.role == WallRole::Side)
+}
+
 /// K statistics over both side walls' contacts: (mean, sample standard
 /// deviation, count), eq. 23 (`measured = false`) or against the measured
 /// vertical stress.
 pub fn side_k(run: &FinishedRun, measured: bool) -> (f64, f64, usize) {
-    let sides: Vec<usize> = run
-        .analysis
-        .walls
-        .iter()
-        .filter(|w| w.role == WallRole::Side)
-        .map(|w| w.index)
-        .collect();
+    let sides: Vec<usize> = side_walls(run).map(|w| w.index).collect();
     let ks: Vec<f64> = run
         .analysis
         .wall_contacts
@@ -52,13 +51,7 @@ pub fn side_k(run: &FinishedRun, measured: bool) -> (f64, f64, usize) {
 
 /// Total normal force on the side walls, mean of the two (N).
 fn side_force(run: &FinishedRun) -> f64 {
-    let sides: Vec<f64> = run
-        .analysis
-        .walls
-        .iter()
-        .filter(|w| w.role == WallRole::Side)
-        .map(|w| w.normal_force_n)
-        .collect();
+    let sides: Vec<f64> = side_walls(run).map(|w| w.normal_force_n).collect();
     sides.iter().sum::<f64>() / sides.len() as f64
 }
 
@@ -107,21 +100,7 @@ pub fn run(runs: &Path) -> Section {
          side-wall contact; the paper's values are read from its Fig. 7 text (A 0.2-0.3, C 0.6 taken as \
          0.55-0.65, the rounding of one digit, D 1.2-2.0).",
     );
-    let mut done: Vec<(&str, FinishedRun)> = vec![];
-    for (label, file, _) in PATTERNS {
-        match run_scenario(file, runs) {
-            Ok(r) => done.push((label, r)),
-            Err(e) => sec.cases.push(Case::error(
-                Claim {
-                    name: label,
-                    checked: "the pattern runs",
-                    source: "-",
-                    why: "-",
-                },
-                &e,
-            )),
-        }
-    }
+    let done = run_patterns(&mut sec, PATTERNS.iter().map(|p| (p.0, p.1)), runs);
     let mut table = Table {
         caption: "K per pattern (side walls, mean +- sample sd over their contacts), beside the paper's".into(),
         header: [
@@ -166,21 +145,8 @@ pub fn run(runs: &Path) -> Section {
                 if (lo..=hi).contains(&k) { "inside" } else { "outside" }.into()
             }),
         ]);
-        sec.cases.push(Case::holds(
-            Claim {
-                name: &format!("{label}: rest"),
-                checked: "the run ends at rest",
-                source: "paper section 3: run to rest",
-                why: "-",
-            },
-            "rest".into(),
-            format!(
-                "{:?} at {} s",
-                r.summary.run.end_reason,
-                num(r.summary.run.simulated_time_s)
-            ),
-            r.at_rest(),
-        ));
+        sec.cases
+            .push(rest_case(&format!("{label}: rest"), "the run ends at rest", r));
         if let Some((lo, hi)) = paper {
             sec.cases.push(Case::within(
                 Claim {

@@ -11,7 +11,7 @@ use sabo_report::figures;
 use sabo_report::front_pressure::FrontPressure;
 
 use crate::case::{Case, Claim, Figure, Section, Table, num};
-use crate::runs::{FinishedRun, run_scenario};
+use crate::runs::{FinishedRun, rest_case, run_patterns};
 
 /// The patterns: letter, scenario file.
 pub const PATTERNS: [(&str, &str); 5] = [
@@ -50,21 +50,7 @@ pub fn run(runs: &Path) -> Section {
          back pressure in thirds of the fill height: the lower third over the upper third is 5 for a triangle \
          from zero at the top and 1 for a uniform profile; their geometric mean sqrt 5 = 2.24 divides the two.",
     );
-    let mut done: Vec<(&str, FinishedRun)> = vec![];
-    for (label, file) in PATTERNS {
-        match run_scenario(file, runs) {
-            Ok(r) => done.push((label, r)),
-            Err(e) => sec.cases.push(Case::error(
-                Claim {
-                    name: label,
-                    checked: "the pattern runs",
-                    source: "-",
-                    why: "-",
-                },
-                &e,
-            )),
-        }
-    }
+    let done = run_patterns(&mut sec, PATTERNS, runs);
     let mut table = Table {
         caption: "Front wall per back pressure (thirds of the fill height)".into(),
         header: [
@@ -83,20 +69,10 @@ pub fn run(runs: &Path) -> Section {
     let split = divide();
     let mut means = std::collections::HashMap::new();
     for (label, r) in &done {
-        sec.cases.push(Case::holds(
-            Claim {
-                name: &format!("{label}: rest"),
-                checked: "the back-pressure stage ends at rest",
-                source: "paper section 3: run to rest",
-                why: "-",
-            },
-            "rest".into(),
-            format!(
-                "{:?} at {} s",
-                r.summary.run.end_reason,
-                num(r.summary.run.simulated_time_s)
-            ),
-            r.at_rest(),
+        sec.cases.push(rest_case(
+            &format!("{label}: rest"),
+            "the back-pressure stage ends at rest",
+            r,
         ));
         let Some(f) = front(r) else {
             sec.cases.push(Case::error(
