@@ -217,6 +217,17 @@ fn check(def: &SweepFile) -> Result<(), String> {
     Ok(())
 }
 
+/// Significant digits a range's values keep: enough for any step a
+/// design chart needs, few enough to drop the rounding error of
+/// `from + (to - from) i / (count - 1)` (0.3 + 0.6 * 2/3 is 0.7, not
+/// 0.7000000000000001).
+const RANGE_DIGITS: usize = 12;
+
+/// `v` rounded to [`RANGE_DIGITS`] significant digits.
+fn round_decimal(v: f64) -> f64 {
+    format!("{v:.prec$e}", prec = RANGE_DIGITS - 1).parse().unwrap_or(v)
+}
+
 /// An axis's values: its list, or its range's numbers.
 fn axis_values(a: &crate::schema::Axis) -> Vec<ron::Value> {
     match &a.range {
@@ -226,7 +237,7 @@ fn axis_values(a: &crate::schema::Axis) -> Vec<ron::Value> {
                 let v = if r.count == 1 {
                     r.from
                 } else {
-                    r.from + (r.to - r.from) * f64::from(i) / f64::from(r.count - 1)
+                    round_decimal(r.from + (r.to - r.from) * f64::from(i) / f64::from(r.count - 1))
                 };
                 match &r.unit {
                     Some(u) => ron::Value::String(format!("{} {u}", number_text(v))),

@@ -58,6 +58,16 @@ fn product_order_ranges_with_units_rows_and_seeds() {
     };
     assert_eq!(bp.pressure.si(), 15e3);
 
+    // A range's values are the decimals it names, without rounding error.
+    let d = folder(
+        "range",
+        r#"(name: "g", base: "base.ron", axes: [(name: "mu", path: "material.friction", range: (from: 0.3, to: 0.9, count: 4))])"#,
+    );
+    let s = plan_file(&d.join("sweep.ron"), &d.join("out"), &LoadOptions::default()).unwrap();
+    let labels: Vec<&str> = s.variants.iter().map(|v| v.settings[0].label.as_str()).collect();
+    assert_eq!(labels, ["0.3", "0.5", "0.7", "0.9"]);
+    assert_eq!(s.variants[2].settings[0].number, Some(0.7));
+
     let d = folder(
         "rows",
         r#"(name: "r", base: "base.ron",
