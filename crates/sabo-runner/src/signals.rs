@@ -23,9 +23,13 @@ pub struct StopRequest {
 }
 
 impl StopRequest {
-    /// Installs the SIGINT and SIGTERM handlers (once a process) and
-    /// clears any earlier request. Without handlers (their installation
-    /// failed) a run cannot be stopped cleanly, which is said once.
+    /// Installs the SIGINT and SIGTERM handlers (once a process). A
+    /// request stays set for the rest of the process: a run started after
+    /// it stops at its first step boundary, so every worker of a sweep
+    /// stops, whichever run starts last (clearing the flag here let a run
+    /// starting just after Ctrl-C undo it for the others). Without
+    /// handlers (their installation failed) a run cannot be stopped
+    /// cleanly, which is said once.
     pub fn install() -> Self {
         let flag = FLAG
             .get_or_init(|| {
@@ -45,7 +49,6 @@ impl StopRequest {
                 flag
             })
             .clone();
-        flag.store(false, Ordering::Relaxed);
         Self { flag }
     }
 
@@ -65,5 +68,22 @@ impl StopRequest {
     /// Asks for a stop, as a signal does (for tests and embedding programs).
     pub fn request(&self) {
         self.flag.store(true, Ordering::Relaxed);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::StopRequest;
+
+    #[test]
+    fn a_request_outlives_the_next_install() {
+        let first = StopRequest::install();
+        assert!(!first.requested());
+        first.request();
+        // A run (a sweep's next variant) installing after the request
+        // must still see it, as must the run that was going on.
+        let later = StopRequest::install();
+        assert!(later.requested() && first.requested());
+        assert!(!StopRequest::never().requested());
     }
 }
