@@ -115,8 +115,41 @@ pub fn apply_hydrostatic(
     }
 }
 
-/// The registration: reads the parameters, adds the system, spawns the
-/// load.
+/// What the checkpoint part holds: every hydrostatic load entity
+/// (settings, last record, label), in query order.
+type SavedLoads = Vec<(HydrostaticPressure, LoadRecord, LoadLabel)>;
+
+/// The checkpoint part's writer ([`Simulation::add_checkpoint_part`]): the
+/// load entities as RON (its floats round-trip exactly: Rust's shortest
+/// representation). Plain data cannot fail to serialise; were it to, the
+/// empty section is refused on restore with a message.
+fn save_loads(world: &mut World) -> Vec<u8> {
+    let mut query = world.query::<(&HydrostaticPressure, &LoadRecord, &LoadLabel)>();
+    let saved: SavedLoads = query.iter(world).map(|(h, r, l)| (*h, *r, l.clone())).collect();
+    ron::to_string(&saved).map(String::into_bytes).unwrap_or_default()
+}
+
+/// The checkpoint part's reader: replaces the world's hydrostatic load
+/// entities by the saved ones, spawned in the saved order so the system
+/// visits them, and adds their forces, in the same order as before.
+fn load_loads(world: &mut World, bytes: &[u8]) -> Result<(), String> {
+    let text = std::str::from_utf8(bytes).map_err(|e| format!("{NAME} loads: {e}"))?;
+    let saved: SavedLoads = ron::from_str(text).map_err(|e| format!("{NAME} loads: {e}"))?;
+    let old: Vec<Entity> = world
+        .query_filtered::<Entity, With<HydrostaticPressure>>()
+        .iter(world)
+        .collect();
+    for e in old {
+        world.despawn(e);
+    }
+    for entity in saved {
+        world.spawn(entity);
+    }
+    Ok(())
+}
+
+/// The registration: reads the parameters, adds the system and its
+/// checkpoint part, spawns the load.
 pub struct Hydrostatic;
 
 fn params(value: &ron::Value) -> Result<Params, String> {
@@ -150,6 +183,10 @@ impl CustomLoad for Hydrostatic {
 
     fn add_systems(&self, sim: &mut Simulation) {
         sim.add_systems(apply_hydrostatic.in_set(BoundaryLoads));
+        // A resumed run rebuilds the world from the scenario, where a load
+        // switched on in a stage before the checkpoint does not exist yet:
+        // the load entities travel in the checkpoint instead.
+        sim.add_checkpoint_part(NAME, save_loads, load_loads);
     }
 
     fn switch_on(&self, params_value: &ron::Value, ctx: &LoadContext, sim: &mut Simulation) -> Result<(), String> {

@@ -103,3 +103,88 @@ fn bad_parameters_are_a_scenario_error_naming_the_place() {
         .to_string();
     assert!(e.contains("no load `hydrostatic` is registered"), "{e}");
 }
+
+/// Copies the results folder `from` to `to` (files and subfolders).
+fn copy_dir(from: &std::path::Path, to: &std::path::Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for entry in std::fs::read_dir(from).unwrap() {
+        let entry = entry.unwrap();
+        let target = to.join(entry.file_name());
+        if entry.file_type().unwrap().is_dir() {
+            copy_dir(&entry.path(), &target);
+        } else {
+            std::fs::copy(entry.path(), target).unwrap();
+        }
+    }
+}
+
+/// The step count in a summary.json.
+fn steps(path: &std::path::Path) -> u64 {
+    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    v["steps"].as_u64().unwrap()
+}
+
+#[test]
+fn a_run_resumed_in_stage_two_keeps_the_load() {
+    // Checkpoints every 0.05 s, all kept, so one falls inside stage 2.
+    let text = scenario().replace(
+        "output: (figures: false),",
+        "output: (figures: false),\n    checkpoint: (interval: \"0.05 s\", keep: 100000),",
+    );
+    assert!(text.contains("checkpoint:"), "the test scenario changed");
+    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("hydrostatic-resume");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("hydrostatic.ron");
+    std::fs::write(&path, text).unwrap();
+    let runner = sabo_runner::Runner::new().with_load(NAME, Arc::new(Hydrostatic));
+    let (straight, resumed) = (dir.join("straight"), dir.join("resumed"));
+    let args = RunArgs {
+        scenario: Some(path),
+        out: Some(straight.clone()),
+        threads: Some(1),
+        no_progress: true,
+    };
+    sabo_runner::run::run_with(&args, runner.loads()).unwrap_or_else(|e| panic!("{e}"));
+    // The newest checkpoint at or before the middle of stage 2 (and after
+    // its start, when the load is switched on): as if the run had been
+    // killed there.
+    let stage1_end = steps(&straight.join("stage-1-fill/summary.json"));
+    let end = steps(&straight.join("summary.json"));
+    let middle = (stage1_end + end) / 2;
+    let step_of = |p: &std::path::Path| -> u64 {
+        let name = p.file_stem().unwrap().to_str().unwrap();
+        name.trim_start_matches("step-").parse().unwrap()
+    };
+    copy_dir(&straight, &resumed);
+    let mut kept = None;
+    for entry in std::fs::read_dir(resumed.join("checkpoints")).unwrap() {
+        let p = entry.unwrap().path();
+        let step = step_of(&p);
+        if step > middle {
+            std::fs::remove_file(&p).unwrap();
+        } else if step > stage1_end {
+            kept = kept.max(Some(step));
+        }
+    }
+    assert!(
+        kept.is_some(),
+        "no checkpoint inside stage 2 (steps {stage1_end}..{middle})"
+    );
+    std::fs::remove_file(resumed.join("summary.json")).unwrap();
+    let resume = sabo_runner::cli::ResumeArgs {
+        dir: resumed.clone(),
+        threads: Some(1),
+        no_progress: true,
+    };
+    sabo_runner::resume::resume_with(&resume, runner.loads()).unwrap_or_else(|e| panic!("{e}"));
+    // Without the load's checkpoint part the resumed world has no
+    // hydrostatic load (it was switched on before the checkpoint), the
+    // fill moves differently and the final particles differ.
+    for file in ["particles.csv", "wall_contacts.csv"] {
+        assert!(
+            std::fs::read(straight.join(file)).unwrap() == std::fs::read(resumed.join(file)).unwrap(),
+            "{file} differs after resuming from step {kept:?}"
+        );
+    }
+}
