@@ -21,13 +21,20 @@ fn scenario() -> String {
     )
 }
 
-#[test]
-fn hydrostatic_load_pushes_the_fill_against_the_front_wall() {
-    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("hydrostatic");
+/// An empty folder `name` in the test's temporary folder, with the
+/// scenario `text` in it as `hydrostatic.ron`: the folder and the file.
+fn fresh_dir_with(name: &str, text: &str) -> (std::path::PathBuf, std::path::PathBuf) {
+    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("hydrostatic.ron");
-    std::fs::write(&path, scenario()).unwrap();
+    std::fs::write(&path, text).unwrap();
+    (dir, path)
+}
+
+#[test]
+fn hydrostatic_load_pushes_the_fill_against_the_front_wall() {
+    let (dir, path) = fresh_dir_with("hydrostatic", &scenario());
     let runner = sabo_runner::Runner::new().with_load(NAME, Arc::new(Hydrostatic));
     let args = RunArgs {
         scenario: Some(path),
@@ -132,11 +139,7 @@ fn a_run_resumed_in_stage_two_keeps_the_load() {
         "output: (figures: false),\n    checkpoint: (interval: \"0.05 s\", keep: 100000),",
     );
     assert!(text.contains("checkpoint:"), "the test scenario changed");
-    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("hydrostatic-resume");
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join("hydrostatic.ron");
-    std::fs::write(&path, text).unwrap();
+    let (dir, path) = fresh_dir_with("hydrostatic-resume", &text);
     let runner = sabo_runner::Runner::new().with_load(NAME, Arc::new(Hydrostatic));
     let (straight, resumed) = (dir.join("straight"), dir.join("resumed"));
     let args = RunArgs {
@@ -152,15 +155,9 @@ fn a_run_resumed_in_stage_two_keeps_the_load() {
     let stage1_end = steps(&straight.join("stage-1-fill/summary.json"));
     let end = steps(&straight.join("summary.json"));
     let middle = (stage1_end + end) / 2;
-    let step_of = |p: &std::path::Path| -> u64 {
-        let name = p.file_stem().unwrap().to_str().unwrap();
-        name.trim_start_matches("step-").parse().unwrap()
-    };
     copy_dir(&straight, &resumed);
     let mut kept = None;
-    for entry in std::fs::read_dir(resumed.join("checkpoints")).unwrap() {
-        let p = entry.unwrap().path();
-        let step = step_of(&p);
+    for (step, p) in sabo_runner::checkpoint_files::list(&resumed).unwrap() {
         if step > middle {
             std::fs::remove_file(&p).unwrap();
         } else if step > stage1_end {
