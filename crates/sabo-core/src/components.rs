@@ -18,7 +18,7 @@
 
 use bevy_ecs::component::Component;
 use glam::DVec2;
-use sabo_geom::{Contact, Ellipse, WarmStart};
+use sabo_geom::{Contact, ContactKind, Ellipse, WarmStart, perp};
 
 use crate::law::{ContactForce, SpringState};
 
@@ -127,18 +127,23 @@ pub struct Force {
     pub moment: f64,
 }
 
-/// One particle-particle or particle-wall contact with its history.
+/// One particle-particle or particle-wall contact with its history, kept
+/// compact (104 bytes of step state, 56 of report detail): the step reads
+/// only what it carries to the next step (partner, age, springs, warm
+/// start) and writes its results (forces and moments for the sums, overlap
+/// and kind for the guards); the full geometry of the pair ([`Contact`])
+/// lives only while the fused contacts pass ([`crate::contacts`]) computes
+/// the force from it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ContactState {
     /// The partner: a particle index, or a wall index for wall contacts.
     pub partner: u32,
-    /// The current geometry (sabo-geom), in the owner-as-i convention:
-    /// normal from the owner towards the partner.
-    pub geometry: Contact,
+    /// Steps this contact has lasted.
+    pub age: u32,
     /// Accumulated spring forces (eqs. 14, 16).
     pub springs: SpringState,
-    /// Forces of the last step.
-    pub force: ContactForce,
+    /// State for warm-starting the next geometry query of the pair.
+    pub warm: WarmStart,
     /// Force on the owner (N): `-f_n n - f_s t` (PHYSICS.md section 4).
     pub force_on_owner: DVec2,
     /// Moment of that force about the owner's centre, `cross(r_i, F_i)`.
@@ -146,28 +151,86 @@ pub struct ContactState {
     /// Moment of the partner's force `-F_i` about the partner's centre,
     /// `cross(r_j, -F_i)` (zero for a wall).
     pub moment_on_partner: f64,
-    /// Steps this contact has lasted.
-    pub age: u32,
+    /// Overlap depth along the normal (m), [`Contact::overlap`].
+    pub overlap: f64,
+    /// What kind of overlap this is.
+    pub kind: ContactKind,
+    /// True when the Coulomb limit of eq. 18 was reached this step.
+    pub slipping: bool,
+    /// What the report shows of the contact; the step never reads it.
+    pub detail: ContactDetail,
+}
+
+/// The report's view of a contact in the last step: geometry in the
+/// owner-as-i convention (normal from the owner towards the partner) and
+/// the total normal and shear forces.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ContactDetail {
+    /// Contact point: midpoint of the chord `P1 P2` (m).
+    pub point: DVec2,
+    /// Unit normal `n`, from the owner towards the partner.
+    pub normal: DVec2,
+    /// Contact width `B = |P1 P2|` (m), used by eq. 19.
+    pub width: f64,
+    /// `f_n = e_n + d_n` (N), positive pushing the bodies apart.
+    pub normal_force: f64,
+    /// `f_s = e_s + d_s` (N).
+    pub shear_force: f64,
+}
+
+impl ContactDetail {
+    /// The unit tangent `t = (cos omega, sin omega)`: the normal turned by
+    /// +90 degrees, exactly as sabo-geom builds the pair (PHYSICS.md
+    /// section 2).
+    pub fn tangent(&self) -> DVec2 {
+        perp(self.normal)
+    }
+
+    /// The contact angle `omega` (rad, in `(-pi, pi]`), [`Contact::omega`].
+    pub fn omega(&self) -> f64 {
+        let t = self.tangent();
+        t.y.atan2(t.x)
+    }
 }
 
 impl ContactState {
-    /// A new contact (no history) with the given geometry.
-    pub fn new(partner: u32, geometry: Contact) -> Self {
+    /// A new contact (no history) with partner `partner`; its geometry and
+    /// force are set by [`ContactState::set_geometry`] and the law.
+    pub fn new(partner: u32) -> Self {
         Self {
             partner,
-            geometry,
+            age: 0,
             springs: SpringState::default(),
-            force: ContactForce::default(),
+            warm: WarmStart::default(),
             force_on_owner: DVec2::ZERO,
             moment_on_owner: 0.0,
             moment_on_partner: 0.0,
-            age: 0,
+            overlap: 0.0,
+            kind: ContactKind::Lens,
+            slipping: false,
+            detail: ContactDetail::default(),
         }
     }
 
-    /// The warm-start state for the next geometry query.
-    pub fn warm(&self) -> WarmStart {
-        self.geometry.warm
+    /// Keeps what the step and the report need of this step's geometry.
+    pub fn set_geometry(&mut self, g: &Contact) {
+        self.warm = g.warm;
+        self.overlap = g.overlap;
+        self.kind = g.kind;
+        self.detail.point = g.point;
+        self.detail.normal = g.normal;
+        self.detail.width = g.width;
+    }
+
+    /// Keeps the law's result: the forces for the report and the Coulomb
+    /// state, the force on the owner and the two moments for the sums.
+    pub fn set_force(&mut self, f: ContactForce, force_on_owner: DVec2, moment_on_owner: f64, moment_on_partner: f64) {
+        self.slipping = f.slipping;
+        self.detail.normal_force = f.normal;
+        self.detail.shear_force = f.shear;
+        self.force_on_owner = force_on_owner;
+        self.moment_on_owner = moment_on_owner;
+        self.moment_on_partner = moment_on_partner;
     }
 }
 
@@ -212,4 +275,22 @@ pub struct WallLoad {
     pub force: DVec2,
     /// Number of particles touching the wall.
     pub contacts: u32,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn contact_record_stays_compact() {
+        // The step walks every contact record twice (the contacts pass,
+        // the force sums): 104 bytes of step state plus 56 of report
+        // detail (issue 8; the record with the whole geometry was 264).
+        assert_eq!(std::mem::size_of::<ContactDetail>(), 56);
+        assert!(
+            std::mem::size_of::<ContactState>() <= 160,
+            "{}",
+            std::mem::size_of::<ContactState>()
+        );
+    }
 }

@@ -1,20 +1,18 @@
-//! Forces: the contact law at every contact (PHYSICS.md section 4), the sum
-//! per particle in a fixed order, and gravity (DESIGN.md "The step", 3).
+//! Forces: the contact law at a contact (PHYSICS.md section 4), applied by
+//! the fused contacts pass ([`crate::contacts`]) as each pair's geometry is
+//! found; the sum per particle in a fixed order, and gravity (DESIGN.md
+//! "The step", 3).
 
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use bevy_ecs::prelude::*;
 use glam::DVec2;
-use sabo_geom::{ContactKind, cross, perp};
+use sabo_geom::{Contact, ContactKind, cross, perp};
 
 use crate::guards::OverlapContact;
 use crate::law::{ClampCount, Side, advance_springs};
-use crate::parallel::{OwnerQuery, ParallelThreshold, for_each_owner};
 use crate::snapshot::{BodySnapshot, WallSnapshot};
-use crate::{
-    ContactLawParams, ContactState, Diagnostics, Force, Gravity, MassProperties, Materials, ParticleContacts,
-    ParticleIndex, Thickness, TimeStep, WallContacts,
-};
+use crate::{ContactState, Diagnostics, Force, Gravity, MassProperties, ParticleContacts, ParticleIndex, WallContacts};
 
 /// The displacement increment at the contact point of the owner relative to
 /// the partner's, `du = (dx_i + dphi_i perp(r_i)) - (dx_j + dphi_j perp(r_j))`
@@ -46,32 +44,42 @@ pub fn first_step_fraction(age: u32, du_n: f64, overlap: f64) -> f64 {
 
 /// Everything the contact law needs besides the contact, read once per
 /// system run.
-struct LawContext<'a> {
-    law: crate::ContactLaw,
-    materials: &'a [crate::Material],
-    dt: f64,
-    thickness: f64,
-    long_chord: &'a AtomicU64,
-    short_chord: &'a AtomicU64,
+pub(crate) struct LawContext<'a> {
+    /// The law's parameters.
+    pub law: crate::ContactLaw,
+    /// The materials by [`crate::MaterialId`].
+    pub materials: &'a [crate::Material],
+    /// The time step (s).
+    pub dt: f64,
+    /// The slab thickness (m).
+    pub thickness: f64,
+    /// The bodies at the start of the step.
+    pub bodies: &'a BodySnapshot,
+    /// The walls at the start of the step.
+    pub walls: &'a WallSnapshot,
+    /// Count of eq. 19's long-chord clamps.
+    pub long_chord: &'a AtomicU64,
+    /// Count of eq. 19's short-chord clamps.
+    pub short_chord: &'a AtomicU64,
 }
 
 impl LawContext<'_> {
-    /// Applies the contact law to one contact: `du` from the displacements,
-    /// stiffness by eq. 19, springs by eqs. 14-18, then the force on the
-    /// owner `F_i = -f_n n - f_s t` and the moments `cross(r_i, F_i)`,
-    /// `cross(r_j, -F_i)` (PHYSICS.md section 4).
+    /// Applies the contact law to one contact of geometry `g`: `du` from
+    /// the displacements, stiffness by eq. 19, springs by eqs. 14-18, then
+    /// the force on the owner `F_i = -f_n n - f_s t` and the moments
+    /// `cross(r_i, F_i)`, `cross(r_j, -F_i)` (PHYSICS.md section 4).
     #[allow(clippy::too_many_arguments)]
     fn apply(
         &self,
         c: &mut ContactState,
+        g: &Contact,
         du: DVec2,
         mat_i: &crate::Material,
         mat_j: &crate::Material,
         radius_j: f64,
         m_i: f64,
         m_j: Option<f64>,
-    ) -> ClampCount {
-        let g = &c.geometry;
+    ) {
         let (k_n, clamps) = self.law.normal_stiffness(
             g.width,
             Side {
@@ -101,14 +109,38 @@ impl LawContext<'_> {
             eta_s,
             mu,
         );
-        c.force = f;
         let force = -(g.normal * f.normal) - g.tangent * f.shear;
-        c.force_on_owner = force;
-        c.moment_on_owner = cross(g.lever_i, force);
-        c.moment_on_partner = cross(g.lever_j, -force);
-        clamps
+        c.set_force(f, force, cross(g.lever_i, force), cross(g.lever_j, -force));
+        self.count(clamps);
     }
 
+    /// The law at the contact `c` of owner `i` with particle `c.partner`,
+    /// of geometry `g`.
+    pub(crate) fn particle_pair(&self, i: usize, c: &mut ContactState, g: &Contact) {
+        let b = self.bodies;
+        let j = c.partner as usize;
+        let (di, dj) = (b.displacement[i], b.displacement[j]);
+        let du = contact_displacement(di.linear, di.angular, g.lever_i, dj.linear, dj.angular, g.lever_j);
+        let mat_i = &self.materials[b.material[i].0 as usize];
+        let mat_j = &self.materials[b.material[j].0 as usize];
+        self.apply(c, g, du, mat_i, mat_j, g.curvature_radius_j, b.mass[i], Some(b.mass[j]));
+    }
+
+    /// The law at the contact `c` of particle `i` with wall `c.partner`, of
+    /// geometry `g`.
+    pub(crate) fn wall(&self, i: usize, c: &mut ContactState, g: &Contact) {
+        let b = self.bodies;
+        let w = &self.walls.0[c.partner as usize];
+        let di = b.displacement[i];
+        let du = contact_displacement(di.linear, di.angular, g.lever_i, w.displacement, 0.0, DVec2::ZERO);
+        let mat_i = &self.materials[b.material[i].0 as usize];
+        let mat_w = &self.materials[w.material.0 as usize];
+        let radius_w = w.effective_length.unwrap_or(g.curvature_radius_i);
+        self.apply(c, g, du, mat_i, mat_w, radius_w, b.mass[i], None);
+    }
+
+    /// Adds one evaluation's clamps to the counts (integers: the sum does
+    /// not depend on the order).
     fn count(&self, clamps: ClampCount) {
         if clamps.long_chord > 0 {
             self.long_chord.fetch_add(clamps.long_chord, Ordering::Relaxed);
@@ -117,84 +149,6 @@ impl LawContext<'_> {
             self.short_chord.fetch_add(clamps.short_chord, Ordering::Relaxed);
         }
     }
-}
-
-/// The contact-law system: forces at every particle-particle and
-/// particle-wall contact, in parallel over owners above the threshold.
-/// Clamp counts are integers, so their sum does not depend on the order.
-#[allow(clippy::too_many_arguments)]
-pub fn contact_forces(
-    bodies: Res<BodySnapshot>,
-    walls: Res<WallSnapshot>,
-    law: Res<ContactLawParams>,
-    materials: Res<Materials>,
-    dt: Res<TimeStep>,
-    thickness: Res<Thickness>,
-    threshold: Res<ParallelThreshold>,
-    mut diagnostics: ResMut<Diagnostics>,
-    mut owners: OwnerQuery,
-) {
-    let (long_chord, short_chord) = (AtomicU64::new(0), AtomicU64::new(0));
-    let ctx = LawContext {
-        law: law.0,
-        materials: &materials.0,
-        dt: dt.0,
-        thickness: thickness.0,
-        long_chord: &long_chord,
-        short_chord: &short_chord,
-    };
-    for_each_owner(
-        &mut owners,
-        threshold.0,
-        &mut (),
-        || (),
-        |_, i, pc, wc| {
-            let di = bodies.displacement[i];
-            let mat_i = &ctx.materials[bodies.material[i].0 as usize];
-            let m_i = bodies.mass[i];
-            for c in pc.0.iter_mut() {
-                let j = c.partner as usize;
-                let dj = bodies.displacement[j];
-                let du = contact_displacement(
-                    di.linear,
-                    di.angular,
-                    c.geometry.lever_i,
-                    dj.linear,
-                    dj.angular,
-                    c.geometry.lever_j,
-                );
-                let mat_j = &ctx.materials[bodies.material[j].0 as usize];
-                let clamps = ctx.apply(
-                    c,
-                    du,
-                    mat_i,
-                    mat_j,
-                    c.geometry.curvature_radius_j,
-                    m_i,
-                    Some(bodies.mass[j]),
-                );
-                ctx.count(clamps);
-            }
-            for c in wc.0.iter_mut() {
-                let w = &walls.0[c.partner as usize];
-                let du = contact_displacement(
-                    di.linear,
-                    di.angular,
-                    c.geometry.lever_i,
-                    w.displacement,
-                    0.0,
-                    DVec2::ZERO,
-                );
-                let mat_w = &ctx.materials[w.material.0 as usize];
-                let radius_w = w.effective_length.unwrap_or(c.geometry.curvature_radius_i);
-                let clamps = ctx.apply(c, du, mat_i, mat_w, radius_w, m_i, None);
-                ctx.count(clamps);
-            }
-        },
-    );
-    let d = diagnostics.bypass_change_detection();
-    d.clamps.long_chord += long_chord.into_inner();
-    d.clamps.short_chord += short_chord.into_inner();
 }
 
 /// Per-particle sums of contact forces and moments, indexed by particle.
@@ -238,9 +192,9 @@ pub fn accumulate_contact_forces(
             acc[i].1 += c.moment_on_owner;
         }
         for (k, c) in pc.0.iter().chain(&wc.0).enumerate() {
-            slipping += usize::from(c.force.slipping);
-            abnormal += u64::from(c.geometry.kind != ContactKind::Lens);
-            let overlap = c.geometry.overlap;
+            slipping += usize::from(c.slipping);
+            abnormal += u64::from(c.kind != ContactKind::Lens);
+            let overlap = c.overlap;
             max_overlap = max_overlap.max(overlap);
             let wall = k >= pc.0.len();
             let size = if wall {

@@ -14,6 +14,7 @@
 pub mod broad_phase;
 pub mod checkpoint;
 pub mod components;
+pub mod contacts;
 pub mod forces;
 pub mod gather;
 pub mod guards;

@@ -1,14 +1,14 @@
 //! Narrow phase: exact contact geometry for the broad phase's candidates
 //! (sabo-geom), creating, updating and ending contacts (DESIGN.md "The
 //! step", 2). A contact keeps its spring history while the pair overlaps
-//! and is dropped when it separates.
+//! and is dropped when it separates. The geometry of a pair is handed to a
+//! visitor (the contact law, in [`crate::contacts`]) while it is at hand,
+//! not stored.
 
 use bevy_ecs::prelude::*;
 use sabo_geom::{Contact, ContactMethod, WarmStart, ellipse_ellipse, ellipse_wall};
 
 use crate::ContactState;
-use crate::broad_phase::BroadPhaseGrid;
-use crate::parallel::{OwnerQuery, ParallelThreshold, for_each_owner};
 use crate::snapshot::{BodySnapshot, WallSnapshot};
 
 /// The ellipse-ellipse contact method in force (circles always take the
@@ -21,6 +21,8 @@ pub struct GeometryMethod(pub ContactMethod);
 /// the pair with `j` (given the old contact's warm start), `None` when they
 /// do not touch. A contact that goes on keeps its history (age + 1), a new
 /// one starts without, the others are dropped; the list stays sorted.
+/// `visit(contact, geometry)` sees every contact that goes on or starts,
+/// with its age already set, before it takes its place.
 ///
 /// Contacts that go on are updated where they are and only shifted over
 /// the dropped ones, and new ones are merged in from `added`: in the steady
@@ -32,6 +34,7 @@ fn update_sorted(
     added: &mut Vec<ContactState>,
     partners: impl Iterator<Item = u32>,
     mut query: impl FnMut(u32, Option<WarmStart>) -> Option<Contact>,
+    mut visit: impl FnMut(&mut ContactState, &Contact),
 ) {
     added.clear();
     let (mut read, mut write) = (0, 0);
@@ -40,18 +43,24 @@ fn update_sorted(
             read += 1;
         }
         let prev = (read < list.len() && list[read].partner == j).then_some(read);
-        match (query(j, prev.map(|k| list[k].warm())), prev) {
+        match (query(j, prev.map(|k| list[k].warm)), prev) {
             (Some(g), Some(k)) => {
                 let c = &mut list[k];
-                c.geometry = g;
                 c.age = c.age.saturating_add(1);
+                c.set_geometry(&g);
+                visit(c, &g);
                 if write != k {
                     list[write] = list[k];
                 }
                 write += 1;
                 read += 1;
             }
-            (Some(g), None) => added.push(ContactState::new(j, g)),
+            (Some(g), None) => {
+                let mut c = ContactState::new(j);
+                c.set_geometry(&g);
+                visit(&mut c, &g);
+                added.push(c);
+            }
             (None, Some(_)) => read += 1,
             (None, None) => {}
         }
@@ -78,66 +87,53 @@ fn update_sorted(
     }
 }
 
-/// Updates one owner's particle contacts from its candidates.
-fn update_particle_contacts(
+/// Updates one owner's particle contacts from its candidates; `visit` as
+/// in [`update_sorted`].
+pub(crate) fn update_particle_contacts(
     i: usize,
     list: &mut Vec<ContactState>,
     added: &mut Vec<ContactState>,
     candidates: &[u32],
     bodies: &BodySnapshot,
     method: ContactMethod,
+    visit: impl FnMut(&mut ContactState, &Contact),
 ) {
     let ei = &bodies.ellipse[i];
     // The Verlet list's candidates include pairs within the skin;
     // `ellipse_ellipse` rejects those whose bounding circles do not overlap
     // before anything else.
-    update_sorted(list, added, candidates.iter().copied(), |j, warm| {
-        ellipse_ellipse(ei, &bodies.ellipse[j as usize], method, warm)
-    });
+    update_sorted(
+        list,
+        added,
+        candidates.iter().copied(),
+        |j, warm| ellipse_ellipse(ei, &bodies.ellipse[j as usize], method, warm),
+        visit,
+    );
 }
 
-/// Updates one particle's wall contacts.
-fn update_wall_contacts(
+/// Updates one particle's wall contacts; `visit` as in [`update_sorted`].
+pub(crate) fn update_wall_contacts(
     i: usize,
     list: &mut Vec<ContactState>,
     added: &mut Vec<ContactState>,
     bodies: &BodySnapshot,
     walls: &WallSnapshot,
+    visit: impl FnMut(&mut ContactState, &Contact),
 ) {
     let e = &bodies.ellipse[i];
     let reach = e.bounding_radius();
-    update_sorted(list, added, 0..walls.0.len() as u32, |w, _| {
-        let wall = &walls.0[w as usize];
-        // Removed walls, then bounding-circle rejection before the exact test.
-        if !wall.active || wall.segment.signed_distance(e.center) >= reach {
-            return None;
-        }
-        ellipse_wall(e, &wall.segment)
-    });
-}
-
-/// The narrow-phase system: every particle's contact lists, in parallel
-/// above the [`ParallelThreshold`].
-pub fn narrow_phase(
-    bodies: Res<BodySnapshot>,
-    walls: Res<WallSnapshot>,
-    grid: Res<BroadPhaseGrid>,
-    method: Res<GeometryMethod>,
-    threshold: Res<ParallelThreshold>,
-    mut owners: OwnerQuery,
-    mut serial_added: Local<Vec<ContactState>>,
-) {
-    let method = method.0;
-    // `added` (one per thread, kept between steps on the serial path)
-    // holds each list's new contacts until they are merged in.
-    for_each_owner(
-        &mut owners,
-        threshold.0,
-        &mut *serial_added,
-        Vec::new,
-        |added, i, pc, wc| {
-            update_particle_contacts(i, &mut pc.0, added, grid.candidates(i), &bodies, method);
-            update_wall_contacts(i, &mut wc.0, added, &bodies, &walls);
+    update_sorted(
+        list,
+        added,
+        0..walls.0.len() as u32,
+        |w, _| {
+            let wall = &walls.0[w as usize];
+            // Removed walls, then bounding-circle rejection before the exact test.
+            if !wall.active || wall.segment.signed_distance(e.center) >= reach {
+                return None;
+            }
+            ellipse_wall(e, &wall.segment)
         },
+        visit,
     );
 }

@@ -2,23 +2,32 @@
 //!
 //! `BroadPhase -> NarrowPhase -> Forces -> Integrate -> Gather`, with
 //! [`BoundaryLoads`] inside `Forces` after the contact forces and gravity:
-//! the set where user systems that add loads go. Systems in one set may run
+//! the set where user systems that add loads go.
+//!
+//! DESIGN.md's detection and contact-force stages are one fused system,
+//! [`crate::contacts::contacts`] in `NarrowPhase`: it finds each pair's
+//! geometry and computes its force from it at once, so the geometry is
+//! never stored and the contact lists are walked once, not twice (issue 8).
+//! After `NarrowPhase` every contact holds this step's force; `Forces`
+//! sums them per particle and adds gravity. Systems in one set may run
 //! in any order unless ordered; the heavy ones split their own loops over
 //! threads (see [`crate::parallel`]).
 
 use bevy_ecs::prelude::*;
 use bevy_ecs::schedule::{ScheduleLabel, SingleThreadedExecutor};
 
-use crate::{broad_phase, forces, gather, integrate, loads, narrow_phase, snapshot};
+use crate::{broad_phase, contacts, forces, gather, integrate, loads, snapshot};
 
 /// The five stages of a step, run in this order.
 #[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum SimSet {
     /// Snapshot of all bodies; candidate pairs from the cell grid.
     BroadPhase,
-    /// Exact contact geometry; contacts created, updated, ended.
+    /// The fused contacts pass ([`crate::contacts`]): exact contact
+    /// geometry, contacts created, updated, ended, and the contact law's
+    /// force at each, computed as the pair's geometry is found.
     NarrowPhase,
-    /// Contact law, gravity, then [`BoundaryLoads`].
+    /// Contact forces summed per particle, gravity, then [`BoundaryLoads`].
     Forces,
     /// Motion of particles and moving walls.
     Integrate,
@@ -62,13 +71,9 @@ pub fn step_schedule() -> Schedule {
             .chain()
             .in_set(SimSet::BroadPhase),
     );
-    schedule.add_systems(narrow_phase::narrow_phase.in_set(SimSet::NarrowPhase));
+    schedule.add_systems(contacts::contacts.in_set(SimSet::NarrowPhase));
     schedule.add_systems(
-        (
-            forces::contact_forces,
-            forces::accumulate_contact_forces,
-            forces::apply_gravity,
-        )
+        (forces::accumulate_contact_forces, forces::apply_gravity)
             .chain()
             .in_set(SimSet::Forces)
             .before(BoundaryLoads),

@@ -30,7 +30,7 @@
 //!
 //! The impact world is the shared [`physics::impact`]. Contact time and
 //! peak overlap are read from the run diagnostics, which
-//! are the contact lists' length and largest `geometry.overlap` (checked
+//! are the contact lists' length and largest `overlap` (checked
 //! against the lists at the first contact).
 
 mod physics;

@@ -165,7 +165,7 @@ impl RunState {
         let mut q = world.query::<(&ParticleIndex, &ParticleContacts, &WallContacts)>();
         for (i, pc, wc) in q.iter(world) {
             for c in &pc.0 {
-                let g = &c.geometry;
+                let g = &c.detail;
                 contacts.push(ContactRow {
                     i: i.0,
                     j: c.partner,
@@ -173,24 +173,24 @@ impl RunState {
                     width_m: g.width,
                     omega_rad: g.omega(),
                     normal: g.normal,
-                    normal_force_n: c.force.normal,
-                    shear_force_n: c.force.shear,
+                    normal_force_n: g.normal_force,
+                    shear_force_n: g.shear_force,
                     force_on_i: c.force_on_owner,
-                    overlap_m: g.overlap,
+                    overlap_m: c.overlap,
                 });
             }
             for c in &wc.0 {
-                let g = &c.geometry;
+                let g = &c.detail;
                 wall_contacts.push(WallContactRow {
                     wall: c.partner as usize,
                     particle: i.0,
                     point: g.point,
                     width_m: g.width,
                     normal: g.normal,
-                    normal_force_n: c.force.normal,
-                    shear_force_n: c.force.shear,
+                    normal_force_n: g.normal_force,
+                    shear_force_n: g.shear_force,
                     force_on_wall: -c.force_on_owner,
-                    overlap_m: g.overlap,
+                    overlap_m: c.overlap,
                 });
             }
         }

@@ -30,8 +30,11 @@ pub mod world;
 
 pub use codec::{Decoder, Encoder};
 
-/// The checkpoint format version this build writes and reads.
-pub const FORMAT_VERSION: u32 = 1;
+/// The checkpoint format version this build writes and reads. Version 2
+/// (issue 8) stores each contact's compact record ([`crate::ContactState`]:
+/// history, warm start, forces, report detail) instead of its whole
+/// geometry; version 1 files are refused.
+pub const FORMAT_VERSION: u32 = 2;
 
 /// The first bytes of every checkpoint.
 pub const MAGIC: &[u8; 8] = b"SABOCKPT";
@@ -78,7 +81,8 @@ impl std::fmt::Display for CheckpointError {
             Self::NotACheckpoint => write!(f, "not a sabo checkpoint (no `SABOCKPT` header)"),
             Self::Version { found } => write!(
                 f,
-                "checkpoint format version {found}; this sabo reads version {FORMAT_VERSION} only"
+                "checkpoint format version {found}; this sabo reads version {FORMAT_VERSION} only \
+                 (a checkpoint from another sabo version cannot be resumed: start the run again)"
             ),
             Self::Truncated { expected, found } => {
                 write!(
@@ -247,5 +251,16 @@ mod tests {
             Err(CheckpointError::Version { found: 99 })
         );
         assert_eq!(Checkpoint::from_bytes(b"hello"), Err(CheckpointError::NotACheckpoint));
+        // A version 1 file (contacts with their whole geometry, before
+        // issue 8's compact record) is refused with both versions named.
+        let mut old = bytes.clone();
+        old[8..12].copy_from_slice(&1u32.to_le_bytes());
+        let err = Checkpoint::from_bytes(&old).unwrap_err();
+        assert_eq!(err, CheckpointError::Version { found: 1 });
+        let text = err.to_string();
+        assert!(
+            text.contains("version 1;") && text.contains("reads version 2"),
+            "{text}"
+        );
     }
 }

@@ -27,16 +27,16 @@
 //! order, and with them the order of every floating-point sum.
 
 use bevy_ecs::prelude::*;
-use sabo_geom::{Contact, ContactKind, WarmStart};
+use sabo_geom::{ContactKind, WarmStart};
 
 use super::{CheckpointError, Decoder, Encoder};
 use crate::guards::{GuardKind, GuardLimits, GuardTrip, Guards, OverlapContact};
-use crate::law::{ClampCount, ContactForce, SpringState};
+use crate::law::{ClampCount, SpringState};
 use crate::narrow_phase::GeometryMethod;
 use crate::{
-    ContactLawParams, ContactState, Diagnostics, Displacement, Force, Gravity, IntegratorKind, MassProperties,
-    MaterialId, Materials, ParticleContacts, ParticleIndex, Pose, RestCriterion, RunControl, RunEnd, Shape, SimTime,
-    Thickness, TimeStep, Velocity, WallBody, WallContacts, WallIndex, WallLoad,
+    ContactDetail, ContactLawParams, ContactState, Diagnostics, Displacement, Force, Gravity, IntegratorKind,
+    MassProperties, MaterialId, Materials, ParticleContacts, ParticleIndex, Pose, RestCriterion, RunControl, RunEnd,
+    Shape, SimTime, Thickness, TimeStep, Velocity, WallBody, WallContacts, WallIndex, WallLoad,
 };
 
 /// The settings compared, not restored: `(name, Debug text)`.
@@ -52,41 +52,45 @@ fn settings(world: &World) -> Vec<(&'static str, String)> {
 
 fn put_contact(e: &mut Encoder, c: &ContactState) {
     e.u32(c.partner);
-    let g = &c.geometry;
-    e.u8(match g.kind {
+    e.u32(c.age);
+    e.f64(c.springs.normal);
+    e.f64(c.springs.shear);
+    e.vec2(c.warm.p1);
+    e.vec2(c.warm.p2);
+    e.vec2(c.force_on_owner);
+    e.f64(c.moment_on_owner);
+    e.f64(c.moment_on_partner);
+    e.f64(c.overlap);
+    e.u8(match c.kind {
         ContactKind::Lens => 0,
         ContactKind::Crossing => 1,
         ContactKind::Contained => 2,
         ContactKind::Degenerate => 3,
     });
-    for v in [g.p1, g.p2, g.point] {
-        e.vec2(v);
-    }
-    e.f64(g.width);
-    for v in [g.normal, g.tangent, g.lever_i, g.lever_j] {
-        e.vec2(v);
-    }
-    e.f64(g.curvature_radius_i);
-    e.f64(g.curvature_radius_j);
-    e.f64(g.overlap);
-    e.vec2(g.warm.p1);
-    e.vec2(g.warm.p2);
-    e.f64(c.springs.normal);
-    e.f64(c.springs.shear);
-    e.f64(c.force.normal);
-    e.f64(c.force.shear);
-    e.bool(c.force.slipping);
-    e.vec2(c.force_on_owner);
-    e.f64(c.moment_on_owner);
-    e.f64(c.moment_on_partner);
-    e.u32(c.age);
+    e.bool(c.slipping);
+    let d = &c.detail;
+    e.vec2(d.point);
+    e.vec2(d.normal);
+    e.f64(d.width);
+    e.f64(d.normal_force);
+    e.f64(d.shear_force);
 }
 
 /// Bytes of one encoded contact, for the length check of a list.
-const CONTACT_BYTES: usize = 4 + 1 + 3 * 16 + 8 + 4 * 16 + 3 * 8 + 2 * 16 + 4 * 8 + 1 + 16 + 2 * 8 + 4;
+const CONTACT_BYTES: usize = 2 * 4 + 2 * 8 + 2 * 16 + 16 + 3 * 8 + 1 + 1 + 2 * 16 + 3 * 8;
 
 fn get_contact(d: &mut Decoder) -> Result<ContactState, CheckpointError> {
-    let partner = d.u32()?;
+    let (partner, age) = (d.u32()?, d.u32()?);
+    let springs = SpringState {
+        normal: d.f64()?,
+        shear: d.f64()?,
+    };
+    let warm = WarmStart {
+        p1: d.vec2()?,
+        p2: d.vec2()?,
+    };
+    let force_on_owner = d.vec2()?;
+    let (moment_on_owner, moment_on_partner, overlap) = (d.f64()?, d.f64()?, d.f64()?);
     let kind = match d.u8()? {
         0 => ContactKind::Lens,
         1 => ContactKind::Crossing,
@@ -94,46 +98,26 @@ fn get_contact(d: &mut Decoder) -> Result<ContactState, CheckpointError> {
         3 => ContactKind::Degenerate,
         k => return Err(d.error(format!("unknown contact kind {k}"))),
     };
-    let (p1, p2, point) = (d.vec2()?, d.vec2()?, d.vec2()?);
-    let width = d.f64()?;
-    let (normal, tangent, lever_i, lever_j) = (d.vec2()?, d.vec2()?, d.vec2()?, d.vec2()?);
-    let (curvature_radius_i, curvature_radius_j, overlap) = (d.f64()?, d.f64()?, d.f64()?);
-    let warm = WarmStart {
-        p1: d.vec2()?,
-        p2: d.vec2()?,
-    };
-    let springs = SpringState {
-        normal: d.f64()?,
-        shear: d.f64()?,
-    };
-    let force = ContactForce {
-        normal: d.f64()?,
-        shear: d.f64()?,
-        slipping: d.bool()?,
+    let slipping = d.bool()?;
+    let detail = ContactDetail {
+        point: d.vec2()?,
+        normal: d.vec2()?,
+        width: d.f64()?,
+        normal_force: d.f64()?,
+        shear_force: d.f64()?,
     };
     Ok(ContactState {
         partner,
-        geometry: Contact {
-            kind,
-            p1,
-            p2,
-            point,
-            width,
-            normal,
-            tangent,
-            lever_i,
-            lever_j,
-            curvature_radius_i,
-            curvature_radius_j,
-            overlap,
-            warm,
-        },
+        age,
         springs,
-        force,
-        force_on_owner: d.vec2()?,
-        moment_on_owner: d.f64()?,
-        moment_on_partner: d.f64()?,
-        age: d.u32()?,
+        warm,
+        force_on_owner,
+        moment_on_owner,
+        moment_on_partner,
+        overlap,
+        kind,
+        slipping,
+        detail,
     })
 }
 

@@ -246,7 +246,7 @@ pub struct Impact {
     pub cor: f64,
     /// Steps with a contact in the list, times `dt` (s).
     pub contact_time: f64,
-    /// Largest `geometry.overlap` seen (m).
+    /// Largest `overlap` seen (m).
     pub peak_overlap: f64,
     /// The contact list emptied again within the time allowed.
     pub ended: bool,
@@ -307,15 +307,15 @@ pub fn impact(target: Target, law: ContactLaw, integrator: Integrator, steps: f6
         } else {
             if !seen {
                 // The diagnostics are the contact lists' count and largest
-                // `geometry.overlap`: check that once against the lists.
+                // `overlap`: check that once against the lists.
                 let c = contacts(&mut sim);
                 assert_eq!(c.len(), 1);
-                assert_eq!(c[0].geometry.overlap, sim.diagnostics().max_overlap);
+                assert_eq!(c[0].overlap, sim.diagnostics().max_overlap);
             }
             let d = sim.diagnostics();
             seen = true;
             count += 1;
-            // The largest `geometry.overlap` of this step's contacts.
+            // The largest `overlap` of this step's contacts.
             peak = peak.max(d.max_overlap);
         }
     }

@@ -80,8 +80,8 @@ fn normal_forces(sim: &mut Simulation) -> Vec<(u32, u32, bool, f64)> {
         .query::<(&ParticleIndex, &ParticleContacts, &WallContacts)>();
     let mut out = vec![];
     for (i, p, w) in q.iter(sim.world()) {
-        out.extend(p.0.iter().map(|c| (i.0, c.partner, false, c.force.normal)));
-        out.extend(w.0.iter().map(|c| (i.0, c.partner, true, c.force.normal)));
+        out.extend(p.0.iter().map(|c| (i.0, c.partner, false, c.detail.normal_force)));
+        out.extend(w.0.iter().map(|c| (i.0, c.partner, true, c.detail.normal_force)));
     }
     out.sort_by(|a, b| a.partial_cmp(b).unwrap_or(std::cmp::Ordering::Equal));
     out
