@@ -1,6 +1,7 @@
 //! The headless `sabo` binary: command line ([`cli`]), logging
 //! ([`logging`]), progress ([`progress`]), the run ([`run`]), the
-//! results folder ([`output`]) and parameter sweeps ([`sweep`]).
+//! results folder ([`output`]) and parameter sweeps ([`sweep`]; over MPI
+//! ranks with the `mpi` feature: `sweep_mpi`, [`mpi_launch`]).
 //!
 //! Exit codes ([`exit`]): 0 success, 2 bad input (scenario errors, bad
 //! command-line usage), 1 failure at run time (divergence, I/O).
@@ -8,6 +9,7 @@
 pub mod checkpoint_files;
 pub mod cli;
 pub mod logging;
+pub mod mpi_launch;
 pub mod output;
 pub mod progress;
 pub mod resume;
@@ -15,6 +17,8 @@ pub mod run;
 pub mod signals;
 pub mod stages;
 pub mod sweep;
+#[cfg(feature = "mpi")]
+pub mod sweep_mpi;
 
 use std::ffi::OsString;
 

@@ -6,6 +6,10 @@
 //! whole sweep; then the aggregate `DIR/sweep.csv`, the design charts and
 //! `DIR/sweep_report.json`.
 //!
+//! Under `mpirun` with the `mpi` feature (module `sweep_mpi`) the same
+//! plan, board and aggregate serve K ranks instead of N threads: rank 0
+//! hands the board's variants out to the others as they free up.
+//!
 //! Resumable: a variant whose folder holds a finished `summary.json` for
 //! the same scenario text is skipped; any other (never run, killed,
 //! interrupted, failed, or changed since) runs again from the start. A
@@ -15,13 +19,14 @@
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::time::Instant;
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use sabo_scenario::LoadOptions;
 use sabo_scenario::loads::LoadRegistry;
 use sabo_sweep::plan::Variant;
 use sabo_sweep::{Sweep, VARIANT_SCENARIO};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::cli::{RunArgs, SweepArgs};
 use crate::exit;
@@ -35,7 +40,7 @@ const DRAW_HZ: u8 = 10;
 pub const SWEEP_REPORT: &str = "sweep_report.json";
 
 /// How a variant went in this sweep.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Outcome {
     /// Run now, to its end.
@@ -59,6 +64,9 @@ pub struct VariantReport {
     pub settings: String,
     /// How it went.
     pub outcome: Outcome,
+    /// The MPI rank that ran it (MPI sweeps only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rank: Option<i32>,
 }
 
 /// `sweep_report.json`: what happened to every variant.
@@ -68,8 +76,11 @@ pub struct SweepReport {
     pub sweep: String,
     /// The sweep file.
     pub file: String,
-    /// Worker threads used.
+    /// Variants run at once: worker threads, or MPI ranks.
     pub jobs: usize,
+    /// The MPI ranks (MPI sweeps only; each ran one variant at a time).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub mpi_ranks: Option<usize>,
     /// Variants in the sweep.
     pub variants: usize,
     /// Run now to their end.
@@ -107,16 +118,20 @@ fn prepare(out: &Path, v: &Variant) -> Result<bool, String> {
     Ok(false)
 }
 
-/// Runs one variant with the runner's run function, on one thread.
-fn run_variant(out: &Path, v: &Variant, registry: &LoadRegistry) -> Result<(), Failure> {
-    let dir = out.join(&v.folder);
+/// Runs the variant in `dir` (its scenario file written there) with the
+/// runner's run function, on one thread.
+pub(crate) fn run_variant(dir: &Path, registry: &LoadRegistry) -> Outcome {
     let args = RunArgs {
         scenario: Some(dir.join(VARIANT_SCENARIO)),
-        out: Some(dir),
+        out: Some(dir.to_path_buf()),
         threads: Some(1),
         no_progress: true,
     };
-    run::run_with(&args, registry).map(|_| ())
+    match run::run_with(&args, registry) {
+        Ok(_) => Outcome::Finished,
+        Err(Failure::Interrupted(_)) => Outcome::Interrupted,
+        Err(e) => Outcome::Failed(e.to_string()),
+    }
 }
 
 /// The results folder of the sweep: `--out`, or `results/NAME/`.
@@ -126,9 +141,23 @@ fn out_dir(args: &SweepArgs, name: &str) -> PathBuf {
 
 /// `sabo sweep`: plans, runs and aggregates; returns the exit code (0 all
 /// finished, 2 a bad sweep file or a variant with a bad value, 1 a
-/// variant failed at run time, 130 interrupted).
+/// variant failed at run time, 130 interrupted). Under an MPI launcher
+/// the variants spread over its ranks (feature `mpi`), or, without the
+/// feature, the sweep refuses to run K times over.
 pub fn sweep(args: &SweepArgs, registry: &LoadRegistry) -> u8 {
-    match sweep_inner(args, registry) {
+    #[cfg(feature = "mpi")]
+    let result = crate::sweep_mpi::sweep(args, registry);
+    #[cfg(not(feature = "mpi"))]
+    let result = match crate::mpi_launch::launched_ranks() {
+        Some(launch) => Err((exit::BAD_INPUT, launch.refusal())),
+        None => sweep_local(args, registry),
+    };
+    report_error(result)
+}
+
+/// The exit code of a sweep's result, its error printed.
+fn report_error(result: Result<u8, (u8, String)>) -> u8 {
+    match result {
         Ok(code) => code,
         Err((code, e)) => {
             eprintln!("{e}");
@@ -137,8 +166,26 @@ pub fn sweep(args: &SweepArgs, registry: &LoadRegistry) -> u8 {
     }
 }
 
-fn sweep_inner(args: &SweepArgs, registry: &LoadRegistry) -> Result<u8, (u8, String)> {
-    let started = std::time::Instant::now();
+/// A sweep planned and its folders prepared, before any variant runs.
+pub(crate) struct Planned {
+    /// The sweep's variants.
+    pub sweep: Sweep,
+    /// Its results folder.
+    pub out: PathBuf,
+    /// The outcomes known before running (failed to prepare, a bad
+    /// value, finished earlier), by variant.
+    pub outcomes: Vec<Option<Outcome>>,
+    /// The variants to run, in order.
+    pub todo: Vec<usize>,
+    /// When the sweep started.
+    pub started: Instant,
+}
+
+/// Reads and plans the sweep file, creates its results folder and every
+/// variant's folder with its scenario file; sorts out the variants that
+/// need no run.
+pub(crate) fn plan(args: &SweepArgs, registry: &LoadRegistry) -> Result<Planned, (u8, String)> {
+    let started = Instant::now();
     let bad = |e: String| (exit::BAD_INPUT, e);
     let def = sabo_sweep::plan::read(&args.sweep).map_err(bad)?;
     let out = out_dir(args, &def.name);
@@ -153,8 +200,7 @@ fn sweep_inner(args: &SweepArgs, registry: &LoadRegistry) -> Result<u8, (u8, Str
             format!("cannot create the sweep folder {}: {e}", out.display()),
         )
     })?;
-    let n = sweep.variants.len();
-    let mut outcomes: Vec<Option<Outcome>> = vec![None; n];
+    let mut outcomes: Vec<Option<Outcome>> = vec![None; sweep.variants.len()];
     let mut todo = Vec::new();
     for (k, v) in sweep.variants.iter().enumerate() {
         match (prepare(&out, v), &v.error) {
@@ -164,22 +210,212 @@ fn sweep_inner(args: &SweepArgs, registry: &LoadRegistry) -> Result<u8, (u8, Str
             (Ok(false), None) => todo.push(k),
         }
     }
+    Ok(Planned {
+        sweep,
+        out,
+        outcomes,
+        todo,
+        started,
+    })
+}
+
+impl Planned {
+    /// The folder of variant `k`.
+    pub(crate) fn variant_dir(&self, k: usize) -> PathBuf {
+        self.out.join(&self.sweep.variants[k].folder)
+    }
+
+    /// Logs what is about to run on `workers`.
+    pub(crate) fn log_start(&self, workers: &str) {
+        tracing::info!(
+            "sweep {}: {} variants, {} to run on {workers}, {} done earlier; results in {}",
+            self.sweep.def.name,
+            self.sweep.variants.len(),
+            self.todo.len(),
+            self.outcomes.iter().filter(|o| **o == Some(Outcome::Skipped)).count(),
+            self.out.display()
+        );
+    }
+}
+
+/// The sweep on this machine's cores: `--jobs N` worker threads.
+pub(crate) fn sweep_local(args: &SweepArgs, registry: &LoadRegistry) -> Result<u8, (u8, String)> {
+    let planned = plan(args, registry)?;
     let jobs = args
         .jobs
         .map(|j| j as usize)
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |p| p.get()))
-        .min(todo.len())
+        .min(planned.todo.len())
         .max(1);
-    tracing::info!(
-        "sweep {}: {n} variants, {} to run on {jobs} worker(s), {} done earlier; results in {}",
-        sweep.def.name,
-        todo.len(),
-        outcomes.iter().filter(|o| **o == Some(Outcome::Skipped)).count(),
-        out.display()
-    );
-    let ran = run_pool(&sweep, &out, &todo, jobs, registry, args.no_progress);
-    for (k, o) in ran {
-        outcomes[k] = Some(o);
+    planned.log_start(&format!("{jobs} worker(s)"));
+    let board = Board::new(&planned, args.no_progress, false);
+    run_pool(&board, jobs, registry, None, |_| {});
+    let ran = board.into_ran();
+    finish(planned, ran, jobs, None)
+}
+
+/// One variant run in this sweep.
+pub(crate) struct Ran {
+    /// The variant's index.
+    pub variant: usize,
+    /// How it went.
+    pub outcome: Outcome,
+    /// The MPI rank that ran it (MPI sweeps).
+    pub rank: Option<i32>,
+}
+
+/// The variants left to run, handed out one at a time to whoever frees up
+/// (a worker thread, or an MPI rank through rank 0), and what came of
+/// them, with the sweep's one progress bar.
+pub(crate) struct Board<'a> {
+    planned: &'a Planned,
+    next: AtomicUsize,
+    stop: AtomicBool,
+    failed: AtomicUsize,
+    ran: Mutex<Vec<Ran>>,
+    bar: ProgressBar,
+    /// Log a line per variant (where no bar can be drawn: under mpirun).
+    log_each: bool,
+}
+
+impl<'a> Board<'a> {
+    /// The board of `planned`'s variants to run, its progress bar drawn
+    /// unless `no_progress`; `log_each`: a log line per variant run.
+    pub(crate) fn new(planned: &'a Planned, no_progress: bool, log_each: bool) -> Self {
+        let target = if no_progress {
+            ProgressDrawTarget::hidden()
+        } else {
+            ProgressDrawTarget::stderr_with_hz(DRAW_HZ)
+        };
+        let bar = ProgressBar::with_draw_target(Some(planned.todo.len() as u64), target);
+        let style = ProgressStyle::with_template("{spinner} [{elapsed_precise}] [{bar:24}] {pos}/{len} variants {msg}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar())
+            .progress_chars("=> ");
+        bar.set_style(style);
+        if !bar.is_hidden() {
+            crate::logging::set_active_bar(Some(bar.clone()));
+        }
+        Self {
+            planned,
+            next: AtomicUsize::new(0),
+            stop: AtomicBool::new(false),
+            failed: AtomicUsize::new(0),
+            ran: Mutex::new(Vec::with_capacity(planned.todo.len())),
+            bar,
+            log_each,
+        }
+    }
+
+    /// The sweep.
+    pub(crate) fn planned(&self) -> &Planned {
+        self.planned
+    }
+
+    /// The next variant to run, `None` when all are handed out or the
+    /// sweep was interrupted.
+    pub(crate) fn take(&self) -> Option<usize> {
+        if self.stop.load(Ordering::Relaxed) {
+            return None;
+        }
+        self.planned
+            .todo
+            .get(self.next.fetch_add(1, Ordering::Relaxed))
+            .copied()
+    }
+
+    /// Records how variant `k` went (run by MPI rank `rank`); an
+    /// interrupted run stops the handing out of new ones.
+    pub(crate) fn record(&self, k: usize, outcome: Outcome, rank: Option<i32>) {
+        let Some(v) = self.planned.sweep.variants.get(k) else {
+            tracing::error!("a result for variant {k}, which the sweep does not have: ignored");
+            return;
+        };
+        match &outcome {
+            Outcome::Interrupted => self.stop.store(true, Ordering::Relaxed),
+            Outcome::Failed(_) => {
+                self.failed.fetch_add(1, Ordering::Relaxed);
+            }
+            _ => {}
+        }
+        let failed = self.failed.load(Ordering::Relaxed);
+        self.bar.set_message(format!("({failed} failed), last {}", v.folder));
+        self.bar.inc(1);
+        if self.log_each {
+            let by = rank.map_or_else(String::new, |r| format!(" on rank {r}"));
+            let how = match &outcome {
+                Outcome::Failed(why) => format!("FAILED: {why}"),
+                o => format!("{o:?}").to_lowercase(),
+            };
+            tracing::info!(
+                "{} ({}) {how}{by} [{}/{} run, {failed} failed]",
+                v.folder,
+                v.describe(),
+                self.bar.position(),
+                self.planned.todo.len()
+            );
+        }
+        if let Ok(mut r) = self.ran.lock() {
+            r.push(Ran {
+                variant: k,
+                outcome,
+                rank,
+            });
+        }
+    }
+
+    /// The variants run, the progress bar taken down.
+    pub(crate) fn into_ran(self) -> Vec<Ran> {
+        self.bar.finish_and_clear();
+        crate::logging::set_active_bar(None);
+        self.ran.into_inner().unwrap_or_default()
+    }
+}
+
+/// Runs the board's variants on `jobs` worker threads (each taking the
+/// next variant as it frees up; `rank`: this process's MPI rank), while
+/// `serve` runs on the calling thread (rank 0 of an MPI sweep hands
+/// variants out to the other ranks there). Returns when all are done.
+pub(crate) fn run_pool(
+    board: &Board,
+    jobs: usize,
+    registry: &LoadRegistry,
+    rank: Option<i32>,
+    serve: impl FnOnce(&Board),
+) {
+    std::thread::scope(|scope| {
+        for _ in 0..jobs {
+            scope.spawn(|| {
+                while let Some(k) = board.take() {
+                    let dir = board.planned().variant_dir(k);
+                    board.record(k, run_variant(&dir, registry), rank);
+                }
+            });
+        }
+        serve(board);
+    });
+}
+
+/// Writes the aggregate and the sweep report of `planned` after the runs
+/// `ran` (`jobs` at once; `mpi_ranks` under MPI), prints the summary;
+/// returns the exit code.
+pub(crate) fn finish(
+    planned: Planned,
+    ran: Vec<Ran>,
+    jobs: usize,
+    mpi_ranks: Option<usize>,
+) -> Result<u8, (u8, String)> {
+    let Planned {
+        sweep,
+        out,
+        mut outcomes,
+        started,
+        ..
+    } = planned;
+    let n = sweep.variants.len();
+    let mut ranks: Vec<Option<i32>> = vec![None; n];
+    for r in ran {
+        outcomes[r.variant] = Some(r.outcome);
+        ranks[r.variant] = r.rank;
     }
     let interrupted = outcomes.iter().any(|o| matches!(o, None | Some(Outcome::Interrupted)));
     let outcomes: Vec<Outcome> = outcomes.into_iter().map(|o| o.unwrap_or(Outcome::NotStarted)).collect();
@@ -188,6 +424,7 @@ fn sweep_inner(args: &SweepArgs, registry: &LoadRegistry) -> Result<u8, (u8, Str
         sweep: sweep.def.name.clone(),
         file: sweep.file.display().to_string(),
         jobs,
+        mpi_ranks,
         variants: n,
         finished: outcomes.iter().filter(|o| **o == Outcome::Finished).count(),
         skipped: outcomes.iter().filter(|o| **o == Outcome::Skipped).count(),
@@ -197,10 +434,12 @@ fn sweep_inner(args: &SweepArgs, registry: &LoadRegistry) -> Result<u8, (u8, Str
             .variants
             .iter()
             .zip(&outcomes)
-            .map(|(v, o)| VariantReport {
+            .zip(&ranks)
+            .map(|((v, o), rank)| VariantReport {
                 folder: v.folder.clone(),
                 settings: v.describe(),
                 outcome: o.clone(),
+                rank: *rank,
             })
             .collect(),
     };
@@ -213,8 +452,12 @@ fn sweep_inner(args: &SweepArgs, registry: &LoadRegistry) -> Result<u8, (u8, Str
                 format!("cannot write {}: {e}", out.join(SWEEP_REPORT).display()),
             )
         })?;
+    let on = match mpi_ranks {
+        Some(k) => format!("{k} MPI rank(s)"),
+        None => format!("{jobs} worker(s)"),
+    };
     println!(
-        "{}: {n} variants: {} finished now, {} finished earlier, {} failed, in {:.1} s on {jobs} worker(s)",
+        "{}: {n} variants: {} finished now, {} finished earlier, {} failed, in {:.1} s on {on}",
         report.sweep, report.finished, report.skipped, report.failed, report.wall_time_s
     );
     for (v, o) in sweep.variants.iter().zip(&outcomes) {
@@ -235,69 +478,4 @@ fn sweep_inner(args: &SweepArgs, registry: &LoadRegistry) -> Result<u8, (u8, Str
     } else {
         exit::OK
     })
-}
-
-/// Runs the variants `todo` of `sweep` on `jobs` worker threads, each
-/// taking the next variant as it frees up; stops taking new ones after an
-/// interrupted run. Returns each run variant's outcome.
-fn run_pool(
-    sweep: &Sweep,
-    out: &Path,
-    todo: &[usize],
-    jobs: usize,
-    registry: &LoadRegistry,
-    no_progress: bool,
-) -> Vec<(usize, Outcome)> {
-    let target = if no_progress {
-        ProgressDrawTarget::hidden()
-    } else {
-        ProgressDrawTarget::stderr_with_hz(DRAW_HZ)
-    };
-    let bar = ProgressBar::with_draw_target(Some(todo.len() as u64), target);
-    let style = ProgressStyle::with_template("{spinner} [{elapsed_precise}] [{bar:24}] {pos}/{len} variants {msg}")
-        .unwrap_or_else(|_| ProgressStyle::default_bar())
-        .progress_chars("=> ");
-    bar.set_style(style);
-    if !bar.is_hidden() {
-        crate::logging::set_active_bar(Some(bar.clone()));
-    }
-    let next = AtomicUsize::new(0);
-    let stop = AtomicBool::new(false);
-    let failed = AtomicUsize::new(0);
-    let results = Mutex::new(Vec::with_capacity(todo.len()));
-    std::thread::scope(|scope| {
-        for _ in 0..jobs {
-            scope.spawn(|| {
-                while !stop.load(Ordering::Relaxed) {
-                    let Some(&k) = todo.get(next.fetch_add(1, Ordering::Relaxed)) else {
-                        break;
-                    };
-                    let v = &sweep.variants[k];
-                    let outcome = match run_variant(out, v, registry) {
-                        Ok(()) => Outcome::Finished,
-                        Err(Failure::Interrupted(_)) => {
-                            stop.store(true, Ordering::Relaxed);
-                            Outcome::Interrupted
-                        }
-                        Err(e) => {
-                            failed.fetch_add(1, Ordering::Relaxed);
-                            Outcome::Failed(e.to_string())
-                        }
-                    };
-                    bar.set_message(format!(
-                        "({} failed), last {}",
-                        failed.load(Ordering::Relaxed),
-                        v.folder
-                    ));
-                    bar.inc(1);
-                    if let Ok(mut r) = results.lock() {
-                        r.push((k, outcome));
-                    }
-                }
-            });
-        }
-    });
-    bar.finish_and_clear();
-    crate::logging::set_active_bar(None);
-    results.into_inner().unwrap_or_default()
 }

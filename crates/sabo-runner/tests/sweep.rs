@@ -3,79 +3,7 @@
 
 mod common;
 
-use std::path::{Path, PathBuf};
-
-use common::{os, sabo, workdir};
-use serde_json::Value;
-
-/// Six equal-area ellipses dropped in a 0.6 m box for 1 s: they land and
-/// touch the side walls, so K exists, in 10 000 steps of a tiny world.
-const BASE: &str = r#"(
-    name: "sweep-box",
-    seed: 1,
-    material: (density: "2.69 gf/cm^3", youngs_modulus: "750 kgf/cm^2", poisson_ratio: 0.3, shear_ratio: 0.25, friction: 0.577),
-    frame: (rectangle: (width: "0.6 m", height: "2 m")),
-    fill: [Lattice(grain: EqualArea(radius: "7 cm", aspect_ratio: 1.0), arrangement: Square, spacing: Pitch(x: "20 cm", y: "20 cm"), first_row: "20 cm", count: 6, velocity: Random(max: "0.1 m/s"))],
-    end: (time_limit: "1 s", rest: None),
-    output: (pressure_bin: "14 cm"),
-)
-"#;
-
-/// Friction x orientation, two seeds: eight variants.
-const SWEEP: &str = r#"(
-    name: "small",
-    base: "base.ron",
-    axes: [
-        (name: "friction", path: "material.friction", values: [0.3, 0.6]),
-        (name: "orientation", path: "fill[0].angle.Fixed", values: ["0 deg", "90 deg"], labels: ["flat", "upright"]),
-        (name: "aspect", path: "fill[0].grain.aspect_ratio", values: [1.5]),
-    ],
-    replicates: (seeds: [1, 2]),
-    figures: [(y: "k_mean_side", x: "friction", lines: "orientation")],
-)
-"#;
-
-/// Writes the base and `sweep` in a fresh folder; returns it.
-fn setup(name: &str, sweep: &str) -> PathBuf {
-    let dir = workdir("sweep-e2e", name);
-    std::fs::write(dir.join("base.ron"), BASE).unwrap();
-    std::fs::write(dir.join("sweep.ron"), sweep).unwrap();
-    dir
-}
-
-/// `sabo sweep sweep.ron --out out --jobs N` in `dir`; returns the exit
-/// code and stdout.
-fn run_sweep(dir: &Path, jobs: &str) -> (i32, String) {
-    let out = sabo(
-        &[
-            os("sweep"),
-            os("sweep.ron"),
-            os("--out"),
-            os("out"),
-            os("--jobs"),
-            os(jobs),
-            os("--no-progress"),
-        ],
-        dir,
-    );
-    let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    (out.status.code().unwrap_or(-1), format!("{stdout}\n{stderr}"))
-}
-
-/// `sweep.csv` as a header and rows of cells (no quoted cells here).
-fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<String>>) {
-    let text = std::fs::read_to_string(path).unwrap();
-    let mut lines = text
-        .lines()
-        .map(|l| l.split(',').map(str::to_string).collect::<Vec<_>>());
-    let header = lines.next().unwrap();
-    (header, lines.collect())
-}
-
-fn json(path: &Path) -> Value {
-    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
-}
+use common::sweep::{SWEEP, json, read_csv, run_sweep, setup, without_clock};
 
 /// A cell as the number it holds (empty: NaN).
 fn cell(row: &[String], header: &[String], name: &str) -> f64 {
@@ -142,19 +70,6 @@ fn small_sweep_writes_every_variant_and_an_aggregate_equal_to_the_summaries() {
     // The fill touches the side walls in most variants (otherwise the
     // comparison above compared empty cells only).
     assert!(with_k >= 4, "{with_k} of 8 variants with K");
-}
-
-/// Columns that differ between two runs of the same variant (clock time).
-const CLOCK_COLUMNS: [&str; 1] = ["wall_time_s"];
-
-/// The table without its clock columns.
-fn without_clock(header: &[String], rows: &[Vec<String>]) -> Vec<Vec<String>> {
-    let keep: Vec<usize> = (0..header.len())
-        .filter(|&k| !CLOCK_COLUMNS.contains(&header[k].as_str()))
-        .collect();
-    rows.iter()
-        .map(|r| keep.iter().map(|&k| r[k].clone()).collect())
-        .collect()
 }
 
 #[test]
@@ -230,4 +145,34 @@ fn a_variant_with_a_bad_value_fails_alone_with_its_error_in_the_report() {
     let status = header.iter().position(|h| h == "status").unwrap();
     let statuses: Vec<&str> = rows.iter().map(|r| r[status].as_str()).collect();
     assert_eq!(statuses, ["finished", "invalid", "invalid"]);
+}
+
+/// Without the `mpi` feature, a sweep started as one of several MPI ranks
+/// refuses to run (each rank would run every variant into one folder).
+#[cfg(not(feature = "mpi"))]
+#[test]
+fn a_sweep_under_mpirun_without_the_mpi_feature_refuses_with_a_clear_error() {
+    use common::{os, sabo_env};
+    let one = r#"(name: "one", base: "base.ron", axes: [(name: "aspect", path: "fill[0].grain.aspect_ratio", values: [1.5])])"#;
+    let dir = setup("mpi-refusal", one);
+    let args = [
+        os("sweep"),
+        os("sweep.ron"),
+        os("--out"),
+        os("out"),
+        os("--no-progress"),
+    ];
+    let out = sabo_env(&args, &dir, &[("OMPI_COMM_WORLD_SIZE", "2")]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("one of 2 ranks")
+            && stderr.contains("OMPI_COMM_WORLD_SIZE=2")
+            && stderr.contains("--features mpi"),
+        "{stderr}"
+    );
+    assert!(!dir.join("out").exists(), "nothing ran");
+    // One rank is no launch of several: the sweep runs.
+    let out = sabo_env(&args, &dir, &[("OMPI_COMM_WORLD_SIZE", "1")]);
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
 }

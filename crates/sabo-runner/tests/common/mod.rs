@@ -3,15 +3,24 @@
 
 #![allow(dead_code)]
 
+pub mod sweep;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 /// Runs the `sabo` binary with `args` in `cwd` (no `RUST_LOG`).
 pub fn sabo(args: &[&std::ffi::OsStr], cwd: &Path) -> Output {
+    sabo_env(args, cwd, &[])
+}
+
+/// Runs the `sabo` binary with `args` in `cwd` with the variables `env`
+/// set (no `RUST_LOG`).
+pub fn sabo_env(args: &[&std::ffi::OsStr], cwd: &Path, env: &[(&str, &str)]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_sabo"))
         .args(args)
         .current_dir(cwd)
         .env_remove("RUST_LOG")
+        .envs(env.iter().copied())
         .output()
         .unwrap()
 }
