@@ -1,5 +1,5 @@
-//! `cargo xtask verify [--quick]`: builds `sabo-verify` in release mode and
-//! runs it, which re-runs the paper's examples and the physics benchmarks
+//! `cargo xtask verify [--quick] [--only NAME]...`: builds `sabo-verify` in
+//! release mode and runs it with these arguments, which re-runs the paper's examples and the physics benchmarks
 //! and writes `target/verify/REPORT.md` and `target/verify/report.html`.
 //! The exit code is the verification's: non-zero if any case fails.
 
@@ -15,16 +15,10 @@ fn report_dir(root: &std::path::Path) -> PathBuf {
         .join("verify")
 }
 
-/// Runs the verification with the task's arguments (`--quick` only).
+/// Runs the verification with the task's arguments (`--quick`, `--only
+/// NAME`), handed to `sabo-verify`, which checks them (exit code 2 and its
+/// usage on a bad one).
 pub fn run(args: &[String]) -> ExitCode {
-    let quick = match args {
-        [] => false,
-        [q] if q == "--quick" => true,
-        _ => {
-            eprintln!("usage: cargo xtask verify [--quick]");
-            return ExitCode::from(2);
-        }
-    };
     let manifest = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
     let root = manifest.parent().map_or(manifest.clone(), PathBuf::from);
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
@@ -32,16 +26,12 @@ pub fn run(args: &[String]) -> ExitCode {
     let mut cmd = Command::new(cargo);
     cmd.current_dir(&root)
         .args(["run", "--release", "--quiet", "-p", "sabo-verify", "--", "--out"])
-        .arg(&out);
-    if quick {
-        cmd.arg("--quick");
-    }
-    eprintln!(
-        "xtask: cargo run --release -p sabo-verify --{}",
-        if quick { " --quick" } else { "" }
-    );
+        .arg(&out)
+        .args(args);
+    eprintln!("xtask: cargo run --release -p sabo-verify -- {}", args.join(" "));
     match cmd.status() {
         Ok(s) if s.success() => ExitCode::SUCCESS,
+        Ok(s) if s.code() == Some(2) => ExitCode::from(2),
         Ok(s) => {
             eprintln!(
                 "xtask: verification failed ({s}); see {}",

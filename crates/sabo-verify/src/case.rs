@@ -22,6 +22,10 @@ pub struct Case {
     pub why: String,
     /// Whether the measured value meets the expectation.
     pub pass: bool,
+    /// For a failing claim of the paper that our model does not reproduce
+    /// and that is listed in [`crate::disagreements`]: what we found and
+    /// why we think it differs. The case still fails.
+    pub known: Option<String>,
 }
 
 /// Significant digits of the numbers a case shows.
@@ -118,6 +122,7 @@ impl Case {
             tolerance,
             why: claim.why.to_string(),
             pass,
+            known: None,
         }
     }
 
@@ -189,6 +194,11 @@ impl Section {
     /// Cases that passed and the number of cases.
     pub fn passed(&self) -> (usize, usize) {
         (self.cases.iter().filter(|c| c.pass).count(), self.cases.len())
+    }
+
+    /// Failing cases that are listed disagreements with the paper.
+    pub fn known_failures(&self) -> usize {
+        self.cases.iter().filter(|c| !c.pass && c.known.is_some()).count()
     }
 }
 

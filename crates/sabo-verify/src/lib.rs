@@ -10,6 +10,8 @@
 //! - [`bench`]: the physics benchmarks, each against an analytic or
 //!   published reference.
 //! - [`paper`]: the paper's Examples 1-3.
+//! - [`disagreements`]: the paper's claims our model does not reproduce,
+//!   each explained; they fail, but are told apart from new failures.
 //! - [`report`]: writes the two reports.
 //!
 //! The small worlds of the benchmarks are the core tests' own (the shared
@@ -20,6 +22,7 @@
 pub mod base64;
 pub mod bench;
 pub mod case;
+pub mod disagreements;
 pub mod paper;
 pub mod report;
 pub mod runs;
@@ -39,6 +42,31 @@ pub enum Mode {
     Quick,
     /// Everything.
     Full,
+}
+
+/// Which sections run: the mode's, narrowed by `only`.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Plan {
+    /// The mode.
+    pub mode: Mode,
+    /// If not empty, only the sections whose title contains one of these
+    /// (case-insensitive) run (`--only`), e.g. `janssen` or `example 2`.
+    pub only: Vec<String>,
+}
+
+impl Plan {
+    /// Runs the section `title` with [`timed`] into `out`, if the plan
+    /// includes it and `full_only` does not exclude it from a quick plan.
+    pub fn run(&self, out: &mut Vec<Section>, title: &str, full_only: bool, f: impl FnOnce() -> Section) {
+        let wanted = self.only.is_empty()
+            || self
+                .only
+                .iter()
+                .any(|o| title.to_lowercase().contains(&o.to_lowercase()));
+        if wanted && !(full_only && self.mode == Mode::Quick) {
+            out.push(timed(title, f));
+        }
+    }
 }
 
 /// Runs `f`, timing it; a panic inside becomes a failed case of a section
@@ -77,10 +105,10 @@ pub fn timed(title: &str, f: impl FnOnce() -> Section) -> Section {
     sec
 }
 
-/// Every section of `mode`, scenario runs written under `out/runs`.
-pub fn sections(mode: Mode, out: &Path) -> Vec<Section> {
+/// Every section of `plan`, scenario runs written under `out/runs`.
+pub fn sections(plan: &Plan, out: &Path) -> Vec<Section> {
     let runs = out.join("runs");
-    let mut all = bench::sections(mode);
-    all.extend(paper::sections(mode, &runs));
+    let mut all = bench::sections(plan, &runs);
+    all.extend(paper::sections(plan, &runs));
     all
 }

@@ -1,25 +1,38 @@
-//! `sabo-verify [--quick] [--out DIR]`: runs the verification cases and
-//! writes `DIR/REPORT.md` and `DIR/report.html` (default `target/verify`);
-//! exits 1 if any case fails, 2 on bad usage. `cargo xtask verify` builds
+//! `sabo-verify [--quick] [--only NAME]... [--out DIR]`: runs the verification cases and
+//! writes `DIR/REPORT.md` and `DIR/report.html` (default `target/verify`).
+//! Exit code: 0 if every case passes; 3 if every failing case is a listed
+//! disagreement with the paper ([`sabo_verify::disagreements`]); 1 if any
+//! other case fails or the list is out of date; 2 on bad usage. `cargo xtask verify` builds
 //! and runs it in release mode.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
 
+use sabo_verify::disagreements::{self, EXIT_KNOWN};
 use sabo_verify::report::{self, RunInfo};
-use sabo_verify::{Mode, sections};
+use sabo_verify::{Mode, Plan, sections};
 
-const USAGE: &str = "usage: sabo-verify [--quick] [--out DIR]\n\n  --quick    the CI-sized subset (physics \
-                     benchmarks and Example 1)\n  --out DIR  where the report goes (default target/verify)";
+const USAGE: &str = "usage: sabo-verify [--quick] [--only NAME]... [--out DIR]\n\n  --quick      the CI-sized subset \
+                     (physics benchmarks and Example 1)\n  --only NAME  only the sections whose title contains NAME \
+                     (case-insensitive, repeatable; e.g. janssen, \"example 2\"); the report then covers only \
+                     those\n  --out DIR    where the report goes (default target/verify)";
 
 fn main() -> ExitCode {
     let mut mode = Mode::Full;
+    let mut only = vec![];
     let mut out = PathBuf::from("target/verify");
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         match a.as_str() {
             "--quick" => mode = Mode::Quick,
+            "--only" => match args.next() {
+                Some(name) => only.push(name),
+                None => {
+                    eprintln!("sabo-verify: --only needs a section name\n\n{USAGE}");
+                    return ExitCode::from(2);
+                }
+            },
             "--out" => match args.next() {
                 Some(d) => out = PathBuf::from(d),
                 None => {
@@ -37,12 +50,28 @@ fn main() -> ExitCode {
             }
         }
     }
+    let list = match disagreements::parse(disagreements::LIST) {
+        Ok(l) => l,
+        Err(e) => {
+            eprintln!("sabo-verify: {e}");
+            return ExitCode::from(2);
+        }
+    };
     let started = Instant::now();
-    let all = sections(mode, &out);
+    let plan = Plan { mode, only };
+    let mut all = sections(&plan, &out);
+    if all.is_empty() {
+        eprintln!(
+            "sabo-verify: no section matches --only {}\n\n{USAGE}",
+            plan.only.join(", ")
+        );
+        return ExitCode::from(2);
+    }
     let (label, command) = match mode {
         Mode::Quick => ("quick", "cargo xtask verify --quick"),
         Mode::Full => ("full", "cargo xtask verify"),
     };
+    let problems = disagreements::apply(&mut all, &list);
     let info = RunInfo {
         mode: label.into(),
         command: command.into(),
@@ -53,23 +82,34 @@ fn main() -> ExitCode {
         return ExitCode::FAILURE;
     }
     let (passed, total) = report::totals(&all);
+    let known = report::known_total(&all);
     println!(
-        "verify ({label}): {passed} of {total} cases pass in {:.1} s; report: {} and {}",
+        "verify ({label}): {passed} of {total} cases pass ({known} failures are known disagreements with the paper) \
+         in {:.1} s; report: {} and {}",
         info.wall_time_s,
         out.join("REPORT.md").display(),
         out.join("report.html").display()
     );
     for sec in &all {
         for c in sec.cases.iter().filter(|c| !c.pass) {
+            let kind = if c.known.is_some() { "KNOWN" } else { "FAIL" };
             println!(
-                "  FAIL {} / {}: expected {}, measured {}",
+                "  {kind} {} / {}: expected {}, measured {}",
                 sec.title, c.name, c.expected, c.measured
             );
         }
     }
-    if passed == total {
-        ExitCode::SUCCESS
-    } else {
+    for p in &problems {
+        println!("  LIST {p}");
+    }
+    if !problems.is_empty() || passed + known < total {
         ExitCode::FAILURE
+    } else if known > 0 {
+        println!(
+            "verify: every failure is a known disagreement with the paper (exit code {EXIT_KNOWN}); no new failure"
+        );
+        ExitCode::from(EXIT_KNOWN)
+    } else {
+        ExitCode::SUCCESS
     }
 }

@@ -27,8 +27,41 @@ pub fn totals(sections: &[Section]) -> (usize, usize) {
         .fold((0, 0), |a, b| (a.0 + b.0, a.1 + b.1))
 }
 
-fn verdict(pass: bool) -> &'static str {
-    if pass { "PASS" } else { "FAIL" }
+/// Failing cases that are listed disagreements with the paper.
+pub fn known_total(sections: &[Section]) -> usize {
+    sections.iter().map(Section::known_failures).sum()
+}
+
+/// A case's verdict: `PASS`, `FAIL`, or `KNOWN` for a failure that is a
+/// listed disagreement with the paper (still a failure).
+fn verdict(c: &Case) -> &'static str {
+    match (c.pass, &c.known) {
+        (true, _) => "PASS",
+        (false, None) => "FAIL",
+        (false, Some(_)) => "KNOWN",
+    }
+}
+
+/// The verdict's text in a report.
+fn verdict_text(class: &str) -> &'static str {
+    match class {
+        "PASS" => "PASS",
+        "KNOWN" => "FAIL (known disagreement with the paper)",
+        _ => "FAIL",
+    }
+}
+
+/// The summary line of the report.
+fn headline(sections: &[Section], info: &RunInfo) -> String {
+    let (passed, total) = totals(sections);
+    let known = known_total(sections);
+    format!(
+        "{passed} of {total} cases pass, {} fail ({known} of them known disagreements with the paper, \
+         explained in their sections; {} new); {:.1} s wall time.",
+        total - passed,
+        total - passed - known,
+        info.wall_time_s
+    )
 }
 
 /// A markdown table cell: no line breaks, `|` escaped.
@@ -62,22 +95,15 @@ fn case_cells(c: &Case) -> [String; 6] {
         format!("{} ({})", c.expected, c.source),
         c.measured.clone(),
         format!("{} ({})", c.tolerance, c.why),
-        verdict(c.pass).to_string(),
+        verdict_text(verdict(c)).to_string(),
     ]
 }
 
 /// `REPORT.md`.
 pub fn markdown(sections: &[Section], info: &RunInfo) -> String {
-    let (passed, total) = totals(sections);
     let mut s = String::new();
     let _ = writeln!(s, "# sabo verification report ({})\n", info.mode);
-    let _ = writeln!(
-        s,
-        "`{}`: **{passed} of {total} cases pass**, {} fail; {:.1} s wall time.\n",
-        info.command,
-        total - passed,
-        info.wall_time_s
-    );
+    let _ = writeln!(s, "`{}`: {}\n", info.command, headline(sections, info));
     s.push_str("| section | passed | wall time (s) |\n|---|---|---|\n");
     for sec in sections {
         let (p, n) = sec.passed();
@@ -99,11 +125,29 @@ pub fn markdown(sections: &[Section], info: &RunInfo) -> String {
                 let _ = writeln!(s, "- {}", f.replace('\n', " "));
             }
         }
+        let known = known_of(sec);
+        if !known.is_empty() {
+            s.push_str(
+                "\nKnown disagreements with the paper (failures, listed in crates/sabo-verify/disagreements.ron):\n\n",
+            );
+            for (name, why) in known {
+                let _ = writeln!(s, "- **{name}**: {}", why.replace('\n', " "));
+            }
+        }
         for f in &sec.figures {
             let _ = writeln!(s, "\n![{}](figures/{}.svg)\n\n*{}*", f.caption, f.file, f.caption);
         }
     }
     s
+}
+
+/// The known disagreements of a section: case name and explanation.
+fn known_of(sec: &Section) -> Vec<(&str, &str)> {
+    sec.cases
+        .iter()
+        .filter(|c| !c.pass)
+        .filter_map(|c| c.known.as_deref().map(|w| (c.name.as_str(), w)))
+        .collect()
 }
 
 fn md_table(s: &mut String, t: &Table) {
@@ -119,28 +163,29 @@ fn md_table(s: &mut String, t: &Table) {
 const STYLE: &str = "body{font-family:sans-serif;max-width:1200px;margin:2em auto;padding:0 1em;color:#222}\
 table{border-collapse:collapse;margin:1em 0;font-size:90%}td,th{border:1px solid #bbb;padding:3px 6px;\
 vertical-align:top;text-align:left}th{background:#eee}.PASS{background:#d8f5d8;font-weight:bold}\
-.FAIL{background:#f8d0d0;font-weight:bold}figure{margin:1em 0}img{max-width:100%;border:1px solid #ddd}\
+.FAIL{background:#f8d0d0;font-weight:bold}.KNOWN{background:#fbe3c0;font-weight:bold}figure{margin:1em 0}img{max-width:100%;border:1px solid #ddd}\
 p.setup{white-space:pre-wrap}";
 
 /// `report.html`: one page, the figures embedded.
 pub fn html_page(sections: &[Section], info: &RunInfo) -> String {
-    let (passed, total) = totals(sections);
     let mut s = String::new();
     let _ = write!(
         s,
         "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>sabo verification ({})</title>\
          <style>{STYLE}</style></head><body>\n<h1>sabo verification report ({})</h1>\n<p><code>{}</code>: \
-         <b>{passed} of {total} cases pass</b>, {} fail; {:.1} s wall time.</p>\n<table><tr><th>section</th>\
-         <th>passed</th><th>wall time (s)</th></tr>\n",
+         <b>{}</b></p>\n<table><tr><th>section</th><th>passed</th><th>wall time (s)</th></tr>\n",
         html(&info.mode),
         html(&info.mode),
         html(&info.command),
-        total - passed,
-        info.wall_time_s
+        html(&headline(sections, info))
     );
     for (k, sec) in sections.iter().enumerate() {
         let (p, n) = sec.passed();
-        let class = verdict(p == n);
+        let class = match (p == n, sec.known_failures() == n - p) {
+            (true, _) => "PASS",
+            (false, true) => "KNOWN",
+            (false, false) => "FAIL",
+        };
         let _ = writeln!(
             s,
             "<tr><td><a href=\"#s{k}\">{}</a></td><td class=\"{class}\">{p} / {n}</td><td>{:.1}</td></tr>",
@@ -165,7 +210,7 @@ pub fn html_page(sections: &[Section], info: &RunInfo) -> String {
             for cell in &cells[..5] {
                 let _ = write!(s, "<td>{}</td>", html(cell));
             }
-            let _ = writeln!(s, "<td class=\"{0}\">{0}</td></tr>", cells[5]);
+            let _ = writeln!(s, "<td class=\"{}\">{}</td></tr>", verdict(c), html(&cells[5]));
         }
         s.push_str("</table>\n");
         for t in &sec.tables {
@@ -187,6 +232,17 @@ pub fn html_page(sections: &[Section], info: &RunInfo) -> String {
             s.push_str("<p>Findings:</p><ul>\n");
             for f in &sec.findings {
                 let _ = writeln!(s, "<li>{}</li>", html(f));
+            }
+            s.push_str("</ul>\n");
+        }
+        let known = known_of(sec);
+        if !known.is_empty() {
+            s.push_str(
+                "<p>Known disagreements with the paper (failures, listed in \
+                 <code>crates/sabo-verify/disagreements.ron</code>):</p><ul>\n",
+            );
+            for (name, why) in known {
+                let _ = writeln!(s, "<li><b>{}</b>: {}</li>", html(name), html(why));
             }
             s.push_str("</ul>\n");
         }
@@ -253,7 +309,7 @@ mod tests {
         let s = sections();
         assert_eq!(totals(&s), (1, 2));
         let md = markdown(&s, &info());
-        assert!(md.contains("**1 of 2 cases pass**, 1 fail"), "{md}");
+        assert!(md.contains("1 of 2 cases pass, 1 fail (0 of them known"), "{md}");
         assert!(md.contains("| a\\|b |"), "{md}");
         assert!(md.contains("![a figure](figures/fig.svg)"));
         let page = html_page(&s, &info());
@@ -263,5 +319,20 @@ mod tests {
         assert!(page.contains(&format!("data:image/svg+xml;base64,{embedded}")));
         // Self-contained: nothing is loaded from elsewhere.
         assert!(!page.contains("src=\"http") && !page.contains("href=\"http"));
+    }
+
+    /// A known disagreement is still a failure, shown as such with its
+    /// explanation, and counted apart from new failures.
+    #[test]
+    fn known_disagreements_are_failures_with_their_reason() {
+        let mut s = sections();
+        s[0].cases[1].known = Some("the packing differs".into());
+        assert_eq!((totals(&s), known_total(&s)), ((1, 2), 1));
+        let md = markdown(&s, &info());
+        assert!(md.contains("1 fail (1 of them known disagreements"), "{md}");
+        assert!(md.contains("FAIL (known disagreement with the paper)"), "{md}");
+        assert!(md.contains("- **a|b**: the packing differs"), "{md}");
+        let page = html_page(&s, &info());
+        assert!(page.contains("<td class=\"KNOWN\">FAIL (known disagreement with the paper)</td>"));
     }
 }

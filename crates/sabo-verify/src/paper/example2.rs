@@ -25,6 +25,15 @@ pub const PATTERNS: [(&str, &str, PaperRange); 5] = [
     ("natural pile", "example2-natural-pile.ron", None),
 ];
 
+/// The arrangement study beside the patterns: C and D with staggered rows
+/// instead of square ones, everything else the same (label, scenario file).
+/// No paper value applies to them; they show how much of a pattern's K is
+/// its arrangement.
+pub const VARIANTS: [(&str, &str); 2] = [
+    ("C' (circles, staggered)", "verify/example2-pattern-c-staggered.ron"),
+    ("D' (upright, staggered)", "verify/example2-pattern-d-staggered.ron"),
+];
+
 /// The side walls of a run.
 fn side_walls(run: &FinishedRun) -> impl Iterator<Item = &sabo_report::analysis::WallResult> {
     run.analysis.walls.iter().filter(|w| w.role == WallRole::Side)
@@ -89,6 +98,40 @@ pub fn fabric(run: &FinishedRun) -> (f64, f64, f64) {
     (solid, upright, horizontal / total)
 }
 
+/// A row of the K table: the run's K both ways, its contacts, side-wall
+/// force and fabric, the paper's range and whether K falls inside it.
+fn k_row(label: &str, r: &FinishedRun, paper: PaperRange) -> Vec<String> {
+    let (k, sd, n) = side_k(r, false);
+    let (km, sdm, _) = side_k(r, true);
+    let (solid, upright, horizontal) = fabric(r);
+    vec![
+        label.to_string(),
+        format!("{:?}", r.summary.run.end_reason),
+        format!("{} +- {}", num(k), num(sd)),
+        format!("{} +- {}", num(km), num(sdm)),
+        n.to_string(),
+        num(side_force(r) / 1e3),
+        num(solid),
+        num(upright),
+        num(horizontal),
+        paper.map_or("-".into(), |(lo, hi)| format!("{lo}-{hi}")),
+        paper.map_or("-".into(), |(lo, hi)| {
+            if (lo..=hi).contains(&k) { "inside" } else { "outside" }.into()
+        }),
+    ]
+}
+
+/// Where `k` lies against the range `(lo, hi)`, in words.
+fn versus(k: f64, (lo, hi): (f64, f64)) -> &'static str {
+    if k < lo {
+        "below"
+    } else if k > hi {
+        "above"
+    } else {
+        "inside"
+    }
+}
+
 /// The section; runs go to `runs`.
 pub fn run(runs: &Path) -> Section {
     let mut sec = Section::new(
@@ -123,28 +166,12 @@ pub fn run(runs: &Path) -> Section {
     let mut k_of = std::collections::HashMap::new();
     let mut fabric_of = std::collections::HashMap::new();
     for (label, r) in &done {
-        let (k, sd, n) = side_k(r, false);
-        let (km, sdm, _) = side_k(r, true);
-        let (solid, upright, horizontal) = fabric(r);
+        let k = side_k(r, false).0;
         let key = label.chars().next().unwrap_or('?');
         k_of.insert(key, (k, side_force(r)));
-        fabric_of.insert(key, (solid, upright, horizontal));
+        fabric_of.insert(key, fabric(r));
         let paper = PATTERNS.iter().find(|p| p.0 == *label).and_then(|p| p.2);
-        table.rows.push(vec![
-            label.to_string(),
-            format!("{:?}", r.summary.run.end_reason),
-            format!("{} +- {}", num(k), num(sd)),
-            format!("{} +- {}", num(km), num(sdm)),
-            n.to_string(),
-            num(side_force(r) / 1e3),
-            num(solid),
-            num(upright),
-            num(horizontal),
-            paper.map_or("-".into(), |(lo, hi)| format!("{lo}-{hi}")),
-            paper.map_or("-".into(), |(lo, hi)| {
-                if (lo..=hi).contains(&k) { "inside" } else { "outside" }.into()
-            }),
-        ]);
+        table.rows.push(k_row(label, r, paper));
         sec.cases
             .push(rest_case(&format!("{label}: rest"), "the run ends at rest", r));
         if let Some((lo, hi)) = paper {
@@ -178,6 +205,14 @@ pub fn run(runs: &Path) -> Section {
                 s[0].3 < s[1].3,
             ));
         }
+    }
+    let study = run_patterns(&mut sec, VARIANTS, runs);
+    let mut study_k = vec![];
+    for (label, r) in &study {
+        table.rows.push(k_row(label, r, None));
+        sec.cases
+            .push(rest_case(&format!("{label}: rest"), "the run ends at rest", r));
+        study_k.push(side_k(r, false).0);
     }
     sec.tables.push(table);
     let get = |c: char| k_of.get(&c).copied().unwrap_or((f64::NAN, f64::NAN));
@@ -236,6 +271,25 @@ pub fn run(runs: &Path) -> Section {
         num(a.0),
         num(b.0)
     ));
+    if let [kc, kd] = study_k[..] {
+        sec.findings.push(format!(
+            "Arrangement study (C' and D', scenarios/verify/example2-pattern-{{c,d}}-staggered.ron, not the \
+             paper's patterns): with the rows staggered instead of square, the circles give K = {} (square: {}) \
+             and the upright ellipses K = {} (square: {}). Upright 2:1 ellipses in columns give a K {} the \
+             paper's 1.2-2.0, interlocked ones a K {} it{}.",
+            num(kc),
+            num(c.0),
+            num(kd),
+            num(d.0),
+            versus(d.0, (1.2, 2.0)),
+            versus(kd, (1.2, 2.0)),
+            if d.0 < 1.2 && kd < 1.2 {
+                ": the disagreement for D is not an artefact of our choice of lattice"
+            } else {
+                ""
+            }
+        ));
+    }
     let all: Vec<(String, sabo_report::Analysis)> =
         done.iter().map(|(l, r)| (l.to_string(), r.analysis.clone())).collect();
     sec.figures.push(Figure {

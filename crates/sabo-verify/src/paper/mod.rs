@@ -6,17 +6,16 @@ pub mod example3;
 
 use std::path::Path;
 
+use crate::Plan;
 use crate::case::Section;
-use crate::{Mode, timed};
 
-/// The examples of `mode`; runs go under `runs`. Quick: Example 1 (its
+/// The examples of `plan`; runs go under `runs`. Quick: Example 1 (its
 /// conservation checks guard the engine); full: also Examples 2 and 3,
 /// the comparisons with the paper's reported values.
-pub fn sections(mode: Mode, runs: &Path) -> Vec<Section> {
-    let mut out = vec![timed("Example 1", || example1::run(runs))];
-    if mode == Mode::Full {
-        out.push(timed("Example 2", || example2::run(runs)));
-        out.push(timed("Example 3", || example3::run(runs)));
-    }
+pub fn sections(plan: &Plan, runs: &Path) -> Vec<Section> {
+    let mut out = vec![];
+    plan.run(&mut out, "Example 1", false, || example1::run(runs));
+    plan.run(&mut out, "Example 2", true, || example2::run(runs));
+    plan.run(&mut out, "Example 3", true, || example3::run(runs));
     out
 }
