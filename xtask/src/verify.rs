@@ -1,7 +1,8 @@
 //! `cargo xtask verify [--quick] [--only NAME]...`: builds `sabo-verify` in
 //! release mode and runs it with these arguments, which re-runs the paper's examples and the physics benchmarks
 //! and writes `target/verify/REPORT.md` and `target/verify/report.html`.
-//! The exit code is the verification's: non-zero if any case fails.
+//! The exit code is the verification's: 0 all pass, 3 only known
+//! disagreements with the paper fail, 1 other failures, 2 bad usage.
 
 use std::path::PathBuf;
 use std::process::{Command, ExitCode};
@@ -31,13 +32,22 @@ pub fn run(args: &[String]) -> ExitCode {
     eprintln!("xtask: cargo run --release -p sabo-verify -- {}", args.join(" "));
     match cmd.status() {
         Ok(s) if s.success() => ExitCode::SUCCESS,
-        Ok(s) if s.code() == Some(2) => ExitCode::from(2),
         Ok(s) => {
-            eprintln!(
-                "xtask: verification failed ({s}); see {}",
-                out.join("REPORT.md").display()
-            );
-            ExitCode::FAILURE
+            // sabo-verify's own code: 3 = only known disagreements with the
+            // paper, 2 = bad usage, 1 = failures (a signal counts as 1).
+            let code = s.code().and_then(|c| u8::try_from(c).ok()).unwrap_or(1);
+            if code != 2 {
+                eprintln!(
+                    "xtask: verification {} ({s}); see {}",
+                    if code == 3 {
+                        "failed only on known disagreements with the paper"
+                    } else {
+                        "failed"
+                    },
+                    out.join("REPORT.md").display()
+                );
+            }
+            ExitCode::from(code)
         }
         Err(e) => {
             eprintln!("xtask: could not run cargo: {e}");

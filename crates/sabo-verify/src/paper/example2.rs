@@ -254,9 +254,9 @@ pub fn run(runs: &Path) -> Section {
          near-horizontal forces (chords within 30 degrees of vertical) is {} in D against {} in C, and D is the \
          loosest packing (solid fraction {} against {} for C). The circles of C start in a square lattice, which \
          is unstable: it collapses towards the denser hexagonal packing, whose 60-degree contacts wedge the \
-         discs sideways into the walls (K = {} here). The paper's upright pattern (its Fig. 6a is not in the text) \
-         must have let the ellipses lean and wedge, e.g. staggered or inclined; a square lattice of upright \
-         ellipses makes struts, not wedges. The K values are reported as the model gives them, not tuned.",
+         discs sideways into the walls (K = {} here). A square lattice of upright ellipses makes struts, not wedges; \
+         the arrangement study below shows what interlocking them changes. The K values are reported as the \
+         model gives them, not tuned.",
         num(fd.1),
         num(fd.2),
         num(fc.2),
