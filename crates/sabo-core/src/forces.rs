@@ -7,10 +7,12 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 use bevy_ecs::prelude::*;
 use glam::DVec2;
+use rayon::prelude::*;
 use sabo_geom::{Contact, ContactKind, cross, perp};
 
 use crate::guards::OverlapContact;
 use crate::law::{ClampCount, Side, advance_springs};
+use crate::parallel::{CHUNK as SUM_CHUNK, ParallelThreshold};
 use crate::snapshot::{BodySnapshot, WallSnapshot};
 use crate::{ContactState, Diagnostics, Force, Gravity, MassProperties, ParticleContacts, ParticleIndex, WallContacts};
 
@@ -155,79 +157,274 @@ impl LawContext<'_> {
 #[derive(Resource, Clone, Debug, Default)]
 pub struct ForceAccumulator(pub Vec<(DVec2, f64)>);
 
-/// Sums the contact forces onto the particles in a fixed order (owners in
-/// query order, each owner's contacts by partner), never by racing threads:
-/// the totals are bitwise the same for any thread count. Writes
-/// [`Force`] (overwriting last step's) and counts contacts for the
-/// diagnostics.
-pub fn accumulate_contact_forces(
-    bodies: Res<BodySnapshot>,
-    mut acc: ResMut<ForceAccumulator>,
-    mut diagnostics: ResMut<Diagnostics>,
-    owners: Query<(&ParticleIndex, &ParticleContacts, &WallContacts)>,
-    mut forces: Query<(&ParticleIndex, &mut Force)>,
-) {
-    let acc = &mut acc.bypass_change_detection().0;
-    acc.clear();
-    acc.resize(forces.iter().len(), (DVec2::ZERO, 0.0));
-    let d = diagnostics.bypass_change_detection();
-    let (mut pp, mut pw, mut slipping, mut abnormal) = (0usize, 0usize, 0usize, 0u64);
-    let mut max_overlap: f64 = 0.0;
+/// A sum of a contact force and moment onto one particle.
+type Sum = (DVec2, f64);
+
+/// The partner's share of a contact whose partner lies beyond its owner's
+/// chunk: `-F_i` and `cross(r_j, -F_i)` onto particle `target`.
+#[derive(Clone, Copy, Debug)]
+struct Spill {
+    target: u32,
+    force_on_owner: DVec2,
+    moment_on_partner: f64,
+}
+
+/// The parallel sums' buffers, kept between steps: per chunk of owners its
+/// spills (with their largest target) and its tally.
+#[derive(Default)]
+pub struct SumScratch {
+    spills: Vec<(Vec<Spill>, usize)>,
+    tallies: Vec<ContactTally>,
+}
+
+/// The diagnostics' contact counts and the deepest contact, folded over a
+/// run of owners in owner order; chunks of [`crate::parallel::CHUNK`] owners are folded
+/// on their own and merged in order, on the serial and the parallel path
+/// alike.
+#[derive(Clone, Copy, Debug)]
+struct ContactTally {
+    pp: usize,
+    pw: usize,
+    slipping: usize,
+    abnormal: u64,
+    max_overlap: f64,
     // The deepest contact relative to the smaller semi-minor axis, for the
     // overlap guard: compared by multiplication, divided once at the end.
-    let (mut deepest, mut deepest_overlap, mut deepest_size) = (None, 0.0, 1.0);
-    for (i, pc, wc) in &owners {
-        let owner = i.0;
-        let i = i.0 as usize;
-        let b_i = bodies.ellipse[i].b.min(bodies.ellipse[i].a);
-        for c in &pc.0 {
-            let j = c.partner as usize;
-            acc[i].0 += c.force_on_owner;
-            acc[i].1 += c.moment_on_owner;
-            acc[j].0 -= c.force_on_owner;
-            acc[j].1 += c.moment_on_partner;
+    deepest: Option<OverlapContact>,
+    deepest_overlap: f64,
+    deepest_size: f64,
+}
+
+impl Default for ContactTally {
+    fn default() -> Self {
+        Self {
+            pp: 0,
+            pw: 0,
+            slipping: 0,
+            abnormal: 0,
+            max_overlap: 0.0,
+            deepest: None,
+            deepest_overlap: 0.0,
+            deepest_size: 1.0,
         }
-        for c in &wc.0 {
-            acc[i].0 += c.force_on_owner;
-            acc[i].1 += c.moment_on_owner;
+    }
+}
+
+impl ContactTally {
+    /// Keeps `contact` if its overlap ratio `overlap / size` is larger.
+    fn deeper(&mut self, overlap: f64, size: f64, contact: OverlapContact) {
+        if overlap * self.deepest_size > self.deepest_overlap * size {
+            (self.deepest_overlap, self.deepest_size) = (overlap, size);
+            self.deepest = Some(contact);
         }
-        for (k, c) in pc.0.iter().chain(&wc.0).enumerate() {
-            slipping += usize::from(c.slipping);
-            abnormal += u64::from(c.kind != ContactKind::Lens);
-            let overlap = c.overlap;
-            max_overlap = max_overlap.max(overlap);
-            let wall = k >= pc.0.len();
+    }
+
+    /// Adds owner `owner`'s contacts.
+    fn owner(&mut self, owner: u32, pc: &[ContactState], wc: &[ContactState], bodies: &BodySnapshot) {
+        let e_i = &bodies.ellipse[owner as usize];
+        let b_i = e_i.b.min(e_i.a);
+        for (k, c) in pc.iter().chain(wc).enumerate() {
+            self.slipping += usize::from(c.slipping);
+            self.abnormal += u64::from(c.kind != ContactKind::Lens);
+            self.max_overlap = self.max_overlap.max(c.overlap);
+            let wall = k >= pc.len();
             let size = if wall {
                 b_i
             } else {
                 let e = &bodies.ellipse[c.partner as usize];
                 b_i.min(e.b.min(e.a))
             };
-            if overlap * deepest_size > deepest_overlap * size {
-                (deepest_overlap, deepest_size) = (overlap, size);
-                deepest = Some(OverlapContact {
-                    owner,
-                    partner: c.partner,
-                    wall,
-                });
-            }
+            let contact = OverlapContact {
+                owner,
+                partner: c.partner,
+                wall,
+            };
+            self.deeper(c.overlap, size, contact);
         }
-        pp += pc.0.len();
-        pw += wc.0.len();
+        self.pp += pc.len();
+        self.pw += wc.len();
     }
-    d.particle_contacts = pp;
-    d.wall_contacts = pw;
-    d.slipping_contacts = slipping;
-    d.abnormal_contacts += abnormal;
-    d.max_overlap = max_overlap;
-    d.max_overlap_ratio = deepest_overlap / deepest_size;
-    d.max_overlap_contact = deepest;
+
+    /// Adds the tally of the owners that follow.
+    fn merge(&mut self, o: &ContactTally) {
+        self.pp += o.pp;
+        self.pw += o.pw;
+        self.slipping += o.slipping;
+        self.abnormal += o.abnormal;
+        self.max_overlap = self.max_overlap.max(o.max_overlap);
+        if let Some(c) = o.deepest {
+            self.deeper(o.deepest_overlap, o.deepest_size, c);
+        }
+    }
+
+    /// Writes the step's contact diagnostics.
+    fn write(&self, d: &mut Diagnostics) {
+        d.particle_contacts = self.pp;
+        d.wall_contacts = self.pw;
+        d.slipping_contacts = self.slipping;
+        d.abnormal_contacts += self.abnormal;
+        d.max_overlap = self.max_overlap;
+        d.max_overlap_ratio = self.deepest_overlap / self.deepest_size;
+        d.max_overlap_contact = self.deepest;
+    }
+}
+
+/// Adds owner `i`'s contacts to the sums of the particles `base..base +
+/// out.len()`: its own share of each contact and of each wall contact, and
+/// the partner's share where the partner is in range (the others are
+/// spilled, [`Spill`]). Each particle's sum takes its terms in owner order,
+/// each owner's contacts by partner, walls last.
+fn add_owner(out: &mut [Sum], base: usize, i: usize, pc: &[ContactState], wc: &[ContactState]) {
+    let end = base + out.len();
+    for c in pc {
+        let j = c.partner as usize;
+        out[i - base].0 += c.force_on_owner;
+        out[i - base].1 += c.moment_on_owner;
+        if j < end {
+            out[j - base].0 -= c.force_on_owner;
+            out[j - base].1 += c.moment_on_partner;
+        }
+    }
+    for c in wc {
+        out[i - base].0 += c.force_on_owner;
+        out[i - base].1 += c.moment_on_owner;
+    }
+}
+
+/// Sums the contact forces onto the particles in a fixed order, never by
+/// racing threads, and writes [`Force`] (overwriting last step's) and the
+/// contact diagnostics.
+///
+/// Particle `p` takes its terms in owner order: the partner's share of the
+/// contacts of the owners before it, then its own contacts by partner,
+/// then its walls. Below the [`ParallelThreshold`] one pass over the
+/// owners adds each contact to both particles. Above it, the owners are
+/// split in chunks of [`crate::parallel::CHUNK`] (by particle index, whatever the
+/// number of threads): each chunk first lists the partner shares that
+/// fall beyond it (spills), then each chunk sums its own particles from
+/// the earlier chunks' spills and its own owners, on its own thread. Both
+/// paths add the same terms in the same order: the sums are bitwise the
+/// same for any thread count. (The parallel path needs the owners in index
+/// order, as spawned; a world whose query order differs sums serially.)
+#[allow(clippy::too_many_arguments)]
+pub fn accumulate_contact_forces(
+    bodies: Res<BodySnapshot>,
+    threshold: Res<ParallelThreshold>,
+    mut acc: ResMut<ForceAccumulator>,
+    mut diagnostics: ResMut<Diagnostics>,
+    mut scratch: Local<SumScratch>,
+    owners: Query<(&ParticleIndex, &ParticleContacts, &WallContacts)>,
+    mut forces: Query<(&ParticleIndex, &mut Force)>,
+) {
+    let acc = &mut acc.bypass_change_detection().0;
+    let n = forces.iter().len();
+    let parallel = owners.iter().len() >= threshold.0
+        && owners.iter().len() == n
+        && owners.iter().enumerate().all(|(k, (i, _, _))| i.0 as usize == k);
+    let tally = if parallel {
+        let items: Vec<(&ParticleContacts, &WallContacts)> = owners.iter().map(|(_, p, w)| (p, w)).collect();
+        parallel_sums(acc, &mut scratch, &items, &bodies)
+    } else {
+        serial_sums(acc, n, &owners, &bodies)
+    };
+    tally.write(diagnostics.bypass_change_detection());
     for (i, mut f) in &mut forces {
         let (force, moment) = acc[i.0 as usize];
         let f = f.bypass_change_detection();
         f.force = force;
         f.moment = moment;
     }
+}
+
+/// The sums on the calling thread: one pass over the owners in query
+/// order, tallied chunk by chunk as the parallel path does.
+fn serial_sums(
+    acc: &mut Vec<Sum>,
+    n: usize,
+    owners: &Query<(&ParticleIndex, &ParticleContacts, &WallContacts)>,
+    bodies: &BodySnapshot,
+) -> ContactTally {
+    acc.clear();
+    acc.resize(n, (DVec2::ZERO, 0.0));
+    let (mut total, mut chunk) = (ContactTally::default(), ContactTally::default());
+    for (k, (i, pc, wc)) in owners.iter().enumerate() {
+        if k > 0 && k % SUM_CHUNK == 0 {
+            total.merge(&chunk);
+            chunk = ContactTally::default();
+        }
+        add_owner(acc, 0, i.0 as usize, &pc.0, &wc.0);
+        chunk.owner(i.0, &pc.0, &wc.0, bodies);
+    }
+    total.merge(&chunk);
+    total
+}
+
+/// The sums split over threads by chunks of owners (see
+/// [`accumulate_contact_forces`]); `items[k]` are particle `k`'s contacts.
+fn parallel_sums(
+    acc: &mut Vec<Sum>,
+    scratch: &mut SumScratch,
+    items: &[(&ParticleContacts, &WallContacts)],
+    bodies: &BodySnapshot,
+) -> ContactTally {
+    let n = items.len();
+    let chunks = n.div_ceil(SUM_CHUNK);
+    let range = |c: usize| c * SUM_CHUNK..((c + 1) * SUM_CHUNK).min(n);
+    scratch.spills.resize_with(chunks, Default::default);
+    scratch.tallies.resize(chunks, ContactTally::default());
+    // The partner shares beyond each chunk, in owner order; an owner's
+    // partners are sorted, so its last one says whether it has any.
+    scratch
+        .spills
+        .par_iter_mut()
+        .enumerate()
+        .for_each(|(c, (spill, reach))| {
+            spill.clear();
+            *reach = 0;
+            let end = range(c).end;
+            for (pc, _) in &items[range(c)] {
+                if pc.0.last().is_none_or(|l| (l.partner as usize) < end) {
+                    continue;
+                }
+                for s in pc.0.iter().filter(|s| s.partner as usize >= end) {
+                    *reach = (*reach).max(s.partner as usize);
+                    spill.push(Spill {
+                        target: s.partner,
+                        force_on_owner: s.force_on_owner,
+                        moment_on_partner: s.moment_on_partner,
+                    });
+                }
+            }
+        });
+    acc.clear();
+    acc.resize(n, (DVec2::ZERO, 0.0));
+    let spills = &scratch.spills;
+    acc.par_chunks_mut(SUM_CHUNK)
+        .zip(scratch.tallies.par_iter_mut())
+        .enumerate()
+        .for_each(|(c, (out, tally))| {
+            let r = range(c);
+            for (spill, reach) in &spills[..c] {
+                if *reach < r.start {
+                    continue;
+                }
+                for s in spill.iter().filter(|s| r.contains(&(s.target as usize))) {
+                    let t = s.target as usize - r.start;
+                    out[t].0 -= s.force_on_owner;
+                    out[t].1 += s.moment_on_partner;
+                }
+            }
+            *tally = ContactTally::default();
+            for (i, (pc, wc)) in r.clone().zip(&items[r.clone()]) {
+                add_owner(out, r.start, i, &pc.0, &wc.0);
+                tally.owner(i as u32, &pc.0, &wc.0, bodies);
+            }
+        });
+    let mut total = ContactTally::default();
+    for t in &scratch.tallies {
+        total.merge(t);
+    }
+    total
 }
 
 /// Adds the weight `m g` to every particle, once (PHYSICS.md section 5).

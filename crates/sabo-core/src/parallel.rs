@@ -16,8 +16,9 @@ use crate::{ParticleContacts, ParticleIndex, WallContacts};
 pub const DEFAULT_PARALLEL_THRESHOLD: usize = 4096;
 
 /// Particles per chunk in a parallel split: large enough that a chunk's
-/// work dwarfs the scheduling cost.
-const CHUNK: usize = 1024;
+/// work dwarfs the scheduling cost. Chunks are cut by this count, never
+/// by the number of threads, so what a chunk sums is the same for any.
+pub const CHUNK: usize = 1024;
 
 /// Problem size above which heavy systems split their loops over threads.
 #[derive(Resource, Clone, Copy, Debug, PartialEq, Eq)]
