@@ -99,13 +99,19 @@ pub fn run_patterns<'a>(
     done
 }
 
-/// The case "`run` ended at rest, not at its time limit", named `name`.
+/// The case "`run` ended at rest, not at its time limit", named `name`,
+/// for one of the paper's runs (the paper runs each example to rest).
 pub fn rest_case(name: &str, checked: &str, run: &FinishedRun) -> Case {
+    rest_case_from(name, checked, "paper section 3: run to rest", run)
+}
+
+/// The case "`run` ended at rest", its expectation from `source`.
+pub fn rest_case_from(name: &str, checked: &str, source: &str, run: &FinishedRun) -> Case {
     Case::holds(
         Claim {
             name,
             checked,
-            source: "paper section 3: run to rest",
+            source,
             why: "-",
         },
         "rest".into(),

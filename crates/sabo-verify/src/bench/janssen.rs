@@ -363,20 +363,11 @@ pub fn run(out: &Path) -> Section {
     match super::repose::measure(out) {
         Ok((heap, slope)) => {
             let k0 = 1.0 - slope.angle_rad.sin();
-            sec.cases.push(Case::holds(
-                claim(
-                    "repose: rest",
-                    "the collapsed heap comes to rest",
-                    "rest criterion",
-                    "-",
-                ),
-                "rest".into(),
-                format!(
-                    "{:?} at {} s",
-                    heap.summary.run.end_reason,
-                    num(heap.summary.run.simulated_time_s)
-                ),
-                heap.at_rest(),
+            sec.cases.push(crate::runs::rest_case_from(
+                "repose: rest",
+                "the collapsed heap comes to rest",
+                "rest criterion",
+                &heap,
             ));
             sec.cases.push(Case::relative(
                 claim(
