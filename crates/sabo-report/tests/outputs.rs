@@ -93,6 +93,37 @@ fn svg_size(doc: &roxmltree::Document<'_>) -> (u32, u32) {
     (w as u32, h as u32)
 }
 
+/// The PNG holds exactly the pixels resvg draws over white: the RGB
+/// encoding drops only an alpha channel that is 255 everywhere, and the
+/// fast compression is lossless.
+#[test]
+fn the_png_holds_the_rendered_pixels_exactly() {
+    use resvg::{tiny_skia, usvg};
+    let r = common::packing();
+    let svg = figures::force_chains(&r, &analyse(&r));
+    let tree = usvg::Tree::from_str(&svg, &usvg::Options::default()).unwrap();
+    let size = tree.size().to_int_size().scale_by(PNG_SCALE).unwrap();
+    let mut expected = tiny_skia::Pixmap::new(size.width(), size.height()).unwrap();
+    expected.fill(tiny_skia::Color::WHITE);
+    resvg::render(
+        &tree,
+        tiny_skia::Transform::from_scale(PNG_SCALE, PNG_SCALE),
+        &mut expected.as_mut(),
+    );
+    let png = figures::to_png(&svg, PNG_SCALE).unwrap();
+    let decoded = tiny_skia::Pixmap::decode_png(&png).expect("the PNG decodes");
+    assert_eq!((decoded.width(), decoded.height()), (size.width(), size.height()));
+    let differing = decoded
+        .pixels()
+        .iter()
+        .zip(expected.pixels())
+        .filter(|(a, b)| a != b)
+        .count();
+    assert_eq!(differing, 0, "pixels differ from resvg's render");
+    // The same SVG gives the same bytes.
+    assert_eq!(png, figures::to_png(&svg, PNG_SCALE).unwrap());
+}
+
 #[test]
 fn figures_parse_as_xml_and_the_pngs_decode_at_their_size() {
     let r = common::packing();

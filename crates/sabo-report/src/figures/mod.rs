@@ -33,7 +33,15 @@ use crate::record::RunRecord;
 pub const PNG_SCALE: f32 = 2.0;
 
 /// Renders an SVG document to PNG bytes at `scale` pixels per SVG pixel
-/// (size: the SVG's, times `scale`, rounded up).
+/// (size: the SVG's, times `scale`, rounded up), on a white background.
+///
+/// The picture is opaque (white first, then everything drawn over it), so
+/// it is stored as 8-bit RGB without the alpha channel, compressed with
+/// the `png` crate's fast setting (fdeflate and its filter choice) rather
+/// than zlib's default level: on the Example 1 figures the files are
+/// 1.6-2x larger (0.87 MB for the force chains) and `sabo report` takes
+/// 0.16 s of CPU instead of 0.28 s. The pixels are the same; the bytes
+/// depend only on the SVG and `scale`.
 pub fn to_png(svg: &str, scale: f32) -> Result<Vec<u8>, String> {
     use resvg::{tiny_skia, usvg};
     let tree = usvg::Tree::from_str(svg, &usvg::Options::default()).map_err(|e| e.to_string())?;
@@ -49,7 +57,17 @@ pub fn to_png(svg: &str, scale: f32) -> Result<Vec<u8>, String> {
         tiny_skia::Transform::from_scale(scale, scale),
         &mut pixmap.as_mut(),
     );
-    pixmap.encode_png().map_err(|e| e.to_string())
+    // Premultiplied RGBA with alpha 255 everywhere is plain RGB.
+    let rgb: Vec<u8> = pixmap.data().chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]).collect();
+    let mut out = Vec::new();
+    let mut encoder = png::Encoder::new(&mut out, size.width(), size.height());
+    encoder.set_color(png::ColorType::Rgb);
+    encoder.set_depth(png::BitDepth::Eight);
+    encoder.set_compression(png::Compression::Fast);
+    let mut writer = encoder.write_header().map_err(|e| e.to_string())?;
+    writer.write_image_data(&rgb).map_err(|e| e.to_string())?;
+    writer.finish().map_err(|e| e.to_string())?;
+    Ok(out)
 }
 
 /// A force with a unit chosen for its size (N, kN, MN).
