@@ -73,6 +73,10 @@ pub struct ReportOptions {
     pub contacts: bool,
     /// The figures.
     pub figures: bool,
+    /// Render the figures side by side, one thread each, while the tables
+    /// are written (false: one after another on the calling thread). The
+    /// files are the same either way.
+    pub parallel: bool,
 }
 
 impl Default for ReportOptions {
@@ -82,13 +86,73 @@ impl Default for ReportOptions {
             wall_contacts: true,
             contacts: true,
             figures: true,
+            parallel: true,
         }
     }
+}
+
+/// A figure to draw: its file stem and the function that writes its SVG.
+type FigureJob<'a> = (&'static str, Box<dyn Fn() -> String + Send + Sync + 'a>);
+
+/// Draws a figure: its stem, SVG and PNG.
+fn render(job: &FigureJob) -> Result<(&'static str, String, Vec<u8>), ReportError> {
+    let (stem, draw) = job;
+    let svg = draw();
+    let png = figures::to_png(&svg, figures::PNG_SCALE)
+        .map_err(|e| ReportError::Format(format!("cannot render {stem}.png: {e}")))?;
+    Ok((stem, svg, png))
+}
+
+/// Writes `files` (name, bytes) into `dir` ([`ResultsDir::write_all_atomic`]).
+fn write_files(dir: &ResultsDir, files: &[(String, Vec<u8>)]) -> Result<(), ReportError> {
+    dir.write_all_atomic(files)
+        .map_err(|e| ReportError::Io(format!("cannot write in {}", dir.path().display()), e))
+}
+
+/// The CSV tables of a run (name, bytes), in the order they are listed.
+fn table_files(
+    record: &RunRecord,
+    analysis: &Analysis,
+    fronts: &[front_pressure::FrontPressure],
+    options: &ReportOptions,
+) -> Vec<(String, Vec<u8>)> {
+    let state = &record.state;
+    let mut files = Vec::new();
+    let mut table = |name: &str, text: String| files.push((name.to_string(), text.into_bytes()));
+    if options.particles {
+        table(names::PARTICLES, tables::particles_csv(state));
+    }
+    if options.wall_contacts {
+        table(
+            names::WALL_CONTACTS,
+            tables::wall_contacts_csv(state, &record.walls, analysis),
+        );
+    }
+    if options.contacts {
+        table(names::CONTACTS, tables::contacts_csv(state));
+    }
+    table(names::WALL_PRESSURE, tables::wall_pressure_csv(analysis));
+    table(
+        names::EARTH_PRESSURE_COEFFICIENT,
+        tables::earth_pressure_coefficient_csv(analysis),
+    );
+    table(names::STRESS_PROFILE, tables::stress_profile_csv(analysis));
+    if !fronts.is_empty() {
+        table(
+            names::FRONT_PRESSURE_TABLE,
+            front_pressure::front_pressure_csv(analysis, fronts),
+        );
+    }
+    files
 }
 
 /// Writes the tables, the figures and, last, `summary.json` of a run into
 /// `dir`; `extra_files` (e.g. the resolved scenario, the ParaView index)
 /// are listed in the summary first. Returns the summary.
+///
+/// With [`ReportOptions::parallel`] each figure is drawn on a thread of its
+/// own while this one writes the tables; the figures are written, in their
+/// fixed order, when all are drawn.
 pub fn write_report(
     dir: &ResultsDir,
     record: &RunRecord,
@@ -97,63 +161,55 @@ pub fn write_report(
     extra_files: &[String],
 ) -> Result<Summary, ReportError> {
     let analysis = analyse(record);
-    let mut files: Vec<String> = extra_files.to_vec();
-    let mut write = |name: &str, bytes: &[u8]| -> Result<(), ReportError> {
-        dir.write_atomic(name, bytes)
-            .map_err(|e| ReportError::Io(format!("cannot write {}", dir.path().join(name).display()), e))?;
-        files.push(name.to_string());
-        Ok(())
-    };
-    let state = &record.state;
-    if options.particles {
-        write(names::PARTICLES, tables::particles_csv(state).as_bytes())?;
-    }
-    if options.wall_contacts {
-        write(
-            names::WALL_CONTACTS,
-            tables::wall_contacts_csv(state, &record.walls, &analysis).as_bytes(),
-        )?;
-    }
-    if options.contacts {
-        write(names::CONTACTS, tables::contacts_csv(state).as_bytes())?;
-    }
-    write(names::WALL_PRESSURE, tables::wall_pressure_csv(&analysis).as_bytes())?;
-    write(
-        names::EARTH_PRESSURE_COEFFICIENT,
-        tables::earth_pressure_coefficient_csv(&analysis).as_bytes(),
-    )?;
-    write(names::STRESS_PROFILE, tables::stress_profile_csv(&analysis).as_bytes())?;
     let fronts = front_pressure::front_pressure(&analysis, &meta.loads);
-    if !fronts.is_empty() {
-        write(
-            names::FRONT_PRESSURE_TABLE,
-            front_pressure::front_pressure_csv(&analysis, &fronts).as_bytes(),
-        )?;
-    }
+    let mut jobs: Vec<FigureJob> = Vec::new();
     if options.figures {
-        let mut figures = vec![
-            (names::FORCE_CHAINS, figures::force_chains(record, &analysis)),
-            (names::WALL_PRESSURE_FIGURE, figures::wall_pressure(record, &analysis)),
-            (names::K_VS_OMEGA, figures::k_vs_omega(record, &analysis)),
-        ];
+        let (r, a, f) = (record, &analysis, &fronts);
+        jobs.push((names::FORCE_CHAINS, Box::new(move || figures::force_chains(r, a))));
+        jobs.push((
+            names::WALL_PRESSURE_FIGURE,
+            Box::new(move || figures::wall_pressure(r, a)),
+        ));
+        jobs.push((names::K_VS_OMEGA, Box::new(move || figures::k_vs_omega(r, a))));
         if !fronts.is_empty() {
-            figures.push((
+            jobs.push((
                 names::FRONT_PRESSURE_FIGURE,
-                figures::front_pressure(record, &analysis, &fronts),
+                Box::new(move || figures::front_pressure(r, a, f)),
             ));
         }
-        for (stem, svg) in figures {
-            let png = figures::to_png(&svg, figures::PNG_SCALE)
-                .map_err(|e| ReportError::Format(format!("cannot render {stem}.png: {e}")))?;
-            write(&format!("{stem}.svg"), svg.as_bytes())?;
-            write(&format!("{stem}.png"), &png)?;
-        }
     }
+    let (table_files, written, drawn) = std::thread::scope(|s| {
+        let threads: Vec<_> = if options.parallel {
+            jobs.iter().map(|job| Some(s.spawn(move || render(job)))).collect()
+        } else {
+            jobs.iter().map(|_| None).collect()
+        };
+        let table_files = table_files(record, &analysis, &fronts, options);
+        let written = write_files(dir, &table_files);
+        let drawn: Vec<_> = threads
+            .into_iter()
+            .zip(&jobs)
+            .map(|(thread, job)| match thread {
+                Some(t) => t.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic)),
+                None => render(job),
+            })
+            .collect();
+        (table_files, written, drawn)
+    });
+    written?;
+    let mut figure_files = Vec::new();
+    for figure in drawn {
+        let (stem, svg, png) = figure?;
+        figure_files.push((format!("{stem}.svg"), svg.into_bytes()));
+        figure_files.push((format!("{stem}.png"), png));
+    }
+    write_files(dir, &figure_files)?;
+    let mut files: Vec<String> = extra_files.to_vec();
+    files.extend(table_files.into_iter().chain(figure_files).map(|(name, _)| name));
     files.push(names::SUMMARY.to_string());
     let s = summary::summary(meta, &analysis, files);
     let json = serde_json::to_string_pretty(&s).map_err(|e| ReportError::Format(e.to_string()))?;
-    dir.write_atomic(names::SUMMARY, format!("{json}\n").as_bytes())
-        .map_err(|e| ReportError::Io(format!("cannot write {}", dir.path().join(names::SUMMARY).display()), e))?;
+    write_files(dir, &[(names::SUMMARY.to_string(), format!("{json}\n").into_bytes())])?;
     Ok(s)
 }
 
@@ -214,10 +270,7 @@ pub fn write_front_comparison(
         (format!("{stem}.png"), png),
         (format!("{stem}.csv"), front_pressure::comparison_csv(runs).into_bytes()),
     ];
-    for (name, bytes) in &files {
-        dir.write_atomic(name, bytes)
-            .map_err(|e| ReportError::Io(format!("cannot write {}", dir.path().join(name).display()), e))?;
-    }
+    write_files(dir, &files)?;
     Ok(files.into_iter().map(|(n, _)| n).collect())
 }
 
@@ -251,9 +304,6 @@ pub fn write_comparison(dir: &ResultsDir, runs: &[(String, Analysis)]) -> Result
         (format!("{COMPARISON}.png"), png),
         (format!("{COMPARISON}.csv"), w.finish().into_bytes()),
     ];
-    for (name, bytes) in &files {
-        dir.write_atomic(name, bytes)
-            .map_err(|e| ReportError::Io(format!("cannot write {}", dir.path().join(name).display()), e))?;
-    }
+    write_files(dir, &files)?;
     Ok(files.into_iter().map(|(n, _)| n).collect())
 }

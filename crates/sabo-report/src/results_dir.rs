@@ -146,29 +146,46 @@ impl ResultsDir {
     /// the new one, never part of one (a stray temporary file at worst,
     /// which [`remove_temporaries`] clears).
     pub fn write_atomic(&self, name: &str, bytes: &[u8]) -> io::Result<()> {
-        let target = self.path.join(name);
-        let dir = target.parent().unwrap_or(&self.path).to_path_buf();
-        let file = target
-            .file_name()
-            .map(|f| f.to_string_lossy().into_owned())
-            .unwrap_or_default();
-        let tmp = dir.join(format!(".{file}.tmp-{}", std::process::id()));
-        let result = (|| {
-            let mut f = fs::File::create(&tmp)?;
-            f.write_all(bytes)?;
-            f.sync_all()?;
-            drop(f);
-            fs::rename(&tmp, &target)?;
-            // Not every file system can sync a folder; the rename is done.
+        self.write_all_atomic(&[(name, bytes)])
+    }
+
+    /// Writes several files, in order, each as [`ResultsDir::write_atomic`]
+    /// does (temporary file, synced, renamed), then syncs each folder they
+    /// went into once rather than once per file. When it returns, every
+    /// file is in place as a whole and durable; a crash before that leaves
+    /// each file old or new, never part of one. An error names the file.
+    pub fn write_all_atomic<N: AsRef<str>, B: AsRef<[u8]>>(&self, files: &[(N, B)]) -> io::Result<()> {
+        let mut folders: Vec<PathBuf> = Vec::new();
+        for (name, bytes) in files {
+            let target = self.path.join(name.as_ref());
+            let dir = target.parent().unwrap_or(&self.path).to_path_buf();
+            let file = target
+                .file_name()
+                .map(|f| f.to_string_lossy().into_owned())
+                .unwrap_or_default();
+            let tmp = dir.join(format!(".{file}.tmp-{}", std::process::id()));
+            let result = (|| {
+                let mut f = fs::File::create(&tmp)?;
+                f.write_all(bytes.as_ref())?;
+                f.sync_all()?;
+                drop(f);
+                fs::rename(&tmp, &target)
+            })();
+            if let Err(e) = result {
+                let _ = fs::remove_file(&tmp);
+                return Err(io::Error::new(e.kind(), format!("{}: {e}", name.as_ref())));
+            }
+            if !folders.contains(&dir) {
+                folders.push(dir);
+            }
+        }
+        // Not every file system can sync a folder; the renames are done.
+        for dir in folders {
             if let Ok(d) = fs::File::open(&dir) {
                 let _ = d.sync_all();
             }
-            Ok(())
-        })();
-        if result.is_err() {
-            let _ = fs::remove_file(&tmp);
         }
-        result
+        Ok(())
     }
 
     /// Reads `name` from the folder as text.

@@ -54,14 +54,16 @@ pub fn walls(named: &[NamedWall]) -> Vec<WallGeometry> {
         .collect()
 }
 
-/// What to write, from the scenario's `output` section.
-pub fn options(s: &Scenario) -> ReportOptions {
+/// What to write, from the scenario's `output` section; `parallel`: draw
+/// the figures side by side ([`ReportOptions::parallel`]).
+pub fn options(s: &Scenario, parallel: bool) -> ReportOptions {
     let o = &s.output;
     ReportOptions {
         particles: o.particles,
         wall_contacts: o.wall_contacts,
         contacts: o.contacts,
         figures: o.figures,
+        parallel,
     }
 }
 
@@ -240,7 +242,9 @@ fn report_err(e: sabo_report::ReportError) -> io::Error {
 
 /// Writes the result files of a finished (not diverged) run: the last
 /// ParaView snapshot if a series runs, the tables, the figures, then the
-/// summary last; returns the summary.
+/// summary last; returns the summary. `parallel`: draw the figures side
+/// by side ([`ReportOptions::parallel`]).
+#[allow(clippy::too_many_arguments)]
 pub fn write_results(
     dir: &ResultsDir,
     loaded: &LoadedScenario,
@@ -249,6 +253,7 @@ pub fn write_results(
     timing: Timing,
     vtk: Option<&mut VtkSeries>,
     stages: Vec<StageSummary>,
+    parallel: bool,
 ) -> io::Result<Summary> {
     let s = &loaded.scenario;
     let walls = walls_now(&loaded.walls, sim);
@@ -270,7 +275,7 @@ pub fn write_results(
             end_m: now.segment.end.to_array(),
         })
         .collect();
-    sabo_report::write_report(dir, &record, &meta, &options(s), &extra_files(dir)).map_err(report_err)
+    sabo_report::write_report(dir, &record, &meta, &options(s, parallel), &extra_files(dir)).map_err(report_err)
 }
 
 /// A finished run read back from its folder: the resolved scenario, the
@@ -307,7 +312,8 @@ pub fn read_run(path: &Path) -> Result<(Scenario, RunMeta, RunRecord), String> {
 pub fn report_dir(path: &Path) -> Result<Summary, String> {
     let (scenario, meta, record) = read_run(path)?;
     let dir = ResultsDir::open(path);
-    sabo_report::write_report(&dir, &record, &meta, &options(&scenario), &extra_files(&dir)).map_err(|e| e.to_string())
+    sabo_report::write_report(&dir, &record, &meta, &options(&scenario, true), &extra_files(&dir))
+        .map_err(|e| e.to_string())
 }
 
 /// `sabo report --compare DIR...`: the side-wall profiles of several runs

@@ -158,6 +158,7 @@ pub fn resume_with(args: &ResumeArgs, registry: &LoadRegistry) -> Result<Report,
         dir,
         dir_path: PathBuf::from(path),
         no_progress: args.no_progress,
+        threads: args.threads,
     };
     run::drive(&session, sim, state)
 }

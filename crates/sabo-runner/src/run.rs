@@ -130,6 +130,7 @@ pub fn run_with(args: &RunArgs, registry: &LoadRegistry) -> Result<Report, Failu
         dir,
         dir_path,
         no_progress: args.no_progress,
+        threads: args.threads,
     };
     drive(&session, sim, RunnerState::start(loaded.file.clone(), vtk))
 }
@@ -174,6 +175,9 @@ pub struct Session<'a> {
     pub dir_path: PathBuf,
     /// Hide the progress bar.
     pub no_progress: bool,
+    /// Worker threads asked for (`--threads`); with one, the figures are
+    /// drawn on the calling thread.
+    pub threads: Option<u32>,
 }
 
 /// Writes a checkpoint of `sim` and `state` now, keeping the scenario's
@@ -213,6 +217,8 @@ pub fn drive(session: &Session, mut sim: Simulation, mut state: RunnerState) -> 
     let stop = StopRequest::install();
     let walls = output::walls(&loaded.walls);
     let mut clock = CheckpointClock::new(&s.checkpoint, state.next_checkpoint);
+    // One thread asked for: everything on this one.
+    let parallel = session.threads != Some(1);
     // Time spent writing snapshots and checkpoints, left out of the
     // stepping's wall time.
     let (mut snapshot_time, mut checkpoint_time, mut checkpoints) = (0.0, 0.0, 0u32);
@@ -313,7 +319,7 @@ pub fn drive(session: &Session, mut sim: Simulation, mut state: RunnerState) -> 
                 end_reason,
                 steps: t.step - st.start_step,
             });
-            output::write_results(&stage_dir, loaded, &mut sim, end, timing, None, Vec::new())
+            output::write_results(&stage_dir, loaded, &mut sim, end, timing, None, Vec::new(), parallel)
                 .map_err(|e| io_failure(dir_path, "the stage results", e))?;
         }
         state.stage += 1;
@@ -340,6 +346,7 @@ pub fn drive(session: &Session, mut sim: Simulation, mut state: RunnerState) -> 
         timing,
         state.vtk.as_mut(),
         std::mem::take(&mut state.stage_summaries),
+        parallel,
     )
     .map_err(|e| io_failure(dir_path, "the results", e))?;
     Ok(Report {
