@@ -202,11 +202,46 @@ pub fn pvd(entries: &[(f64, String)]) -> String {
     out
 }
 
+/// One snapshot's files, made by [`VtkSeries::snapshot`] with the series'
+/// index already advanced to it: the particle and contact documents, the
+/// frame with the first snapshot, and the two `.pvd` indexes. It owns its
+/// data, so [`Snapshot::write`] may run on another thread while the run
+/// steps on.
+#[derive(Clone, Debug)]
+pub struct Snapshot {
+    state: RunState,
+    /// `vtk/frame.vtp`, with the first snapshot only.
+    frame: Option<String>,
+    particles_file: String,
+    contacts_file: String,
+    particles_pvd: String,
+    contacts_pvd: String,
+}
+
+impl Snapshot {
+    /// Writes the snapshot into `dir`/vtk/ and then the two `.pvd` indexes
+    /// into `dir`, each file atomically, the snapshot's files durable
+    /// before an index names them.
+    pub fn write(&self, dir: &crate::ResultsDir) -> std::io::Result<()> {
+        use crate::results_dir::{CONTACTS_PVD, PARTICLES_PVD, VTK_DIR};
+        // Every time: a resumed series may find the folder gone.
+        std::fs::create_dir_all(dir.path().join(VTK_DIR))?;
+        let mut files = Vec::with_capacity(3);
+        if let Some(frame) = &self.frame {
+            files.push((format!("{VTK_DIR}/frame.vtp"), frame.clone()));
+        }
+        files.push((self.particles_file.clone(), particles_vtp(&self.state)));
+        files.push((self.contacts_file.clone(), contacts_vtp(&self.state)));
+        dir.write_all_atomic(&files)?;
+        dir.write_all_atomic(&[(PARTICLES_PVD, &self.particles_pvd), (CONTACTS_PVD, &self.contacts_pvd)])
+    }
+}
+
 /// The snapshot series of a run: when the next one is due, and the index
 /// so far. The runner calls [`VtkSeries::due`] between steps and
-/// [`VtkSeries::write`] when it says so, and once more at the end.
-/// It is serializable, so a checkpoint can carry it and a resumed run
-/// continues the same series.
+/// [`VtkSeries::write`] (or [`VtkSeries::snapshot`], to write it elsewhere)
+/// when it says so, and once more at the end. It is serializable, so a
+/// checkpoint can carry it and a resumed run continues the same series.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct VtkSeries {
     interval: f64,
@@ -236,7 +271,7 @@ impl VtkSeries {
         t >= (self.next as f64 - 1e-9) * self.interval
     }
 
-    /// Number of snapshots written.
+    /// Number of snapshots taken.
     pub fn len(&self) -> usize {
         self.particles.len()
     }
@@ -246,30 +281,40 @@ impl VtkSeries {
         self.particles.is_empty()
     }
 
-    /// Writes the snapshot of `state` into `dir`/vtk/ and rewrites the
-    /// two `.pvd` indexes (atomically), unless one at this time exists
-    /// already. The walls go into `vtk/frame.vtp` with the first one.
-    pub fn write(&mut self, dir: &crate::ResultsDir, state: &RunState, walls: &[WallGeometry]) -> std::io::Result<()> {
-        use crate::results_dir::{CONTACTS_PVD, PARTICLES_PVD, VTK_DIR};
+    /// The snapshot of `state`, entered in the index (the walls go into
+    /// `vtk/frame.vtp` with the first one), or `None` when one at this
+    /// time exists already. The series counts it as written: write it
+    /// ([`Snapshot::write`]) before the series is saved in a checkpoint.
+    pub fn snapshot(&mut self, state: RunState, walls: &[WallGeometry]) -> Option<Snapshot> {
+        use crate::results_dir::VTK_DIR;
         if self.last_time.is_some_and(|t| state.time_s <= t) {
-            return Ok(());
+            return None;
         }
-        // Every time: a resumed series may find the folder gone.
-        std::fs::create_dir_all(dir.path().join(VTK_DIR))?;
-        if self.is_empty() {
-            dir.write_atomic(&format!("{VTK_DIR}/frame.vtp"), frame_vtp(walls).as_bytes())?;
-        }
+        let frame = self.is_empty().then(|| frame_vtp(walls));
         let k = self.len();
-        let p = format!("{VTK_DIR}/particles_{k:06}.vtp");
-        let c = format!("{VTK_DIR}/contacts_{k:06}.vtp");
-        dir.write_atomic(&p, particles_vtp(state).as_bytes())?;
-        dir.write_atomic(&c, contacts_vtp(state).as_bytes())?;
-        self.particles.push((state.time_s, p));
-        self.contacts.push((state.time_s, c));
+        let particles_file = format!("{VTK_DIR}/particles_{k:06}.vtp");
+        let contacts_file = format!("{VTK_DIR}/contacts_{k:06}.vtp");
+        self.particles.push((state.time_s, particles_file.clone()));
+        self.contacts.push((state.time_s, contacts_file.clone()));
         self.last_time = Some(state.time_s);
         self.next = (state.time_s / self.interval + 1e-9).floor() as u64 + 1;
-        dir.write_atomic(PARTICLES_PVD, pvd(&self.particles).as_bytes())?;
-        dir.write_atomic(CONTACTS_PVD, pvd(&self.contacts).as_bytes())?;
-        Ok(())
+        Some(Snapshot {
+            state,
+            frame,
+            particles_file,
+            contacts_file,
+            particles_pvd: pvd(&self.particles),
+            contacts_pvd: pvd(&self.contacts),
+        })
+    }
+
+    /// Writes the snapshot of `state` into `dir`/vtk/ and rewrites the
+    /// two `.pvd` indexes (atomically), unless one at this time exists
+    /// already ([`VtkSeries::snapshot`], then [`Snapshot::write`]).
+    pub fn write(&mut self, dir: &crate::ResultsDir, state: &RunState, walls: &[WallGeometry]) -> std::io::Result<()> {
+        match self.snapshot(state.clone(), walls) {
+            Some(snapshot) => snapshot.write(dir),
+            None => Ok(()),
+        }
     }
 }

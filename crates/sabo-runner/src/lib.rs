@@ -1,5 +1,6 @@
 //! The headless `sabo` binary: command line ([`cli`]), logging
-//! ([`logging`]), progress ([`progress`]), the run ([`run`]), the
+//! ([`logging`]), progress ([`progress`]), the run ([`run`]), ParaView
+//! snapshots written beside the stepping ([`snapshot_writer`]), the
 //! results folder ([`output`]) and parameter sweeps ([`sweep`]; over MPI
 //! ranks with the `mpi` feature: `sweep_mpi`, [`mpi_launch`]).
 //!
@@ -15,6 +16,7 @@ pub mod progress;
 pub mod resume;
 pub mod run;
 pub mod signals;
+pub mod snapshot_writer;
 pub mod stages;
 pub mod sweep;
 #[cfg(feature = "mpi")]

@@ -19,6 +19,7 @@ use crate::output::{self, ResultsDir, Timing};
 use crate::progress::Progress;
 use crate::resume::{RUNNER_SECTION, RunnerState};
 use crate::signals::StopRequest;
+use crate::snapshot_writer::SnapshotWriter;
 use crate::stages;
 
 /// The paper's Example 1, built into the binary.
@@ -175,8 +176,8 @@ pub struct Session<'a> {
     pub dir_path: PathBuf,
     /// Hide the progress bar.
     pub no_progress: bool,
-    /// Worker threads asked for (`--threads`); with one, the figures are
-    /// drawn on the calling thread.
+    /// Worker threads asked for (`--threads`); with one, the ParaView
+    /// snapshots and the figures are written on the stepping thread.
     pub threads: Option<u32>,
 }
 
@@ -205,7 +206,9 @@ fn save_checkpoint(session: &Session, sim: &mut Simulation, state: &mut RunnerSt
 }
 
 /// Steps the world through the stages from where `state` stands, with
-/// snapshots and checkpoints between steps, to the run's results; stops
+/// snapshots and checkpoints between steps (the snapshots written on a
+/// thread of their own while the run steps on, [`SnapshotWriter`]; all
+/// written before a checkpoint and before the results), to the run's results; stops
 /// cleanly on Ctrl-C (a checkpoint and a summary marked interrupted) and
 /// on a tripped guard (a checkpoint, `failure.json` and a summary marked
 /// failed).
@@ -219,6 +222,8 @@ pub fn drive(session: &Session, mut sim: Simulation, mut state: RunnerState) -> 
     let mut clock = CheckpointClock::new(&s.checkpoint, state.next_checkpoint);
     // One thread asked for: everything on this one.
     let parallel = session.threads != Some(1);
+    let mut snapshots = SnapshotWriter::new(dir.clone(), parallel);
+    let snapshot_failure = |e| io_failure(dir_path, "a ParaView snapshot", e);
     // Time spent writing snapshots and checkpoints, left out of the
     // stepping's wall time.
     let (mut snapshot_time, mut checkpoint_time, mut checkpoints) = (0.0, 0.0, 0u32);
@@ -258,6 +263,7 @@ pub fn drive(session: &Session, mut sim: Simulation, mut state: RunnerState) -> 
         end = loop {
             if stop.requested() {
                 progress.finish();
+                snapshots.flush().map_err(snapshot_failure)?;
                 state.wall_time_s = wall_time(snapshot_time + checkpoint_time);
                 return Err(interrupted(session, &mut sim, &mut state));
             }
@@ -273,13 +279,14 @@ pub fn drive(session: &Session, mut sim: Simulation, mut state: RunnerState) -> 
                 && series.due(t.time)
             {
                 let t0 = Instant::now();
-                series
-                    .write(dir, &RunState::from_simulation(&mut sim), &walls)
-                    .map_err(|e| io_failure(dir_path, "a ParaView snapshot", e))?;
+                if let Some(snapshot) = series.snapshot(RunState::from_simulation(&mut sim), &walls) {
+                    snapshots.submit(snapshot).map_err(snapshot_failure)?;
+                }
                 snapshot_time += t0.elapsed().as_secs_f64();
             }
             if clock.due(t.step, t.time) {
                 let t0 = Instant::now();
+                snapshots.flush().map_err(snapshot_failure)?;
                 state.next_checkpoint = clock.next;
                 state.wall_time_s = wall_time(snapshot_time + checkpoint_time);
                 save_checkpoint(session, &mut sim, &mut state)?;
@@ -291,6 +298,7 @@ pub fn drive(session: &Session, mut sim: Simulation, mut state: RunnerState) -> 
         progress.finish();
         let t = sim.time();
         tracing::info!("stage {} ended: {end:?} after {} steps", k + 1, t.step - st.start_step);
+        snapshots.flush().map_err(snapshot_failure)?;
         if let RunEnd::Diverged { time } = end {
             state.wall_time_s = wall_time(snapshot_time + checkpoint_time);
             return Err(failed(session, &mut sim, &mut state, time));
