@@ -11,7 +11,9 @@
 //! per particle, ns per contact, peak memory per particle and the time per
 //! system set; the ratio to LAMMPS is the median of the ratios of runs made
 //! back to back. Writes `target/bench/bench.json` and `target/bench/bench.md`;
-//! `--compare FILE` prints the ratio to an earlier `bench.json`.
+//! `--compare FILE` prints the ratio to an earlier `bench.json`. Each
+//! repetition also runs the paper's Example 1 end to end
+//! ([`bench_example1`], `--only example1`; `target/bench/example1.json`).
 //!
 //! The scenes are `scenarios/bench/{discs,ellipses}-N.ron` (falling from a
 //! loose lattice); a resting case is the settled 2,000-particle bed
@@ -26,6 +28,7 @@ use std::process::Command;
 use serde::{Deserialize, Serialize};
 
 use crate::bench_case::{CaseResult, set_names};
+use crate::bench_example1;
 
 /// Simulated time over which a bed settles before it is saved (s): the
 /// lattice lands by about 0.9 s; 3 s leaves it still.
@@ -258,7 +261,8 @@ pub const USAGE: &str = "usage: cargo xtask bench [--reps N] [--large] [--lammps
   --large         add the 1,000,000-particle cases
   --lammps        run the LAMMPS peer beside each disc case (`lmp` and `mpirun` on PATH;
                   inputs from ../shared/peers/lammps, or --lammps-dir DIR)
-  --only S        only cases whose name contains S (repeatable), e.g. --only discs-resting
+  --only S        only cases whose name contains S (repeatable), e.g. --only discs-resting;
+                  --only example1: Example 1 end to end (`sabo` with no arguments)
   --threads LIST  thread counts (default 1,2)
   --compare FILE  print the ratio of each case to an earlier target/bench/bench.json
   --settle        settle the beds of the resting cases again and rewrite scenarios/bench/bed-*.csv";
@@ -294,14 +298,31 @@ pub fn main(args: &[String], root: &Path) -> Result<(), String> {
         .into_iter()
         .filter(|c| opts.only.is_empty() || opts.only.iter().any(|s| c.name().contains(s.as_str())))
         .collect();
-    if cases.is_empty() {
+    let selected = |name: &str| opts.only.is_empty() || opts.only.iter().any(|s| name.contains(s.as_str()));
+    let example1 = match selected(bench_example1::NAME) {
+        true => Some(bench_example1::build(root)?),
+        false => None,
+    };
+    if cases.is_empty() && example1.is_none() {
         return Err("bench: no case matches --only".into());
     }
     let out_dir = root.join("target/bench");
+    let mut example1_runs = Vec::new();
     std::fs::create_dir_all(&out_dir).map_err(|e| format!("{}: {e}", out_dir.display()))?;
     // runs[(case, threads)]: ours and LAMMPS's, one pair per repetition.
     let mut runs: BTreeMap<(usize, usize), Vec<RunPair>> = BTreeMap::new();
     for rep in 0..opts.reps {
+        if let Some(bin) = &example1 {
+            let run = bench_example1::run_once(bin, &out_dir.join("example1"))?;
+            eprintln!(
+                "bench: rep {}/{} {}: {:.3} s",
+                rep + 1,
+                opts.reps,
+                bench_example1::NAME,
+                run.wall_s
+            );
+            example1_runs.push(run);
+        }
         for (k, case) in cases.iter().enumerate() {
             let data = match (&opts.lammps, case.shape) {
                 (Some(_), "discs") => Some(lammps_data(&worker, root, case, &out_dir)?),
@@ -338,7 +359,13 @@ pub fn main(args: &[String], root: &Path) -> Result<(), String> {
     }
     let rows: Vec<Row> = runs.iter().map(|(&(k, _), v)| summarize(&cases[k], v)).collect();
     let json = serde_json::to_string_pretty(&rows).map_err(|e| e.to_string())?;
-    let md = markdown(&rows);
+    let mut md = markdown(&rows);
+    if example1.is_some() {
+        let e2e = bench_example1::summarize(example1_runs, median);
+        md.push_str(&bench_example1::markdown(&e2e));
+        let json = serde_json::to_string_pretty(&e2e).map_err(|e| e.to_string())?;
+        std::fs::write(out_dir.join("example1.json"), json).map_err(|e| e.to_string())?;
+    }
     std::fs::write(out_dir.join("bench.json"), json).map_err(|e| e.to_string())?;
     std::fs::write(out_dir.join("bench.md"), &md).map_err(|e| e.to_string())?;
     println!("{md}");

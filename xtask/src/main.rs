@@ -15,6 +15,7 @@ use std::process::{Command, ExitCode};
 
 mod bench;
 mod bench_case;
+mod bench_example1;
 mod verify;
 
 fn main() -> ExitCode {
