@@ -36,6 +36,9 @@ pub struct WallGeometry {
     pub name: String,
     /// Its segment, with the unit normal pointing into the fill.
     pub segment: Wall,
+    /// Taken away by a stage (`remove_walls`): it carries no load and the
+    /// figures draw it dashed, where it was.
+    pub removed: bool,
 }
 
 /// One particle's state: a row of `particles.csv`.

@@ -134,6 +134,10 @@ pub struct RunMeta {
     /// out), so `sabo report DIR` analyses them where they were.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub moved_walls: Vec<MovedWall>,
+    /// Walls that a stage took away, by name (none: left out), so `sabo
+    /// report DIR` draws them as removed.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub removed_walls: Vec<String>,
 }
 
 /// A wall's segment at the end of a run, when it moved.
@@ -315,6 +319,9 @@ pub struct Summary {
     /// Walls a servo moved, at the end (none: left out).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub moved_walls: Vec<MovedWall>,
+    /// Walls a stage took away, by name (none: left out).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub removed_walls: Vec<String>,
     /// Diagnostics.
     pub diagnostics: DiagnosticsSummary,
     /// The definitions behind the numbers (docs/outputs.md).
@@ -432,6 +439,7 @@ pub fn summary(meta: &RunMeta, analysis: &Analysis, files: Vec<String>) -> Summa
         front_pressure: crate::front_pressure::front_pressure(analysis, &meta.loads),
         stages: meta.stages.clone(),
         moved_walls: meta.moved_walls.clone(),
+        removed_walls: meta.removed_walls.clone(),
         diagnostics: meta.diagnostics.clone(),
         definitions: DEFINITIONS,
         files,

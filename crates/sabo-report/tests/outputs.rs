@@ -39,6 +39,7 @@ fn meta() -> RunMeta {
         loads: Vec::new(),
         stages: Vec::new(),
         moved_walls: Vec::new(),
+        removed_walls: Vec::new(),
         diagnostics: DiagnosticsSummary {
             kinetic_energy_j: 0.0,
             rest_reference_energy_j: 24.0,

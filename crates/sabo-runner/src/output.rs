@@ -50,6 +50,7 @@ pub fn walls(named: &[NamedWall]) -> Vec<WallGeometry> {
         .map(|w| WallGeometry {
             name: w.name.clone(),
             segment: w.segment,
+            removed: false,
         })
         .collect()
 }
@@ -162,8 +163,8 @@ fn servo_pressure(s: &Scenario, label: &str) -> f64 {
     }
 }
 
-/// The walls as they are now in `sim` (moved by a servo), named, for the
-/// report.
+/// The walls as they are now in `sim` (moved by a servo, removed by a
+/// stage), named, for the report.
 pub fn walls_now(named: &[NamedWall], sim: &mut Simulation) -> Vec<WallGeometry> {
     named
         .iter()
@@ -171,6 +172,7 @@ pub fn walls_now(named: &[NamedWall], sim: &mut Simulation) -> Vec<WallGeometry>
         .map(|(w, b)| WallGeometry {
             name: w.name.clone(),
             segment: b.segment,
+            removed: !b.active,
         })
         .collect()
 }
@@ -206,6 +208,7 @@ pub fn meta(loaded: &LoadedScenario, sim: &Simulation, end_reason: EndReason, ti
         loads: Vec::new(),
         stages: Vec::new(),
         moved_walls: Vec::new(),
+        removed_walls: Vec::new(),
         diagnostics: DiagnosticsSummary {
             kinetic_energy_j: d.kinetic_energy,
             rest_reference_energy_j: d.rest_reference_energy,
@@ -275,6 +278,12 @@ pub fn write_results(
             end_m: now.segment.end.to_array(),
         })
         .collect();
+    meta.removed_walls = record
+        .walls
+        .iter()
+        .filter(|w| w.removed)
+        .map(|w| w.name.clone())
+        .collect();
     sabo_report::write_report(dir, &record, &meta, &options(s, parallel), &extra_files(dir)).map_err(report_err)
 }
 
@@ -301,6 +310,9 @@ pub fn read_run(path: &Path) -> Result<(Scenario, RunMeta, RunRecord), String> {
         if let (Some(w), Some(segment)) = (walls.iter_mut().find(|w| w.name == m.name), moved) {
             w.segment = segment;
         }
+    }
+    for w in walls.iter_mut() {
+        w.removed = meta.removed_walls.contains(&w.name);
     }
     let record = sabo_report::read_record(&dir, facts(&scenario), walls, meta.info.simulated_time_s)
         .map_err(|e| e.to_string())?;

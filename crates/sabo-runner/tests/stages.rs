@@ -86,6 +86,19 @@ fn back_pressure_stage_reaches_horizontal_equilibrium() {
     let first: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("stage-1-fill/summary.json")).unwrap()).unwrap();
     assert!(first.get("loads").is_none() && first.get("horizontal_equilibrium").is_none());
+    // The removed wall is named in the summary, read back as removed by
+    // `sabo report DIR` and drawn dashed where it was, in the final state
+    // only.
+    assert_eq!(s.removed_walls, ["left"]);
+    assert!(first.get("removed_walls").is_none());
+    let chains = |dir: &std::path::Path| {
+        let (_, _, record) = sabo_runner::output::read_run(dir).unwrap();
+        let left = record.walls.iter().find(|w| w.name == "left").unwrap().removed;
+        let svg = sabo_report::figures::force_chains(&record, &sabo_report::analyse(&record));
+        (left, svg.contains("stroke-dasharray=\"8 6\""))
+    };
+    assert_eq!(chains(&out), (true, true));
+    assert_eq!(chains(&out.join("stage-1-fill")), (false, false));
 }
 
 #[test]

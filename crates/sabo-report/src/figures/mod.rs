@@ -191,7 +191,11 @@ pub fn force_chains(record: &RunRecord, analysis: &Analysis) -> String {
     // Walls.
     for wall in &record.walls {
         let (a, b) = (px(wall.segment.start), px(wall.segment.end));
-        svg.line(a.0, a.1, b.0, b.1, "#222222", 3.0, r#"stroke-linecap="square""#);
+        if wall.removed {
+            svg.line(a.0, a.1, b.0, b.1, REMOVED_WALL, 2.0, r#"stroke-dasharray="8 6""#);
+        } else {
+            svg.line(a.0, a.1, b.0, b.1, "#222222", 3.0, r#"stroke-linecap="square""#);
+        }
     }
     // Particles, to scale.
     svg.begin_group("particles");
@@ -289,14 +293,13 @@ pub fn force_chains(record: &RunRecord, analysis: &Analysis) -> String {
             "#000000",
         );
     }
-    svg.text(
-        "segment width proportional to the contact force (centre to centre); arrows: forces on the walls",
-        0.5 * w,
-        y0 + 52.0,
-        TICK_SIZE,
-        Anchor::Middle,
-        "#444444",
-    );
+    let note = if record.walls.iter().any(|w| w.removed) {
+        "segment width proportional to the contact force (centre to centre); arrows: forces on the walls; \
+         dashed: a wall a stage removed"
+    } else {
+        "segment width proportional to the contact force (centre to centre); arrows: forces on the walls"
+    };
+    svg.text(note, 0.5 * w, y0 + 52.0, TICK_SIZE, Anchor::Middle, "#444444");
     svg.finish(&format!("Force chains: {}", record.facts.scenario))
 }
 
@@ -305,6 +308,8 @@ fn side_walls(analysis: &Analysis) -> impl Iterator<Item = &crate::analysis::Wal
 }
 
 /// The plot rectangle of the charts (px).
+/// Colour of a wall a stage removed (drawn dashed where it was).
+const REMOVED_WALL: &str = "#9a9a9a";
 const PLOT: (f64, f64, f64, f64) = (78.0, 62.0, 560.0, 520.0);
 /// The charts' size (px).
 const CHART_SIZE: (f64, f64) = (680.0, 650.0);

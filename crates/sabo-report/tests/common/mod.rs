@@ -126,6 +126,7 @@ pub fn packing() -> RunRecord {
     }
     wall_contacts.sort_by_key(|c| (c.particle, c.wall));
     let wall = |name: &str, a: (f64, f64), b: (f64, f64)| WallGeometry {
+        removed: false,
         name: name.into(),
         segment: Wall::new(DVec2::new(a.0, a.1), DVec2::new(b.0, b.1)).unwrap(),
     };

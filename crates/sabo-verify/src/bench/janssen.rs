@@ -53,6 +53,7 @@ fn current_walls(sim: &mut Simulation, named: &[sabo_scenario::NamedWall]) -> Ve
         .map(|(n, (_, segment))| WallGeometry {
             name: n.name.clone(),
             segment,
+            removed: false,
         })
         .collect()
 }
