@@ -270,7 +270,7 @@ pub const USAGE: &str = "usage: cargo xtask bench [--reps N] [--large] [--lammps
 /// Runs `cargo xtask bench ARGS` from the workspace `root`.
 pub fn main(args: &[String], root: &Path) -> Result<(), String> {
     let opts = parse(args, root)?;
-    let worker = build_release(root)?;
+    let worker = build_release(root, "xtask", "xtask")?;
     for shape in ["discs", "ellipses"] {
         for n in BED_SIZES {
             let bed = root.join(SCENES).join(format!("bed-{shape}-{n}.csv"));
@@ -300,7 +300,7 @@ pub fn main(args: &[String], root: &Path) -> Result<(), String> {
         .collect();
     let selected = |name: &str| opts.only.is_empty() || opts.only.iter().any(|s| name.contains(s.as_str()));
     let example1 = match selected(bench_example1::NAME) {
-        true => Some(bench_example1::build(root)?),
+        true => Some(build_release(root, "sabo-runner", "sabo")?),
         false => None,
     };
     if cases.is_empty() && example1.is_none() {
@@ -376,19 +376,19 @@ pub fn main(args: &[String], root: &Path) -> Result<(), String> {
     Ok(())
 }
 
-/// `cargo build --release -p xtask`; the path of the binary.
-fn build_release(root: &Path) -> Result<PathBuf, String> {
+/// `cargo build --release -p PACKAGE`; the path of its binary `binary`.
+pub fn build_release(root: &Path, package: &str, binary: &str) -> Result<PathBuf, String> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    eprintln!("bench: cargo build --release -p xtask");
+    eprintln!("bench: cargo build --release -p {package}");
     let status = Command::new(cargo)
         .current_dir(root)
-        .args(["build", "--release", "--quiet", "-p", "xtask"])
+        .args(["build", "--release", "--quiet", "-p", package])
         .status()
         .map_err(|e| format!("bench: cannot run cargo: {e}"))?;
     if !status.success() {
-        return Err(format!("bench: the release build failed ({status})"));
+        return Err(format!("bench: the release build of {package} failed ({status})"));
     }
-    Ok(root.join("target/release/xtask"))
+    Ok(root.join("target/release").join(binary))
 }
 
 /// Runs the worker; its stdout.

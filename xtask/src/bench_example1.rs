@@ -8,7 +8,7 @@
 //! reads the wall time of the whole process and the stepping's own wall
 //! time (`wall_time_s` of its `summary.json`); the report gives medians.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 use std::time::Instant;
 
@@ -43,20 +43,6 @@ pub struct Report {
     pub steps: u64,
     /// Every repetition.
     pub runs: Vec<Run>,
-}
-
-/// `cargo build --release -p sabo-runner`; the path of the `sabo` binary.
-pub fn build(root: &Path) -> Result<PathBuf, String> {
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    let status = Command::new(cargo)
-        .current_dir(root)
-        .args(["build", "--release", "--quiet", "-p", "sabo-runner"])
-        .status()
-        .map_err(|e| format!("bench: cannot run cargo: {e}"))?;
-    if !status.success() {
-        return Err(format!("bench: the release build of sabo failed ({status})"));
-    }
-    Ok(root.join("target/release/sabo"))
 }
 
 /// Runs `sabo` (the binary `bin`) once with no arguments in `dir`.
