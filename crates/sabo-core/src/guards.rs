@@ -276,16 +276,19 @@ impl Guards {
     /// Checks the step; returns the first guard that trips, in the order
     /// non-finite, overlap, frame, energy.
     pub fn check(&mut self, sums: &StepSums, facts: &StepFacts, particles: &GuardParticles) -> Option<GuardTrip> {
-        let cause = dt_cause(facts.dt, self.critical_time_step);
+        // The message is made only when a guard trips: nothing is
+        // formatted (or allocated) on a step that passes.
+        let critical = self.critical_time_step;
         let trip = |kind, (particles, particle_count): (Vec<u32>, usize), value, limit, what: String| GuardTrip {
             kind,
             step: facts.step,
             time: facts.time,
             message: format!(
-                "step {} (t = {:.6} s): {what}; concerned: {}. Likely cause: {cause}",
+                "step {} (t = {:.6} s): {what}; concerned: {}. Likely cause: {}",
                 facts.step,
                 facts.time,
-                listed(&particles, particle_count)
+                listed(&particles, particle_count),
+                dt_cause(facts.dt, critical)
             ),
             particles,
             particle_count,
