@@ -359,7 +359,12 @@ pub fn main(args: &[String], root: &Path) -> Result<(), String> {
     }
     let rows: Vec<Row> = runs.iter().map(|(&(k, _), v)| summarize(&cases[k], v)).collect();
     let json = serde_json::to_string_pretty(&rows).map_err(|e| e.to_string())?;
-    let mut md = markdown(&rows);
+    // No table when only the end-to-end case ran.
+    let mut md = if rows.is_empty() {
+        String::new()
+    } else {
+        markdown(&rows)
+    };
     if example1.is_some() {
         let e2e = bench_example1::summarize(example1_runs, median);
         md.push_str(&bench_example1::markdown(&e2e));
