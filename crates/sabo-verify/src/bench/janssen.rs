@@ -284,17 +284,20 @@ pub fn run(out: &Path) -> Section {
                 k_j,
                 2.0 * (se_k * se_k + k_se * k_se).sqrt(),
             ));
-            let sides_at: Vec<usize> = sides.iter().map(|w| w.index).collect();
-            // The ratio of tangential to normal force of the side-wall
-            // contacts above (`deep` false) or below the depth lambda.
+            // The ratio of the net tangential to the normal force of the
+            // side-wall contacts above (`deep` false) or below the depth
+            // lambda: the tangential forces summed with their signs on each
+            // wall (friction that holds the column up against friction that
+            // pulls it down), as the walls' totals in `mu_mob` are.
             let mu_part = |deep: bool| {
-                let (n, t) = a
-                    .wall_contacts
-                    .iter()
-                    .filter(|c| sides_at.contains(&c.wall) && (c.depth_m > lambda) == deep)
-                    .fold((0.0, 0.0), |s, c| {
-                        (s.0 + c.normal_force_n, s.1 + c.tangential_force_n.abs())
-                    });
+                let (n, t) = sides.iter().fold((0.0, 0.0), |s, w| {
+                    let (n, t) = a
+                        .wall_contacts
+                        .iter()
+                        .filter(|c| c.wall == w.index && (c.depth_m > lambda) == deep)
+                        .fold((0.0, 0.0), |s, c| (s.0 + c.normal_force_n, s.1 + c.tangential_force_n));
+                    (s.0 + n, s.1 + t.abs())
+                });
                 t / n
             };
             let (mu_shallow, mu_deep) = (mu_part(false), mu_part(true));
@@ -339,9 +342,7 @@ pub fn run(out: &Path) -> Section {
                  against the summed-force ratio {}: Janssen assumes one friction along the whole height, while \
                  the mobilisation of our walls varies with height ({} above the depth lambda, {} \
                  below). Janssen's saturation gamma B / (2 mu_w) is therefore not one number here: {} Pa with \
-                 the mean friction, {} Pa with the deep one, against the fitted {} Pa. Below lambda the walls \
-                 carry a shear mu_deep sigma_h larger than the slice's weight gamma B / 2, so the lowered column \
-                 hangs on its walls more than Janssen's state would; the saturation is reported, not checked, \
+                 the mean friction, {} Pa with the deep one, against the fitted {} Pa. The saturation is reported, not checked, \
                  because no single-friction value is its exact reference (session 2 checked it against \
                  gamma B / (2 mu_mob) and it missed by the same cause).",
                 num(tangential / a.fill.weight_n),
