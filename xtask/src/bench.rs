@@ -306,7 +306,7 @@ pub fn main(args: &[String], root: &Path) -> Result<(), String> {
     if cases.is_empty() && example1.is_none() {
         return Err("bench: no case matches --only".into());
     }
-    let out_dir = root.join("target/bench");
+    let out_dir = crate::target_dir(root).join("bench");
     let mut example1_runs = Vec::new();
     std::fs::create_dir_all(&out_dir).map_err(|e| format!("{}: {e}", out_dir.display()))?;
     // runs[(case, threads)]: ours and LAMMPS's, one pair per repetition.
@@ -393,7 +393,7 @@ pub fn build_release(root: &Path, package: &str, binary: &str) -> Result<PathBuf
     if !status.success() {
         return Err(format!("bench: the release build of {package} failed ({status})"));
     }
-    Ok(root.join("target/release").join(binary))
+    Ok(crate::target_dir(root).join("release").join(binary))
 }
 
 /// Runs the worker; its stdout.

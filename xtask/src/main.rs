@@ -52,6 +52,14 @@ fn workspace_root() -> PathBuf {
     here.parent().map_or(here.clone(), PathBuf::from)
 }
 
+/// The workspace's target folder: `CARGO_TARGET_DIR` if set, else
+/// `target/` under `root`.
+fn target_dir(root: &std::path::Path) -> PathBuf {
+    std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| root.join("target"))
+}
+
 /// Exit status of a task, printing its error.
 fn report(r: Result<(), String>) -> ExitCode {
     match r {

@@ -10,10 +10,7 @@ use std::process::{Command, ExitCode};
 /// Where the report goes, under the workspace's target folder
 /// (`CARGO_TARGET_DIR` if set).
 fn report_dir(root: &std::path::Path) -> PathBuf {
-    std::env::var_os("CARGO_TARGET_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| root.join("target"))
-        .join("verify")
+    crate::target_dir(root).join("verify")
 }
 
 /// Runs the verification with the task's arguments (`--quick`, `--only
