@@ -42,7 +42,10 @@
 //!   length the bin covers times `t`.
 //! - **Geostatic reference**: Jaky's `K0 = 1 - sin phi` with `phi =
 //!   atan(mu)`, times `gamma z` with the bulk unit weight `gamma = W / (B H
-//!   t)` (the weight of the fill over its volume).
+//!   t)` (the weight of the fill over its volume). `atan(mu)` is the
+//!   contacts' friction angle, not the assembly's (lower for particles
+//!   that roll: `cargo xtask verify`'s Jaky case measures it), so this is
+//!   a reference line, not the fill's own K0.
 
 use glam::DVec2;
 

@@ -525,7 +525,10 @@ fn print_earth_pressure(s: &output::Summary) {
             }
         }
     }
-    println!("  K0 (Jaky, 1 - sin phi) = {:.3}", s.fill.k0_jaky);
+    println!(
+        "  K0 (Jaky, 1 - sin phi, phi = atan mu of the contacts) = {:.3}",
+        s.fill.k0_jaky
+    );
 }
 
 /// `sabo report`: rebuilds each folder's report, or compares them; the

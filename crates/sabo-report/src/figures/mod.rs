@@ -408,7 +408,7 @@ pub fn wall_pressure(record: &RunRecord, analysis: &Analysis) -> String {
         (chart.px(0.0), chart.py(h)),
     ];
     svg.polyline(&geo, "#000000", 1.5, r#"stroke-dasharray="7 4""#);
-    keys.push(("K_0 γ z (geostatic, Jaky)".into(), Key::Line("#000000", Some("7 4"))));
+    keys.push(("K_0 γ z (Jaky, φ = atan μ)".into(), Key::Line("#000000", Some("7 4"))));
     let measured: Vec<(f64, f64)> = analysis
         .stress
         .iter()
