@@ -41,6 +41,8 @@ fn hydrostatic_load_pushes_the_fill_against_the_front_wall() {
         out: Some(dir.join("out")),
         threads: Some(1),
         no_progress: true,
+        seeds: None,
+        jobs: None,
     };
     let s = sabo_runner::run::run_with(&args, runner.loads())
         .unwrap_or_else(|e| panic!("{e}"))
@@ -147,6 +149,8 @@ fn a_run_resumed_in_stage_two_keeps_the_load() {
         out: Some(straight.clone()),
         threads: Some(1),
         no_progress: true,
+        seeds: None,
+        jobs: None,
     };
     sabo_runner::run::run_with(&args, runner.loads()).unwrap_or_else(|e| panic!("{e}"));
     // The newest checkpoint at or before the middle of stage 2 (and after

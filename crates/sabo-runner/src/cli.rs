@@ -1,4 +1,4 @@
-//! The command line: `sabo run [SCENARIO] [--out DIR]`, `sabo resume DIR`, `sabo check
+//! The command line: `sabo run [SCENARIO] [--out DIR] [--seeds N]`, `sabo resume DIR`, `sabo check
 //! SCENARIO...`, `sabo report DIR...`, `sabo report --compare DIR...`, `sabo sweep
 //! SWEEP [--out DIR] [--jobs N]`;
 //! `sabo` alone runs the paper's Example 1.
@@ -74,6 +74,14 @@ pub struct RunArgs {
     /// Do not draw the progress bar.
     #[arg(long)]
     pub no_progress: bool,
+    /// Run an ensemble of N seeds (DIR/seed-<s>/ each, then ensemble.json
+    /// and ensemble.csv: statistics over the seeds). Default: the
+    /// scenario's `ensemble.seeds`, else one run; 1: one plain run.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=10_000))]
+    pub seeds: Option<u32>,
+    /// Ensemble members run at once (each on one thread). Default: all cores.
+    #[arg(short, long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..))]
+    pub jobs: Option<u32>,
 }
 
 /// Arguments of `sabo resume`.

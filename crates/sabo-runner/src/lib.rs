@@ -1,14 +1,16 @@
 //! The headless `sabo` binary: command line ([`cli`]), logging
 //! ([`logging`]), progress ([`progress`]), the run ([`run`]), ParaView
 //! snapshots written beside the stepping ([`snapshot_writer`]), the
-//! results folder ([`output`]) and parameter sweeps ([`sweep`]; over MPI
-//! ranks with the `mpi` feature: `sweep_mpi`, [`mpi_launch`]).
+//! results folder ([`output`]), ensembles over seeds ([`ensemble`]) and
+//! parameter sweeps ([`sweep`]; over MPI ranks with the `mpi` feature:
+//! `sweep_mpi`, [`mpi_launch`]).
 //!
 //! Exit codes ([`exit`]): 0 success, 2 bad input (scenario errors, bad
 //! command-line usage), 1 failure at run time (divergence, I/O).
 
 pub mod checkpoint_files;
 pub mod cli;
+pub mod ensemble;
 pub mod logging;
 pub mod mpi_launch;
 pub mod output;
@@ -95,7 +97,10 @@ impl Runner {
         logging::init(cli.verbose, cli.quiet);
         match cli.command {
             Some(cli::Command::Check(args)) => run::check(&args, &self.loads),
-            Some(cli::Command::Run(args)) => self.finish(run::run_with(&args, &self.loads)),
+            Some(cli::Command::Run(args)) => match ensemble::members(&args) {
+                Some(n) => ensemble::run(&args, n, &self.loads),
+                None => self.finish(run::run_with(&args, &self.loads)),
+            },
             Some(cli::Command::Resume(args)) => self.finish(resume::resume_with(&args, &self.loads)),
             Some(cli::Command::Report(args)) => run::report(&args),
             Some(cli::Command::Sweep(args)) => sweep::sweep(&args, &self.loads),

@@ -133,6 +133,8 @@ pub fn resume_with(args: &ResumeArgs, registry: &LoadRegistry) -> Result<Report,
             out: Some(path.clone()),
             threads: args.threads,
             no_progress: args.no_progress,
+            seeds: None,
+            jobs: None,
         };
         return run::run_with(&again, registry);
     };

@@ -25,7 +25,7 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use sabo_scenario::LoadOptions;
 use sabo_scenario::loads::LoadRegistry;
 use sabo_sweep::plan::Variant;
-use sabo_sweep::{Sweep, VARIANT_SCENARIO};
+use sabo_sweep::{Kind, Sweep, VARIANT_SCENARIO};
 use serde::{Deserialize, Serialize};
 
 use crate::cli::{RunArgs, SweepArgs};
@@ -126,6 +126,8 @@ pub(crate) fn run_variant(dir: &Path, registry: &LoadRegistry) -> Outcome {
         out: Some(dir.to_path_buf()),
         threads: Some(1),
         no_progress: true,
+        seeds: None,
+        jobs: None,
     };
     match run::run_with(&args, registry) {
         Ok(_) => Outcome::Finished,
@@ -194,6 +196,13 @@ pub(crate) fn plan(args: &SweepArgs, registry: &LoadRegistry) -> Result<Planned,
         ..LoadOptions::default()
     };
     let sweep = sabo_sweep::plan::plan(&args.sweep, def, &out, &options).map_err(bad)?;
+    prepare_all(sweep, out, started)
+}
+
+/// Creates the results folder `out` of the planned `sweep` (a sweep's or
+/// an ensemble's) and every variant's folder with its scenario file;
+/// sorts out the variants that need no run.
+pub(crate) fn prepare_all(sweep: Sweep, out: PathBuf, started: Instant) -> Result<Planned, (u8, String)> {
     std::fs::create_dir_all(&out).map_err(|e| {
         (
             exit::RUNTIME,
@@ -444,20 +453,28 @@ pub(crate) fn finish(
             .collect(),
     };
     let json = serde_json::to_string_pretty(&report).unwrap_or_default();
+    let report_file = match sweep.kind {
+        Kind::Sweep => SWEEP_REPORT,
+        Kind::Ensemble => crate::ensemble::ENSEMBLE_REPORT,
+    };
     ResultsDir::open(&out)
-        .write_atomic(SWEEP_REPORT, json.as_bytes())
+        .write_atomic(report_file, json.as_bytes())
         .map_err(|e| {
             (
                 exit::RUNTIME,
-                format!("cannot write {}: {e}", out.join(SWEEP_REPORT).display()),
+                format!("cannot write {}: {e}", out.join(report_file).display()),
             )
         })?;
     let on = match mpi_ranks {
         Some(k) => format!("{k} MPI rank(s)"),
         None => format!("{jobs} worker(s)"),
     };
+    let what = match sweep.kind {
+        Kind::Sweep => "variants",
+        Kind::Ensemble => "members",
+    };
     println!(
-        "{}: {n} variants: {} finished now, {} finished earlier, {} failed, in {:.1} s on {on}",
+        "{}: {n} {what}: {} finished now, {} finished earlier, {} failed, in {:.1} s on {on}",
         report.sweep, report.finished, report.skipped, report.failed, report.wall_time_s
     );
     for (v, o) in sweep.variants.iter().zip(&outcomes) {
@@ -468,7 +485,10 @@ pub(crate) fn finish(
     for f in &files {
         println!("  wrote {}", out.join(f).display());
     }
-    println!("  report: {}", out.join(SWEEP_REPORT).display());
+    println!("  report: {}", out.join(report_file).display());
+    if sweep.kind == Kind::Ensemble {
+        crate::ensemble::print_statistics(&sweep, &out);
+    }
     Ok(if interrupted {
         exit::INTERRUPTED
     } else if sweep.variants.iter().any(|v| v.error.is_some()) {

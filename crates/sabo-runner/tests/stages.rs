@@ -26,6 +26,8 @@ fn run(name: &str, stage2: &str) -> (PathBuf, Summary) {
         out: Some(out.clone()),
         threads: Some(1),
         no_progress: true,
+        seeds: None,
+        jobs: None,
     })
     .unwrap_or_else(|e| panic!("{e}"));
     (out, report.summary)

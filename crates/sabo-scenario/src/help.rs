@@ -41,6 +41,8 @@ pub fn field_help(name: &str) -> Option<&'static str> {
         "wall" => "the name of a wall, e.g. \"right\"",
         "max_speed" => "a speed with its unit, > 0, e.g. \"2 mm/s\"",
         "time" => "a duration with its unit, >= 0, e.g. \"1 s\"",
+        "ensemble" => "an ensemble over seeds, e.g. `ensemble: (seeds: 5)`",
+        "seeds" => "a whole number of seeds from 1 to 10000, e.g. 5",
         _ => return None,
     })
 }

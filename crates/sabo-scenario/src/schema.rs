@@ -77,7 +77,27 @@ pub struct Scenario {
     /// The numerical guards that stop a run going wrong.
     #[serde(default)]
     pub guards: GuardSettings,
+    /// Run the scenario as an ensemble over seeds by default (`sabo run`
+    /// without `--seeds`). Default: none, one run.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ensemble: Option<EnsembleSettings>,
 }
+
+/// An ensemble over seeds: the scenario run once per seed, every random
+/// choice (initial velocities, random packings and orientations) drawn
+/// anew, and its results gathered as statistics over the seeds
+/// (docs/ensembles.md).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EnsembleSettings {
+    /// How many seeds (members), `1..=`[`MAX_ENSEMBLE_SEEDS`]: member `k`
+    /// (from 0) runs with the scenario's `seed` plus `k`, and every
+    /// packing's own `seed`, where one is set, plus `k`.
+    pub seeds: u32,
+}
+
+/// The most members an ensemble may have.
+pub const MAX_ENSEMBLE_SEEDS: u32 = 10_000;
 
 /// The particle material (PHYSICS.md section 4, section 7). All fields are
 /// required: a scenario states its material.

@@ -170,6 +170,18 @@ pub fn check_values(s: &Scenario) -> Vec<Diagnostic> {
     check_time(&mut c, s);
     check_output(&mut c, s);
     check_checkpoint_and_guards(&mut c, s);
+    if let Some(e) = &s.ensemble
+        && !(1..=crate::schema::MAX_ENSEMBLE_SEEDS).contains(&e.seeds)
+    {
+        c.push(
+            "ensemble.seeds",
+            format!(
+                "is {}; allowed: a whole number of seeds from 1 to {}",
+                e.seeds,
+                crate::schema::MAX_ENSEMBLE_SEEDS
+            ),
+        );
+    }
     c.out
 }
 

@@ -187,8 +187,12 @@ pub fn table(sweep: &Sweep, out: &Path) -> Table {
 }
 
 /// Writes `sweep.csv` and the sweep's design charts (`.svg`, `.png`) in
-/// `out`, atomically; returns the file names.
+/// `out`, atomically (an ensemble's files instead for an ensemble:
+/// [`crate::ensemble::write`]); returns the file names.
 pub fn write(sweep: &Sweep, out: &Path) -> Result<Vec<String>, String> {
+    if sweep.kind == crate::plan::Kind::Ensemble {
+        return crate::ensemble::write(sweep, out);
+    }
     let dir = ResultsDir::open(out);
     let t = table(sweep, out);
     let put = |name: &str, bytes: &[u8]| {

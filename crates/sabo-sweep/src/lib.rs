@@ -17,14 +17,21 @@
 //! Running the variants is the runner's job (`sabo sweep`); this crate
 //! then reads each finished run's `summary.json` into one row of
 //! `sweep.csv` and draws the design charts ([`aggregate`]).
+//!
+//! An ensemble ([`ensemble`], `sabo run SCENARIO --seeds N`) is the same
+//! machinery over one scenario and N seeds: its members are planned as a
+//! sweep's variants are, run by the same worker pool and resumed the same
+//! way, and gathered as statistics over the seeds (`ensemble.json`,
+//! `ensemble.csv`, pressure bands).
 
 pub mod aggregate;
+pub mod ensemble;
 pub mod field_path;
 pub mod plan;
 pub mod schema;
 
 pub use aggregate::{SWEEP_CSV, Table};
-pub use plan::{Sweep, Variant, plan_file};
+pub use plan::{Kind, Sweep, Variant, plan_file};
 pub use schema::SweepFile;
 
 /// The name of a variant's scenario file in its folder (the input that

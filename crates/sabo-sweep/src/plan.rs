@@ -60,15 +60,29 @@ impl Variant {
     }
 }
 
+/// What a planned set of runs is: a sweep over axes, or an ensemble of
+/// one scenario over seeds.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Kind {
+    /// A sweep file's variants: `vNNN/` folders, `sweep.csv`.
+    #[default]
+    Sweep,
+    /// One scenario over seeds (`sabo run --seeds N`): `seed-<s>/`
+    /// folders, `ensemble.json`, `ensemble.csv` ([`crate::ensemble`]).
+    Ensemble,
+}
+
 /// A planned sweep.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Sweep {
-    /// The sweep file, as named.
+    /// The sweep file (the scenario file of an ensemble), as named.
     pub file: PathBuf,
-    /// Its content.
+    /// Its content (an ensemble's: the seeds as replicates, no axes).
     pub def: SweepFile,
     /// The variants, in order.
     pub variants: Vec<Variant>,
+    /// A sweep or an ensemble.
+    pub kind: Kind,
 }
 
 impl Sweep {
@@ -329,24 +343,8 @@ pub fn plan(path: &Path, def: SweepFile, out: &Path, options: &LoadOptions) -> R
                 scenario: None,
                 error: None,
             };
-            let file = out.join(&variant.folder).join(crate::VARIANT_SCENARIO);
-            match variant_scenario(&def, &tree, combo, seed, &variant) {
-                Ok(text) => {
-                    let loaded = sabo_scenario::load_str_with(&text, &file.display().to_string(), options);
-                    if let Err(e) = loaded {
-                        variant.error = Some(format!("variant {} ({}): {e}", variant.folder, variant.describe()));
-                    }
-                    variant.scenario = Some(text);
-                }
-                Err(e) => {
-                    variant.error = Some(format!(
-                        "{}: variant {} ({}): {e}",
-                        path.display(),
-                        variant.folder,
-                        variant.describe()
-                    ))
-                }
-            }
+            let text = variant_scenario(&def, &tree, combo, seed, &variant);
+            check_variant(&mut variant, text, path, out, options);
             variants.push(variant);
         }
     }
@@ -354,7 +352,38 @@ pub fn plan(path: &Path, def: SweepFile, out: &Path, options: &LoadOptions) -> R
         file: path.to_path_buf(),
         def,
         variants,
+        kind: Kind::Sweep,
     })
+}
+
+/// Gives `variant` its scenario `text`, checked by the normal loader as
+/// the file `out/<folder>/scenario.ron` with `options`, or the error that
+/// made it (named after `path`, the sweep or ensemble's file).
+pub(crate) fn check_variant(
+    variant: &mut Variant,
+    text: Result<String, String>,
+    path: &Path,
+    out: &Path,
+    options: &LoadOptions,
+) {
+    let file = out.join(&variant.folder).join(crate::VARIANT_SCENARIO);
+    match text {
+        Ok(text) => {
+            let loaded = sabo_scenario::load_str_with(&text, &file.display().to_string(), options);
+            if let Err(e) = loaded {
+                variant.error = Some(format!("variant {} ({}): {e}", variant.folder, variant.describe()));
+            }
+            variant.scenario = Some(text);
+        }
+        Err(e) => {
+            variant.error = Some(format!(
+                "{}: variant {} ({}): {e}",
+                path.display(),
+                variant.folder,
+                variant.describe()
+            ))
+        }
+    }
 }
 
 /// The scenario text of one variant: `tree` with the values set.
@@ -378,7 +407,21 @@ fn variant_scenario(
     if let (Some(r), Some(seed)) = (&def.replicates, seed) {
         field_path::set(&mut t, &r.path, Value::from(seed))?;
     }
-    let scenario: Scenario = serde_path_to_error::deserialize(&t).map_err(|e| {
+    let header = format!(
+        "// Variant {} of the sweep `{}`: {}.\n// The base scenario {} with these values, written by sabo {}.\n",
+        variant.folder,
+        def.name,
+        variant.describe(),
+        def.base,
+        env!("CARGO_PKG_VERSION")
+    );
+    scenario_text(&t, &header)
+}
+
+/// The scenario file text of the field tree `t` under `header`; an error
+/// names the field whose value does not fit the schema.
+pub(crate) fn scenario_text(t: &Value, header: &str) -> Result<String, String> {
+    let scenario: Scenario = serde_path_to_error::deserialize(t).map_err(|e| {
         let path = e.path().to_string();
         let last = path.rsplit(['.', ']']).next().unwrap_or("").to_string();
         let message = e.into_inner().to_string();
@@ -390,13 +433,5 @@ fn variant_scenario(
         };
         format!("{path}: {message}{help}")
     })?;
-    let header = format!(
-        "// Variant {} of the sweep `{}`: {}.\n// The base scenario {} with these values, written by sabo {}.\n",
-        variant.folder,
-        def.name,
-        variant.describe(),
-        def.base,
-        env!("CARGO_PKG_VERSION")
-    );
-    Ok(sabo_scenario::to_ron_text(&scenario, &header))
+    Ok(sabo_scenario::to_ron_text(&scenario, header))
 }

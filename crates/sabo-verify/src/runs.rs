@@ -62,6 +62,8 @@ pub fn run_scenario(file: &str, out: &Path) -> Result<FinishedRun, String> {
         out: Some(dir.clone()),
         threads: None,
         no_progress: true,
+        seeds: None,
+        jobs: None,
     };
     let report = sabo_runner::run::run(&args).map_err(|e| format!("{file}: {e}"))?;
     let (_, _, record) = sabo_runner::output::read_run(&dir)?;

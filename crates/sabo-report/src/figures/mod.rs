@@ -19,6 +19,7 @@
 
 pub mod chart;
 pub mod design_chart;
+pub mod ensemble;
 pub mod font;
 pub mod svg;
 

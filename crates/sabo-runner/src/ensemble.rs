@@ -1,0 +1,194 @@
+//! `sabo run SCENARIO --seeds N` (or a scenario's `ensemble: (seeds: N)`):
+//! the scenario run once per seed ([`sabo_sweep::ensemble`]), `--jobs`
+//! members at once on the sweep's worker pool, each in
+//! `DIR/seed-<s>/`, then `ensemble.json`, `ensemble.csv`,
+//! `ensemble_seeds.csv`, the bands and K by seed, and the statistics on
+//! the console. Resumable as a sweep is: the same command again runs only
+//! the members without a finished summary of the same scenario.
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use sabo_scenario::LoadOptions;
+use sabo_scenario::loads::LoadRegistry;
+use sabo_sweep::Sweep;
+use sabo_sweep::ensemble::{EnsembleSummary, SIDES, summarise};
+
+use crate::cli::RunArgs;
+use crate::exit;
+use crate::output::ResultsDir;
+use crate::run::{EXAMPLE1, EXAMPLE1_NAME};
+use crate::sweep::{Board, finish, prepare_all, run_pool};
+
+/// What happened to each member in this run of the ensemble (as a
+/// sweep's `sweep_report.json`).
+pub const ENSEMBLE_REPORT: &str = "ensemble_report.json";
+
+/// The scenario's text and its name in messages: the file's, or the
+/// built-in Example 1's.
+fn source(args: &RunArgs) -> Result<(String, String), String> {
+    match &args.scenario {
+        Some(p) => std::fs::read_to_string(p)
+            .map(|s| (s, p.display().to_string()))
+            .map_err(|e| format!("{}: cannot read the scenario: {e}", p.display())),
+        None => Ok((EXAMPLE1.to_string(), EXAMPLE1_NAME.to_string())),
+    }
+}
+
+/// How many members `sabo run` runs: `--seeds`, else the scenario's
+/// `ensemble.seeds`; `None` for one plain run (also when the scenario
+/// cannot be read or parsed: the plain run reports why).
+pub fn members(args: &RunArgs) -> Option<u32> {
+    if let Some(n) = args.seeds {
+        return (n > 1).then_some(n);
+    }
+    let (src, file) = source(args).ok()?;
+    let (s, _) = sabo_scenario::parse_str(&src, &file).ok()?;
+    s.ensemble.map(|e| e.seeds).filter(|&n| n > 1)
+}
+
+/// Runs the ensemble of `n` members of `args`' scenario with the
+/// program's own loads `registry`; returns the exit code (0 every member
+/// finished, 2 bad input, 1 a member failed at run time, 130
+/// interrupted).
+pub fn run(args: &RunArgs, n: u32, registry: &LoadRegistry) -> u8 {
+    match run_members(args, n, registry) {
+        Ok(code) => code,
+        Err((code, e)) => {
+            eprintln!("{e}");
+            code
+        }
+    }
+}
+
+fn run_members(args: &RunArgs, n: u32, registry: &LoadRegistry) -> Result<u8, (u8, String)> {
+    let started = Instant::now();
+    if let Some(launch) = crate::mpi_launch::launched_ranks() {
+        return Err((
+            exit::BAD_INPUT,
+            format!(
+                "sabo run --seeds: started as one of {} ranks ({}={}); an ensemble runs on this machine's cores \
+                 (--jobs). Over MPI ranks, run a sweep file with `replicates` (docs/sweeps.md) instead",
+                launch.ranks, launch.variable, launch.ranks
+            ),
+        ));
+    }
+    let (src, file) = source(args).map_err(|e| (exit::BAD_INPUT, e))?;
+    let name = sabo_scenario::parse_str(&src, &file)
+        .map_err(|e| (e.exit_code(), e.to_string()))?
+        .0
+        .name;
+    let out = args.out.clone().unwrap_or_else(|| PathBuf::from("results").join(&name));
+    // A plain run's files in the folder would be read as this ensemble's.
+    ResultsDir::prepare(&out).map_err(|e| {
+        (
+            exit::RUNTIME,
+            format!("cannot prepare the results folder {}: {e}", out.display()),
+        )
+    })?;
+    let options = LoadOptions {
+        custom_loads: registry.clone(),
+        ..LoadOptions::default()
+    };
+    let sweep = sabo_sweep::ensemble::plan(&src, &file, n, &out, &options).map_err(|e| (exit::BAD_INPUT, e))?;
+    let planned = prepare_all(sweep, out, started)?;
+    let jobs = args
+        .jobs
+        .map(|j| j as usize)
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |p| p.get()))
+        .min(planned.todo.len())
+        .max(1);
+    planned.log_start(&format!("{jobs} worker(s)"));
+    let board = Board::new(&planned, args.no_progress, false);
+    run_pool(&board, jobs, registry, None, |_| {});
+    let ran = board.into_ran();
+    finish(planned, ran, jobs, None)
+}
+
+/// `mean +- se (sd s, median m, 5-95 % lo-hi, n)` of a quantity.
+fn spread(e: &EnsembleSummary, quantity: &str, wall: &str, digits: usize) -> Option<String> {
+    let q = e.get(quantity, wall)?;
+    let s = &q.stats;
+    let f = |v: f64| {
+        if v.is_finite() {
+            format!("{v:.digits$}")
+        } else {
+            "-".into()
+        }
+    };
+    Some(format!(
+        "{} +- {} (sd {}, median {}, 5-95 % {} to {}, n = {})",
+        f(s.mean),
+        f(s.se),
+        f(s.sd),
+        f(s.median),
+        f(s.p05),
+        f(s.p95),
+        s.n
+    ))
+}
+
+/// Prints the ensemble's statistics: K of the side walls pooled and per
+/// wall in both readings of eq. 23 and the aggregate (mean +- standard
+/// error over the seeds), each wall's normal force, the front wall's
+/// pressure per back pressure, and the warnings.
+pub fn print_statistics(sweep: &Sweep, out: &std::path::Path) {
+    let e = summarise(sweep, out);
+    println!(
+        "ensemble {}: {} members, {} finished ({} at rest); statistics over the seeds, mean +- standard error",
+        e.ensemble,
+        e.members.len(),
+        e.finished,
+        e.at_rest
+    );
+    let readings = [
+        ("k_height_mean", "K, height reading (eq. 23 as the paper writes it), mean"),
+        ("k_height_median", "K, height reading, median"),
+        ("k_depth_mean", "K, depth reading (z = H - h), mean"),
+        ("k_depth_median", "K, depth reading, median"),
+        ("k_aggregate", "K, aggregate sum P_h / (sigma_vmax H t / 2)"),
+    ];
+    let mut walls: Vec<String> = Vec::new();
+    for q in &e.quantities {
+        if q.quantity == "normal_force_n" && !walls.contains(&q.wall) {
+            walls.push(q.wall.clone());
+        }
+    }
+    let with_k: Vec<String> = std::iter::once(SIDES.to_string())
+        .chain(walls.iter().cloned())
+        .filter(|w| e.get("k_aggregate", w).is_some())
+        .collect();
+    for w in &with_k {
+        let title = if w == SIDES {
+            "side walls pooled".to_string()
+        } else {
+            format!("wall {w}")
+        };
+        println!("  {title}:");
+        for (q, label) in readings {
+            if let Some(s) = spread(&e, q, w, 3) {
+                println!("    {label}: {s}");
+            }
+        }
+    }
+    for w in &walls {
+        if let Some(s) = spread(&e, "normal_force_n", w, 0) {
+            println!("  wall {w}: normal force (N) {s}");
+        }
+    }
+    for q in e.quantities.iter().filter(|q| q.quantity == "front_lower_over_upper") {
+        let w = &q.wall;
+        for (quantity, label) in [
+            ("front_mean_over_p", "mean pressure / p"),
+            ("front_lower_over_upper", "lower third / upper third"),
+        ] {
+            if let Some(s) = spread(&e, quantity, w, 3) {
+                println!("  front wall {w}: {label} {s}");
+            }
+        }
+    }
+    for warning in &e.warnings {
+        println!("  warning: {warning}");
+    }
+    println!("  statistics: {}", out.join(sabo_sweep::ensemble::ENSEMBLE_CSV).display());
+}
