@@ -142,7 +142,10 @@ pub fn print_statistics(sweep: &Sweep, out: &std::path::Path) {
         e.at_rest
     );
     let readings = [
-        ("k_height_mean", "K, height reading (eq. 23 as the paper writes it), mean"),
+        (
+            "k_height_mean",
+            "K, height reading (eq. 23 as the paper writes it), mean",
+        ),
         ("k_height_median", "K, height reading, median"),
         ("k_depth_mean", "K, depth reading (z = H - h), mean"),
         ("k_depth_median", "K, depth reading, median"),
@@ -190,5 +193,8 @@ pub fn print_statistics(sweep: &Sweep, out: &std::path::Path) {
     for warning in &e.warnings {
         println!("  warning: {warning}");
     }
-    println!("  statistics: {}", out.join(sabo_sweep::ensemble::ENSEMBLE_CSV).display());
+    println!(
+        "  statistics: {}",
+        out.join(sabo_sweep::ensemble::ENSEMBLE_CSV).display()
+    );
 }

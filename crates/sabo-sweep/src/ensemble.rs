@@ -252,7 +252,11 @@ const QUANTITIES: &[(&str, Source, &str)] = &[
         Source::Top("conservation.vertical_wall_load_minus_weight_over_weight"),
         "(vertical wall load - W) / W",
     ),
-    ("simulated_time_s", Source::Top("simulated_time_s"), "simulated time at the end (s)"),
+    (
+        "simulated_time_s",
+        Source::Top("simulated_time_s"),
+        "simulated time at the end (s)",
+    ),
     (
         "k_height_mean",
         Source::Sides("height.mean"),
@@ -440,7 +444,9 @@ pub const DEFINITIONS: EnsembleDefinitions = EnsembleDefinitions {
 impl EnsembleSummary {
     /// The statistics of `quantity` of `wall`, if the ensemble has them.
     pub fn get(&self, quantity: &str, wall: &str) -> Option<&QuantityStats> {
-        self.quantities.iter().find(|q| q.quantity == quantity && q.wall == wall)
+        self.quantities
+            .iter()
+            .find(|q| q.quantity == quantity && q.wall == wall)
     }
 }
 
