@@ -198,3 +198,110 @@ pub fn print_statistics(sweep: &Sweep, out: &std::path::Path) {
         out.join(sabo_sweep::ensemble::ENSEMBLE_CSV).display()
     );
 }
+
+/// One ensemble of [`run_many`]: the scenario's text, its name in
+/// messages, the members and the ensemble's results folder.
+#[derive(Clone, Debug)]
+pub struct EnsembleSpec {
+    /// The scenario file's text.
+    pub source: String,
+    /// Its name in messages (a path).
+    pub file: String,
+    /// How many members.
+    pub seeds: u32,
+    /// The ensemble's results folder (`seed-<s>/` under it).
+    pub out: PathBuf,
+}
+
+/// A finished [`run_many`] ensemble: its plan (for
+/// [`sabo_sweep::ensemble::summarise`]) and folder, and the members that
+/// failed, with why.
+#[derive(Debug)]
+pub struct EnsembleDone {
+    /// The ensemble as planned.
+    pub sweep: Sweep,
+    /// Its results folder.
+    pub out: PathBuf,
+    /// `(member folder, why)` of every member that did not finish.
+    pub failures: Vec<(String, String)>,
+}
+
+/// Runs several ensembles as one pool of `jobs` workers (every member of
+/// every ensemble handed out in order as a worker frees up, so no core
+/// idles between ensembles), without progress bar or console output,
+/// then writes each ensemble's files in its folder. For the
+/// verification's many small ensembles. An error: an ensemble could not
+/// be planned or a folder not prepared.
+pub fn run_many(specs: &[EnsembleSpec], jobs: usize, registry: &LoadRegistry) -> Result<Vec<EnsembleDone>, String> {
+    let started = Instant::now();
+    let options = LoadOptions {
+        custom_loads: registry.clone(),
+        ..LoadOptions::default()
+    };
+    let mut subs = Vec::new();
+    for spec in specs {
+        ResultsDir::prepare(&spec.out)
+            .map_err(|e| format!("cannot prepare the results folder {}: {e}", spec.out.display()))?;
+        let sweep = sabo_sweep::ensemble::plan(&spec.source, &spec.file, spec.seeds, &spec.out, &options)?;
+        subs.push(sweep);
+    }
+    // One plan of every member: each folder as the path of its own
+    // ensemble's (a joined absolute or relative path replaces nothing).
+    let mut all = subs.first().cloned().ok_or("no ensemble to run")?;
+    all.variants = subs
+        .iter()
+        .zip(specs)
+        .flat_map(|(s, spec)| {
+            s.variants.iter().map(move |v| {
+                let mut v = v.clone();
+                v.folder = spec.out.join(&v.folder).display().to_string();
+                v
+            })
+        })
+        .enumerate()
+        .map(|(k, mut v)| {
+            v.index = k;
+            v
+        })
+        .collect();
+    let planned = prepare_all(all, PathBuf::new(), started).map_err(|(_, e)| e)?;
+    let workers = jobs.min(planned.todo.len()).max(1);
+    let board = Board::new(&planned, true, false);
+    run_pool(&board, workers, registry, None, |_| {});
+    let ran = board.into_ran();
+    let mut why: Vec<Option<String>> = planned
+        .outcomes
+        .iter()
+        .map(|o| match o {
+            Some(crate::sweep::Outcome::Failed(e)) => Some(e.clone()),
+            _ => None,
+        })
+        .collect();
+    for r in ran {
+        match r.outcome {
+            crate::sweep::Outcome::Failed(e) => why[r.variant] = Some(e),
+            crate::sweep::Outcome::Interrupted => why[r.variant] = Some("interrupted".into()),
+            _ => {}
+        }
+    }
+    let mut done = Vec::new();
+    let mut k = 0;
+    for (sweep, spec) in subs.into_iter().zip(specs) {
+        let failures = sweep
+            .variants
+            .iter()
+            .filter_map(|v| {
+                let w = why[k].take();
+                k += 1;
+                w.map(|w| (v.folder.clone(), w))
+            })
+            .collect();
+        sabo_sweep::ensemble::write(&sweep, &spec.out)?;
+        done.push(EnsembleDone {
+            sweep,
+            out: spec.out.clone(),
+            failures,
+        });
+    }
+    Ok(done)
+}

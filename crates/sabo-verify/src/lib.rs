@@ -40,8 +40,11 @@ use case::{Case, Claim, Section};
 pub enum Mode {
     /// The CI-sized subset: the physics benchmarks and Example 1.
     Quick,
-    /// Everything.
+    /// Everything, Example 3 at one back pressure (what CI runs).
     Full,
+    /// Everything, Example 3 at every back pressure of the study
+    /// (`--study`; about half an hour on two cores).
+    Study,
 }
 
 /// Which sections run: the mode's, narrowed by `only`.

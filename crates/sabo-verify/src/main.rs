@@ -13,8 +13,9 @@ use sabo_verify::disagreements::{self, EXIT_KNOWN};
 use sabo_verify::report::{self, RunInfo};
 use sabo_verify::{Mode, Plan, sections};
 
-const USAGE: &str = "usage: sabo-verify [--quick] [--only NAME]... [--out DIR]\n\n  --quick      the CI-sized subset \
-                     (physics benchmarks and Example 1)\n  --only NAME  only the sections whose title contains NAME \
+const USAGE: &str = "usage: sabo-verify [--quick | --study] [--only NAME]... [--out DIR]\n\n  --quick      the CI-sized subset \
+                     (physics benchmarks and Example 1)\n  --study      everything, Example 3 at every back pressure of \
+                     the study (3, 10, 30 kPa) instead of 10 kPa alone\n  --only NAME  only the sections whose title contains NAME \
                      (case-insensitive, repeatable; e.g. janssen, \"example 2\"); the report then covers only \
                      those\n  --out DIR    where the report goes (default target/verify)";
 
@@ -26,6 +27,7 @@ fn main() -> ExitCode {
     while let Some(a) = args.next() {
         match a.as_str() {
             "--quick" => mode = Mode::Quick,
+            "--study" => mode = Mode::Study,
             "--only" => match args.next() {
                 Some(name) => only.push(name),
                 None => {
@@ -70,6 +72,7 @@ fn main() -> ExitCode {
     let (label, command) = match mode {
         Mode::Quick => ("quick", "cargo xtask verify --quick"),
         Mode::Full => ("full", "cargo xtask verify"),
+        Mode::Study => ("study", "cargo xtask verify --study"),
     };
     let problems = disagreements::apply(&mut all, &list);
     let info = RunInfo {

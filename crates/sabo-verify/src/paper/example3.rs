@@ -1,26 +1,52 @@
 //! The paper's Example 3 (section 3 (3), Fig. 8): patterns A-E in a rigid
 //! frame; after the fill settles, the back wall is replaced by the back
-//! storage sand pressure on the back-side particles (the scenarios' second
-//! stage). Claims: the front-wall pressure per back pressure is triangular
-//! (larger at the bottom) for A, B, D and uniform for E; the front walls of
-//! A, B, D carry less than those of C and E.
+//! storage sand pressure on the back-side particles (the scenarios'
+//! second stage), its loaded range fixed at the fill height when it
+//! switches on. Each pattern is an ensemble over seeds, at each back
+//! pressure `p` of the plan.
+//!
+//! Claims (paper section 3 (3) and Fig. 8 text): the front-wall pressure
+//! per back pressure is triangular (larger at the bottom) for A, B, D; for
+//! C the contact force is larger at the upper part of the front wall; E's
+//! is uniform with height; the front walls of A, B, D carry less than
+//! those of C and E. The paper gives no value of `p`, and the profile's
+//! shape depends on it, so each claim is judged at every `p` of the plan
+//! (stated as `p / (gamma H)` too). D and E are inclined ellipses whose
+//! sense the text does not fix: ours rise towards the front (D, +45 deg)
+//! and towards the back (E, -45 deg); the claims are also judged with the
+//! two swapped. Pass rule (docs/verification.md): a claim holds when it is
+//! true in at least 80 % of the seeds, member by member.
 
 use std::path::Path;
 
-use sabo_report::figures;
-use sabo_report::front_pressure::FrontPressure;
+use sabo_report::analysis::{Analysis, WallRole};
+use sabo_report::figures::ensemble::{Band, BandBin, band_chart};
 
-use crate::case::{Case, Claim, Figure, Section, Table, num};
-use crate::runs::{FinishedRun, rest_case, run_patterns};
+use crate::case::{Claim, Figure, Section, Table, num};
+use crate::runs::{
+    Ensemble, EnsembleInput, FinishedRun, SEEDS, ensemble_rest_case, read_finished, run_ensembles, share,
+    share_case,
+};
 
-/// The patterns: letter, scenario file.
-pub const PATTERNS: [(&str, &str); 5] = [
-    ("A", "example3-pattern-a.ron"),
-    ("B", "example3-pattern-b.ron"),
-    ("C", "example3-pattern-c.ron"),
-    ("D", "example3-pattern-d.ron"),
-    ("E", "example3-pattern-e.ron"),
+/// The patterns: letter, scenario file, what it is.
+pub const PATTERNS: [(&str, &str, &str); 5] = [
+    ("A", "example3-pattern-a.ron", "flat, square rows"),
+    ("B", "example3-pattern-b.ron", "flat, staggered"),
+    ("C", "example3-pattern-c.ron", "upright, square rows"),
+    ("D", "example3-pattern-d.ron", "+45 deg, square rows"),
+    ("E", "example3-pattern-e.ron", "-45 deg, square rows"),
 ];
+
+/// The back pressure of the scenario files (kPa), replaced for the other
+/// pressures of a plan.
+pub const FILE_PRESSURE_KPA: f64 = 10.0;
+
+/// The back pressures of the verification's full run (kPa): one, the
+/// declared subset that fits CI (docs/verification.md).
+pub const FULL_PRESSURES_KPA: [f64; 1] = [10.0];
+
+/// The back pressures of the study (`cargo xtask verify --study`, kPa).
+pub const STUDY_PRESSURES_KPA: [f64; 3] = [3.0, 10.0, 30.0];
 
 /// `lower third / upper third` of a profile that grows linearly from zero
 /// at the top (a triangle): the thirds' means are 5/6 and 1/6 of the
@@ -34,162 +60,449 @@ pub fn divide() -> f64 {
     TRIANGLE_RATIO.sqrt()
 }
 
-/// The front wall of a run: its first front-pressure record.
-fn front(run: &FinishedRun) -> Option<&FrontPressure> {
-    run.summary.front_pressure.first()
+/// The readings of D and E: name, the pattern file whose runs are D, the
+/// one whose runs are E.
+const READINGS: [(&str, &str, &str); 2] = [
+    ("D = +45 deg, E = -45 deg", "D", "E"),
+    ("D = -45 deg, E = +45 deg", "E", "D"),
+];
+
+/// The scenario text of a pattern file at the back pressure `p_kpa`.
+fn at_pressure(source: &str, p_kpa: f64) -> Result<String, String> {
+    let from = format!("pressure: \"{FILE_PRESSURE_KPA} kPa\"");
+    if source.matches(&from).count() != 1 {
+        return Err(format!("the scenario does not hold `{from}` once"));
+    }
+    Ok(source.replace(&from, &format!("pressure: \"{p_kpa} kPa\"")))
 }
 
-/// The section; runs go to `runs`.
-pub fn run(runs: &Path) -> Section {
+/// The front wall's index in a run's analysis: the side wall the fill
+/// pushes towards +x (the right wall: the back pressure acts on the left).
+fn front_wall(a: &Analysis) -> Option<usize> {
+    a.walls
+        .iter()
+        .filter(|w| w.role == WallRole::Side && !w.name.is_empty())
+        .max_by(|x, y| x.force.x.total_cmp(&y.force.x))
+        .map(|w| w.index)
+}
+
+/// The member's front-wall `lower third / upper third` and its mean
+/// pressure per back pressure.
+fn thirds(run: &FinishedRun) -> Option<(f64, f64)> {
+    let f = run.summary.front_pressure.first()?;
+    Some((f.lower_over_upper, f.mean_over_back_pressure))
+}
+
+/// One pattern at one pressure: the ensemble and each member's at-rest
+/// analysis (end of the first stage).
+struct Case3 {
+    letter: &'static str,
+    p_kpa: f64,
+    ensemble: Ensemble,
+    at_rest: Vec<Option<Analysis>>,
+}
+
+impl Case3 {
+    /// Each member's front-wall force per unit height and thickness in
+    /// bins of `bin` up to `top`, over `p`, minus the at-rest profile over
+    /// `p` when `increment`.
+    fn profiles(&self, bin: f64, top: f64, increment: bool) -> Vec<Vec<f64>> {
+        let p = self.p_kpa * 1e3;
+        let n = ((top / bin).ceil() as usize).max(1);
+        let bins = |a: &Analysis| {
+            let mut v = vec![0.0; n];
+            if let Some(w) = front_wall(a) {
+                let t = a.fill.thickness_m;
+                for c in a.wall_contacts.iter().filter(|c| c.wall == w) {
+                    let k = ((c.height_m / bin).floor().max(0.0) as usize).min(n - 1);
+                    v[k] += c.normal_force_n / (bin * t) / p;
+                }
+            }
+            v
+        };
+        self.ensemble
+            .members
+            .iter()
+            .zip(&self.at_rest)
+            .map(|(m, rest)| {
+                let mut v = bins(&m.analysis);
+                if increment {
+                    match rest {
+                        Some(r) => {
+                            for (x, y) in v.iter_mut().zip(bins(r)) {
+                                *x -= y;
+                            }
+                        }
+                        None => v.iter_mut().for_each(|x| *x = f64::NAN),
+                    }
+                }
+                v
+            })
+            .collect()
+    }
+
+    /// The member's `lower / upper` third of the increment over the
+    /// at-rest front-wall profile.
+    fn increment_ratio(&self, k: usize) -> f64 {
+        let (Some(m), Some(Some(rest))) = (self.ensemble.members.get(k), self.at_rest.get(k)) else {
+            return f64::NAN;
+        };
+        let h = m.analysis.fill.height_m;
+        let third = |a: &Analysis, j: usize| {
+            front_wall(a).map_or(0.0, |w| {
+                a.wall_contacts
+                    .iter()
+                    .filter(|c| c.wall == w && ((c.height_m / h * 3.0).floor().clamp(0.0, 2.0) as usize) == j)
+                    .map(|c| c.normal_force_n)
+                    .sum::<f64>()
+            })
+        };
+        let lower = third(&m.analysis, 0) - third(rest, 0);
+        let upper = third(&m.analysis, 2) - third(rest, 2);
+        lower / upper
+    }
+}
+
+/// The mean over the members of `f`, NaN-free.
+fn mean(v: impl Iterator<Item = f64>) -> (f64, f64) {
+    let v: Vec<f64> = v.filter(|x| x.is_finite()).collect();
+    let n = v.len() as f64;
+    let m = v.iter().sum::<f64>() / n;
+    let sd = (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
+    (m, sd)
+}
+
+/// The section; runs go under `runs/example3/`; at the back pressures
+/// `pressures` (kPa).
+pub fn run(runs: &Path, pressures: &[f64]) -> Section {
+    let split = divide();
     let mut sec = Section::new(
         "Example 3: back pressure on the fill",
-        "scenarios/example3-*.ron: 179 2:1 ellipses in the frame of Example 1 in five patterns of arrangement \
-         and angle (ours; the paper's Fig. 8a is not in its text), in two stages: the fill settles with all \
-         walls, then the back (left) wall is replaced by a back pressure of 10 kPa on the back-side particles, \
-         ramped over 1 s, to rest again. Fig. 8c's claims are checked on the front (right) wall's pressure per \
-         back pressure in thirds of the fill height: the lower third over the upper third is 5 for a triangle \
-         from zero at the top and 1 for a uniform profile; their geometric mean sqrt 5 = 2.24 divides the two.",
+        &format!(
+            "scenarios/example3-*.ron: 179 2:1 ellipses in the frame of Example 1 in five patterns of arrangement \
+             and angle (ours; the paper's Fig. 8a is not in its text): A flat in square rows, B flat staggered, C \
+             upright, D inclined +45 deg (rising towards the front), E -45 deg, in two stages: the fill settles \
+             with all walls, then the back (left) wall is replaced by a uniform back pressure p on the back-side \
+             particles up to the fill height at that moment (the storage sand's height, fixed), ramped over 1 s, \
+             to rest again. Every pattern is an ensemble of {SEEDS} seeds at each p of this run: {} kPa. Fig. \
+             8c's claims are checked on the front (right) wall's pressure per back pressure in thirds of the fill \
+             height: the lower third over the upper third is 5 for a triangle from zero at the top and 1 for a \
+             uniform profile; their geometric mean sqrt 5 = 2.24 divides the two. Pass rule (docs/verification.md, \
+             fixed before the results): a claim holds at a p when it is true in at least 80 % of the seeds, member \
+             by member. The paper does not fix D's and E's sense of inclination; the claims are judged with ours \
+             and with the two swapped.",
+            pressures.iter().map(|p| num(*p)).collect::<Vec<_>>().join(", ")
+        ),
     );
-    let done = run_patterns(&mut sec, PATTERNS, runs);
+    let mut inputs = Vec::new();
+    let mut keys = Vec::new();
+    for &p in pressures {
+        for (letter, file, what) in PATTERNS {
+            let label = format!("{letter} ({what}), p = {} kPa", num(p));
+            let input = EnsembleInput::file(&label, file).and_then(|mut i| {
+                i.source = at_pressure(&i.source, p)?;
+                i.folder = format!("{}-p{}kPa", i.folder, num(p));
+                Ok(i)
+            });
+            match input {
+                Ok(i) => {
+                    inputs.push(i);
+                    keys.push((letter, p));
+                }
+                Err(e) => sec.cases.push(crate::case::Case::error(
+                    Claim {
+                        name: &label,
+                        checked: "the scenario reads",
+                        source: "-",
+                        why: "-",
+                    },
+                    &e,
+                )),
+            }
+        }
+    }
+    let done = run_ensembles(&mut sec, &inputs, SEEDS, &runs.join("example3"));
+    let cases: Vec<Case3> = done
+        .into_iter()
+        .filter_map(|e| {
+            let (letter, p) = keys[inputs.iter().position(|i| i.label == e.label)?];
+            let at_rest = e
+                .members
+                .iter()
+                .map(|m| {
+                    let stage = m.summary.stages.first()?;
+                    read_finished(&m.name, &m.dir.join(&stage.folder)).ok().map(|r| r.analysis)
+                })
+                .collect();
+            Some(Case3 {
+                letter,
+                p_kpa: p,
+                ensemble: e,
+                at_rest,
+            })
+        })
+        .collect();
+    for &p in pressures {
+        pressure_cases(&mut sec, &cases, p, split);
+    }
+    study_table(&mut sec, &cases, pressures);
+    sec
+}
+
+/// The claims, table and figures at one back pressure `p` (kPa).
+fn pressure_cases(sec: &mut Section, cases: &[Case3], p: f64, split: f64) {
+    let get = |l: &str| cases.iter().find(|c| c.letter == l && c.p_kpa == p);
+    let n = cases
+        .iter()
+        .filter(|c| c.p_kpa == p)
+        .map(|c| c.ensemble.members.len())
+        .min()
+        .unwrap_or(0);
+    let ratio = |c: Option<&Case3>, k: usize| c?.ensemble.members.get(k).and_then(thirds).map(|t| t.0);
+    let front = |c: Option<&Case3>, k: usize| c?.ensemble.members.get(k).and_then(thirds).map(|t| t.1);
+    let p_text = format!("{} kPa", num(p));
+    let why = "sqrt 5 = 2.24, the geometric mean of a triangle's 5 and a uniform profile's 1";
     let mut table = Table {
-        caption: "Front wall per back pressure (thirds of the fill height)".into(),
+        caption: format!(
+            "Front wall per back pressure at p = {p_text} (thirds of the fill height), mean +- sd over the seeds"
+        ),
         header: [
             "pattern",
-            "end",
+            "at rest",
+            "p / (gamma H)",
             "mean / p",
             "lower third / p",
             "middle third / p",
             "upper third / p",
             "lower / upper",
+            "increment over at rest: lower / upper",
+            "applied / (p H t)",
         ]
         .map(String::from)
         .to_vec(),
         rows: vec![],
     };
-    let split = divide();
-    let mut means = std::collections::HashMap::new();
-    for (label, r) in &done {
-        sec.cases.push(rest_case(
-            &format!("{label}: rest"),
-            "the back-pressure stage ends at rest",
-            r,
-        ));
-        let Some(f) = front(r) else {
-            sec.cases.push(Case::error(
-                Claim {
-                    name: label,
-                    checked: "a front-wall pressure",
-                    source: "-",
-                    why: "-",
-                },
-                "the summary has no front pressure (no pressure load?)",
-            ));
-            continue;
-        };
-        let p = f.back_pressure_pa;
-        means.insert(*label, f.mean_over_back_pressure);
+    for c in cases.iter().filter(|c| c.p_kpa == p) {
+        let e = &c.ensemble;
+        sec.cases.push(ensemble_rest_case(e));
+        let f = |q: &str| crate::runs::spread(&e.stat(q, &front_name(e)));
+        let pg = mean(e.members.iter().map(|m| p * 1e3 / (m.analysis.fill.unit_weight_n_per_m3 * m.analysis.fill.height_m)));
+        let inc = mean((0..e.members.len()).map(|k| c.increment_ratio(k)));
+        let applied = mean(e.members.iter().zip(&c.at_rest).map(|(m, rest)| {
+            let h = rest.as_ref().map_or(f64::NAN, |r| r.fill.height_m);
+            let fx: f64 = m.summary.loads.iter().map(|l| l.force_x_n).sum();
+            fx.abs() / (p * 1e3 * h * m.analysis.fill.thickness_m)
+        }));
         table.rows.push(vec![
-            label.to_string(),
-            format!("{:?}", r.summary.run.end_reason),
-            num(f.mean_over_back_pressure),
-            num(f.lower_third_pa / p),
-            num(f.middle_third_pa / p),
-            num(f.upper_third_pa / p),
-            num(f.lower_over_upper),
+            e.label.clone(),
+            format!("{} / {}", e.at_rest(), e.stats.members.len()),
+            num(pg.0),
+            f("front_mean_over_p"),
+            f("front_lower_over_p"),
+            f("front_middle_over_p"),
+            f("front_upper_over_p"),
+            f("front_lower_over_upper"),
+            format!("{} +- {}", num(inc.0), num(inc.1)),
+            format!("{} +- {}", num(applied.0), num(applied.1)),
         ]);
-        let why = "sqrt 5 = 2.24, the geometric mean of a triangle's 5 and a uniform profile's 1";
-        match *label {
-            "A" | "B" | "D" => sec.cases.push(Case::within(
-                Claim {
-                    name: &format!("{label}: triangular"),
-                    checked: "front wall: lower third over upper third",
-                    source: "paper Fig. 8c text: triangular for A, B, D",
-                    why,
-                },
-                split,
-                f64::INFINITY,
-                f.lower_over_upper,
-            )),
-            "E" => sec.cases.push(Case::within(
-                Claim {
-                    name: "E: uniform",
-                    checked: "front wall: lower third over upper third",
-                    source: "paper Fig. 8 text: uniform at each height for E",
-                    why,
-                },
-                1.0 / split,
-                split,
-                f.lower_over_upper,
-            )),
-            _ => {}
-        }
     }
     sec.tables.push(table);
-    let bulges: Vec<String> = done
-        .iter()
-        .filter_map(|(l, r)| {
-            let f = front(r)?;
-            (f.middle_third_pa > f.lower_third_pa && f.middle_third_pa > f.upper_third_pa).then(|| {
-                format!(
-                    "{l} ({} / {} / {} of p, bottom up)",
-                    num(f.lower_third_pa / f.back_pressure_pa),
-                    num(f.middle_third_pa / f.back_pressure_pa),
-                    num(f.upper_third_pa / f.back_pressure_pa)
-                )
-            })
-        })
-        .collect();
-    if !bulges.is_empty() {
-        sec.findings.push(format!(
-            "Where the triangle is missed, the front wall is loaded most in its middle third: {}. Our reading: \
-             the lowest layers are held by the floor's friction (the back pressure at the bottom goes into the \
-             floor, not across the fill), and near the top the fill is free to rise, so the load crosses the \
-             fill in the middle; the paper's downward turn of the principal pressure, which would load the \
-             bottom of the front wall, does not happen in these patterns. The patterns are ours (Fig. 8a is not \
-             in the paper's text); the numbers are as the model gives them.",
-            bulges.join("; ")
+    let triangular = |sec: &mut Section, name: &str, c: Option<&Case3>, source: &str| {
+        sec.cases.push(share_case(
+            Claim {
+                name,
+                checked: "front wall: lower third over upper third, each seed",
+                source,
+                why,
+            },
+            format!(">= {}", num(split)),
+            c.map_or("-".into(), |c| {
+                format!("mean {}", num(c.ensemble.stat("front_lower_over_upper", &front_name(&c.ensemble)).mean))
+            }),
+            share(n, |k| ratio(c, k).map(|r| r >= split)),
         ));
+    };
+    for l in ["A", "B"] {
+        triangular(
+            sec,
+            &format!("{l}: triangular ({p_text})"),
+            get(l),
+            "paper Fig. 8c text: triangular for A, B, D",
+        );
     }
-    let m = |k: &str| means.get(k).copied().unwrap_or(f64::NAN);
-    let low = m("A").max(m("B")).max(m("D"));
-    let high = m("C").min(m("E"));
-    sec.cases.push(Case::holds(
+    let c = get("C");
+    sec.cases.push(share_case(
         Claim {
-            name: "A, B, D press less than C, E",
-            checked: "front wall mean pressure per back pressure",
-            source: "paper section 3 (3): A, B, D smaller than C and E",
+            name: &format!("C: larger at the upper part ({p_text})"),
+            checked: "front wall: upper third above lower third, each seed",
+            source: "paper section 3 (3): for C the contact force is larger at the upper part of the front wall",
             why: "-",
         },
-        "max(A, B, D) < min(C, E)".into(),
-        format!(
-            "A {}, B {}, C {}, D {}, E {}",
-            num(m("A")),
-            num(m("B")),
-            num(m("C")),
-            num(m("D")),
-            num(m("E"))
-        ),
-        low < high,
+        "lower / upper < 1".into(),
+        c.map_or("-".into(), |c| {
+            format!("mean {}", num(c.ensemble.stat("front_lower_over_upper", &front_name(&c.ensemble)).mean))
+        }),
+        share(n, |k| ratio(c, k).map(|r| r < 1.0)),
     ));
-    let fronts: Vec<(String, Vec<FrontPressure>)> = done
-        .iter()
-        .map(|(l, r)| (format!("pattern {l}"), r.summary.front_pressure.clone()))
-        .collect();
-    sec.figures.push(Figure {
-        file: "example3-front-pressure-comparison".into(),
-        caption: "Example 3: front wall pressure per back pressure against height, every pattern (paper Fig. 8c)"
-            .into(),
-        svg: figures::front_comparison(&fronts),
-    });
-    for (label, r) in &done {
-        sec.figures.extend(r.figure(
-            "force_chains",
-            &format!("Example 3, pattern {label}: force chains under the back pressure (paper Fig. 8b)"),
+    for (reading, d_file, e_file) in READINGS {
+        let (d, e) = (get(d_file), get(e_file));
+        triangular(
+            sec,
+            &format!("D: triangular ({p_text}, {reading})"),
+            d,
+            "paper Fig. 8c text: triangular for A, B, D",
+        );
+        sec.cases.push(share_case(
+            Claim {
+                name: &format!("E: uniform ({p_text}, {reading})"),
+                checked: "front wall: lower third over upper third, each seed",
+                source: "paper Fig. 8 text: uniform at each height for E",
+                why,
+            },
+            format!("in [{}, {}]", num(1.0 / split), num(split)),
+            e.map_or("-".into(), |c| {
+                format!("mean {}", num(c.ensemble.stat("front_lower_over_upper", &front_name(&c.ensemble)).mean))
+            }),
+            share(n, |k| ratio(e, k).map(|r| (1.0 / split..=split).contains(&r))),
         ));
-        sec.figures.extend(r.figure(
-            "front_pressure",
-            &format!("Example 3, pattern {label}: front wall pressure per back pressure (paper Fig. 8c)"),
+        let (a, b, cc) = (get("A"), get("B"), get("C"));
+        let m = |c: Option<&Case3>| c.map_or(f64::NAN, |c| c.ensemble.stat("front_mean_over_p", &front_name(&c.ensemble)).mean);
+        sec.cases.push(share_case(
+            Claim {
+                name: &format!("A, B, D press less than C, E ({p_text}, {reading})"),
+                checked: "front wall mean pressure per back pressure, each seed: max(A, B, D) < min(C, E)",
+                source: "paper section 3 (3): A, B, D smaller than C and E",
+                why: "-",
+            },
+            "max(A, B, D) < min(C, E)".into(),
+            format!(
+                "means A {}, B {}, C {}, D {}, E {}",
+                num(m(a)),
+                num(m(b)),
+                num(m(cc)),
+                num(m(d)),
+                num(m(e))
+            ),
+            share(n, |k| {
+                let low = front(a, k)?.max(front(b, k)?).max(front(d, k)?);
+                let high = front(cc, k)?.min(front(e, k)?);
+                Some(low < high)
+            }),
         ));
     }
-    sec
+    figures_at(sec, cases, p);
+}
+
+/// The name of the front wall in an ensemble's statistics (the wall of
+/// its front-pressure quantities).
+fn front_name(e: &Ensemble) -> String {
+    e.stats
+        .quantities
+        .iter()
+        .find(|q| q.quantity == "front_mean_over_p")
+        .map_or_else(|| "right".into(), |q| q.wall.clone())
+}
+
+/// Fig. 8 (c) over seeds at `p`: every pattern's front-wall pressure per
+/// back pressure as a band, and its increment over the at-rest profile.
+fn figures_at(sec: &mut Section, cases: &[Case3], p: f64) {
+    let at_p: Vec<&Case3> = cases.iter().filter(|c| c.p_kpa == p).collect();
+    let Some(bin) = at_p
+        .iter()
+        .flat_map(|c| c.ensemble.members.first())
+        .map(|m| m.analysis.fill.pressure_bin_m)
+        .next()
+    else {
+        return;
+    };
+    let top = at_p
+        .iter()
+        .flat_map(|c| c.ensemble.members.iter())
+        .map(|m| m.analysis.fill.height_m)
+        .fold(0.0, f64::max);
+    for (increment, stem, what) in [
+        (false, "front-pressure", "front-wall pressure per back pressure"),
+        (true, "front-increment", "front-wall pressure increment over the at-rest profile, per back pressure"),
+    ] {
+        let bands: Vec<Band> = at_p
+            .iter()
+            .map(|c| {
+                let profiles = c.profiles(bin, top, increment);
+                let n = ((top / bin).ceil() as usize).max(1);
+                Band {
+                    label: format!("pattern {}", c.letter),
+                    bins: (0..n)
+                        .map(|k| {
+                            let (m, sd) = mean(profiles.iter().map(|v| v[k]));
+                            BandBin {
+                                from_m: k as f64 * bin,
+                                to_m: (k + 1) as f64 * bin,
+                                mean: m,
+                                sd,
+                            }
+                        })
+                        .collect(),
+                }
+            })
+            .collect();
+        sec.figures.push(Figure {
+            file: format!("example3-{stem}-p{}kPa", num(p)),
+            caption: format!(
+                "Example 3 at p = {} kPa: {what} against height, every pattern, mean +- sd over {SEEDS} seeds (paper \
+                 Fig. 8c)",
+                num(p)
+            ),
+            svg: band_chart(
+                &format!("Example 3, p = {} kPa: {what}", num(p)),
+                &format!("{SEEDS} seeds per pattern, bins of {} m", num(bin)),
+                "pressure / p",
+                1.0,
+                &bands,
+            ),
+        });
+    }
+    for c in &at_p {
+        if let Some(first) = c.ensemble.members.first() {
+            sec.figures.extend(first.figure(
+                "force_chains",
+                &format!(
+                    "Example 3, pattern {} at p = {} kPa, first seed: force chains under the back pressure (paper \
+                     Fig. 8b)",
+                    c.letter,
+                    num(p)
+                ),
+            ));
+        }
+    }
+}
+
+/// The study's summary: each pattern's front-wall lower / upper third at
+/// every p, mean +- sd over the seeds, beside p / (gamma H).
+fn study_table(sec: &mut Section, cases: &[Case3], pressures: &[f64]) {
+    let mut header = vec!["pattern".to_string()];
+    for p in pressures {
+        header.push(format!("lower / upper at {} kPa", num(*p)));
+    }
+    let mut table = Table {
+        caption: "Front wall: lower third over upper third at each back pressure (mean +- sd over the seeds; 5 is a \
+                  triangle from zero at the top, 1 uniform)"
+            .into(),
+        header,
+        rows: vec![],
+    };
+    for (letter, _, what) in PATTERNS {
+        let mut row = vec![format!("{letter} ({what})")];
+        for &p in pressures {
+            row.push(
+                cases
+                    .iter()
+                    .find(|c| c.letter == letter && c.p_kpa == p)
+                    .map_or("-".into(), |c| {
+                        crate::runs::spread(&c.ensemble.stat("front_lower_over_upper", &front_name(&c.ensemble)))
+                    }),
+            );
+        }
+        table.rows.push(row);
+    }
+    sec.tables.push(table);
 }
