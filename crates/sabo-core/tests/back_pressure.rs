@@ -1,6 +1,8 @@
 //! The back pressure applies `p` times the exposed height times the
 //! thickness, to the outermost particles only, and the momentum the
-//! particles gain in one step is exactly that force.
+//! particles gain in one step is exactly that force; its loaded range is
+//! fixed (the storage sand's height `H_s`), whatever the fill does, and a
+//! checkpoint keeps it.
 
 use sabo_core::*;
 
@@ -36,7 +38,7 @@ fn columns(n: usize, r: f64, p: f64, band: f64, thickness: f64) -> Simulation {
             pressure_pa: Ramp::constant(p),
             band_height_m: band,
             bottom_m: 0.0,
-            top_m: None,
+            top_m: 2.0 * r * n as f64,
         },
         LoadRecord::default(),
         LoadLabel("test".into()),
@@ -107,4 +109,125 @@ fn ramp_scales_the_force_with_time() {
             rec.pressure_pa
         );
     }
+}
+
+/// The fill's top: the highest particle top.
+fn top_of(sim: &mut Simulation) -> f64 {
+    sabo_core::loads::back_pressure::fill_top(&sim.particle_ellipses())
+}
+
+/// Two columns of `n` discs as [`columns`], the front (right) one moving
+/// up at `climb` m/s: a heap rising at the front above the back column.
+fn climbing_front(n: usize, r: f64, p: f64, band: f64, t: f64, climb: f64) -> Simulation {
+    let mut sim = columns(n, r, p, band, t);
+    let mut q = sim.world_mut().query::<(&ParticleIndex, &mut Velocity)>();
+    for (i, mut v) in q.iter_mut(sim.world_mut()) {
+        if i.0 as usize >= n {
+            v.linear = DVec2::new(0.0, climb);
+        }
+    }
+    sim
+}
+
+/// The applied force and exposed height of the only load.
+fn record(sim: &mut Simulation) -> LoadRecord {
+    sim.load_records()[0].1
+}
+
+#[test]
+fn loaded_height_stays_at_the_storage_sand_height_while_the_front_climbs() {
+    let (n, r, p, band, t) = (6, 0.05, 30_000.0, 0.02, 0.8);
+    let h_s = 2.0 * r * n as f64;
+    let mut sim = climbing_front(n, r, p, band, t, 5.0);
+    let mut q = sim.world_mut().query::<&BackPressure>();
+    let load = *q.single(sim.world()).unwrap();
+    assert_eq!(load.loaded_height_m(), h_s);
+    assert!((top_of(&mut sim) - h_s).abs() <= 1e-15, "the columns start level");
+    for step in 0..400 {
+        sim.step();
+        let rec = record(&mut sim);
+        // Every band of [0, H_s] has an exposed particle (the back column
+        // covers it) and some particle reaches H_s: the exposed height is
+        // H_s and the force p H_s t, however high the front has climbed.
+        assert!(
+            (rec.exposed_height_m - h_s).abs() <= 1e-9 * h_s,
+            "step {step}: exposed {} vs H_s {h_s}",
+            rec.exposed_height_m
+        );
+        assert!(
+            (rec.force_n.x - p * h_s * t).abs() <= 1e-9 * p * h_s * t,
+            "step {step}: force {} vs p H_s t {}",
+            rec.force_n.x,
+            p * h_s * t
+        );
+        assert_eq!(rec.bands, (h_s / band).ceil() as u32, "step {step}");
+    }
+    // The front did climb, well above H_s ...
+    let top = top_of(&mut sim);
+    assert!(top > h_s + 0.15, "fill top {top}");
+    // ... and the loaded particles are still the back column's: none of the
+    // front particles, now beside and above the back column, is loaded.
+    let states = sim.particle_states();
+    let ellipses = sim.particle_ellipses();
+    let mut scratch = sabo_core::loads::back_pressure::ExposureScratch::default();
+    sabo_core::loads::back_pressure::expose(&load, &ellipses, &mut scratch);
+    assert!(scratch.exposed.iter().all(|b| (b.particle as usize) < n));
+    // The back column moved as one under p H_s t (it did not reach the
+    // front column): it loaded only those particles.
+    let back_momentum: f64 = states[..n].iter().map(|s| s.mass.mass * s.velocity.linear.x).sum();
+    let dt = SimulationConfig::default().dt;
+    assert!(
+        (back_momentum - 400.0 * dt * p * h_s * t).abs() <= 1e-6 * back_momentum,
+        "back momentum {back_momentum}"
+    );
+    // What the earlier definition (the range up to the fill's current top)
+    // would load: the front particles above H_s, the force up to `top`.
+    let following = BackPressure { top_m: top, ..load };
+    sabo_core::loads::back_pressure::expose(&following, &ellipses, &mut scratch);
+    let height: f64 = scratch.exposed.iter().map(|b| b.height_m).sum();
+    assert!(height > h_s + 0.15, "{height}");
+    assert!(scratch.exposed.iter().any(|b| b.particle as usize >= n));
+}
+
+#[test]
+fn a_checkpoint_keeps_the_storage_sand_height() {
+    let (n, r, p, band, t) = (6, 0.05, 30_000.0, 0.02, 0.8);
+    let h_s = 2.0 * r * n as f64;
+    let mut straight = climbing_front(n, r, p, band, t, 5.0);
+    let mut first = climbing_front(n, r, p, band, t, 5.0);
+    for _ in 0..200 {
+        straight.step();
+        first.step();
+    }
+    assert!(
+        top_of(&mut first) > h_s + 0.05,
+        "the front climbed before the checkpoint"
+    );
+    let bytes = first.checkpoint().unwrap().to_bytes();
+    // A resumed run's world is built afresh: a stage's load does not exist
+    // in it yet (it was switched on before the checkpoint), so the load
+    // with its fixed range comes from the checkpoint alone. Built with a
+    // range of a different height to show it is replaced.
+    let mut resumed = climbing_front(n, r, p, band, t, 5.0);
+    let mut q = resumed.world_mut().query::<&mut BackPressure>();
+    for mut b in q.iter_mut(resumed.world_mut()) {
+        b.top_m = 9.0;
+    }
+    resumed.restore(&Checkpoint::from_bytes(&bytes).unwrap()).unwrap();
+    let mut q = resumed.world_mut().query::<&BackPressure>();
+    let loads: Vec<BackPressure> = q.iter(resumed.world()).copied().collect();
+    assert_eq!(loads.len(), 1);
+    assert_eq!(
+        loads[0].top_m, h_s,
+        "the range's top is the saved one, not the fill's top"
+    );
+    assert_eq!(loads[0].loaded_height_m(), h_s);
+    for step in 0..200 {
+        straight.step();
+        resumed.step();
+        let rec = record(&mut resumed);
+        assert_eq!(rec, record(&mut straight), "step {step}");
+        assert!((rec.force_n.x - p * h_s * t).abs() <= 1e-9 * p * h_s * t);
+    }
+    assert_eq!(resumed.particle_states(), straight.particle_states());
 }

@@ -213,7 +213,7 @@ fn with_loads(loads: bool) -> Simulation {
                 },
                 band_height_m: 0.15,
                 bottom_m: 0.0,
-                top_m: None,
+                top_m: 1.0,
             },
             LoadRecord::default(),
             LoadLabel("back".into()),

@@ -201,7 +201,7 @@ impl CustomLoad for Hydrostatic {
                 pressure_pa: Ramp::constant(0.0),
                 band_height_m: p.band_height.si(),
                 bottom_m: bottom,
-                top_m: Some(p.surface.si()),
+                top_m: p.surface.si(),
             },
             pressure_at_bottom_pa: p.pressure_at_bottom.si(),
             surface_m: p.surface.si(),

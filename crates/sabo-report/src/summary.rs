@@ -227,6 +227,17 @@ pub struct LoadSummary {
     pub bands: u32,
     /// Distinct particles loaded (back pressure).
     pub particles: u32,
+    /// A back pressure's loaded height `H_s` (m): the storage sand's
+    /// height, the fixed range `[bottom, bottom + H_s]` its bands cover
+    /// (the exposed height is `H_s` while every band has a particle).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub loaded_height_m: Option<f64>,
+    /// `p / (gamma H)`: the pressure over the bulk unit weight `gamma = W /
+    /// (B H t)` times the fill height `H` of the analysed state, that is
+    /// `p B t / W` (the pressure over the bottom pressure of the fill's
+    /// weight); set by the summary from the analysis.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pressure_over_gamma_h: Option<f64>,
     /// A servo wall's wall, target and measured normal force (N).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub servo: Option<ServoSummary>,
@@ -407,6 +418,19 @@ pub const DEFINITIONS: Definitions = Definitions {
             180), 0 = horizontal chord",
 };
 
+/// The loads with `pressure_over_gamma_h` set from the fill: `p / (gamma
+/// H)`, `gamma H = W / (B t)`; none where that is not a positive number.
+fn loads_with_gamma_h(loads: &[LoadSummary], fill: &Fill) -> Vec<LoadSummary> {
+    let gamma_h = fill.weight_n / (fill.bottom_width_m * fill.thickness_m);
+    loads
+        .iter()
+        .map(|l| LoadSummary {
+            pressure_over_gamma_h: (gamma_h.is_finite() && gamma_h > 0.0).then(|| l.pressure_pa / gamma_h),
+            ..l.clone()
+        })
+        .collect()
+}
+
 /// Builds the summary of a run from its own facts and its analysis.
 pub fn summary(meta: &RunMeta, analysis: &Analysis, files: Vec<String>) -> Summary {
     let walls = analysis
@@ -434,7 +458,7 @@ pub fn summary(meta: &RunMeta, analysis: &Analysis, files: Vec<String>) -> Summa
         fill: analysis.fill,
         walls,
         conservation: analysis.conservation,
-        loads: meta.loads.clone(),
+        loads: loads_with_gamma_h(&meta.loads, &analysis.fill),
         horizontal_equilibrium: horizontal_equilibrium(analysis, &meta.loads),
         front_pressure: crate::front_pressure::front_pressure(analysis, &meta.loads),
         stages: meta.stages.clone(),

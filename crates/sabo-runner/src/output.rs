@@ -83,14 +83,13 @@ pub struct Timing {
 /// Every load acting now: the back pressures and user loads (their
 /// [`sabo_core::LoadRecord`]) and the servo walls, in label order.
 pub fn load_summaries(loaded: &LoadedScenario, sim: &mut Simulation) -> Vec<LoadSummary> {
-    use sabo_core::bevy_ecs::prelude::*;
     use sabo_core::{BackPressure, LoadLabel, LoadRecord, ServoWall, ServoWallState};
     let world = sim.world_mut();
     let mut out = Vec::new();
     {
-        let mut q = world.query::<(&LoadLabel, &LoadRecord, Has<BackPressure>)>();
-        for (label, r, is_back) in q.iter(world) {
-            let kind = if is_back {
+        let mut q = world.query::<(&LoadLabel, &LoadRecord, Option<&BackPressure>)>();
+        for (label, r, back) in q.iter(world) {
+            let kind = if back.is_some() {
                 "back_pressure".to_string()
             } else {
                 custom_kind(&loaded.scenario, &label.0)
@@ -104,6 +103,8 @@ pub fn load_summaries(loaded: &LoadedScenario, sim: &mut Simulation) -> Vec<Load
                 exposed_height_m: r.exposed_height_m,
                 bands: r.bands,
                 particles: r.particles,
+                loaded_height_m: back.map(|b| b.loaded_height_m()).filter(|h| h.is_finite()),
+                pressure_over_gamma_h: None,
                 servo: None,
             });
         }
@@ -127,6 +128,8 @@ pub fn load_summaries(loaded: &LoadedScenario, sim: &mut Simulation) -> Vec<Load
                 exposed_height_m: if pressure > 0.0 { target / (pressure * t) } else { 0.0 },
                 bands: 0,
                 particles: 0,
+                loaded_height_m: None,
+                pressure_over_gamma_h: None,
                 servo: Some(ServoSummary {
                     wall,
                     target_n: state.target_n,

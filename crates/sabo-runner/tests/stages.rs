@@ -54,13 +54,25 @@ fn back_pressure_stage_reaches_horizontal_equilibrium() {
     // Applied = p times the exposed height times the thickness (1 m), to
     // round-off of the band sum.
     assert!((load.force_x_n - p * load.exposed_height_m).abs() <= 1e-9 * load.force_x_n);
-    // The exposed height is the fill's height (no gap at the open side of
-    // a settled fill): within one band of H.
+    // The loaded height H_s is the fill's height when the stage started
+    // (the default), fixed: that of stage 1's end.
+    let stage1: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(out.join(&s.stages[0].folder).join("summary.json")).unwrap(),
+    )
+    .unwrap();
+    let h_s = load.loaded_height_m.expect("a back pressure reports its loaded height");
+    assert_eq!(h_s, stage1["fill"]["height_m"].as_f64().unwrap());
+    // The exposed height is H_s (no gap at the open side of a settled
+    // fill, and the fill still reaches H_s somewhere).
     assert!(
-        (load.exposed_height_m - s.fill.height_m).abs() <= 0.02,
-        "{}",
+        (load.exposed_height_m - h_s).abs() <= 1e-9 * h_s,
+        "{} vs {h_s}",
         load.exposed_height_m
     );
+    // p / (gamma H) = p B t / W.
+    let gamma_h = s.fill.unit_weight_n_per_m3 * s.fill.height_m;
+    let ratio = load.pressure_over_gamma_h.unwrap();
+    assert!((ratio - p / gamma_h).abs() <= 1e-9 * ratio, "{ratio}");
     // Horizontal equilibrium of the fill at rest: the rest criterion bounds
     // the unbalanced force by 1e-4 of the weight, far inside the 1% asked.
     let eq = s.horizontal_equilibrium.as_ref().expect("an equilibrium with a load");

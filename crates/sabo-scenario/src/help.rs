@@ -18,7 +18,10 @@ pub fn field_help(name: &str) -> Option<&'static str> {
         "shear_ratio" => "s = k_s / k_n, a number in (0, 1], e.g. 0.25",
         "friction" => "the coefficient of friction, a number >= 0, e.g. 0.577",
         "width" => "a length with its unit, > 0, e.g. \"2 m\"",
-        "height" => "a length with its unit, > 0, e.g. \"4 m\"",
+        "height" => {
+            "a length with its unit, > 0, e.g. \"4 m\" (a BackPressure's: the storage sand's height above its \
+             bottom, default the fill's height when it switches on)"
+        }
         "start" | "end" => "a point of two lengths, e.g. (\"0 m\", \"1.5 m\")",
         "position" => "a point of two lengths, e.g. (\"0.5 m\", \"0.2 m\")",
         "x_min" | "x_max" | "y_min" | "y_max" => "a coordinate with its unit, e.g. \"0 m\"",

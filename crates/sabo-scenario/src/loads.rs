@@ -148,8 +148,19 @@ fn wall_index(walls: &[NamedWall], name: &str) -> Result<usize, String> {
         .ok_or_else(|| format!("wall `{name}` does not exist"))
 }
 
-/// The core's back pressure for `b` (its ramp still to set).
-pub fn back_pressure(s: &Scenario, b: &BackPressureDef) -> BackPressure {
+/// The core's back pressure for `b` (its ramp still to set), switched on
+/// over a fill of `ellipses`: the loaded range's top is `bottom + height`,
+/// or without a `height` the fill's top now (fixed from then on).
+pub fn back_pressure(s: &Scenario, b: &BackPressureDef, ellipses: &[Ellipse]) -> BackPressure {
+    let bottom_m = b
+        .bottom
+        .map(|l| l.si())
+        .or_else(|| s.frame.rectangle.as_ref().map(|r| r.origin.1.si()))
+        .unwrap_or(0.0);
+    let top_m = match b.height {
+        Some(h) => bottom_m + h.si(),
+        None => sabo_core::loads::back_pressure::fill_top(ellipses),
+    };
     BackPressure {
         side: match b.side {
             SideChoice::Left => Side::Left,
@@ -157,12 +168,8 @@ pub fn back_pressure(s: &Scenario, b: &BackPressureDef) -> BackPressure {
         },
         pressure_pa: Ramp::constant(b.pressure.si()),
         band_height_m: b.band_height.si(),
-        bottom_m: b
-            .bottom
-            .map(|l| l.si())
-            .or_else(|| s.frame.rectangle.as_ref().map(|r| r.origin.1.si()))
-            .unwrap_or(0.0),
-        top_m: b.top.map(|l| l.si()),
+        bottom_m,
+        top_m,
     }
 }
 
@@ -207,8 +214,8 @@ pub fn switch_on(
     let rest_force = |k: usize| at_rest.get(k).map_or(0.0, |l| normal_force(&walls[k], l));
     match load {
         Load::BackPressure(b) => {
-            let mut core = back_pressure(s, b);
             let ellipses = sim.particle_ellipses();
+            let mut core = back_pressure(s, b, &ellipses);
             let mut scratch = sabo_core::loads::back_pressure::ExposureScratch::default();
             sabo_core::loads::back_pressure::expose(&core, &ellipses, &mut scratch);
             let height: f64 = scratch.exposed.iter().map(|e| e.height_m).sum();

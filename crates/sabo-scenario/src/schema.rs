@@ -518,10 +518,13 @@ pub struct BackPressureDef {
     /// bottom (required without a rectangle).
     #[serde(default)]
     pub bottom: Option<Length>,
-    /// Upper end of the loaded range (> `bottom`). Default none: the fill's
-    /// top, each step.
+    /// The storage sand's height `H_s` (> 0): the loaded range is
+    /// `[bottom, bottom + height]`, fixed while the load acts. Default:
+    /// the fill's height above `bottom` when the load switches on (its
+    /// highest particle top then), fixed from then on: a fill that heaps
+    /// up later does not raise it.
     #[serde(default)]
-    pub top: Option<Length>,
+    pub height: Option<Length>,
     /// How the pressure switches on. Default none: at once.
     #[serde(default)]
     pub ramp: Option<RampDef>,

@@ -588,20 +588,8 @@ fn check_load(
                      \"0 m\"`",
                 );
             }
-            let bottom = b
-                .bottom
-                .map(|l| l.si())
-                .or_else(|| s.frame.rectangle.as_ref().map(|r| r.origin.1.si()));
-            if let (Some(top), Some(bottom)) = (b.top, bottom)
-                && !(top.si() > bottom)
-            {
-                c.push(
-                    format!("{path}.top"),
-                    format!(
-                        "{top} is not above the bottom {} m; allowed: top > bottom",
-                        short(bottom)
-                    ),
-                );
+            if let Some(h) = b.height {
+                c.positive(&format!("{path}.height"), h);
             }
             check_ramp(c, path, &b.ramp, walls);
         }

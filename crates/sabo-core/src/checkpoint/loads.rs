@@ -65,7 +65,7 @@ pub fn capture(world: &mut World, e: &mut Encoder) {
             put_ramp(e, &b.pressure_pa);
             e.f64(b.band_height_m);
             e.f64(b.bottom_m);
-            e.opt_f64(b.top_m);
+            e.f64(b.top_m);
         }
         e.bool(servo.is_some());
         if let Some(s) = servo {
@@ -114,7 +114,7 @@ pub fn decode(d: &mut Decoder) -> Result<Apply, CheckpointError> {
                 pressure_pa: get_ramp(d)?,
                 band_height_m: d.f64()?,
                 bottom_m: d.f64()?,
-                top_m: d.opt_f64()?,
+                top_m: d.f64()?,
             })
         } else {
             None

@@ -33,8 +33,11 @@ pub use codec::{Decoder, Encoder};
 /// The checkpoint format version this build writes and reads. Version 2
 /// (issue 8) stores each contact's compact record ([`crate::ContactState`]:
 /// history, warm start, forces, report detail) instead of its whole
-/// geometry; version 1 files are refused.
-pub const FORMAT_VERSION: u32 = 2;
+/// geometry; version 3 (issue 15) stores a back pressure's fixed top of
+/// the loaded range (the storage sand's height) where version 2 had an
+/// optional one (none: the fill's top, each step). Files of versions 1 and
+/// 2 are refused.
+pub const FORMAT_VERSION: u32 = 3;
 
 /// The first bytes of every checkpoint.
 pub const MAGIC: &[u8; 8] = b"SABOCKPT";
@@ -251,16 +254,19 @@ mod tests {
             Err(CheckpointError::Version { found: 99 })
         );
         assert_eq!(Checkpoint::from_bytes(b"hello"), Err(CheckpointError::NotACheckpoint));
-        // A version 1 file (contacts with their whole geometry, before
-        // issue 8's compact record) is refused with both versions named.
-        let mut old = bytes.clone();
-        old[8..12].copy_from_slice(&1u32.to_le_bytes());
-        let err = Checkpoint::from_bytes(&old).unwrap_err();
-        assert_eq!(err, CheckpointError::Version { found: 1 });
-        let text = err.to_string();
-        assert!(
-            text.contains("version 1;") && text.contains("reads version 2"),
-            "{text}"
-        );
+        // Version 1 (contacts with their whole geometry, before issue 8's
+        // compact record) and version 2 (a back pressure's top optional,
+        // before issue 15 fixed it) are refused with both versions named.
+        for v in [1u32, 2] {
+            let mut old = bytes.clone();
+            old[8..12].copy_from_slice(&v.to_le_bytes());
+            let err = Checkpoint::from_bytes(&old).unwrap_err();
+            assert_eq!(err, CheckpointError::Version { found: v });
+            let text = err.to_string();
+            assert!(
+                text.contains(&format!("version {v};")) && text.contains("reads version 3"),
+                "{text}"
+            );
+        }
     }
 }

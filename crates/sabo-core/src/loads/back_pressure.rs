@@ -2,10 +2,14 @@
 //! pressure of the paper's Example 3, section 3 (3), Fig. 8 (b)): applied
 //! directly to the particles exposed on that side.
 //!
-//! **Definition.** The side's height, from `bottom_m` up to `top_m` (or,
-//! without one, the fill's top: the highest particle top), is cut into
-//! bands of `band_height_m` from `bottom_m` up; the last band ends at the
-//! top. In each band, of the particles whose vertical extent overlaps the
+//! **Definition.** The loaded range, from `bottom_m` up to `top_m`, is
+//! fixed for the life of the load: the storage sand has a height `H_s =
+//! top_m - bottom_m` that does not follow the fill (the scenario's default
+//! is the fill's top when the load switches on, [`fill_top`]; a fill that
+//! later heaps up at the front does not raise it). The range is cut into
+//! bands of `band_height_m` from `bottom_m` up; the last band ends at
+//! `top_m` (or at the fill's top, if that is lower: the bands above carry
+//! nothing). In each band, of the particles whose vertical extent overlaps the
 //! band, the *exposed* one is the outermost on the side (for the left side
 //! the one whose boundary within the band reaches furthest to -x; ties to
 //! the lower index). It gets a horizontal force, towards the inside of the
@@ -22,7 +26,9 @@
 //! The total is `p` times the exposed height (the sum of the bands') times
 //! `t`, recorded each step in the load's [`LoadRecord`]: the horizontal
 //! component of a uniform pressure on the exposed boundary, which does not
-//! depend on the boundary's shape.
+//! depend on the boundary's shape. While every band has a particle and
+//! some particle reaches `top_m`, the exposed height is `H_s` and the
+//! total `p H_s t`, whatever the fill does elsewhere.
 
 use bevy_ecs::prelude::*;
 use glam::DVec2;
@@ -64,8 +70,28 @@ pub struct BackPressure {
     pub band_height_m: f64,
     /// Lower end of the loaded range (m): the frame's bottom.
     pub bottom_m: f64,
-    /// Upper end of the loaded range (m); `None`: the fill's top.
-    pub top_m: Option<f64>,
+    /// Upper end of the loaded range (m), fixed: `bottom_m` plus the
+    /// storage sand's height `H_s` (by default the fill's top when the
+    /// load switches on, [`fill_top`]).
+    pub top_m: f64,
+}
+
+impl BackPressure {
+    /// The storage sand's height `H_s = top_m - bottom_m` (m): the loaded
+    /// range's height.
+    pub fn loaded_height_m(&self) -> f64 {
+        self.top_m - self.bottom_m
+    }
+}
+
+/// The fill's top: the highest particle top among `ellipses` (m; `-inf`
+/// without particles), the top of the loaded range that a scenario's back
+/// pressure takes by default when it switches on.
+pub fn fill_top(ellipses: &[Ellipse]) -> f64 {
+    ellipses
+        .iter()
+        .map(|e| e.center.y + half_extents(e).1)
+        .fold(f64::NEG_INFINITY, f64::max)
 }
 
 /// One band's exposed particle and its load.
@@ -141,11 +167,8 @@ pub fn expose(load: &BackPressure, ellipses: &[Ellipse], scratch: &mut ExposureS
     if h.is_nan() || h <= 0.0 || ellipses.is_empty() {
         return;
     }
-    let fill_top = ellipses
-        .iter()
-        .map(|e| e.center.y + half_extents(e).1)
-        .fold(f64::NEG_INFINITY, f64::max);
-    let top = load.top_m.map_or(fill_top, |t| t.min(fill_top));
+    // Bands above the fill's top would carry nothing: leave them out.
+    let top = load.top_m.min(fill_top(ellipses));
     if top.is_nan() || top <= load.bottom_m {
         return;
     }
@@ -280,7 +303,7 @@ mod tests {
             pressure_pa: Ramp::constant(1.0),
             band_height_m: 0.05,
             bottom_m: 0.0,
-            top_m: None,
+            top_m: 1.0,
         }
     }
 
