@@ -170,7 +170,8 @@ pub struct Fill {
     pub sigma_vmax_pa: f64,
     /// `W / (B t)` (Pa): the bottom pressure with no wall friction.
     pub geostatic_sigma_v_bottom_pa: f64,
-    /// The measured (Love-Weber) vertical stress of the lowest slice (Pa).
+    /// The measured (Love-Weber) vertical stress of the lowest slice that
+    /// particles overlap (Pa; NaN if none does).
     pub sigma_v_lowest_slice_pa: f64,
     /// Bulk unit weight `gamma = W / (B H t)` (N/m^3).
     pub unit_weight_n_per_m3: f64,
@@ -537,7 +538,7 @@ pub fn analyse(record: &RunRecord) -> Analysis {
             weight_n: weight,
             sigma_vmax_pa: sigma_vmax,
             geostatic_sigma_v_bottom_pa: weight / (bottom_width * t),
-            sigma_v_lowest_slice_pa: stress.first().map_or(f64::NAN, |s| s.sigma_v_pa),
+            sigma_v_lowest_slice_pa: stress::lowest_sigma_v(&stress),
             unit_weight_n_per_m3: gamma,
             friction_angle_deg: phi.to_degrees(),
             k0_jaky: k0,

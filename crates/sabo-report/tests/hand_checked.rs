@@ -140,3 +140,124 @@ fn the_axial_mean_of_chords_by_hand() {
     assert!(axial_mean_deg([(0.3, 0.0)]).is_nan());
     assert!(axial_mean_deg([]).is_nan());
 }
+
+/// The share of an ellipse's area below `u` times its half height above
+/// its centre, written out again here: `(u sqrt(1 - u^2) + asin u + pi /
+/// 2) / pi`.
+fn share_below(u: f64) -> f64 {
+    let u = u.clamp(-1.0, 1.0);
+    (u * (1.0 - u * u).sqrt() + u.asin() + std::f64::consts::FRAC_PI_2) / std::f64::consts::PI
+}
+
+/// The Love-Weber slices of upright ellipses in rows whose pitch (0.2 m)
+/// exceeds the slice height (0.14 m): slices 1 and 4 hold no particle
+/// centre, and a profile that gives each particle's stress to the slice of
+/// its centre had zero there. By hand (`common::upright_rows`: 3 x 3
+/// ellipses, vertical semi-axis a = 0.1 m, horizontal 0.05 m, tip on tip,
+/// m g = 20 N, B = 0.3 m, t = 0.5 m):
+///
+/// - an ellipse of row k (N = 3 rows) is pushed down at its top tip (lever
+///   +a) by the (N - 1 - k) m g above and up at its bottom tip (lever -a)
+///   by (N - k) m g: `-sum l_y f_y = a (2 N - 2 k - 1) m g` = 10, 6, 2 N m,
+///   30, 18, 6 N m per row of three;
+/// - its share of area below the height `y` is `F((y - y_c) / a)`, `F(u) =
+///   (u sqrt(1 - u^2) + asin u + pi/2) / pi` (an upright ellipse's chord is
+///   `2 b sqrt(1 - u^2)`); slice boundaries 0.14 k m, centres y_c = 0.1,
+///   0.3, 0.5 m, so F(0.4) = 0.747684212, F(-0.2) = 0.373530039,
+///   F(-0.8) = 0.052044019, F(0.6) = 0.857621510;
+/// - row 0 lies in slices 0 (F(0.4)) and 1 (1 - F(0.4)); row 1 in slices
+///   1 (F(-0.2)) and 2 (1 - F(-0.2)); row 2 in slices 2 (F(-0.8)), 3
+///   (F(0.6) - F(-0.8)) and 4 (1 - F(0.6));
+/// - over B D t = 0.3 x 0.14 x 0.5 = 0.021 m^3: sigma_v = 1068.1203,
+///   680.6197, 551.8440, 230.1650, 40.6796 Pa, slices 0 to 4; every slice
+///   overlapped, so none is empty; the solid fractions (3 pi a b shares /
+///   (B D)) 0.83890, 0.70220, 0.76129, 0.90386, 0.15975;
+/// - the shares of each ellipse sum to one, so sum sigma_v B D t = 54 N m,
+///   the whole `sum l_y f_y`.
+///
+/// The same tolerance as above (the shares are asin and sqrt of simple
+/// decimals, a few operations each), and the tabulated values to their
+/// printed digits.
+#[test]
+fn stress_slices_share_each_particle_by_its_area_in_them() {
+    use common::{UPRIGHT_SLICE, upright_rows};
+    let a = analyse(&upright_rows());
+    assert_close!(a.fill.height_m, 0.6);
+    assert_close!(a.fill.pressure_bin_m, UPRIGHT_SLICE);
+    assert_eq!(a.stress.len(), 5);
+    let f = share_below;
+    let per_row = [30.0, 18.0, 6.0];
+    let shares = [
+        [f(0.4), 1.0 - f(0.4), 0.0, 0.0, 0.0],
+        [0.0, f(-0.2), 1.0 - f(-0.2), 0.0, 0.0],
+        [0.0, 0.0, f(-0.8), f(0.6) - f(-0.8), 1.0 - f(0.6)],
+    ];
+    let volume = 0.3 * 0.14 * 0.5;
+    let tabulated = [1068.1203, 680.6197, 551.8440, 230.1650, 40.6796];
+    let solid = [0.83890, 0.70220, 0.76129, 0.90386, 0.15975];
+    let mut total = 0.0;
+    for (k, s) in a.stress.iter().enumerate() {
+        let expected: f64 = (0..3).map(|r| per_row[r] * shares[r][k]).sum::<f64>() / volume;
+        assert_close!(s.sigma_v_pa, expected);
+        assert!((s.sigma_v_pa - tabulated[k]).abs() < 1e-4, "slice {k}: {}", s.sigma_v_pa);
+        let area: f64 = (0..3).map(|r| 3.0 * std::f64::consts::PI * 0.1 * 0.05 * shares[r][k]).sum();
+        assert_close!(s.solid_fraction, area / (0.3 * 0.14));
+        assert!((s.solid_fraction - solid[k]).abs() < 1e-5, "slice {k}: {}", s.solid_fraction);
+        // No sideways forces: no horizontal or shear stress.
+        assert_close!(s.sigma_h_pa, 0.0);
+        assert_close!(s.sigma_xy_pa, 0.0);
+        total += s.sigma_v_pa * volume;
+    }
+    assert_close!(total, 54.0);
+    // Centres only in slices 0, 2 and 3, yet slices 1 and 4 carry stress.
+    let centres: Vec<usize> = a.stress.iter().map(|s| s.particles).collect();
+    assert_eq!(centres, [3, 0, 3, 3, 0]);
+    assert!(a.stress[1].sigma_v_pa > 600.0 && a.stress[4].sigma_v_pa > 40.0);
+    // Between slice centres the measured stress is linear in height: at
+    // 0.14 m, halfway between the centres of slices 0 (0.07 m) and 1 (0.21
+    // m), it is their mean.
+    let at = sabo_report::stress::sigma_v_at(&a.stress, 0.14);
+    assert_close!(at, 0.5 * (a.stress[0].sigma_v_pa + a.stress[1].sigma_v_pa));
+    assert_close!(a.fill.sigma_v_lowest_slice_pa, a.stress[0].sigma_v_pa);
+}
+
+/// A slice that no particle overlaps has no stress (NaN, an empty cell),
+/// not zero, and the measured stress at a height passes over it. The
+/// upright rows with their ellipses shrunk to a vertical semi-axis of
+/// 0.06 m about the same centres (the contacts left as they were: only the
+/// slicing is tested): rows span 0.04-0.16, 0.24-0.36, 0.44-0.56 m, H =
+/// 0.56 m; slices of 0.037 m: [0, 0.037), [0.185, 0.222) and [0.37,
+/// 0.407) lie in the gaps.
+#[test]
+fn a_slice_no_particle_overlaps_has_no_stress_and_is_passed_over() {
+    let mut r = common::upright_rows();
+    for p in &mut r.state.particles {
+        p.a_m = 0.06;
+    }
+    r.facts.pressure_bin_m = Some(0.037);
+    let a = analyse(&r);
+    assert_close!(a.fill.height_m, 0.56);
+    assert_eq!(a.stress.len(), 16);
+    let empty: Vec<usize> = (0..16).filter(|&k| a.stress[k].sigma_v_pa.is_nan()).collect();
+    assert_eq!(empty, [0, 5, 10]);
+    for &k in &empty {
+        let s = &a.stress[k];
+        assert!(s.sigma_h_pa.is_nan() && s.sigma_xy_pa.is_nan() && s.k_bulk().is_nan());
+        assert_eq!(s.solid_fraction, 0.0);
+    }
+    assert!(a.stress.iter().filter(|s| s.sigma_v_pa.is_finite()).all(|s| s.sigma_v_pa > 0.0));
+    // The lowest overlapped slice is slice 1; below its centre, its value.
+    assert_close!(a.fill.sigma_v_lowest_slice_pa, a.stress[1].sigma_v_pa);
+    let at = |h: f64| sabo_report::stress::sigma_v_at(&a.stress, h);
+    assert_close!(at(0.0), a.stress[1].sigma_v_pa);
+    // At the centre of the empty slice 5, halfway between the centres of
+    // slices 4 and 6.
+    assert_close!(at(a.stress[5].centre_m()), 0.5 * (a.stress[4].sigma_v_pa + a.stress[6].sigma_v_pa));
+    // The table writes the empty slices' stresses as empty cells.
+    let csv = sabo_report::tables::stress_profile_csv(&a);
+    let row: Vec<&str> = csv.lines().nth(6).unwrap().split(',').collect();
+    assert_eq!(&row[5..], ["0", "", "", "", ""], "{row:?}");
+    // No slice at all: NaN.
+    assert!(sabo_report::stress::sigma_v_at(&[], 0.1).is_nan());
+    assert!(sabo_report::stress::sigma_v_at(&a.stress[5..6], 0.1).is_nan());
+}

@@ -152,3 +152,107 @@ pub fn packing() -> RunRecord {
         },
     }
 }
+
+/// Vertical semi-axis of the upright ellipses (m).
+pub const UPRIGHT_A: f64 = 0.1;
+/// Their horizontal semi-axis (m).
+pub const UPRIGHT_B: f64 = 0.05;
+/// Row pitch of the upright ellipses (m): tip to tip.
+pub const UPRIGHT_PITCH: f64 = 0.2;
+/// Columns of the upright ellipses.
+pub const UPRIGHT_COLUMNS: usize = 3;
+/// Rows of the upright ellipses.
+pub const UPRIGHT_ROWS: usize = 3;
+/// The slice height of the upright packing's stress profile (m): less
+/// than the row pitch, so some slices hold no particle centre.
+pub const UPRIGHT_SLICE: f64 = 0.14;
+
+/// Three columns of three upright ellipses (semi-axes 0.1 m vertical,
+/// 0.05 m horizontal, mass m = 2 kg, m g = 20 N) standing tip on tip in
+/// rows 0.2 m apart, in a frame 0.3 m wide (t = 0.5 m), frictionless and
+/// without sideways forces: each tip contact carries the weight of the
+/// ellipses above it, the floor 3 m g under each column, and every
+/// ellipse is in equilibrium. Particle index `3 k + c` for column c, row
+/// k; stress slices of 0.14 m.
+pub fn upright_rows() -> RunRecord {
+    let mg = M * G;
+    let (cols, rows) = (UPRIGHT_COLUMNS, UPRIGHT_ROWS);
+    let x = |c: usize| UPRIGHT_B + 2.0 * UPRIGHT_B * c as f64;
+    let mut particles = Vec::new();
+    for k in 0..rows {
+        for c in 0..cols {
+            particles.push(ParticleRow {
+                index: (cols * k + c) as u32,
+                position: DVec2::new(x(c), UPRIGHT_A + UPRIGHT_PITCH * k as f64),
+                angle_rad: std::f64::consts::FRAC_PI_2,
+                a_m: UPRIGHT_A,
+                b_m: UPRIGHT_B,
+                velocity: DVec2::ZERO,
+                angular_velocity: 0.0,
+                force: DVec2::ZERO,
+                moment: 0.0,
+                mass_kg: M,
+            });
+        }
+    }
+    let mut contacts = Vec::new();
+    for k in 0..rows - 1 {
+        // Tip on tip: normal +y from the lower ellipse (i), which the upper
+        // one pushes down by the weight of the rows above row k.
+        let load = (rows - 1 - k) as f64 * mg;
+        for c in 0..cols {
+            contacts.push(ContactRow {
+                i: (cols * k + c) as u32,
+                j: (cols * (k + 1) + c) as u32,
+                point: DVec2::new(x(c), UPRIGHT_PITCH * (k + 1) as f64),
+                width_m: 0.005,
+                omega_rad: std::f64::consts::PI,
+                normal: DVec2::Y,
+                normal_force_n: load,
+                shear_force_n: 0.0,
+                force_on_i: DVec2::new(0.0, -load),
+                overlap_m: 1e-5,
+            });
+        }
+    }
+    contacts.sort_by_key(|c| (c.i, c.j));
+    let wall_contacts = (0..cols)
+        .map(|c| WallContactRow {
+            wall: 0,
+            particle: c as u32,
+            point: DVec2::new(x(c), 0.0),
+            width_m: 0.005,
+            normal: -DVec2::Y,
+            normal_force_n: rows as f64 * mg,
+            shear_force_n: 0.0,
+            force_on_wall: DVec2::new(0.0, -(rows as f64) * mg),
+            overlap_m: 1e-5,
+        })
+        .collect();
+    let width = 2.0 * UPRIGHT_B * cols as f64;
+    let wall = |name: &str, a: (f64, f64), b: (f64, f64)| WallGeometry {
+        removed: false,
+        name: name.into(),
+        segment: Wall::new(DVec2::new(a.0, a.1), DVec2::new(b.0, b.1)).unwrap(),
+    };
+    RunRecord {
+        facts: RunFacts {
+            scenario: "upright-rows".into(),
+            thickness_m: T,
+            gravity_m_per_s2: G,
+            friction: 0.5,
+            pressure_bin_m: Some(UPRIGHT_SLICE),
+        },
+        walls: vec![
+            wall("bottom", (0.0, 0.0), (width, 0.0)),
+            wall("left", (0.0, 1.0), (0.0, 0.0)),
+            wall("right", (width, 0.0), (width, 1.0)),
+        ],
+        state: RunState {
+            time_s: 1.0,
+            particles,
+            contacts,
+            wall_contacts,
+        },
+    }
+}
