@@ -23,10 +23,23 @@
 //!   normal force; on a vertical wall it is the horizontal force.
 //! - **`d`**: the mean spacing of a wall's contacts along the wall,
 //!   `(s_max - s_min) / (n - 1)` for `n >= 2` contacts; `H` for one contact.
-//! - **K by eq. 23, depth reading**: `K = (P_h / (d t)) / (sigma_vmax z /
-//!   H)`. The paper's words put the height from the bottom where the depth
-//!   belongs; with the height K is infinite at the bottom, with the depth it
-//!   is a ratio of stresses (PHYSICS.md section 6). Undefined at `z <= 0`.
+//! - **K by eq. 23**, `K = (P_h / (d t)) / (sigma_vmax h / H)`, in two
+//!   readings side by side. The paper defines `h` as "the height from the
+//!   bottom plate to the element":
+//!   - *height reading* (`k_height`): `h` the contact's height above the
+//!     base, as the paper writes it; the reading to set beside the paper's
+//!     numbers. Its `sigma_vmax h / H` vanishes at the bottom, so K grows
+//!     without bound towards the bottom and its mean is carried by the
+//!     lowest contacts: the median is given too. Undefined at `h <= 0`.
+//!   - *depth reading* (`k_depth`): the depth `z = H - h` in place of `h`,
+//!     so that `sigma_vmax z / H` is the vertical stress of a fill whose
+//!     weight reaches the bottom and K a ratio of horizontal to vertical
+//!     stress, the engineer's K. Undefined at `z <= 0`.
+//! - **Aggregate K** of a side wall: `K_agg = sum P_h / (sigma_vmax H t /
+//!   2)`, the wall's resultant over the resultant of the triangular
+//!   pressure `K sigma_vmax z / H`: one number per wall, without `d` and
+//!   without the weight the per-contact readings give the ends. Over all
+//!   side walls together, `sum P_h / (n_walls sigma_vmax H t / 2)`.
 //! - **K against the measured vertical stress**: `K_m = (P_h / (d t)) /
 //!   sigma_v(height)`, `sigma_v` from the Love-Weber stress profile
 //!   ([`crate::stress`]) interpolated at the contact's height.
@@ -108,7 +121,8 @@ impl Axis {
     }
 }
 
-/// Mean, spread and range of a set of values (non-finite ones left out).
+/// Mean, spread, median and range of a set of values (non-finite ones
+/// left out).
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct Stats {
     /// How many finite values.
@@ -117,6 +131,9 @@ pub struct Stats {
     pub mean: f64,
     /// Their sample standard deviation (`n - 1`; NaN below two values).
     pub std_dev: f64,
+    /// Their median: the middle value, or the mean of the two middle
+    /// values of an even count (NaN without values).
+    pub median: f64,
     /// The smallest.
     pub min: f64,
     /// The largest.
@@ -126,13 +143,14 @@ pub struct Stats {
 impl Stats {
     /// The statistics of the finite values of `values`.
     pub fn of(values: impl IntoIterator<Item = f64>) -> Self {
-        let v: Vec<f64> = values.into_iter().filter(|x| x.is_finite()).collect();
+        let mut v: Vec<f64> = values.into_iter().filter(|x| x.is_finite()).collect();
         let n = v.len();
         if n == 0 {
             return Self {
                 count: 0,
                 mean: f64::NAN,
                 std_dev: f64::NAN,
+                median: f64::NAN,
                 min: f64::NAN,
                 max: f64::NAN,
             };
@@ -143,12 +161,19 @@ impl Stats {
         } else {
             f64::NAN
         };
+        v.sort_by(f64::total_cmp);
+        let median = if n % 2 == 1 {
+            v[n / 2]
+        } else {
+            0.5 * (v[n / 2 - 1] + v[n / 2])
+        };
         Self {
             count: n,
             mean,
             std_dev,
-            min: v.iter().copied().fold(f64::INFINITY, f64::min),
-            max: v.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+            median,
+            min: v[0],
+            max: v[n - 1],
         }
     }
 }
@@ -207,10 +232,14 @@ pub struct WallContactResult {
     pub omega_deg: f64,
     /// `sigma_h = P_h / (d t)` (Pa).
     pub sigma_h_pa: f64,
-    /// `sigma_vmax z / H` (Pa): eq. 23's vertical stress.
-    pub sigma_v_linear_pa: f64,
-    /// K by eq. 23 with the depth reading (NaN off side walls or at `z <= 0`).
-    pub k: f64,
+    /// `sigma_vmax h / H` (Pa): eq. 23's vertical stress, height reading.
+    pub sigma_v_height_pa: f64,
+    /// K by eq. 23, height reading (NaN off side walls or at `h <= 0`).
+    pub k_height: f64,
+    /// `sigma_vmax z / H` (Pa): eq. 23's vertical stress, depth reading.
+    pub sigma_v_depth_pa: f64,
+    /// K by eq. 23, depth reading (NaN off side walls or at `z <= 0`).
+    pub k_depth: f64,
     /// The measured vertical stress at the contact's height (Pa).
     pub sigma_v_measured_pa: f64,
     /// K against the measured vertical stress.
@@ -265,10 +294,30 @@ pub struct WallResult {
     pub contact_spacing_m: f64,
     /// Its pressure profile.
     pub profile: Vec<PressureBin>,
-    /// K (eq. 23) over its contacts.
-    pub k: Stats,
+    /// K by eq. 23, height reading, over its contacts.
+    pub k_height: Stats,
+    /// K by eq. 23, depth reading, over its contacts.
+    pub k_depth: Stats,
     /// K against the measured vertical stress over its contacts.
     pub k_measured: Stats,
+    /// The aggregate K, `sum P_h / (sigma_vmax H t / 2)` (NaN off side
+    /// walls).
+    pub k_aggregate: f64,
+}
+
+/// K pooled over the contacts of all side walls.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SideK {
+    /// Eq. 23, height reading, over every side-wall contact.
+    pub k_height: Stats,
+    /// Eq. 23, depth reading, over every side-wall contact.
+    pub k_depth: Stats,
+    /// Against the measured vertical stress, over every side-wall contact.
+    pub k_measured: Stats,
+    /// `sum P_h` of all side walls over `walls sigma_vmax H t / 2`.
+    pub k_aggregate: f64,
+    /// How many side walls.
+    pub walls: usize,
 }
 
 /// The conservation checks of PHYSICS.md section 6, reported, never forced.
@@ -292,6 +341,8 @@ pub struct Analysis {
     pub fill: Fill,
     /// Every wall, in world order.
     pub walls: Vec<WallResult>,
+    /// K pooled over the side walls (`None` without a side wall).
+    pub sides: Option<SideK>,
     /// Every wall contact, in the record's order.
     pub wall_contacts: Vec<WallContactResult>,
     /// omega of every particle (degrees; NaN where undefined), by index.
@@ -474,10 +525,16 @@ pub fn analyse(record: &RunRecord) -> Analysis {
             let p_h = c.force_on_wall.dot(outward);
             let side = roles[c.wall] == WallRole::Side;
             let sigma_h = p_h / (spacing[c.wall] * t);
-            let sigma_v_linear = sigma_vmax * z / height;
+            let sigma_v_height = sigma_vmax * h / height;
+            let sigma_v_depth = sigma_vmax * z / height;
             let sigma_v_measured = stress::sigma_v_at(&stress, h);
-            let k = if side && z > 0.0 {
-                sigma_h / sigma_v_linear
+            let k_height = if side && h > 0.0 {
+                sigma_h / sigma_v_height
+            } else {
+                f64::NAN
+            };
+            let k_depth = if side && z > 0.0 {
+                sigma_h / sigma_v_depth
             } else {
                 f64::NAN
             };
@@ -496,15 +553,20 @@ pub fn analyse(record: &RunRecord) -> Analysis {
                 tangential_force_n: c.force_on_wall.dot(unit_dir(w)),
                 omega_deg: omegas.get(c.particle as usize).copied().unwrap_or(f64::NAN),
                 sigma_h_pa: sigma_h,
-                sigma_v_linear_pa: sigma_v_linear,
-                k,
+                sigma_v_height_pa: sigma_v_height,
+                k_height,
+                sigma_v_depth_pa: sigma_v_depth,
+                k_depth,
                 sigma_v_measured_pa: sigma_v_measured,
                 k_measured,
             }
         })
         .collect();
 
-    let walls = record
+    // The resultant of the triangular pressure K sigma_vmax z / H with K =
+    // 1, the aggregate K's denominator.
+    let triangle = sigma_vmax * height * t / 2.0;
+    let walls: Vec<WallResult> = record
         .walls
         .iter()
         .enumerate()
@@ -512,21 +574,40 @@ pub fn analyse(record: &RunRecord) -> Analysis {
             let role = roles[k];
             let mine: Vec<&WallContactResult> = wall_contacts.iter().filter(|c| c.wall == k).collect();
             let profile = pressure_profile(w, role, &mine, height, bin, t, k0, gamma);
+            let normal_force: f64 = mine.iter().map(|c| c.normal_force_n).sum();
             WallResult {
                 index: k,
                 name: w.name.clone(),
                 role,
                 force: totals[k],
-                normal_force_n: mine.iter().map(|c| c.normal_force_n).sum(),
+                normal_force_n: normal_force,
                 tangential_force_n: mine.iter().map(|c| c.tangential_force_n).sum(),
                 contacts: counts[k],
                 contact_spacing_m: spacing[k],
                 profile,
-                k: Stats::of(mine.iter().map(|c| c.k)),
+                k_height: Stats::of(mine.iter().map(|c| c.k_height)),
+                k_depth: Stats::of(mine.iter().map(|c| c.k_depth)),
                 k_measured: Stats::of(mine.iter().map(|c| c.k_measured)),
+                k_aggregate: if role == WallRole::Side {
+                    normal_force / triangle
+                } else {
+                    f64::NAN
+                },
             }
         })
         .collect();
+    let side_walls: Vec<&WallResult> = walls.iter().filter(|w| w.role == WallRole::Side).collect();
+    let sides = (!side_walls.is_empty()).then(|| {
+        let on_sides = || wall_contacts.iter().filter(|c| roles[c.wall] == WallRole::Side);
+        SideK {
+            k_height: Stats::of(on_sides().map(|c| c.k_height)),
+            k_depth: Stats::of(on_sides().map(|c| c.k_depth)),
+            k_measured: Stats::of(on_sides().map(|c| c.k_measured)),
+            k_aggregate: side_walls.iter().map(|w| w.normal_force_n).sum::<f64>()
+                / (side_walls.len() as f64 * triangle),
+            walls: side_walls.len(),
+        }
+    });
 
     let sum: DVec2 = totals.iter().copied().sum();
     Analysis {
@@ -546,6 +627,7 @@ pub fn analyse(record: &RunRecord) -> Analysis {
             mean_particle_diameter_m: mean_diameter,
         },
         walls,
+        sides,
         wall_contacts,
         particle_omega_deg: omegas,
         stress,

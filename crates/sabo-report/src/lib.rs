@@ -10,7 +10,8 @@
 //! writes everything, `summary.json` last.
 //!
 //! The definitions (fill height `H`, depth, `sigma_vmax`, `d`, `P_h`, K by
-//! eq. 23 with the depth reading, K against the measured stress, omega)
+//! eq. 23 in its height and depth readings, the aggregate K, K against the
+//! measured stress, omega)
 //! are in [`analysis`]; the measured stress profile (Love-Weber) in
 //! [`stress`]; the files in docs/outputs.md.
 //!
@@ -35,8 +36,8 @@ pub use analysis::{Analysis, analyse};
 pub use record::{RunFacts, RunRecord, RunState, WallGeometry};
 pub use results_dir::ResultsDir;
 pub use summary::{
-    DiagnosticsSummary, EndReason, GuardSummary, LoadSummary, MovedWall, PartialSummary, RunInfo, RunMeta, RunStatus,
-    ServoSummary, StageSummary, Summary,
+    DiagnosticsSummary, EarthPressureCoefficient, EndReason, GuardSummary, LoadSummary, MovedWall, PartialSummary,
+    RunInfo, RunMeta, RunStatus, ServoSummary, SidesEarthPressureCoefficient, StageSummary, Summary,
 };
 
 use results_dir as names;

@@ -281,12 +281,39 @@ pub struct WallSummary {
     pub contacts: usize,
     /// `d`: the mean spacing of its contacts along it (m).
     pub contact_spacing_m: f64,
-    /// K by eq. 23 (depth reading) over its particles: side walls only.
+    /// K over its particles, both readings of eq. 23, against the measured
+    /// vertical stress, and the aggregate: side walls only.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub earth_pressure_coefficient: Option<Stats>,
-    /// K against the measured (Love-Weber) vertical stress: side walls only.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub earth_pressure_coefficient_measured_sigma_v: Option<Stats>,
+    pub earth_pressure_coefficient: Option<EarthPressureCoefficient>,
+}
+
+/// The coefficient of earth pressure K of a side wall (or of all side
+/// walls pooled), in each reading.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct EarthPressureCoefficient {
+    /// Eq. 23 with `h` the height above the bottom plate (the paper's
+    /// words), over the particles.
+    pub height: Stats,
+    /// Eq. 23 with the depth `z = H - h` in place of `h` (a ratio of
+    /// stresses), over the particles.
+    pub depth: Stats,
+    /// Against the measured (Love-Weber) vertical stress, over the
+    /// particles.
+    pub measured_sigma_v: Stats,
+    /// `sum P_h / (sigma_vmax H t / 2)`: the resultant over the resultant.
+    pub aggregate: f64,
+}
+
+/// K pooled over the contacts of all side walls: `summary.json`'s
+/// `earth_pressure_coefficient_sides`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct SidesEarthPressureCoefficient {
+    /// The readings over every side-wall contact; the aggregate is `sum
+    /// P_h` of all side walls over `walls sigma_vmax H t / 2`.
+    #[serde(flatten)]
+    pub k: EarthPressureCoefficient,
+    /// How many side walls.
+    pub walls: usize,
 }
 
 /// The run in numbers: `summary.json`.
@@ -301,6 +328,9 @@ pub struct Summary {
     pub fill: Fill,
     /// Each wall's load and K.
     pub walls: Vec<WallSummary>,
+    /// K pooled over the side walls (none: left out).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub earth_pressure_coefficient_sides: Option<SidesEarthPressureCoefficient>,
     /// The conservation checks.
     pub conservation: Conservation,
     /// The boundary loads (none: left out).
@@ -387,22 +417,44 @@ pub struct Definitions {
     pub fill_height: &'static str,
     /// `sigma_vmax`.
     pub sigma_vmax: &'static str,
-    /// K by eq. 23.
-    pub earth_pressure_coefficient: &'static str,
-    /// K against the measured vertical stress.
-    pub earth_pressure_coefficient_measured_sigma_v: &'static str,
+    /// K in each reading, as in a side wall's `earth_pressure_coefficient`.
+    pub earth_pressure_coefficient: KDefinitions,
+    /// The side walls pooled.
+    pub earth_pressure_coefficient_sides: &'static str,
     /// omega.
     pub omega: &'static str,
+}
+
+/// The definitions of K's readings.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct KDefinitions {
+    /// Eq. 23, height reading.
+    pub height: &'static str,
+    /// Eq. 23, depth reading.
+    pub depth: &'static str,
+    /// Against the measured vertical stress.
+    pub measured_sigma_v: &'static str,
+    /// The aggregate.
+    pub aggregate: &'static str,
 }
 
 /// The definitions of this version.
 pub const DEFINITIONS: Definitions = Definitions {
     fill_height: "highest particle top above the base (the lowest end of the floor walls)",
     sigma_vmax: "downward force on the floor walls / (their length x thickness)",
-    earth_pressure_coefficient: "eq. 23, depth reading: K = (P_h / (d t)) / (sigma_vmax z / H), z = H - height of \
-                                 the contact, P_h its force into the wall, d the mean spacing of the wall's contacts",
-    earth_pressure_coefficient_measured_sigma_v: "K = (P_h / (d t)) / sigma_v(height), sigma_v from the Love-Weber \
-                                                  stress of horizontal slices (stress_profile.csv)",
+    earth_pressure_coefficient: KDefinitions {
+        height: "eq. 23 as the paper writes it: K = (P_h / (d t)) / (sigma_vmax h / H), h the height of the contact \
+                 above the bottom plate, P_h its force into the wall, d the mean spacing of the wall's contacts; \
+                 grows without bound towards the bottom (see the median); the reading to compare with the paper",
+        depth: "eq. 23 with the depth z = H - h in place of h: K = (P_h / (d t)) / (sigma_vmax z / H), a ratio of \
+                horizontal to vertical stress",
+        measured_sigma_v: "K = (P_h / (d t)) / sigma_v(h), sigma_v from the Love-Weber stress of horizontal slices \
+                           (stress_profile.csv)",
+        aggregate: "sum P_h of the wall / (sigma_vmax H t / 2): its resultant over that of the triangular pressure \
+                    sigma_vmax z / H",
+    },
+    earth_pressure_coefficient_sides: "the readings over the contacts of all side walls together; aggregate = sum \
+                                       P_h of the side walls / (walls x sigma_vmax H t / 2)",
     omega: "normal-force-weighted axial mean of the angles of the particle's contact chords P1P2, degrees in [0, \
             180), 0 = horizontal chord",
 };
@@ -423,16 +475,30 @@ pub fn summary(meta: &RunMeta, analysis: &Analysis, files: Vec<String>) -> Summa
                 tangential_force_n: w.tangential_force_n,
                 contacts: w.contacts,
                 contact_spacing_m: w.contact_spacing_m,
-                earth_pressure_coefficient: side.then_some(w.k),
-                earth_pressure_coefficient_measured_sigma_v: side.then_some(w.k_measured),
+                earth_pressure_coefficient: side.then_some(EarthPressureCoefficient {
+                    height: w.k_height,
+                    depth: w.k_depth,
+                    measured_sigma_v: w.k_measured,
+                    aggregate: w.k_aggregate,
+                }),
             }
         })
         .collect();
+    let sides = analysis.sides.map(|s| SidesEarthPressureCoefficient {
+        k: EarthPressureCoefficient {
+            height: s.k_height,
+            depth: s.k_depth,
+            measured_sigma_v: s.k_measured,
+            aggregate: s.k_aggregate,
+        },
+        walls: s.walls,
+    });
     Summary {
         run: meta.info.clone(),
         weight_n: analysis.fill.weight_n,
         fill: analysis.fill,
         walls,
+        earth_pressure_coefficient_sides: sides,
         conservation: analysis.conservation,
         loads: meta.loads.clone(),
         horizontal_equilibrium: horizontal_equilibrium(analysis, &meta.loads),

@@ -8,8 +8,9 @@
 //! - `wall_contacts.csv`: every particle-wall contact, with its height,
 //!   depth and the particle's omega.
 //! - `wall_pressure.csv`: every wall's pressure profile in bins.
-//! - `earth_pressure_coefficient.csv`: K per side-wall particle, eq. 23
-//!   (depth reading) and against the measured vertical stress.
+//! - `earth_pressure_coefficient.csv`: K per side-wall particle, eq. 23 in
+//!   its height and depth readings, and against the measured vertical
+//!   stress.
 //! - `stress_profile.csv`: the Love-Weber stress of each slice.
 
 use glam::DVec2;
@@ -219,8 +220,10 @@ pub fn earth_pressure_coefficient_csv(analysis: &Analysis) -> String {
         "sigma_h_pa",
         "sigma_vmax_pa",
         "fill_height_m",
-        "sigma_v_linear_pa",
-        "k_eq23",
+        "sigma_v_height_pa",
+        "k_height",
+        "sigma_v_depth_pa",
+        "k_depth",
         "sigma_v_measured_pa",
         "k_measured",
         "omega_deg",
@@ -240,8 +243,10 @@ pub fn earth_pressure_coefficient_csv(analysis: &Analysis) -> String {
             num(c.sigma_h_pa),
             num(analysis.fill.sigma_vmax_pa),
             num(analysis.fill.height_m),
-            num(c.sigma_v_linear_pa),
-            num(c.k),
+            num(c.sigma_v_height_pa),
+            num(c.k_height),
+            num(c.sigma_v_depth_pa),
+            num(c.k_depth),
             num(c.sigma_v_measured_pa),
             num(c.k_measured),
             num(c.omega_deg),

@@ -10,7 +10,9 @@
 //! - wall contacts at heights 0.1, 0.3, 0.5 m, depths z = 0.5, 0.3, 0.1 m,
 //!   spacing d = (0.5 - 0.1) / 2 = 0.2 m;
 //! - sigma_h = P / (d t) = P / 0.1 = 300, 200, 250 Pa;
-//! - sigma_vmax z / H = 500, 300, 100 Pa, so K = 0.6, 2/3, 2.5;
+//! - sigma_vmax z / H = 500, 300, 100 Pa, so K (depth reading) = 0.6,
+//!   2/3, 2.5; sigma_vmax h / H = 100, 300, 500 Pa, so K (height reading) =
+//!   3, 2/3, 0.5; aggregate sum P / (sigma_vmax H t / 2) = 75 / 90 = 5/6;
 //! - bins of one diameter (0.2 m): one contact each, pressure P / (0.2 x
 //!   0.5) = 300, 200, 250 Pa; geostatic K0 gamma z with K0 = 0.5, gamma =
 //!   W / (B H t) = 1000 N/m^3 at the bins' centres: 250, 150, 50 Pa;
@@ -27,10 +29,15 @@
 
 mod common;
 
-use common::{G, M, P, ROWS, packing};
+use common::{G, M, P, ROWS, packing, packing_squeezed};
 use sabo_report::analyse;
-use sabo_report::analysis::{Axis, WallRole, axial_mean_deg};
+use sabo_report::analysis::{Axis, Stats, WallRole, axial_mean_deg};
 
+/// Equal to 1e-12 relative (absolute below 1): every expected value here
+/// is a few exactly representable or simple decimal inputs put through a
+/// handful of operations, so the code's round-off is some 1e-16 relative
+/// and 1e-12 leaves room for the order of its sums, while any slip in a
+/// formula (a wrong reading, a lost factor 2) is off by far more.
 fn close(a: f64, b: f64) -> bool {
     (a - b).abs() <= 1e-12 * b.abs().max(1.0)
 }
@@ -81,7 +88,8 @@ fn wall_pressure_k_and_omega_match_the_hand_values() {
             assert_close!(c.depth_m, 0.5 - 0.2 * k as f64);
             assert_close!(c.normal_force_n, P[k]);
             assert_close!(c.sigma_h_pa, expected_sigma_h[k]);
-            assert_close!(c.k, expected_k[k]);
+            assert_close!(c.k_depth, expected_k[k]);
+            assert_close!(c.k_height, [3.0, 200.0 / 300.0, 0.5][k]);
             assert_close!(c.sigma_v_measured_pa, 500.0 - 200.0 * k as f64);
             assert_close!(c.k_measured, expected_k[k]);
             if wall == 1 {
@@ -98,16 +106,20 @@ fn wall_pressure_k_and_omega_match_the_hand_values() {
             assert_close!(b.geostatic_pa, 0.5 * 1000.0 * (0.5 - 0.2 * k as f64));
         }
         let mean = expected_k.iter().sum::<f64>() / 3.0;
-        assert_close!(w.k.mean, mean);
+        assert_close!(w.k_depth.mean, mean);
         let var = expected_k.iter().map(|k| (k - mean).powi(2)).sum::<f64>() / 2.0;
-        assert_close!(w.k.std_dev, var.sqrt());
-        assert_close!(w.k.max, 2.5);
+        assert_close!(w.k_depth.std_dev, var.sqrt());
+        assert_close!(w.k_depth.max, 2.5);
+        assert_close!(w.k_depth.median, 200.0 / 300.0);
+        assert_close!(w.k_aggregate, 75.0 / 90.0);
     }
     // The bottom: a floor, profiled along x, no K.
     let b = &a.walls[0];
     assert_eq!(b.role.axis(), Axis::X);
     assert_eq!(b.profile.iter().map(|p| p.contacts).sum::<usize>(), 2);
-    assert_eq!(b.k.count, 0);
+    assert_eq!(b.k_depth.count, 0);
+    assert_eq!(b.k_height.count, 0);
+    assert!(b.k_aggregate.is_nan());
     assert_close!(b.profile[0].pressure_pa, 60.0 / (0.2 * 0.5));
 }
 
@@ -139,6 +151,123 @@ fn the_axial_mean_of_chords_by_hand() {
     assert_close!(axial_mean_deg([(-135f64.to_radians(), 2.0)]), 45.0);
     assert!(axial_mean_deg([(0.3, 0.0)]).is_nan());
     assert!(axial_mean_deg([]).is_nan());
+}
+
+/// Both readings of eq. 23, their medians and the aggregate, on the packing
+/// with four rows squeezed by P = (35, 20, 12, 4) N, by hand:
+///
+/// - W = 8 m g = 160 N, H = 8 r = 0.8 m, sigma_vmax = 160 / (0.4 x 0.5) =
+///   800 Pa, so sigma_vmax / H = 1000 Pa/m;
+/// - each side wall: contacts at h = 0.1, 0.3, 0.5, 0.7 m, d = 0.6 / 3 =
+///   0.2 m, sigma_h = P / (d t) = 10 P = 350, 200, 120, 40 Pa;
+/// - height reading: sigma_v = 1000 h = 100, 300, 500, 700 Pa, K = 3.5,
+///   2/3, 0.24, 2/35; mean (3.5 + 2/3 + 0.24 + 2/35) / 4, median of the
+///   sorted (2/35, 0.24, 2/3, 3.5) = (0.24 + 2/3) / 2 = 34/75;
+/// - depth reading: sigma_v = 1000 z = 700, 500, 300, 100 Pa, K = 0.5, 0.4,
+///   0.4, 0.4; mean 0.425, median 0.4;
+/// - aggregate: sum P = 71 N over sigma_vmax H t / 2 = 800 x 0.8 x 0.5 / 2
+///   = 160 N: 71/160 = 0.44375;
+/// - measured: the Love-Weber slices give sigma_v = (2 N - 2 k - 1) x 100 =
+///   700, 500, 300, 100 Pa (the linear profile, as in the three-row case),
+///   so K against it is the depth reading's K;
+/// - both walls alike, so the side walls pooled have the same medians,
+///   means and aggregate (two walls: 142 / (2 x 160)).
+#[test]
+fn both_readings_of_eq_23_medians_and_the_aggregate_by_hand() {
+    let a = analyse(&packing_squeezed(&[35.0, 20.0, 12.0, 4.0]));
+    assert_close!(a.fill.height_m, 0.8);
+    assert_close!(a.fill.sigma_vmax_pa, 800.0);
+    let k_height = [3.5, 2.0 / 3.0, 0.24, 2.0 / 35.0];
+    let k_depth = [0.5, 0.4, 0.4, 0.4];
+    let height_mean = k_height.iter().sum::<f64>() / 4.0;
+    for wall in [1, 2] {
+        let w = &a.walls[wall];
+        let mut cs: Vec<_> = a.wall_contacts.iter().filter(|c| c.wall == wall).collect();
+        cs.sort_by(|x, y| x.height_m.total_cmp(&y.height_m));
+        assert_eq!(cs.len(), 4);
+        for (k, c) in cs.iter().enumerate() {
+            let h = 0.1 + 0.2 * k as f64;
+            assert_close!(c.sigma_v_height_pa, 1000.0 * h);
+            assert_close!(c.sigma_v_depth_pa, 1000.0 * (0.8 - h));
+            assert_close!(c.k_height, k_height[k]);
+            assert_close!(c.k_depth, k_depth[k]);
+            assert_close!(c.k_measured, k_depth[k]);
+        }
+        assert_eq!(w.k_height.count, 4);
+        assert_close!(w.k_height.mean, height_mean);
+        assert_close!(w.k_height.median, 34.0 / 75.0);
+        assert_close!(w.k_height.min, 2.0 / 35.0);
+        assert_close!(w.k_height.max, 3.5);
+        assert_close!(w.k_depth.mean, 0.425);
+        assert_close!(w.k_depth.median, 0.4);
+        assert_close!(w.k_measured.median, 0.4);
+        assert_close!(w.k_aggregate, 71.0 / 160.0);
+    }
+    let s = a.sides.expect("two side walls");
+    assert_eq!(s.walls, 2);
+    assert_eq!(s.k_height.count, 8);
+    assert_close!(s.k_height.mean, height_mean);
+    assert_close!(s.k_height.median, 34.0 / 75.0);
+    assert_close!(s.k_depth.mean, 0.425);
+    assert_close!(s.k_depth.median, 0.4);
+    assert_close!(s.k_measured.mean, 0.425);
+    assert_close!(s.k_aggregate, 142.0 / 320.0);
+}
+
+/// The side walls pooled, when they differ: the same four-row packing
+/// with the right wall's top contact taken away (eq. 23 needs only the
+/// wall contacts, the floor load and H, so the broken balance of the top
+/// right disc does not matter). By hand:
+///
+/// - right wall: contacts at h = 0.1, 0.3, 0.5 m, still d = 0.2 m, so K
+///   height 3.5, 2/3, 0.24 and depth 0.5, 0.4, 0.4 as before; sum P = 67 N,
+///   aggregate 67/160; height median 2/3, depth median 0.4;
+/// - pooled, 7 contacts: height sorted (2/35, 0.24, 0.24, 2/3, 2/3, 3.5,
+///   3.5), median the 4th, 2/3; mean (2 x 3.5 + 2 x 2/3 + 2 x 0.24 + 2/35)
+///   / 7; depth (0.5, 0.5, 0.4 x 5), median 0.4, mean 3.0 / 7; aggregate
+///   (71 + 67) / (2 x 160) = 138/320.
+#[test]
+fn the_side_walls_pooled_by_hand() {
+    let mut r = packing_squeezed(&[35.0, 20.0, 12.0, 4.0]);
+    // The right wall's contact of the top row: particle 7.
+    r.state.wall_contacts.retain(|c| !(c.wall == 2 && c.particle == 7));
+    let a = analyse(&r);
+    let w = &a.walls[2];
+    assert_eq!(w.k_height.count, 3);
+    assert_close!(w.contact_spacing_m, 0.2);
+    assert_close!(w.k_height.median, 2.0 / 3.0);
+    assert_close!(w.k_depth.median, 0.4);
+    assert_close!(w.k_aggregate, 67.0 / 160.0);
+    let s = a.sides.unwrap();
+    assert_eq!((s.walls, s.k_height.count, s.k_depth.count), (2, 7, 7));
+    assert_close!(s.k_height.median, 2.0 / 3.0);
+    assert_close!(
+        s.k_height.mean,
+        (2.0 * 3.5 + 2.0 * 2.0 / 3.0 + 2.0 * 0.24 + 2.0 / 35.0) / 7.0
+    );
+    assert_close!(s.k_depth.median, 0.4);
+    assert_close!(s.k_depth.mean, 3.0 / 7.0);
+    assert_close!(s.k_aggregate, 138.0 / 320.0);
+}
+
+#[test]
+fn no_side_wall_no_pooled_k() {
+    let mut r = packing();
+    r.walls.truncate(1);
+    r.state.wall_contacts.retain(|c| c.wall == 0);
+    let a = analyse(&r);
+    assert!(a.sides.is_none());
+    assert!(a.walls.iter().all(|w| w.k_aggregate.is_nan()));
+}
+
+#[test]
+fn the_median_of_odd_and_even_counts_leaves_out_non_finite_values() {
+    let odd = Stats::of([3.0, f64::NAN, 1.0, 2.0]);
+    assert_eq!((odd.count, odd.median), (3, 2.0));
+    let even = Stats::of([4.0, 1.0, f64::INFINITY, 3.0, 2.0]);
+    assert_eq!((even.count, even.median, even.min, even.max), (4, 2.5, 1.0, 4.0));
+    assert!(Stats::of([f64::NAN]).median.is_nan());
+    assert_eq!(Stats::of([7.0]).median, 7.0);
 }
 
 /// The share of an ellipse's area below `u` times its half height above

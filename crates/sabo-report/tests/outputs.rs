@@ -73,10 +73,26 @@ fn the_state_tables_round_trip_bit_for_bit() {
     assert!(header.ends_with("height_m,depth_m,particle_omega_deg"), "{header}");
     let k = tables::earth_pressure_coefficient_csv(&a);
     assert_eq!(k.lines().count(), 1 + 6);
+    let header: Vec<&str> = k.lines().next().unwrap().split(',').collect();
     let row: Vec<&str> = k.lines().nth(1).unwrap().split(',').collect();
+    let cell = |name: &str| {
+        let i = header.iter().position(|h| *h == name).unwrap_or_else(|| panic!("no {name}"));
+        row[i].parse::<f64>().unwrap()
+    };
     assert_eq!(row[0], "left");
     assert_eq!(row[1], "0");
-    assert!((row[10].parse::<f64>().unwrap() - 0.6).abs() < 1e-12, "{row:?}");
+    // The lowest left contact: h = 0.1 m, z = 0.5 m of H = 0.6 m, sigma_h =
+    // 300 Pa, sigma_vmax = 600 Pa (tests/hand_checked.rs).
+    for (name, value) in [
+        ("sigma_v_height_pa", 100.0),
+        ("k_height", 3.0),
+        ("sigma_v_depth_pa", 500.0),
+        ("k_depth", 0.6),
+        ("sigma_v_measured_pa", 500.0),
+        ("k_measured", 0.6),
+    ] {
+        assert!((cell(name) - value).abs() < 1e-12 * value, "{name}: {row:?}");
+    }
     // A wall the scenario does not have is an error, not a silent skip.
     let bad = w.replace("\nleft,", "\nnowhere,");
     assert!(tables::read_state((&p, "p"), (&c, "c"), (&bad, "w"), &r.walls, 0.0).is_err());

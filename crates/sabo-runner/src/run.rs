@@ -504,30 +504,41 @@ pub fn print_report(r: &Report) {
     println!("  results: {}", r.dir.display());
 }
 
-/// Prints the fill and each side wall's K (mean, spread, count).
+/// Prints the fill and each side wall's K: eq. 23's height reading (the
+/// paper's) and depth reading, mean and median, the aggregate, and K
+/// against the measured vertical stress.
 fn print_earth_pressure(s: &output::Summary) {
     println!(
         "  fill height H = {:.4} m, sigma_vmax = {:.4e} Pa (bottom load / width; {:.4e} Pa without wall friction)",
         s.fill.height_m, s.fill.sigma_vmax_pa, s.fill.geostatic_sigma_v_bottom_pa
     );
     for w in &s.walls {
-        if let (Some(k), Some(km)) = (
-            &w.earth_pressure_coefficient,
-            &w.earth_pressure_coefficient_measured_sigma_v,
-        ) {
-            if k.count == 0 {
+        if let Some(k) = &w.earth_pressure_coefficient {
+            if k.depth.count == 0 && k.height.count == 0 {
                 println!("  wall {:<8} no contacts: no K", w.name);
             } else {
-                println!(
-                    "  wall {:<8} K (eq. 23) = {:.3} (sd {:.3}) over {} particles; K against measured sigma_v = {:.3} (sd {:.3})",
-                    w.name, k.mean, k.std_dev, k.count, km.mean, km.std_dev
-                );
+                print_k(&format!("wall {:<8}", w.name), k, k.depth.count);
             }
         }
+    }
+    if let Some(sides) = &s.earth_pressure_coefficient_sides
+        && sides.walls > 1
+    {
+        print_k(&format!("{:<13}", "side walls"), &sides.k, sides.k.depth.count);
     }
     println!(
         "  K0 (Jaky, 1 - sin phi, phi = atan mu of the contacts) = {:.3}",
         s.fill.k0_jaky
+    );
+}
+
+/// One line of K: `label K height mean/median, depth mean/median,
+/// aggregate; measured sigma_v mean (n particles)`.
+fn print_k(label: &str, k: &sabo_report::summary::EarthPressureCoefficient, n: usize) {
+    println!(
+        "  {label} K height reading {:.3} mean / {:.3} median, depth reading {:.3} / {:.3}, aggregate {:.3}; \
+         against measured sigma_v {:.3} mean ({n} particles)",
+        k.height.mean, k.height.median, k.depth.mean, k.depth.median, k.aggregate, k.measured_sigma_v.mean
     );
 }
 

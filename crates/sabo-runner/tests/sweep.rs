@@ -31,8 +31,8 @@ fn small_sweep_writes_every_variant_and_an_aggregate_equal_to_the_summaries() {
     let out = dir.join("out");
     let (header, rows) = read_csv(&out.join("sweep.csv"));
     assert_eq!(rows.len(), 8, "{header:?}");
-    assert!(out.join("k_mean_side_vs_friction_by_orientation.svg").is_file());
-    assert!(out.join("k_mean_side_vs_friction_by_orientation.png").is_file());
+    assert!(out.join("k_depth_mean_side_vs_friction_by_orientation.svg").is_file());
+    assert!(out.join("k_depth_mean_side_vs_friction_by_orientation.png").is_file());
     let mut with_k = 0;
     for row in &rows {
         let folder = out.join(&row[1]);
@@ -48,23 +48,40 @@ fn small_sweep_writes_every_variant_and_an_aggregate_equal_to_the_summaries() {
         }
         let k_col = header.iter().position(|h| h == "end_reason").unwrap();
         assert_eq!(row[k_col], summary["end_reason"].as_str().unwrap());
-        let mut means = Vec::new();
+        let number = |v: &serde_json::Value| v.as_f64().unwrap_or(f64::NAN);
+        let mut walls = 0;
         for w in summary["walls"].as_array().unwrap() {
             let Some(k) = w.get("earth_pressure_coefficient") else {
                 continue;
             };
             let name = w["name"].as_str().unwrap();
-            let mean = k["mean"].as_f64().unwrap_or(f64::NAN);
-            assert!(same(cell(row, &header, &format!("k_mean_{name}")), mean));
-            assert!(same(
-                cell(row, &header, &format!("k_sd_{name}")),
-                k["std_dev"].as_f64().unwrap_or(f64::NAN)
-            ));
-            means.push(mean);
+            for (column, value) in [
+                ("k_height_mean", &k["height"]["mean"]),
+                ("k_height_median", &k["height"]["median"]),
+                ("k_depth_mean", &k["depth"]["mean"]),
+                ("k_depth_median", &k["depth"]["median"]),
+                ("k_depth_sd", &k["depth"]["std_dev"]),
+                ("k_aggregate", &k["aggregate"]),
+                ("k_count", &k["depth"]["count"]),
+            ] {
+                let column = format!("{column}_{name}");
+                assert!(same(cell(row, &header, &column), number(value)), "{column}");
+            }
+            walls += 1;
         }
-        assert_eq!(means.len(), 2, "two side walls");
-        let side = means.iter().sum::<f64>() / 2.0;
-        assert!(same(cell(row, &header, "k_mean_side"), side));
+        assert_eq!(walls, 2, "two side walls");
+        let sides = &summary["earth_pressure_coefficient_sides"];
+        assert_eq!(sides["walls"].as_u64(), Some(2));
+        for (column, value) in [
+            ("k_height_mean_side", &sides["height"]["mean"]),
+            ("k_height_median_side", &sides["height"]["median"]),
+            ("k_depth_mean_side", &sides["depth"]["mean"]),
+            ("k_depth_median_side", &sides["depth"]["median"]),
+            ("k_aggregate_side", &sides["aggregate"]),
+        ] {
+            assert!(same(cell(row, &header, column), number(value)), "{column}");
+        }
+        let side = number(&sides["depth"]["mean"]);
         with_k += usize::from(side.is_finite());
     }
     // The fill touches the side walls in most variants (otherwise the

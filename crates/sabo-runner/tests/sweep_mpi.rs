@@ -13,7 +13,7 @@ use std::process::Command;
 use common::sweep::{SWEEP, json, read_csv, run_sweep, setup, without_clock};
 
 /// The design chart of the small sweep (as its `figures` names it).
-const CHART: &str = "k_mean_side_vs_friction_by_orientation.svg";
+const CHART: &str = "k_depth_mean_side_vs_friction_by_orientation.svg";
 
 /// The MPI launcher: `SABO_MPIRUN` (which must run: CI sets it, so that
 /// the test cannot skip there), else Open MPI's own `mpirun.openmpi`

@@ -6,10 +6,15 @@
 //! value's label), `seed` (with replicates), `status` (`finished`,
 //! `failed`, `interrupted` from the summary; `invalid` for a bad value;
 //! `not_run` without a summary), `end_reason`, `wall_time_s`,
-//! `simulated_time_s`, `steps`, `particles`; `k_mean_side`, the mean over
-//! the side walls of each wall's mean K (eq. 23); per side wall `W`:
-//! `k_mean_W`, `k_sd_W` (the sample standard deviation over the wall's
-//! particles), `k_count_W`; per front wall `W` under a back pressure:
+//! `simulated_time_s`, `steps`, `particles`; K pooled over the contacts of
+//! all side walls (the summary's `earth_pressure_coefficient_sides`):
+//! `k_height_mean_side`, `k_height_median_side` (eq. 23, height reading),
+//! `k_depth_mean_side`, `k_depth_median_side` (depth reading),
+//! `k_aggregate_side` (`sum P_h / (walls sigma_vmax H t / 2)`); per side
+//! wall `W`: `k_height_mean_W`, `k_height_median_W`, `k_depth_mean_W`,
+//! `k_depth_median_W`, `k_depth_sd_W` (the sample standard deviation over
+//! the wall's particles), `k_aggregate_W`, `k_count_W` (the particles with
+//! a depth-reading K); per front wall `W` under a back pressure:
 //! `front_W_back_pressure_pa` and the wall's mean pressure per back
 //! pressure over the whole fill height and in its thirds,
 //! `front_W_mean_over_p`, `front_W_lower_over_p`, `front_W_middle_over_p`,
@@ -107,24 +112,31 @@ fn row(sweep: &Sweep, v: &Variant, summary: Option<&Value>) -> Vec<(String, Stri
         cells.push((k.into(), num(get(k))));
     }
     let walls = get("walls").and_then(Value::as_array).cloned().unwrap_or_default();
-    let sides: Vec<(&str, &Value)> = walls
-        .iter()
-        .filter_map(|w| Some((w.get("name")?.as_str()?, w.get("earth_pressure_coefficient")?)))
-        .collect();
-    let side_means: Vec<f64> = sides
-        .iter()
-        .map(|(_, k)| k.get("mean").and_then(Value::as_f64).unwrap_or(f64::NAN))
-        .collect();
-    let k_side = if side_means.is_empty() {
-        f64::NAN
-    } else {
-        side_means.iter().sum::<f64>() / side_means.len() as f64
-    };
-    cells.push(("k_mean_side".into(), csv::num(k_side)));
-    for (name, k) in sides {
-        cells.push((format!("k_mean_{name}"), num(k.get("mean"))));
-        cells.push((format!("k_sd_{name}"), num(k.get("std_dev"))));
-        cells.push((format!("k_count_{name}"), num(k.get("count"))));
+    let sides = get("earth_pressure_coefficient_sides");
+    let reading = |k: Option<&Value>, r: &str, f: &str| num(k.and_then(|k| k.get(r)).and_then(|s| s.get(f)));
+    cells.push(("k_height_mean_side".into(), reading(sides, "height", "mean")));
+    cells.push(("k_height_median_side".into(), reading(sides, "height", "median")));
+    cells.push(("k_depth_mean_side".into(), reading(sides, "depth", "mean")));
+    cells.push(("k_depth_median_side".into(), reading(sides, "depth", "median")));
+    cells.push((
+        "k_aggregate_side".into(),
+        num(sides.and_then(|k| k.get("aggregate"))),
+    ));
+    for w in &walls {
+        let (Some(name), Some(k)) = (
+            w.get("name").and_then(Value::as_str),
+            w.get("earth_pressure_coefficient"),
+        ) else {
+            continue;
+        };
+        let k = Some(k);
+        cells.push((format!("k_height_mean_{name}"), reading(k, "height", "mean")));
+        cells.push((format!("k_height_median_{name}"), reading(k, "height", "median")));
+        cells.push((format!("k_depth_mean_{name}"), reading(k, "depth", "mean")));
+        cells.push((format!("k_depth_median_{name}"), reading(k, "depth", "median")));
+        cells.push((format!("k_depth_sd_{name}"), reading(k, "depth", "std_dev")));
+        cells.push((format!("k_aggregate_{name}"), num(k.and_then(|k| k.get("aggregate")))));
+        cells.push((format!("k_count_{name}"), reading(k, "depth", "count")));
     }
     let fronts = get("front_pressure")
         .and_then(Value::as_array)
@@ -276,5 +288,57 @@ pub fn chart(sweep: &Sweep, t: &Table, k: usize) -> Result<(String, String), Str
     };
     let title = format!("{}: {} against {}", sweep.def.name, f.y, f.x);
     let x_label = format!("{} ({})", f.x, sweep.def.axes[x_axis].path);
-    Ok((stem, design_chart(&title, &x_label, &f.y, &lines)))
+    let y_label = describe(&f.y).unwrap_or_else(|| f.y.clone());
+    Ok((stem, design_chart(&title, &x_label, &y_label, &lines)))
+}
+
+/// A chart's axis label for a K column of `sweep.csv`, naming the reading
+/// (`None` for other columns: the column's name is the label).
+pub fn describe(column: &str) -> Option<String> {
+    let (reading, rest) = [
+        ("k_height_", "K height reading (h above the bottom)"),
+        ("k_depth_", "K depth reading (z = H - h)"),
+        ("k_aggregate_", "K aggregate (sum Ph / (σv,max H t / 2))"),
+    ]
+    .iter()
+    .find_map(|(prefix, name)| column.strip_prefix(prefix).map(|rest| (*name, rest)))?;
+    let (stat, wall) = match rest.split_once('_') {
+        Some((stat @ ("mean" | "median" | "sd"), wall)) => (Some(stat), wall),
+        _ => (None, rest),
+    };
+    let over = if wall == "side" {
+        "all side walls".to_string()
+    } else {
+        format!("wall {wall}")
+    };
+    Some(match stat {
+        Some("mean") => format!("{reading}, mean, {over}"),
+        Some("median") => format!("{reading}, median, {over}"),
+        Some(_) => format!("{reading}, sd, {over}"),
+        None => format!("{reading}, {over}"),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::describe;
+
+    #[test]
+    fn k_columns_are_labelled_with_their_reading() {
+        assert_eq!(
+            describe("k_depth_mean_side").as_deref(),
+            Some("K depth reading (z = H - h), mean, all side walls")
+        );
+        assert_eq!(
+            describe("k_height_median_left").as_deref(),
+            Some("K height reading (h above the bottom), median, wall left")
+        );
+        assert_eq!(
+            describe("k_depth_sd_right").as_deref(),
+            Some("K depth reading (z = H - h), sd, wall right")
+        );
+        assert!(describe("k_aggregate_side").unwrap().starts_with("K aggregate"));
+        assert_eq!(describe("k_count_left"), None);
+        assert_eq!(describe("front_front_mean_over_p"), None);
+    }
 }

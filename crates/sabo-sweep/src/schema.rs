@@ -109,7 +109,7 @@ fn default_seed_path() -> String {
 #[derive(Clone, Debug, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FigureDef {
-    /// The result column of `sweep.csv`, e.g. `k_mean_side`.
+    /// The result column of `sweep.csv`, e.g. `k_aggregate_side`.
     pub y: String,
     /// The axis on the horizontal (its values must be numbers or
     /// quantities).

@@ -141,6 +141,8 @@ pub enum Key<'a> {
     Dot(&'a str),
     /// A hollow ring.
     Ring(&'a str),
+    /// A filled triangle pointing up (a value above the axis).
+    Triangle(&'a str),
 }
 
 /// A legend box at the top right (`right`, `top` px) of the plot.
@@ -166,6 +168,7 @@ pub fn legend(svg: &mut Svg, right: f64, top: f64, entries: &[(String, Key<'_>)]
             }
             Key::Dot(c) => svg.circle(x + 21.0, cy, 4.0, c, "none", 0.0),
             Key::Ring(c) => svg.circle(x + 21.0, cy, 4.0, "none", c, 1.5),
+            Key::Triangle(c) => svg.polygon(&[(x + 21.0, cy - 5.0), (x + 16.0, cy + 4.0), (x + 26.0, cy + 4.0)], c),
         }
         svg.text(label, x + 40.0, cy + 4.5, LABEL_SIZE - 1.0, Anchor::Start, "#000000");
     }

@@ -9,7 +9,8 @@
 //!   height, with the geostatic line `K0 gamma z` (Jaky) and `K0` times the
 //!   measured vertical stress;
 //! - [`k_vs_omega`] (Fig. 7): K of every side-wall particle against its
-//!   contact angle omega;
+//!   contact angle omega, eq. 23's height reading in one panel, its depth
+//!   reading and K against the measured vertical stress in the other;
 //! - [`compare`]: several runs' side-wall profiles on one chart;
 //! - [`design_chart::design_chart`]: a result of a parameter sweep against
 //!   one parameter, one line per value of another.
@@ -552,72 +553,181 @@ pub fn front_comparison(runs: &[(String, Vec<crate::front_pressure::FrontPressur
     svg.finish(title)
 }
 
-/// K of every side-wall particle against its omega (Fig. 7).
+/// The size of the K-against-omega figure, two panels side by side (px).
+const K_OMEGA_SIZE: (f64, f64) = (1300.0, 672.0);
+/// The panels' left edges, top, width and height (px).
+const K_OMEGA_PANELS: ([f64; 2], f64, f64, f64) = ([78.0, 728.0], 90.0, 520.0, 520.0);
+/// A panel's K axis ends at this many times the 90th percentile of its
+/// values (or the largest, if lower, or K0, if higher); larger values,
+/// the few contacts near an end where a reading's sigma_v vanishes, are
+/// drawn as triangles on the top edge.
+const K_AXIS_OVER_P90: f64 = 1.5;
+
+/// The top of a K axis for `values` (finite ones) with the reference
+/// `k0`: the largest value with a little room, unless the largest is far
+/// above the bulk ([`K_AXIS_OVER_P90`]).
+fn k_axis_top(values: &[f64], k0: f64) -> f64 {
+    let mut v: Vec<f64> = values.iter().copied().filter(|k| k.is_finite()).collect();
+    v.sort_by(f64::total_cmp);
+    let Some(&max) = v.last() else {
+        return nice_range(0.0, k0.max(1e-3) * 1.05).1;
+    };
+    let p90 = v[((v.len() - 1) as f64 * 0.9).round() as usize];
+    let top = max.min(K_AXIS_OVER_P90 * p90).max(k0);
+    let top = if top > 0.0 { top * 1.05 } else { 1.0 };
+    nice_range(0.0, top).1
+}
+
+/// K of every side-wall particle against its omega (Fig. 7), in two
+/// panels: eq. 23's height reading (the paper's), and its depth reading
+/// with K against the measured vertical stress; K axes from 0.
 pub fn k_vs_omega(record: &RunRecord, analysis: &Analysis) -> String {
-    let pts: Vec<_> = analysis
+    use crate::analysis::WallContactResult;
+    let pts: Vec<&WallContactResult> = analysis
         .wall_contacts
         .iter()
         .filter(|c| analysis.walls[c.wall].role == WallRole::Side && c.omega_deg.is_finite())
         .collect();
-    let k_max = pts
-        .iter()
-        .flat_map(|c| [c.k, c.k_measured])
-        .filter(|k| k.is_finite())
-        .fold(analysis.fill.k0_jaky, f64::max);
-    let chart = Chart {
-        x: (0.0, 180.0),
-        x_step: Some(30.0),
-        y: nice_range(0.0, k_max * 1.05),
-        left: PLOT.0,
-        top: PLOT.1,
-        width: PLOT.2,
-        height: PLOT.3,
-    };
-    let mut svg = Svg::new(CHART_SIZE.0, CHART_SIZE.1);
-    let mean = |f: &dyn Fn(&crate::analysis::WallResult) -> f64| {
-        side_walls(analysis)
-            .map(|w| format!("{} {:.2}", w.name, f(w)))
-            .collect::<Vec<_>>()
-            .join(", ")
-    };
-    chart.axes(
-        &mut svg,
-        "contact angle ω of the wall particle (degrees)",
-        "coefficient of earth pressure K",
+    let k0 = analysis.fill.k0_jaky;
+    let (w, h) = K_OMEGA_SIZE;
+    let (lefts, top, pw, ph) = K_OMEGA_PANELS;
+    let mut svg = Svg::new(w, h);
+    svg.text(
         &format!("K against ω: {}", record.facts.scenario),
-        &format!("mean K (eq. 23): {}", mean(&|w| w.k.mean)),
-    );
-    let mut keys: Vec<(String, Key<'_>)> = Vec::new();
-    svg.begin_clip("plot", chart.left, chart.top, chart.width, chart.height);
-    let y = chart.py(analysis.fill.k0_jaky);
-    svg.line(
-        chart.left,
-        y,
-        chart.left + chart.width,
-        y,
+        0.5 * w,
+        26.0,
+        chart::TITLE_SIZE,
+        Anchor::Middle,
         "#000000",
-        1.2,
-        r#"stroke-dasharray="7 4""#,
     );
-    for (k, w) in side_walls(analysis).enumerate() {
-        let color = PALETTE[k % PALETTE.len()];
-        for c in pts.iter().filter(|c| c.wall == w.index) {
-            if c.k.is_finite() {
-                svg.circle(chart.px(c.omega_deg), chart.py(c.k), 4.5, color, "none", 0.0);
+    let walls: Vec<_> = side_walls(analysis).collect();
+    let sides_line = match &analysis.sides {
+        Some(s) => format!(
+            "all side walls: height reading mean {:.2}, median {:.2}; depth reading mean {:.2}, median {:.2}; \
+             aggregate sum P_h/(σ_{{vmax}} H t/2) = {:.2}",
+            s.k_height.mean, s.k_height.median, s.k_depth.mean, s.k_depth.median, s.k_aggregate
+        ),
+        None => "no side wall".to_string(),
+    };
+    svg.text(&sides_line, 0.5 * w, 46.0, TICK_SIZE, Anchor::Middle, "#444444");
+    type Pick = fn(&WallContactResult) -> f64;
+    let panels: [(&str, &str, String, Pick, Option<Pick>); 2] = [
+        (
+            "plot-height",
+            "height reading (the paper's): σ_v = σ_{vmax} h/H",
+            walls
+                .iter()
+                .map(|w| format!("{}: mean {:.2}, median {:.2}", w.name, w.k_height.mean, w.k_height.median))
+                .collect::<Vec<_>>()
+                .join("; "),
+            |c| c.k_height,
+            None,
+        ),
+        (
+            "plot-depth",
+            "depth reading: σ_v = σ_{vmax} z/H, z = H - h",
+            walls
+                .iter()
+                .map(|w| {
+                    format!(
+                        "{}: mean {:.2}, median {:.2}, aggregate {:.2}",
+                        w.name, w.k_depth.mean, w.k_depth.median, w.k_aggregate
+                    )
+                })
+                .collect::<Vec<_>>()
+                .join("; "),
+            |c| c.k_depth,
+            Some(|c| c.k_measured),
+        ),
+    ];
+    for (k, (id, heading, stats, pick, rings)) in panels.iter().enumerate() {
+        let mut values: Vec<f64> = pts.iter().map(|c| pick(c)).collect();
+        if let Some(r) = rings {
+            values.extend(pts.iter().map(|c| r(c)));
+        }
+        let with_k0 = rings.is_some();
+        let y_top = k_axis_top(&values, if with_k0 { k0 } else { 0.0 });
+        let chart = Chart {
+            x: (0.0, 180.0),
+            x_step: Some(30.0),
+            y: (0.0, y_top),
+            left: lefts[k],
+            top,
+            width: pw,
+            height: ph,
+        };
+        chart.axes(
+            &mut svg,
+            "contact angle ω of the wall particle (degrees)",
+            "coefficient of earth pressure K",
+            "",
+            "",
+        );
+        let cx = chart.left + 0.5 * chart.width;
+        svg.text(heading, cx, 68.0, LABEL_SIZE, Anchor::Middle, "#000000");
+        svg.text(stats, cx, 84.0, TICK_SIZE, Anchor::Middle, "#444444");
+        let mut keys: Vec<(String, Key<'_>)> = Vec::new();
+        let mut above = 0usize;
+        svg.begin_clip(id, chart.left, chart.top, chart.width, chart.height);
+        if with_k0 {
+            let y = chart.py(k0);
+            svg.line(
+                chart.left,
+                y,
+                chart.left + chart.width,
+                y,
+                "#000000",
+                1.2,
+                r#"stroke-dasharray="7 4""#,
+            );
+        }
+        // A value above the axis: a triangle pointing up on the top edge.
+        let mut off_scale = |svg: &mut Svg, x: f64, color: &str| {
+            above += 1;
+            let y = chart.top + 1.0;
+            svg.polygon(&[(x, y), (x - 5.0, y + 9.0), (x + 5.0, y + 9.0)], color);
+        };
+        for (n, w) in walls.iter().enumerate() {
+            let color = PALETTE[n % PALETTE.len()];
+            for c in pts.iter().filter(|c| c.wall == w.index) {
+                let x = chart.px(c.omega_deg);
+                let v = pick(c);
+                if v.is_finite() {
+                    if v > y_top {
+                        off_scale(&mut svg, x, color);
+                    } else {
+                        svg.circle(x, chart.py(v), 4.5, color, "none", 0.0);
+                    }
+                }
+                if let Some(r) = rings {
+                    let v = r(c);
+                    if v.is_finite() {
+                        if v > y_top {
+                            off_scale(&mut svg, x, color);
+                        } else {
+                            svg.circle(x, chart.py(v), 5.0, "none", color, 1.4);
+                        }
+                    }
+                }
             }
-            if c.k_measured.is_finite() {
-                svg.circle(chart.px(c.omega_deg), chart.py(c.k_measured), 5.0, "none", color, 1.4);
+            let reading = if with_k0 { "depth reading" } else { "height reading" };
+            keys.push((format!("{}: K, {reading}", w.name), Key::Dot(color)));
+            if rings.is_some() {
+                keys.push((format!("{}: K against measured σ_v", w.name), Key::Ring(color)));
             }
         }
-        keys.push((format!("{}: K, eq. 23 (σ_{{vmax}} z/H)", w.name), Key::Dot(color)));
-        keys.push((format!("{}: K against measured σ_v", w.name), Key::Ring(color)));
+        svg.end_group();
+        if with_k0 {
+            keys.push((format!("K_0 = 1 - sin φ = {k0:.3}"), Key::Line("#000000", Some("7 4"))));
+        }
+        if above > 0 {
+            keys.push((
+                format!("{above} values above the axis, on its top edge"),
+                Key::Triangle("#555555"),
+            ));
+        }
+        legend(&mut svg, chart.left + chart.width, chart.top, &keys);
     }
-    svg.end_group();
-    keys.push((
-        format!("K_0 = 1 - sin φ = {:.3}", analysis.fill.k0_jaky),
-        Key::Line("#000000", Some("7 4")),
-    ));
-    legend(&mut svg, chart.left + chart.width, chart.top, &keys);
     svg.finish(&format!("K against omega: {}", record.facts.scenario))
 }
 

@@ -31,9 +31,16 @@ pub const P: [f64; ROWS] = [30.0, 20.0, 25.0];
 
 /// The hand-built record.
 pub fn packing() -> RunRecord {
+    packing_squeezed(&P)
+}
+
+/// The same packing with `squeeze.len()` rows, row k squeezed sideways by
+/// `squeeze[k]` (N), bottom up.
+pub fn packing_squeezed(squeeze: &[f64]) -> RunRecord {
     let mg = M * G;
+    let rows = squeeze.len();
     let mut particles = Vec::new();
-    for k in 0..ROWS {
+    for k in 0..rows {
         for c in 0..2 {
             particles.push(ParticleRow {
                 index: (2 * k + c) as u32,
@@ -50,7 +57,7 @@ pub fn packing() -> RunRecord {
         }
     }
     let mut contacts = Vec::new();
-    for k in 0..ROWS {
+    for k in 0..rows {
         let y = R + 2.0 * R * k as f64;
         // Within the row: normal +x from the left disc (i) to the right one,
         // chord vertical (omega = 90 degrees).
@@ -61,15 +68,15 @@ pub fn packing() -> RunRecord {
             width_m: 0.01,
             omega_rad: std::f64::consts::FRAC_PI_2,
             normal: DVec2::X,
-            normal_force_n: P[k],
+            normal_force_n: squeeze[k],
             shear_force_n: 0.0,
-            force_on_i: DVec2::new(-P[k], 0.0),
+            force_on_i: DVec2::new(-squeeze[k], 0.0),
             overlap_m: 1e-4,
         });
-        if k + 1 < ROWS {
+        if k + 1 < rows {
             // Up the column: normal +y from the lower disc (i), chord
             // horizontal (omega = 180 degrees, the tangent being -x).
-            let load = (ROWS - 1 - k) as f64 * mg;
+            let load = (rows - 1 - k) as f64 * mg;
             for c in 0..2 {
                 contacts.push(ContactRow {
                     i: (2 * k + c) as u32,
@@ -89,7 +96,7 @@ pub fn packing() -> RunRecord {
     contacts.sort_by_key(|c| (c.i, c.j));
     let (bottom, left, right) = (0, 1, 2);
     let mut wall_contacts = Vec::new();
-    for k in 0..ROWS {
+    for k in 0..rows {
         let y = R + 2.0 * R * k as f64;
         for c in 0..2 {
             let p = (2 * k + c) as u32;
@@ -100,9 +107,9 @@ pub fn packing() -> RunRecord {
                     point: DVec2::new(R + 2.0 * R * c as f64, 0.0),
                     width_m: 0.01,
                     normal: -DVec2::Y,
-                    normal_force_n: ROWS as f64 * mg,
+                    normal_force_n: rows as f64 * mg,
                     shear_force_n: 0.0,
-                    force_on_wall: DVec2::new(0.0, -(ROWS as f64) * mg),
+                    force_on_wall: DVec2::new(0.0, -(rows as f64) * mg),
                     overlap_m: 1e-4,
                 });
             }
@@ -117,9 +124,9 @@ pub fn packing() -> RunRecord {
                 point: DVec2::new(x, y),
                 width_m: 0.01,
                 normal: DVec2::new(n, 0.0),
-                normal_force_n: P[k],
+                normal_force_n: squeeze[k],
                 shear_force_n: 0.0,
-                force_on_wall: DVec2::new(n * P[k], 0.0),
+                force_on_wall: DVec2::new(n * squeeze[k], 0.0),
                 overlap_m: 1e-4,
             });
         }

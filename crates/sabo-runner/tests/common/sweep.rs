@@ -29,7 +29,7 @@ pub const SWEEP: &str = r#"(
         (name: "aspect", path: "fill[0].grain.aspect_ratio", values: [1.5]),
     ],
     replicates: (seeds: [1, 2]),
-    figures: [(y: "k_mean_side", x: "friction", lines: "orientation")],
+    figures: [(y: "k_depth_mean_side", x: "friction", lines: "orientation")],
 )
 "#;
 

@@ -49,7 +49,7 @@ pub fn side_k(run: &FinishedRun, measured: bool) -> (f64, f64, usize) {
         .wall_contacts
         .iter()
         .filter(|c| sides.contains(&c.wall))
-        .map(|c| if measured { c.k_measured } else { c.k })
+        .map(|c| if measured { c.k_measured } else { c.k_depth })
         .filter(|k| k.is_finite())
         .collect();
     let n = ks.len();
