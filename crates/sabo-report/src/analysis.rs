@@ -39,7 +39,8 @@
 //!   2)`, the wall's resultant over the resultant of the triangular
 //!   pressure `K sigma_vmax z / H`: one number per wall, without `d` and
 //!   without the weight the per-contact readings give the ends. Over all
-//!   side walls together, `sum P_h / (n_walls sigma_vmax H t / 2)`.
+//!   side walls together, `sum P_h / (n_walls sigma_vmax H t / 2)`; a wall
+//!   a stage removed holds nothing and counts in neither.
 //! - **K against the measured vertical stress**: `K_m = (P_h / (d t)) /
 //!   sigma_v(height)`, `sigma_v` from the Love-Weber stress profile
 //!   ([`crate::stress`]) interpolated at the contact's height.
@@ -301,11 +302,12 @@ pub struct WallResult {
     /// K against the measured vertical stress over its contacts.
     pub k_measured: Stats,
     /// The aggregate K, `sum P_h / (sigma_vmax H t / 2)` (NaN off side
-    /// walls).
+    /// walls and on a wall a stage removed).
     pub k_aggregate: f64,
 }
 
-/// K pooled over the contacts of all side walls.
+/// K pooled over the contacts of all side walls (but those a stage
+/// removed: they hold nothing).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SideK {
     /// Eq. 23, height reading, over every side-wall contact.
@@ -316,7 +318,7 @@ pub struct SideK {
     pub k_measured: Stats,
     /// `sum P_h` of all side walls over `walls sigma_vmax H t / 2`.
     pub k_aggregate: f64,
-    /// How many side walls.
+    /// How many side walls (in place).
     pub walls: usize,
 }
 
@@ -341,7 +343,7 @@ pub struct Analysis {
     pub fill: Fill,
     /// Every wall, in world order.
     pub walls: Vec<WallResult>,
-    /// K pooled over the side walls (`None` without a side wall).
+    /// K pooled over the side walls in place (`None` without one).
     pub sides: Option<SideK>,
     /// Every wall contact, in the record's order.
     pub wall_contacts: Vec<WallContactResult>,
@@ -588,7 +590,8 @@ pub fn analyse(record: &RunRecord) -> Analysis {
                 k_height: Stats::of(mine.iter().map(|c| c.k_height)),
                 k_depth: Stats::of(mine.iter().map(|c| c.k_depth)),
                 k_measured: Stats::of(mine.iter().map(|c| c.k_measured)),
-                k_aggregate: if role == WallRole::Side {
+                // A wall a stage took away holds nothing: no aggregate.
+                k_aggregate: if role == WallRole::Side && !w.removed {
                     normal_force / triangle
                 } else {
                     f64::NAN
@@ -596,9 +599,16 @@ pub fn analyse(record: &RunRecord) -> Analysis {
             }
         })
         .collect();
-    let side_walls: Vec<&WallResult> = walls.iter().filter(|w| w.role == WallRole::Side).collect();
+    let side_walls: Vec<&WallResult> = walls
+        .iter()
+        .filter(|w| w.role == WallRole::Side && !record.walls[w.index].removed)
+        .collect();
     let sides = (!side_walls.is_empty()).then(|| {
-        let on_sides = || wall_contacts.iter().filter(|c| roles[c.wall] == WallRole::Side);
+        let on_sides = || {
+            wall_contacts
+                .iter()
+                .filter(|c| side_walls.iter().any(|w| w.index == c.wall))
+        };
         SideK {
             k_height: Stats::of(on_sides().map(|c| c.k_height)),
             k_depth: Stats::of(on_sides().map(|c| c.k_depth)),

@@ -390,3 +390,20 @@ fn a_slice_no_particle_overlaps_has_no_stress_and_is_passed_over() {
     assert!(sabo_report::stress::sigma_v_at(&[], 0.1).is_nan());
     assert!(sabo_report::stress::sigma_v_at(&a.stress[5..6], 0.1).is_nan());
 }
+
+/// A side wall a stage removed holds nothing: no aggregate, and the side
+/// walls pooled are those in place (the four-row packing with the right
+/// wall taken away: the left wall's numbers alone, 71/160).
+#[test]
+fn a_removed_side_wall_counts_in_no_aggregate() {
+    let mut r = packing_squeezed(&[35.0, 20.0, 12.0, 4.0]);
+    r.walls[2].removed = true;
+    r.state.wall_contacts.retain(|c| c.wall != 2);
+    let a = analyse(&r);
+    assert!(a.walls[2].k_aggregate.is_nan());
+    assert_eq!(a.walls[2].k_depth.count, 0);
+    let s = a.sides.unwrap();
+    assert_eq!((s.walls, s.k_depth.count), (1, 4));
+    assert_close!(s.k_aggregate, 71.0 / 160.0);
+    assert_close!(s.k_height.median, 34.0 / 75.0);
+}

@@ -532,12 +532,12 @@ fn print_earth_pressure(s: &output::Summary) {
     );
 }
 
-/// One line of K: `label K height mean/median, depth mean/median,
-/// aggregate; measured sigma_v mean (n particles)`.
+/// One line of K: `label K mean/median: height reading m/m, depth reading
+/// m/m; aggregate a; against measured sigma_v m (n particles)`.
 fn print_k(label: &str, k: &sabo_report::summary::EarthPressureCoefficient, n: usize) {
     println!(
-        "  {label} K height reading {:.3} mean / {:.3} median, depth reading {:.3} / {:.3}, aggregate {:.3}; \
-         against measured sigma_v {:.3} mean ({n} particles)",
+        "  {label} K mean/median: height reading {:.3}/{:.3}, depth reading {:.3}/{:.3}; aggregate {:.3}; \
+         against measured sigma_v {:.3} ({n} particles)",
         k.height.mean, k.height.median, k.depth.mean, k.depth.median, k.aggregate, k.measured_sigma_v.mean
     );
 }

@@ -600,7 +600,10 @@ pub fn k_vs_omega(record: &RunRecord, analysis: &Analysis) -> String {
         Anchor::Middle,
         "#000000",
     );
-    let walls: Vec<_> = side_walls(analysis).collect();
+    // A wall a stage removed has no contacts to show.
+    let walls: Vec<_> = side_walls(analysis)
+        .filter(|w| !record.walls.get(w.index).is_some_and(|g| g.removed))
+        .collect();
     let sides_line = match &analysis.sides {
         Some(s) => format!(
             "all side walls: height reading mean {:.2}, median {:.2}; depth reading mean {:.2}, median {:.2}; \
