@@ -328,10 +328,20 @@ fn stress_slices_share_each_particle_by_its_area_in_them() {
     for (k, s) in a.stress.iter().enumerate() {
         let expected: f64 = (0..3).map(|r| per_row[r] * shares[r][k]).sum::<f64>() / volume;
         assert_close!(s.sigma_v_pa, expected);
-        assert!((s.sigma_v_pa - tabulated[k]).abs() < 1e-4, "slice {k}: {}", s.sigma_v_pa);
-        let area: f64 = (0..3).map(|r| 3.0 * std::f64::consts::PI * 0.1 * 0.05 * shares[r][k]).sum();
+        assert!(
+            (s.sigma_v_pa - tabulated[k]).abs() < 1e-4,
+            "slice {k}: {}",
+            s.sigma_v_pa
+        );
+        let area: f64 = (0..3)
+            .map(|r| 3.0 * std::f64::consts::PI * 0.1 * 0.05 * shares[r][k])
+            .sum();
         assert_close!(s.solid_fraction, area / (0.3 * 0.14));
-        assert!((s.solid_fraction - solid[k]).abs() < 1e-5, "slice {k}: {}", s.solid_fraction);
+        assert!(
+            (s.solid_fraction - solid[k]).abs() < 1e-5,
+            "slice {k}: {}",
+            s.solid_fraction
+        );
         // No sideways forces: no horizontal or shear stress.
         assert_close!(s.sigma_h_pa, 0.0);
         assert_close!(s.sigma_xy_pa, 0.0);
@@ -374,14 +384,22 @@ fn a_slice_no_particle_overlaps_has_no_stress_and_is_passed_over() {
         assert!(s.sigma_h_pa.is_nan() && s.sigma_xy_pa.is_nan() && s.k_bulk().is_nan());
         assert_eq!(s.solid_fraction, 0.0);
     }
-    assert!(a.stress.iter().filter(|s| s.sigma_v_pa.is_finite()).all(|s| s.sigma_v_pa > 0.0));
+    assert!(
+        a.stress
+            .iter()
+            .filter(|s| s.sigma_v_pa.is_finite())
+            .all(|s| s.sigma_v_pa > 0.0)
+    );
     // The lowest overlapped slice is slice 1; below its centre, its value.
     assert_close!(a.fill.sigma_v_lowest_slice_pa, a.stress[1].sigma_v_pa);
     let at = |h: f64| sabo_report::stress::sigma_v_at(&a.stress, h);
     assert_close!(at(0.0), a.stress[1].sigma_v_pa);
     // At the centre of the empty slice 5, halfway between the centres of
     // slices 4 and 6.
-    assert_close!(at(a.stress[5].centre_m()), 0.5 * (a.stress[4].sigma_v_pa + a.stress[6].sigma_v_pa));
+    assert_close!(
+        at(a.stress[5].centre_m()),
+        0.5 * (a.stress[4].sigma_v_pa + a.stress[6].sigma_v_pa)
+    );
     // The table writes the empty slices' stresses as empty cells.
     let csv = sabo_report::tables::stress_profile_csv(&a);
     let row: Vec<&str> = csv.lines().nth(6).unwrap().split(',').collect();

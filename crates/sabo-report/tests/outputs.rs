@@ -76,7 +76,10 @@ fn the_state_tables_round_trip_bit_for_bit() {
     let header: Vec<&str> = k.lines().next().unwrap().split(',').collect();
     let row: Vec<&str> = k.lines().nth(1).unwrap().split(',').collect();
     let cell = |name: &str| {
-        let i = header.iter().position(|h| *h == name).unwrap_or_else(|| panic!("no {name}"));
+        let i = header
+            .iter()
+            .position(|h| *h == name)
+            .unwrap_or_else(|| panic!("no {name}"));
         row[i].parse::<f64>().unwrap()
     };
     assert_eq!(row[0], "left");

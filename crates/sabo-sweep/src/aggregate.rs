@@ -118,10 +118,7 @@ fn row(sweep: &Sweep, v: &Variant, summary: Option<&Value>) -> Vec<(String, Stri
     cells.push(("k_height_median_side".into(), reading(sides, "height", "median")));
     cells.push(("k_depth_mean_side".into(), reading(sides, "depth", "mean")));
     cells.push(("k_depth_median_side".into(), reading(sides, "depth", "median")));
-    cells.push((
-        "k_aggregate_side".into(),
-        num(sides.and_then(|k| k.get("aggregate"))),
-    ));
+    cells.push(("k_aggregate_side".into(), num(sides.and_then(|k| k.get("aggregate")))));
     for w in &walls {
         let (Some(name), Some(k)) = (
             w.get("name").and_then(Value::as_str),

@@ -620,7 +620,12 @@ pub fn k_vs_omega(record: &RunRecord, analysis: &Analysis) -> String {
             "height reading (the paper's): σ_v = σ_{vmax} h/H",
             walls
                 .iter()
-                .map(|w| format!("{}: mean {:.2}, median {:.2}", w.name, w.k_height.mean, w.k_height.median))
+                .map(|w| {
+                    format!(
+                        "{}: mean {:.2}, median {:.2}",
+                        w.name, w.k_height.mean, w.k_height.median
+                    )
+                })
                 .collect::<Vec<_>>()
                 .join("; "),
             |c| c.k_height,
