@@ -35,6 +35,10 @@ pub struct Disagreement {
     pub case: String,
     /// What we found and why we think the model differs from the paper.
     pub why: String,
+    /// A case only `--study` checks (Example 3 at a back pressure the full
+    /// run does not use): no other mode misses it. Default false.
+    #[serde(default)]
+    pub study: bool,
 }
 
 /// Reads the list, checking that every entry names a paper section.
@@ -57,9 +61,12 @@ pub fn parse(text: &str) -> Result<Vec<Disagreement>, String> {
 /// disagreements (their explanation in [`crate::case::Case::known`]).
 /// Returns the problems of the list against this run: a listed case that
 /// passed, or a listed case missing from a section that ran.
-pub fn apply(sections: &mut [Section], list: &[Disagreement]) -> Vec<String> {
+pub fn apply(sections: &mut [Section], list: &[Disagreement], mode: crate::Mode) -> Vec<String> {
     let mut problems = vec![];
     for d in list {
+        if d.study && mode != crate::Mode::Study {
+            continue; // a case of the study only
+        }
         let Some(sec) = sections.iter_mut().find(|s| s.title.starts_with(&d.section)) else {
             continue; // the section did not run (--quick, --only)
         };
@@ -95,6 +102,7 @@ mod tests {
             section: section.into(),
             case: case.into(),
             why: "because".into(),
+            study: false,
         }
     }
 
@@ -124,19 +132,28 @@ mod tests {
         sec.cases
             .push(Case::within(Claim { name: "new", ..CLAIM }, 1.0, 2.0, 3.0));
         let mut sections = vec![sec];
+        let study_only = Disagreement {
+            study: true,
+            ..entry("Example 2", "at 30 kPa")
+        };
         let problems = apply(
             &mut sections,
             &[
                 entry("Example 2", "K"),
                 entry("Example 2", "ok"),
                 entry("Example 2", "gone"),
+                study_only.clone(),
             ],
+            crate::Mode::Full,
         );
         assert_eq!(sections[0].cases[0].known.as_deref(), Some("because"));
         assert!(sections[0].cases[2].known.is_none());
         assert_eq!(problems.len(), 2, "{problems:?}");
         assert!(problems[0].contains("passes now") && problems[1].contains("no such case"));
         // A section that did not run is not a problem.
-        assert!(apply(&mut sections, &[entry("Example 3", "K")]).is_empty());
+        assert!(apply(&mut sections, &[entry("Example 3", "K")], crate::Mode::Full).is_empty());
+        // A case of the study is missed only by the study.
+        let missed = apply(&mut sections, &[study_only], crate::Mode::Study);
+        assert!(missed.len() == 1 && missed[0].contains("no such case"), "{missed:?}");
     }
 }

@@ -74,7 +74,7 @@ fn main() -> ExitCode {
         Mode::Full => ("full", "cargo xtask verify"),
         Mode::Study => ("study", "cargo xtask verify --study"),
     };
-    let problems = disagreements::apply(&mut all, &list);
+    let problems = disagreements::apply(&mut all, &list, mode);
     let info = RunInfo {
         mode: label.into(),
         command: command.into(),
