@@ -58,10 +58,9 @@ fn back_pressure_stage_reaches_horizontal_equilibrium() {
     assert!((load.force_x_n - p * load.exposed_height_m).abs() <= 1e-9 * load.force_x_n);
     // The loaded height H_s is the fill's height when the stage started
     // (the default), fixed: that of stage 1's end.
-    let stage1: serde_json::Value = serde_json::from_str(
-        &std::fs::read_to_string(out.join(&s.stages[0].folder).join("summary.json")).unwrap(),
-    )
-    .unwrap();
+    let stage1: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join(&s.stages[0].folder).join("summary.json")).unwrap())
+            .unwrap();
     let h_s = load.loaded_height_m.expect("a back pressure reports its loaded height");
     assert_eq!(h_s, stage1["fill"]["height_m"].as_f64().unwrap());
     // The exposed height is H_s (no gap at the open side of a settled

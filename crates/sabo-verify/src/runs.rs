@@ -206,8 +206,7 @@ impl EnsembleInput {
     /// The scenario file `file` (relative to [`scenarios_dir`]) as it is.
     pub fn file(label: &str, file: &str) -> Result<Self, String> {
         let path = scenarios_dir().join(file);
-        let source =
-            std::fs::read_to_string(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+        let source = std::fs::read_to_string(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
         let folder = Path::new(file)
             .file_stem()
             .map(|s| s.to_string_lossy().into_owned())

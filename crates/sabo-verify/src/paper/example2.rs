@@ -21,8 +21,7 @@ use sabo_report::figures;
 
 use crate::case::{Case, Claim, Figure, Section, Table, num};
 use crate::runs::{
-    Ensemble, EnsembleInput, FinishedRun, SEEDS, ensemble_rest_case, overlaps, run_ensembles, share, share_case,
-    spread,
+    Ensemble, EnsembleInput, FinishedRun, SEEDS, ensemble_rest_case, overlaps, run_ensembles, share, share_case, spread,
 };
 
 /// The paper's K range of a pattern (None: the paper gives none).
@@ -123,7 +122,7 @@ fn force_share(run: &FinishedRun, pick: impl Fn(f64) -> bool) -> f64 {
 /// carry the weight down the columns (within 30 degrees of horizontal: a
 /// zigzag column tilts them).
 pub fn lattice(run: &FinishedRun) -> (f64, f64, f64) {
-    let square = force_share(run, |c| c < 15.0 || c > 165.0 || (c - 90.0).abs() < 15.0);
+    let square = force_share(run, |c| !(15.0..=165.0).contains(&c) || (c - 90.0).abs() < 15.0);
     let hexagonal = force_share(run, |c| (c - 60.0).abs() < 15.0 || (c - 120.0).abs() < 15.0);
     let (mut tilt, mut w) = (0.0, 0.0);
     for c in &run.record.state.contacts {
@@ -173,9 +172,7 @@ fn k_row(e: &Ensemble, paper: PaperRange) -> Vec<String> {
         num(upright),
         num(horizontal),
         paper.map_or("-".into(), |(lo, hi)| format!("{lo}-{hi}")),
-        paper.map_or("-".into(), |r| {
-            if overlaps(&k, r) { "yes" } else { "no" }.into()
-        }),
+        paper.map_or("-".into(), |r| if overlaps(&k, r) { "yes" } else { "no" }.into()),
     ]
 }
 
@@ -301,7 +298,12 @@ pub fn run(runs: &Path) -> Section {
                 num(mean(d))
             ),
             share(n, |k| {
-                let (ka, kb, kc, kd) = (at(a, k, k_height)?, at(b, k, k_height)?, at(c, k, k_height)?, at(d, k, k_height)?);
+                let (ka, kb, kc, kd) = (
+                    at(a, k, k_height)?,
+                    at(b, k, k_height)?,
+                    at(c, k, k_height)?,
+                    at(d, k, k_height)?,
+                );
                 Some(ka < kc && kb < kc && kc < kd)
             }),
         ));
@@ -339,7 +341,10 @@ pub fn run(runs: &Path) -> Section {
     for e in &done {
         sec.figures.extend(e.figure(
             "ensemble_wall_pressure",
-            &format!("Example 2, {}: side-wall pressure over {SEEDS} seeds (paper Fig. 6b)", e.label),
+            &format!(
+                "Example 2, {}: side-wall pressure over {SEEDS} seeds (paper Fig. 6b)",
+                e.label
+            ),
         ));
         sec.figures.extend(e.figure(
             "ensemble_k_by_seed",
@@ -348,7 +353,10 @@ pub fn run(runs: &Path) -> Section {
         if let Some(first) = e.members.first() {
             sec.figures.extend(first.figure(
                 "k_vs_omega",
-                &format!("Example 2, {}, first seed: K against the contact angle omega (paper Fig. 7)", e.label),
+                &format!(
+                    "Example 2, {}, first seed: K against the contact angle omega (paper Fig. 7)",
+                    e.label
+                ),
             ));
             sec.figures.extend(first.figure(
                 "force_chains",

@@ -24,8 +24,7 @@ use sabo_report::figures::ensemble::{Band, BandBin, band_chart};
 
 use crate::case::{Claim, Figure, Section, Table, num};
 use crate::runs::{
-    Ensemble, EnsembleInput, FinishedRun, SEEDS, ensemble_rest_case, read_finished, run_ensembles, share,
-    share_case,
+    Ensemble, EnsembleInput, FinishedRun, SEEDS, ensemble_rest_case, read_finished, run_ensembles, share, share_case,
 };
 
 /// The patterns: letter, scenario file, what it is.
@@ -231,7 +230,9 @@ pub fn run(runs: &Path, pressures: &[f64]) -> Section {
                 .iter()
                 .map(|m| {
                     let stage = m.summary.stages.first()?;
-                    read_finished(&m.name, &m.dir.join(&stage.folder)).ok().map(|r| r.analysis)
+                    read_finished(&m.name, &m.dir.join(&stage.folder))
+                        .ok()
+                        .map(|r| r.analysis)
                 })
                 .collect();
             Some(Case3 {
@@ -286,7 +287,11 @@ fn pressure_cases(sec: &mut Section, cases: &[Case3], p: f64, split: f64) {
         let e = &c.ensemble;
         sec.cases.push(ensemble_rest_case(e));
         let f = |q: &str| crate::runs::spread(&e.stat(q, &front_name(e)));
-        let pg = mean(e.members.iter().map(|m| p * 1e3 / (m.analysis.fill.unit_weight_n_per_m3 * m.analysis.fill.height_m)));
+        let pg = mean(
+            e.members
+                .iter()
+                .map(|m| p * 1e3 / (m.analysis.fill.unit_weight_n_per_m3 * m.analysis.fill.height_m)),
+        );
         let inc = mean((0..e.members.len()).map(|k| c.increment_ratio(k)));
         let applied = mean(e.members.iter().zip(&c.at_rest).map(|(m, rest)| {
             let h = rest.as_ref().map_or(f64::NAN, |r| r.fill.height_m);
@@ -317,7 +322,10 @@ fn pressure_cases(sec: &mut Section, cases: &[Case3], p: f64, split: f64) {
             },
             format!(">= {}", num(split)),
             c.map_or("-".into(), |c| {
-                format!("mean {}", num(c.ensemble.stat("front_lower_over_upper", &front_name(&c.ensemble)).mean))
+                format!(
+                    "mean {}",
+                    num(c.ensemble.stat("front_lower_over_upper", &front_name(&c.ensemble)).mean)
+                )
             }),
             share(n, |k| ratio(c, k).map(|r| r >= split)),
         ));
@@ -340,7 +348,10 @@ fn pressure_cases(sec: &mut Section, cases: &[Case3], p: f64, split: f64) {
         },
         "lower / upper < 1".into(),
         c.map_or("-".into(), |c| {
-            format!("mean {}", num(c.ensemble.stat("front_lower_over_upper", &front_name(&c.ensemble)).mean))
+            format!(
+                "mean {}",
+                num(c.ensemble.stat("front_lower_over_upper", &front_name(&c.ensemble)).mean)
+            )
         }),
         share(n, |k| ratio(c, k).map(|r| r < 1.0)),
     ));
@@ -361,12 +372,19 @@ fn pressure_cases(sec: &mut Section, cases: &[Case3], p: f64, split: f64) {
             },
             format!("in [{}, {}]", num(1.0 / split), num(split)),
             e.map_or("-".into(), |c| {
-                format!("mean {}", num(c.ensemble.stat("front_lower_over_upper", &front_name(&c.ensemble)).mean))
+                format!(
+                    "mean {}",
+                    num(c.ensemble.stat("front_lower_over_upper", &front_name(&c.ensemble)).mean)
+                )
             }),
             share(n, |k| ratio(e, k).map(|r| (1.0 / split..=split).contains(&r))),
         ));
         let (a, b, cc) = (get("A"), get("B"), get("C"));
-        let m = |c: Option<&Case3>| c.map_or(f64::NAN, |c| c.ensemble.stat("front_mean_over_p", &front_name(&c.ensemble)).mean);
+        let m = |c: Option<&Case3>| {
+            c.map_or(f64::NAN, |c| {
+                c.ensemble.stat("front_mean_over_p", &front_name(&c.ensemble)).mean
+            })
+        };
         sec.cases.push(share_case(
             Claim {
                 name: &format!("A, B, D press less than C, E ({p_text}, {reading})"),
@@ -422,7 +440,11 @@ fn figures_at(sec: &mut Section, cases: &[Case3], p: f64) {
         .fold(0.0, f64::max);
     for (increment, stem, what) in [
         (false, "front-pressure", "front-wall pressure per back pressure"),
-        (true, "front-increment", "front-wall pressure increment over the at-rest profile, per back pressure"),
+        (
+            true,
+            "front-increment",
+            "front-wall pressure increment over the at-rest profile, per back pressure",
+        ),
     ] {
         let bands: Vec<Band> = at_p
             .iter()

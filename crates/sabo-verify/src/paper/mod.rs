@@ -6,8 +6,8 @@ pub mod example3;
 
 use std::path::Path;
 
-use crate::{Mode, Plan};
 use crate::case::Section;
+use crate::{Mode, Plan};
 
 /// The examples of `plan`; runs go under `runs`. Quick: Example 1 (its
 /// conservation checks guard the engine); full: also Examples 2 and 3 as
