@@ -1,8 +1,8 @@
 //! The paper's Example 2 (section 3 (2), Figs. 6-7): the side-wall earth
 //! pressure of four particle patterns and a natural pile, each an ensemble
 //! over seeds. Claims: K = 0.2-0.3 for the flat pattern A, 0.6 for the
-//! circles C, 1.2-2.0 for the upright ellipses D (Fig. 7), so flat <
-//! circles < upright; the flat patterns press less than the upright one
+//! circles C, 1.2-2.0 for the upright ellipses D (Fig. 7), so A < C < D
+//! (the text gives no K of B); the flat patterns press less than the upright one
 //! (Fig. 6b); the pressure at the bottom is lower than just above it.
 //!
 //! The paper's numbers are judged under its own reading of eq. 23 (h the
@@ -282,29 +282,26 @@ pub fn run(runs: &Path) -> Section {
     for (reading, c_label, d_label) in READINGS {
         let (c, d) = (find(c_label), find(d_label));
         let mean = |e: Option<&Ensemble>| e.map_or(f64::NAN, |e| e.stat("k_height_mean", "sides").mean);
+        // The paper's Fig. 7 text gives K for A, C and D only; B's is
+        // shown beside, not judged.
         sec.cases.push(share_case(
             Claim {
                 name: &format!("ordering of K ({reading})"),
-                checked: "flat (A, B) < circles (C) < upright (D), each seed's K (height reading)",
-                source: "paper Fig. 7 text",
+                checked: "A (flat) < C (circles) < D (upright), each seed's K (height reading)",
+                source: "paper Fig. 7 text: K = 0.2-0.3 (A), 0.6 (C), 1.2-2.0 (D)",
                 why: "-",
             },
-            "A, B < C < D".into(),
+            "A < C < D".into(),
             format!(
-                "means A {}, B {}, C {}, D {}",
+                "means A {}, C {}, D {} (B, not in the claim: {})",
                 num(mean(a)),
-                num(mean(b)),
                 num(mean(c)),
-                num(mean(d))
+                num(mean(d)),
+                num(mean(b))
             ),
             share(n, |k| {
-                let (ka, kb, kc, kd) = (
-                    at(a, k, k_height)?,
-                    at(b, k, k_height)?,
-                    at(c, k, k_height)?,
-                    at(d, k, k_height)?,
-                );
-                Some(ka < kc && kb < kc && kc < kd)
+                let (ka, kc, kd) = (at(a, k, k_height)?, at(c, k, k_height)?, at(d, k, k_height)?);
+                Some(ka < kc && kc < kd)
             }),
         ));
         let force = |e: Option<&Ensemble>| e.map_or(f64::NAN, |e| mean_of(e, side_force) / 1e3);
