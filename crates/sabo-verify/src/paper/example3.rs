@@ -66,6 +66,11 @@ const READINGS: [(&str, &str, &str); 2] = [
     ("D = -45 deg, E = +45 deg", "E", "D"),
 ];
 
+/// A back pressure in kPa as written in names: `10`, `3`, `0.5`.
+fn kpa(p: f64) -> String {
+    format!("{p}")
+}
+
 /// The scenario text of a pattern file at the back pressure `p_kpa`.
 fn at_pressure(source: &str, p_kpa: f64) -> Result<String, String> {
     let from = format!("pressure: \"{FILE_PRESSURE_KPA} kPa\"");
@@ -190,17 +195,17 @@ pub fn run(runs: &Path, pressures: &[f64]) -> Section {
              fixed before the results): a claim holds at a p when it is true in at least 80 % of the seeds, member \
              by member. The paper does not fix D's and E's sense of inclination; the claims are judged with ours \
              and with the two swapped.",
-            pressures.iter().map(|p| num(*p)).collect::<Vec<_>>().join(", ")
+            pressures.iter().map(|p| kpa(*p)).collect::<Vec<_>>().join(", ")
         ),
     );
     let mut inputs = Vec::new();
     let mut keys = Vec::new();
     for &p in pressures {
         for (letter, file, what) in PATTERNS {
-            let label = format!("{letter} ({what}), p = {} kPa", num(p));
+            let label = format!("{letter} ({what}), p = {} kPa", kpa(p));
             let input = EnsembleInput::file(&label, file).and_then(|mut i| {
                 i.source = at_pressure(&i.source, p)?;
-                i.folder = format!("{}-p{}kPa", i.folder, num(p));
+                i.folder = format!("{}-p{}kPa", i.folder, kpa(p));
                 Ok(i)
             });
             match input {
@@ -261,7 +266,7 @@ fn pressure_cases(sec: &mut Section, cases: &[Case3], p: f64, split: f64) {
         .unwrap_or(0);
     let ratio = |c: Option<&Case3>, k: usize| c?.ensemble.members.get(k).and_then(thirds).map(|t| t.0);
     let front = |c: Option<&Case3>, k: usize| c?.ensemble.members.get(k).and_then(thirds).map(|t| t.1);
-    let p_text = format!("{} kPa", num(p));
+    let p_text = format!("{} kPa", kpa(p));
     let why = "sqrt 5 = 2.24, the geometric mean of a triangle's 5 and a uniform profile's 1";
     let mut table = Table {
         caption: format!(
@@ -468,14 +473,14 @@ fn figures_at(sec: &mut Section, cases: &[Case3], p: f64) {
             })
             .collect();
         sec.figures.push(Figure {
-            file: format!("example3-{stem}-p{}kPa", num(p)),
+            file: format!("example3-{stem}-p{}kPa", kpa(p)),
             caption: format!(
                 "Example 3 at p = {} kPa: {what} against height, every pattern, mean +- sd over {SEEDS} seeds (paper \
                  Fig. 8c)",
-                num(p)
+                kpa(p)
             ),
             svg: band_chart(
-                &format!("Example 3, p = {} kPa: {what}", num(p)),
+                &format!("Example 3, p = {} kPa: {what}", kpa(p)),
                 &format!("{SEEDS} seeds per pattern, bins of {} m", num(bin)),
                 "pressure / p",
                 1.0,
@@ -491,7 +496,7 @@ fn figures_at(sec: &mut Section, cases: &[Case3], p: f64) {
                     "Example 3, pattern {} at p = {} kPa, first seed: force chains under the back pressure (paper \
                      Fig. 8b)",
                     c.letter,
-                    num(p)
+                    kpa(p)
                 ),
             ));
         }
@@ -503,7 +508,7 @@ fn figures_at(sec: &mut Section, cases: &[Case3], p: f64) {
 fn study_table(sec: &mut Section, cases: &[Case3], pressures: &[f64]) {
     let mut header = vec!["pattern".to_string()];
     for p in pressures {
-        header.push(format!("lower / upper at {} kPa", num(*p)));
+        header.push(format!("lower / upper at {} kPa", kpa(*p)));
     }
     let mut table = Table {
         caption: "Front wall: lower third over upper third at each back pressure (mean +- sd over the seeds; 5 is a \
@@ -527,4 +532,37 @@ fn study_table(sec: &mut Section, cases: &[Case3], pressures: &[f64]) {
         table.rows.push(row);
     }
     sec.tables.push(table);
+    // At which p each claim holds: the claims' cases, their pressure taken
+    // out of the name.
+    let mut claims: Vec<(String, Vec<String>)> = Vec::new();
+    for c in &sec.cases {
+        for (k, &p) in pressures.iter().enumerate() {
+            let tag = format!("({} kPa", kpa(p));
+            let Some(at) = c.name.find(&tag) else { continue };
+            let rest = c.name[at + tag.len()..].trim_start_matches(", ").trim_end_matches(')');
+            let claim = if rest.is_empty() {
+                c.name[..at].trim_end().to_string()
+            } else {
+                format!("{} ({rest})", c.name[..at].trim_end())
+            };
+            let row = match claims.iter_mut().find(|(n, _)| *n == claim) {
+                Some(r) => r,
+                None => {
+                    claims.push((claim, vec!["-".to_string(); pressures.len()]));
+                    claims.last_mut().expect("just pushed")
+                }
+            };
+            row.1[k] = if c.pass { "holds" } else { "does not hold" }.to_string();
+        }
+    }
+    let mut header = vec!["claim".to_string()];
+    header.extend(pressures.iter().map(|p| format!("p = {} kPa", kpa(*p))));
+    sec.tables.push(Table {
+        caption: "At which back pressure each claim of the paper holds (the cases above)".into(),
+        header,
+        rows: claims
+            .into_iter()
+            .map(|(n, v)| std::iter::once(n).chain(v).collect())
+            .collect(),
+    });
 }
