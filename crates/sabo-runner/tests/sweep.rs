@@ -517,4 +517,50 @@ mod ensembles {
             "{err}"
         );
     }
+
+    #[test]
+    fn several_ensembles_in_one_pool_give_the_files_of_each_run_alone() {
+        let dir = setup("many", "0.3 s");
+        let alone = setup("many-alone", "0.3 s");
+        assert_eq!(run(&alone, "2", "1").0, 0);
+        let src = std::fs::read_to_string(dir.join("base.ron")).unwrap();
+        let other = src.replacen("friction: 0.577", "friction: 0.3", 1);
+        let specs = [
+            sabo_runner::ensemble::EnsembleSpec {
+                source: src,
+                file: "base.ron".into(),
+                seeds: 2,
+                out: dir.join("one"),
+            },
+            sabo_runner::ensemble::EnsembleSpec {
+                source: other,
+                file: "other.ron".into(),
+                seeds: 2,
+                out: dir.join("two"),
+            },
+        ];
+        let done = sabo_runner::ensemble::run_many(&specs, 2, &sabo_runner::LoadRegistry::new()).unwrap();
+        assert_eq!(done.len(), 2);
+        assert!(done.iter().all(|d| d.failures.is_empty()));
+        // The first is the same ensemble as `sabo run --seeds 2` alone: the
+        // same member files (the scenario file's header names its source,
+        // which differs in case only by the folder the test runs in).
+        for f in [
+            "seed-1/particles.csv",
+            "seed-2/wall_contacts.csv",
+            "ensemble.csv",
+            "ensemble_seeds.csv",
+        ] {
+            assert_eq!(
+                std::fs::read(dir.join("one").join(f)).unwrap(),
+                std::fs::read(alone.join("out").join(f)).unwrap(),
+                "{f}"
+            );
+        }
+        // The second ran with its own friction.
+        let e = json(&dir.join("two/ensemble.json"));
+        assert_eq!(e["finished"], 2, "{e}");
+        let resolved = std::fs::read_to_string(dir.join("two/seed-1/scenario.resolved.ron")).unwrap();
+        assert!(resolved.contains("friction: 0.3"), "{resolved}");
+    }
 }
