@@ -5,7 +5,7 @@
 //! [`cases`] in its own process (`xtask bench-case`, [`crate::bench_case`])
 //! with 1 and 2 threads, `--reps` times, interleaved (all cases once, then
 //! again) so a slow spell of the shared machine spreads over all cases;
-//! with `--lammps` the LAMMPS peer (`../shared/peers/lammps/`) runs the same
+//! with `--lammps` the LAMMPS peer (`xtask/lammps/`) runs the same
 //! disc case from the same particles right after ours, with 1 and 2 MPI
 //! ranks. Reports medians: particle-steps/s, ns per particle-step, contacts
 //! per particle, ns per contact, peak memory per particle and the time per
@@ -235,7 +235,7 @@ fn parse(args: &[String], root: &Path) -> Result<Options, String> {
             "--reps" => o.reps = value()?.parse().map_err(|e| format!("bench: --reps: {e}"))?,
             "--large" => o.large = true,
             "--settle" => o.settle = true,
-            "--lammps" => o.lammps = Some(root.join("../shared/peers/lammps")),
+            "--lammps" => o.lammps = Some(root.join("xtask/lammps")),
             "--lammps-dir" => o.lammps = Some(value()?.into()),
             "--compare" => o.compare = Some(value()?.into()),
             "--only" => o.only.push(value()?),
@@ -260,7 +260,7 @@ pub const USAGE: &str = "usage: cargo xtask bench [--reps N] [--large] [--lammps
   --reps N        repetitions per case, medians reported (default 3)
   --large         add the 1,000,000-particle cases
   --lammps        run the LAMMPS peer beside each disc case (`lmp` and `mpirun` on PATH;
-                  inputs from ../shared/peers/lammps, or --lammps-dir DIR)
+                  inputs from xtask/lammps, or --lammps-dir DIR)
   --only S        only cases whose name contains S (repeatable), e.g. --only discs-resting;
                   --only example1: Example 1 end to end (`sabo` with no arguments)
   --threads LIST  thread counts (default 1,2)

@@ -185,7 +185,7 @@ fn write_bed(out: &Path, sim: &mut Simulation) -> Result<(), String> {
 }
 
 /// Writes the particles of `sim` as a LAMMPS data file (`atom_style
-/// sphere`, 2D, as `../shared/peers/lammps/gen_data.py` writes them:
+/// sphere`, 2D, as `xtask/lammps/gen_data.py` writes them:
 /// diameter, a placeholder density the input resets, position, velocity);
 /// the box is `width` wide. Circles only.
 fn write_lammps_data(out: &Path, sim: &mut Simulation, width: f64) -> Result<(), String> {

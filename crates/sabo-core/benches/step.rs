@@ -1,7 +1,7 @@
 //! Cost of one step of the schedule, per particle (criterion).
 //!
 //! Discs of the LAMMPS peer's case (r = 0.07 m on a 0.2 m square lattice,
-//! 18 rows, frame width 0.2 m per column; `../shared/peers/lammps/`) with
+//! 18 rows, frame width 0.2 m per column; `xtask/lammps/`) with
 //! the paper's eq. 19 law: the 179-disc world of the paper's Example 1
 //! while it settles, and 20,000 discs while they fall and pile up, on the
 //! serial path and on the parallel path with two threads. Criterion reports

@@ -1,4 +1,4 @@
-//! Broad phase: candidate particle pairs from a uniform cell grid (DESIGN.md
+//! Broad phase: candidate particle pairs from a uniform cell grid (ARCHITECTURE.md
 //! "The step", 1; the paper's "contact judgement is limited on the
 //! neighbouring elements").
 //!

@@ -1,4 +1,4 @@
-//! ECS components: particles, walls and their contacts (PHYSICS.md
+//! ECS components: particles, walls and their contacts (docs/physics.md
 //! sections 1-5).
 //!
 //! A particle is an entity with [`ParticleIndex`], [`Shape`], [`Pose`],
@@ -108,7 +108,7 @@ pub struct Displacement {
 }
 
 /// Mass `m = rho pi a b t` and moment of inertia `I = m (a^2 + b^2) / 4`
-/// (PHYSICS.md preamble).
+/// (docs/physics.md, Conventions).
 #[derive(Component, Clone, Copy, Debug, PartialEq)]
 pub struct MassProperties {
     /// Mass (kg).
@@ -144,7 +144,7 @@ pub struct ContactState {
     pub springs: SpringState,
     /// State for warm-starting the next geometry query of the pair.
     pub warm: WarmStart,
-    /// Force on the owner (N): `-f_n n - f_s t` (PHYSICS.md section 4).
+    /// Force on the owner (N): `-f_n n - f_s t` (docs/physics.md section 4).
     pub force_on_owner: DVec2,
     /// Moment of that force about the owner's centre, `cross(r_i, F_i)`.
     pub moment_on_owner: f64,
@@ -180,7 +180,7 @@ pub struct ContactDetail {
 
 impl ContactDetail {
     /// The unit tangent `t = (cos omega, sin omega)`: the normal turned by
-    /// +90 degrees, exactly as sabo-geom builds the pair (PHYSICS.md
+    /// +90 degrees, exactly as sabo-geom builds the pair (docs/physics.md
     /// section 2).
     pub fn tangent(&self) -> DVec2 {
         perp(self.normal)
@@ -268,7 +268,7 @@ pub struct WallBody {
 }
 
 /// The load the fill puts on a wall in the last step (the earth pressure,
-/// PHYSICS.md section 6).
+/// docs/physics.md section 6).
 #[derive(Component, Clone, Debug, Default, PartialEq)]
 pub struct WallLoad {
     /// Sum of the contact forces the particles apply to the wall (N).

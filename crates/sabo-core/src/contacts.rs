@@ -1,4 +1,4 @@
-//! The fused contacts pass (DESIGN.md "The step", 2-3): for each owner, the
+//! The fused contacts pass (ARCHITECTURE.md "The step", 2-3): for each owner, the
 //! narrow phase finds the exact geometry of every candidate pair
 //! ([`crate::narrow_phase`]) and the contact law computes the pair's force
 //! from it at once ([`crate::forces`]), in one walk over the contact lists.

@@ -1,6 +1,6 @@
-//! Forces: the contact law at a contact (PHYSICS.md section 4), applied by
+//! Forces: the contact law at a contact (docs/physics.md section 4), applied by
 //! the fused contacts pass ([`crate::contacts`]) as each pair's geometry is
-//! found; the sum per particle in a fixed order, and gravity (DESIGN.md
+//! found; the sum per particle in a fixed order, and gravity (ARCHITECTURE.md
 //! "The step", 3).
 
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -18,7 +18,7 @@ use crate::{ContactState, Diagnostics, Force, Gravity, MassProperties, ParticleC
 
 /// The displacement increment at the contact point of the owner relative to
 /// the partner's, `du = (dx_i + dphi_i perp(r_i)) - (dx_j + dphi_j perp(r_j))`
-/// (PHYSICS.md section 3, eqs. 12-13 in vector form).
+/// (docs/physics.md section 3, eqs. 12-13 in vector form).
 #[inline]
 pub fn contact_displacement(dx_i: DVec2, dphi_i: f64, r_i: DVec2, dx_j: DVec2, dphi_j: f64, r_j: DVec2) -> DVec2 {
     (dx_i + perp(r_i) * dphi_i) - (dx_j + perp(r_j) * dphi_j)
@@ -69,7 +69,7 @@ impl LawContext<'_> {
     /// Applies the contact law to one contact of geometry `g`: `du` from
     /// the displacements, stiffness by eq. 19, springs by eqs. 14-18, then
     /// the force on the owner `F_i = -f_n n - f_s t` and the moments
-    /// `cross(r_i, F_i)`, `cross(r_j, -F_i)` (PHYSICS.md section 4).
+    /// `cross(r_i, F_i)`, `cross(r_j, -F_i)` (docs/physics.md section 4).
     #[allow(clippy::too_many_arguments)]
     fn apply(
         &self,
@@ -427,7 +427,7 @@ fn parallel_sums(
     total
 }
 
-/// Adds the weight `m g` to every particle, once (PHYSICS.md section 5).
+/// Adds the weight `m g` to every particle, once (docs/physics.md section 5).
 pub fn apply_gravity(gravity: Res<Gravity>, mut q: Query<(&MassProperties, &mut Force)>) {
     let g = gravity.0;
     for (m, mut f) in &mut q {

@@ -1,5 +1,5 @@
 //! Gather: wall forces (the earth pressure), energies, rest detection and
-//! the clock (DESIGN.md "The step", 5; PHYSICS.md sections 5-6).
+//! the clock (ARCHITECTURE.md "The step", 5; docs/physics.md sections 5-6).
 
 use bevy_ecs::prelude::*;
 

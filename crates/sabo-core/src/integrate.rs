@@ -1,5 +1,5 @@
 //! Motion: Newton's equations integrated over one step (paper eqs. 20-22,
-//! PHYSICS.md section 5; DESIGN.md "The step", 4).
+//! docs/physics.md section 5; ARCHITECTURE.md "The step", 4).
 
 use bevy_ecs::prelude::*;
 use glam::DVec2;

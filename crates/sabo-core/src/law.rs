@@ -1,6 +1,6 @@
 //! The contact law: incremental normal and shear springs with dashpots, no
 //! tension, Coulomb slip, and the stiffness of eq. 19 (paper eqs. 14-19,
-//! PHYSICS.md section 4). Pure functions on plain values, tested directly.
+//! docs/physics.md section 4). Pure functions on plain values, tested directly.
 
 use crate::Material;
 

@@ -1,5 +1,5 @@
 //! The sabo DEM engine: a 2D distinct element method with ellipse particles
-//! on a bevy_ecs core (PHYSICS.md sections 3-6, DESIGN.md "The step").
+//! on a bevy_ecs core (docs/physics.md sections 3-6, ARCHITECTURE.md "The step").
 //!
 //! Particles, walls and contacts are ECS components ([`components`]); the
 //! step is a schedule of ordered system sets ([`SimSet`]): broad phase,

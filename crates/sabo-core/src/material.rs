@@ -1,4 +1,4 @@
-//! Materials of particles and walls (PHYSICS.md section 4, section 7).
+//! Materials of particles and walls (docs/physics.md section 4, section 7).
 
 /// Elastic and frictional constants of a body's material, SI units.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -14,7 +14,7 @@ pub struct Material {
 }
 
 impl Material {
-    /// The paper's fill (section 3 / PHYSICS.md section 7): rho = 2.69
+    /// The paper's fill (section 3 / docs/physics.md section 7): rho = 2.69
     /// gf/cm^3, E = 750 kgf/cm^2, nu = 0.3, mu = 0.577, in SI.
     pub fn paper_fill() -> Self {
         Self {

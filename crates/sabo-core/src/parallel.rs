@@ -1,5 +1,5 @@
-//! The serial/parallel split of heavy loops (DESIGN.md "Facts about the
-//! stack"): below a problem size a loop runs on the calling thread, above
+//! The serial/parallel split of heavy loops (ARCHITECTURE.md, "Parallelism and
+//! its cost"): below a problem size a loop runs on the calling thread, above
 //! it rayon splits it. Work is split so that results never depend on the
 //! number of threads: each item is computed independently, and anything
 //! summed is summed afterwards in a fixed order.

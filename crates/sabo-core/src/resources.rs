@@ -16,7 +16,7 @@ pub struct SimTime {
 }
 
 /// Gravitational acceleration (m/s^2), applied once per particle as `m g`
-/// (eqs. 20-21 as corrected in PHYSICS.md section 5).
+/// (eqs. 20-21 as corrected in docs/physics.md section 5).
 #[derive(Resource, Clone, Copy, Debug, PartialEq)]
 pub struct Gravity(pub DVec2);
 
@@ -31,7 +31,7 @@ impl Default for Gravity {
 pub struct TimeStep(pub f64);
 
 /// Thickness `t` of the 2D slab (m): masses and stiffnesses are per this
-/// thickness (PHYSICS.md preamble).
+/// thickness (docs/physics.md, Conventions).
 #[derive(Resource, Clone, Copy, Debug, PartialEq)]
 pub struct Thickness(pub f64);
 
@@ -44,7 +44,7 @@ pub struct ContactLawParams(pub ContactLaw);
 #[derive(Resource, Clone, Debug, PartialEq, Default)]
 pub struct Materials(pub Vec<Material>);
 
-/// The time-stepping scheme (PHYSICS.md section 5).
+/// The time-stepping scheme (docs/physics.md section 5).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum Integrator {
     /// Cundall's explicit scheme, the paper's "Euler's method": velocities
@@ -63,7 +63,7 @@ pub enum Integrator {
 #[derive(Resource, Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub struct IntegratorKind(pub Integrator);
 
-/// When a run counts as at rest (PHYSICS.md section 5): both
+/// When a run counts as at rest (docs/physics.md section 5): both
 ///
 /// - the kinetic energy (translation and rotation) is below `energy_ratio`
 ///   times the reference energy `sum_i m_i |g| d_i` (the work to lift every
@@ -94,7 +94,7 @@ impl Default for RestCriterion {
         // energy_ratio 1e-6: a kinetic energy a millionth of the lifting
         // work (for the paper's 7 cm discs a mean speed of about 1.7 mm/s);
         // force_ratio 1e-4: wall forces equal to the weight to 0.01%, ten
-        // times inside the 0.1% the checks of PHYSICS.md section 6 ask for.
+        // times inside the 0.1% the checks of docs/physics.md section 6 ask for.
         Self {
             energy_ratio: 1e-6,
             force_ratio: 1e-4,

@@ -1,10 +1,10 @@
-//! The step schedule: public, ordered system sets (DESIGN.md "The step").
+//! The step schedule: public, ordered system sets (ARCHITECTURE.md "The step").
 //!
 //! `BroadPhase -> NarrowPhase -> Forces -> Integrate -> Gather`, with
 //! [`BoundaryLoads`] inside `Forces` after the contact forces and gravity:
 //! the set where user systems that add loads go.
 //!
-//! DESIGN.md's detection and contact-force stages are one fused system,
+//! The design's detection and contact-force stages are one fused system,
 //! [`crate::contacts::contacts`] in `NarrowPhase`: it finds each pair's
 //! geometry and computes its force from it at once, so the geometry is
 //! never stored and the contact lists are walked once, not twice (issue 8).
@@ -50,7 +50,7 @@ pub struct Step;
 ///
 /// The executor is bevy's single-threaded one: the sets are a chain, so
 /// there is little to run side by side, and the multi-threaded executor
-/// costs 10-55 us per run (DESIGN.md), more than a whole step of the
+/// costs 10-55 us per run (ARCHITECTURE.md, "Parallelism and its cost"), more than a whole step of the
 /// paper's 179-particle world. Parallelism is inside the heavy systems.
 pub fn step_schedule() -> Schedule {
     let mut schedule = Schedule::new(Step);

@@ -1,4 +1,4 @@
-//! Unit conversions between the paper's units and SI (PHYSICS.md preamble:
+//! Unit conversions between the paper's units and SI (docs/physics.md, Conventions:
 //! 1 kgf = 9.80665 N).
 
 /// Standard gravity (m/s^2), the definition of the kilogram-force.

@@ -1,5 +1,5 @@
 //! Static equilibrium of fills at rest in a frame: the wall forces carry
-//! the weight (PHYSICS.md section 6 checks).
+//! the weight (docs/physics.md section 6 checks).
 
 mod common;
 

@@ -1,4 +1,4 @@
-//! Conservation in a free collision (PHYSICS.md sections 3-5): two bodies
+//! Conservation in a free collision (docs/physics.md sections 3-5): two bodies
 //! meet in free space, gravity off, no damping (`damping_ratio = 0`), no
 //! friction. Linear momentum and angular momentum about the origin (`sum m
 //! x cross v + I omega`) are conserved to round-off, and kinetic energy

@@ -1,5 +1,5 @@
 //! Normal impact against the linear spring-dashpot's closed forms
-//! (PHYSICS.md section 4, paper eqs. 14-15), gravity off, constant
+//! (docs/physics.md section 4, paper eqs. 14-15), gravity off, constant
 //! stiffness `k`, disc on a wall (`m* = m`) and disc on an equal disc at rest
 //! (`m* = m/2`), both integrators:
 //!

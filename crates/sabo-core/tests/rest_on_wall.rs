@@ -1,5 +1,5 @@
 //! A single particle at rest on a horizontal wall under gravity
-//! (PHYSICS.md sections 3-5): the wall carries the weight, a flat ellipse
+//! (docs/physics.md sections 3-5): the wall carries the weight, a flat ellipse
 //! stays flat, and an ellipse stood on its tip, slightly tilted, falls over,
 //! which is the ellipse-only effect that the normal force makes a moment
 //! (section 3). A disc stood the same way does not turn at all.
@@ -15,7 +15,7 @@ use physics::*;
 use sabo_core::*;
 
 const G: f64 = units::STANDARD_GRAVITY;
-/// The paper's step (PHYSICS.md section 7), that of [`on_floor`].
+/// The paper's step (docs/physics.md section 7), that of [`on_floor`].
 const DT: f64 = PAPER_DT;
 
 /// The laws the settling tests run under: the paper's (eq. 19 stiffness,

@@ -1,5 +1,5 @@
 //! Coulomb friction at a wall contact against rigid-body mechanics
-//! (PHYSICS.md sections 3-5, eqs. 16-18): a disc launched along a floor
+//! (docs/physics.md sections 3-5, eqs. 16-18): a disc launched along a floor
 //! with speed `v0` and no spin slides, then rolls without slip from `t* =
 //! v0 / (3 mu g)` at `2 v0 / 3`; a flat ellipse of aspect 3 launched the
 //! same way cannot roll (its normal force makes a restoring moment) and

@@ -1,5 +1,5 @@
 //! The result of a contact query and the conventions every method shares
-//! (paper section 2(3); PHYSICS.md section 2).
+//! (paper section 2(3); docs/physics.md section 2).
 
 use crate::{DVec2, Ellipse, circle, cross, implicit, perp, ray};
 
@@ -52,7 +52,7 @@ pub enum ContactMethod {
 }
 
 /// State carried from one step to the next for a contact that persists, to
-/// warm-start the next query (PHYSICS.md section 2).
+/// warm-start the next query (docs/physics.md section 2).
 ///
 /// It holds the parametric angles on body i (the first argument of the
 /// query) of the two intersection points, as unit vectors
@@ -67,7 +67,7 @@ pub struct WarmStart {
 
 /// The contact between body i and body j, in global coordinates.
 ///
-/// Conventions (PHYSICS.md section 2): `tangent = (cos omega, sin omega)` is
+/// Conventions (docs/physics.md section 2): `tangent = (cos omega, sin omega)` is
 /// the direction of the chord from `p1` to `p2`, `normal = (sin omega, -cos
 /// omega)` is `tangent` turned by -90 degrees and points from i towards j.
 /// `omega` itself is available from [`Contact::omega`] (an `atan2`), since

@@ -1,5 +1,5 @@
 //! The ellipse: a rigid 2D particle with centre, semi-axes and orientation
-//! (paper eqs. 1-3 and Appendix I; PHYSICS.md section 1).
+//! (paper eqs. 1-3 and Appendix I; docs/physics.md section 1).
 
 use crate::{DVec2, perp};
 
@@ -69,13 +69,13 @@ impl Ellipse {
         std::f64::consts::PI * self.a * self.b
     }
 
-    /// Mass `rho pi a b t` of a slab of thickness `t` (PHYSICS.md preamble).
+    /// Mass `rho pi a b t` of a slab of thickness `t` (docs/physics.md, Conventions).
     pub fn mass(&self, density: f64, thickness: f64) -> f64 {
         density * self.area() * thickness
     }
 
     /// Moment of inertia about the centre, `m (a^2 + b^2) / 4`, for mass `m`
-    /// (PHYSICS.md preamble).
+    /// (docs/physics.md, Conventions).
     pub fn moment_of_inertia(&self, mass: f64) -> f64 {
         mass * (self.a * self.a + self.b * self.b) / 4.0
     }
@@ -137,7 +137,7 @@ impl Ellipse {
     /// Parametric angle of the boundary point seen at polar angle `theta`
     /// from the centre, as `(cos alpha, sin alpha)`: `alpha = atan2(a sin
     /// beta, b cos beta)` with `beta = theta - phi` (eq. 2 with the quadrant
-    /// kept; PHYSICS.md section 1).
+    /// kept; docs/physics.md section 1).
     pub fn param_of_polar(&self, theta: f64) -> DVec2 {
         let (s, c) = theta.sin_cos();
         self.param_of_direction(DVec2::new(c, s))
@@ -155,7 +155,7 @@ impl Ellipse {
     }
 
     /// Boundary point at polar angle `theta` (rad) from the centre (eqs.
-    /// 2-3, with the misprint of eq. 7 corrected as in PHYSICS.md section 1).
+    /// 2-3, with the misprint of eq. 7 corrected as in docs/physics.md section 1).
     pub fn point_at_polar(&self, theta: f64) -> DVec2 {
         self.point_at_param(self.param_of_polar(theta))
     }

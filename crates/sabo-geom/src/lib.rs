@@ -4,7 +4,7 @@
 //! Pure functions on plain types with [`glam::DVec2`] (f64), no ECS. The
 //! model is the one of the paper "Earth pressure analysis of filled
 //! materials by distinct element method using ellipse model" as corrected in
-//! `PHYSICS.md` (sections 1 and 2):
+//! `docs/physics.md` (sections 1 and 2):
 //!
 //! - [`Ellipse`]: area, mass and inertia, boundary point at a polar angle
 //!   (eqs. 2-3, Appendix I), radius of curvature, support point, bounding
@@ -44,7 +44,7 @@ pub use ellipse::Ellipse;
 pub use glam::DVec2;
 pub use wall::{Wall, ellipse_wall};
 
-/// Rotates a vector by +90 degrees: `perp(r) = (-r.y, r.x)` (PHYSICS.md
+/// Rotates a vector by +90 degrees: `perp(r) = (-r.y, r.x)` (docs/physics.md
 /// section 3).
 #[inline]
 pub fn perp(v: DVec2) -> DVec2 {

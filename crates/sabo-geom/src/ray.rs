@@ -1,6 +1,6 @@
 //! The paper's contact method, kept as the reference: the ray distance
 //! `L(theta)` (eq. 9), its minimum (eqs. 10-11) and the contact built on it
-//! (section 2 (1)-(3); PHYSICS.md section 2).
+//! (section 2 (1)-(3); docs/physics.md section 2).
 //!
 //! From i's boundary point `A(theta)` at polar angle `theta` (eqs. 2-3) a
 //! ray runs outward along `d = (cos theta, sin theta)`. Written in j's
@@ -297,7 +297,7 @@ impl<'a> Pair<'a> {
 
 /// The smaller root of `a2 s^2 + 2 b s + c = 0` (`a2 > 0`) and
 /// `sqrt(b^2 - a2 c)`, or `None` when there is no real root or both roots
-/// are negative (eq. 9 and PHYSICS.md section 2).
+/// are negative (eq. 9 and docs/physics.md section 2).
 ///
 /// The roots are `Q / a2` and `c / Q` with `Q = -(b + sign(b) sqrt(b^2 - a2
 /// c))`, which never subtracts nearly equal numbers.

@@ -1,4 +1,4 @@
-//! An ellipse against a straight wall segment (PHYSICS.md section 2, last
+//! An ellipse against a straight wall segment (docs/physics.md section 2, last
 //! paragraphs).
 
 use crate::contact::ContactKind;

@@ -1,6 +1,6 @@
 //! The paper's ray distance `L(theta)` (eq. 9) and its minimum (eqs.
 //! 10-11) in `sabo_geom::ray`, against eq. 9 written out again in
-//! `common::ray_reference` (with the `+inf` rules of PHYSICS.md section 2)
+//! `common::ray_reference` (with the `+inf` rules of docs/physics.md section 2)
 //! and a dense scan of it (`common::min_ray_reference`):
 //!
 //! - `ray_distance` and `ray_distance_slope` pointwise (the slope against a

@@ -1,4 +1,4 @@
-//! The earth-pressure analysis of a run (PHYSICS.md section 6, paper eq.
+//! The earth-pressure analysis of a run (docs/physics.md section 6, paper eq.
 //! 23): fill height, bottom pressure, wall pressure profiles, the
 //! coefficient of earth pressure per wall particle, the contact angle
 //! omega, and the conservation checks.
@@ -322,7 +322,7 @@ pub struct SideK {
     pub walls: usize,
 }
 
-/// The conservation checks of PHYSICS.md section 6, reported, never forced.
+/// The conservation checks of docs/physics.md section 6, reported, never forced.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct Conservation {
     /// Sum of the horizontal wall forces (N).

@@ -1,5 +1,5 @@
 //! Analysis of a finished sabo run: the earth pressure on the frame's walls
-//! (PHYSICS.md section 6, paper eq. 23), written as CSV tables, a
+//! (docs/physics.md section 6, paper eq. 23), written as CSV tables, a
 //! `summary.json`, figures (SVG and PNG) and ParaView snapshots.
 //!
 //! The analysis works on plain data, a [`RunRecord`] (particles, contacts,

@@ -1,6 +1,6 @@
 //! Quantities with units: every dimensional value in a scenario is a string
 //! of a number and a unit, such as `"7 cm"`, `"2.69 gf/cm^3"`, `"750
-//! kgf/cm^2"`, `"90 deg"` or `"1e-4 s"` (PHYSICS.md preamble: SI inside,
+//! kgf/cm^2"`, `"90 deg"` or `"1e-4 s"` (docs/physics.md, Conventions: SI inside,
 //! the paper's units accepted at the boundary, 1 kgf = 9.80665 N).
 //!
 //! A bare number for a dimensional value is an error, never a guess. A unit
@@ -91,7 +91,7 @@ impl Dimension {
                 // The paper's unit: grams-force per cubic centimetre, read
                 // as the mass density of 1 g/cm^3 (a weight density of 1
                 // gf/cm^3 is the mass density 1 g/cm^3 under standard
-                // gravity), PHYSICS.md preamble.
+                // gravity), docs/physics.md, Conventions.
                 ("gf/cm^3", 1e3),
                 ("t/m^3", 1e3),
             ],

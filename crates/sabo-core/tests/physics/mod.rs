@@ -10,7 +10,7 @@ use std::f64::consts::PI;
 
 use sabo_core::*;
 
-/// The paper's fill density (kg/m^3, PHYSICS.md section 7).
+/// The paper's fill density (kg/m^3, docs/physics.md section 7).
 pub const DENSITY: f64 = 2690.0;
 
 /// The paper's fill (E = 750 kgf/cm^2, nu = 0.3) with friction `mu`.
@@ -156,7 +156,7 @@ pub fn above_floor(
     sim
 }
 
-/// The paper's step (PHYSICS.md section 7), used by the settling worlds.
+/// The paper's step (docs/physics.md section 7), used by the settling worlds.
 pub const PAPER_DT: f64 = 1e-4;
 
 /// A serial world at the paper's step under gravity with one particle of

@@ -5,7 +5,7 @@
 //!
 //! Nothing here reuses the crate's arithmetic. An ellipse is a [`Shape`]
 //! (centre, semi-axes, orientation *angle*), its boundary is evaluated with
-//! plain `sin`/`cos` of the parametric angle straight from PHYSICS.md
+//! plain `sin`/`cos` of the parametric angle straight from docs/physics.md
 //! section 1, and j's implicit function is evaluated pointwise along i's
 //! boundary (the crate instead expands it into a trigonometric polynomial
 //! and samples it at eight angles held as unit vectors). Only the input type
@@ -106,7 +106,7 @@ impl Shape {
     }
 
     /// Radius of curvature at the boundary point with outward normal `n`:
-    /// `rho = (a^2 sin^2 l + b^2 cos^2 l)^(3/2) / (a b)` (PHYSICS.md
+    /// `rho = (a^2 sin^2 l + b^2 cos^2 l)^(3/2) / (a b)` (docs/physics.md
     /// section 1) at that point's parametric angle `l`.
     pub fn curvature_radius_normal(&self, n: DVec2) -> f64 {
         let l = self.param_of_normal(n);
@@ -471,7 +471,7 @@ pub fn overlap_guaranteed_below(i: &Shape, j: &Shape) -> f64 {
     2.0 * (i.thin().powi(2) / i.size() + j.thin().powi(2) / j.size())
 }
 
-/// The paper's ray distance `L(theta)` (eq. 9, PHYSICS.md section 2),
+/// The paper's ray distance `L(theta)` (eq. 9, docs/physics.md section 2),
 /// written out again: from i's boundary point `A` at polar angle `theta`
 /// along `(cos theta, sin theta)`, the smaller root `s` of `(q + s d)` on
 /// j's boundary in j's frame; `+inf` when the ray misses j (no real root) or

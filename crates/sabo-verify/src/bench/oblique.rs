@@ -4,7 +4,7 @@
 //! test 6): rebound velocity and spin against rigid-body impact theory
 //! with Coulomb friction, in its sliding and sticking regimes, and against
 //! an independent integration of the same contact law; and the ellipse's
-//! own effect, a normal impact that sets it spinning (PHYSICS.md section 3:
+//! own effect, a normal impact that sets it spinning (docs/physics.md section 3:
 //! for an ellipse the normal force makes a moment).
 
 use std::f64::consts::PI;
@@ -43,7 +43,7 @@ pub struct Rebound {
     pub spin: f64,
 }
 
-/// Mass and moment of inertia of `shape` (unit thickness, PHYSICS.md).
+/// Mass and moment of inertia of `shape` (unit thickness, docs/physics.md, Conventions).
 fn mass_inertia(shape: Shape) -> (f64, f64) {
     let m = mass(shape.a, shape.b);
     (m, m * (shape.a * shape.a + shape.b * shape.b) / 4.0)
@@ -110,7 +110,7 @@ pub fn rigid_body(m: f64, inertia: f64, h: f64, v: DVec2, mu: f64) -> (Rebound, 
 /// Steps of the reference integration per contact time.
 const REFERENCE_STEPS: f64 = 2e5;
 
-/// The contact law of PHYSICS.md section 4 (undamped, incremental springs,
+/// The contact law of docs/physics.md section 4 (undamped, incremental springs,
 /// `k_s = s k_n`, slip at `|e_s| > mu e_n`, eq. 18) on one contact below the
 /// centre of a body of mass `m`, inertia `I` and half-height `b`, the
 /// contact point on the wall line (lever `b - overlap`), integrated with

@@ -1,5 +1,5 @@
 //! Normal impact of a disc: the restitution of the paper's linear
-//! spring-dashpot (eqs. 14-15, PHYSICS.md section 4) for several damping
+//! spring-dashpot (eqs. 14-15, docs/physics.md section 4) for several damping
 //! ratios against its closed form, and what the paper's own law (eq. 19
 //! stiffness, `eta_n = 2 sqrt(m k_n)`) gives against an independent
 //! integration of the same contact ODE.
