@@ -264,6 +264,10 @@ fn pressure_cases(sec: &mut Section, cases: &[Case3], p: f64, split: f64) {
         .map(|c| c.ensemble.members.len())
         .min()
         .unwrap_or(0);
+    // A claim about one pattern counts its own members; one that compares
+    // patterns, the k-th finished member of each, as many as the smallest
+    // ensemble has.
+    let members = |c: Option<&Case3>| c.map_or(0, |c| c.ensemble.members.len());
     let ratio = |c: Option<&Case3>, k: usize| c?.ensemble.members.get(k).and_then(thirds).map(|t| t.0);
     let front = |c: Option<&Case3>, k: usize| c?.ensemble.members.get(k).and_then(thirds).map(|t| t.1);
     let p_text = format!("{} kPa", kpa(p));
@@ -332,7 +336,7 @@ fn pressure_cases(sec: &mut Section, cases: &[Case3], p: f64, split: f64) {
                     num(c.ensemble.stat("front_lower_over_upper", &front_name(&c.ensemble)).mean)
                 )
             }),
-            share(n, |k| ratio(c, k).map(|r| r >= split)),
+            share(members(c), |k| ratio(c, k).map(|r| r >= split)),
         ));
     };
     for l in ["A", "B"] {
@@ -358,7 +362,7 @@ fn pressure_cases(sec: &mut Section, cases: &[Case3], p: f64, split: f64) {
                 num(c.ensemble.stat("front_lower_over_upper", &front_name(&c.ensemble)).mean)
             )
         }),
-        share(n, |k| ratio(c, k).map(|r| r < 1.0)),
+        share(members(c), |k| ratio(c, k).map(|r| r < 1.0)),
     ));
     for (reading, d_file, e_file) in READINGS {
         let (d, e) = (get(d_file), get(e_file));
@@ -382,7 +386,7 @@ fn pressure_cases(sec: &mut Section, cases: &[Case3], p: f64, split: f64) {
                     num(c.ensemble.stat("front_lower_over_upper", &front_name(&c.ensemble)).mean)
                 )
             }),
-            share(n, |k| ratio(e, k).map(|r| (1.0 / split..=split).contains(&r))),
+            share(members(e), |k| ratio(e, k).map(|r| (1.0 / split..=split).contains(&r))),
         ));
         let (a, b, cc) = (get("A"), get("B"), get("C"));
         let m = |c: Option<&Case3>| {
