@@ -114,21 +114,23 @@ fn force_share(run: &FinishedRun, pick: impl Fn(f64) -> bool) -> f64 {
     picked / total
 }
 
-/// The lattice a packing of circles is in, from its force-carrying
-/// chords: the force share along the square lattice's directions (chords
-/// within 15 degrees of horizontal or vertical), along the hexagonal
-/// packing's diagonals (within 15 degrees of 60 or 120 degrees), and the
-/// mean tilt from horizontal (degrees, force-weighted) of the chords that
-/// carry the weight down the columns (within 30 degrees of horizontal: a
-/// zigzag column tilts them).
+/// The lattice a packing is in, from its force-carrying contacts' chords
+/// P1P2 (perpendicular to the line of centres): the force share along
+/// the square lattice's directions (chords within 15 degrees of
+/// horizontal or vertical: centres stacked or side by side), along the
+/// hexagonal packing's diagonals (chords within 15 degrees of 30 or 150
+/// degrees: centres at 60 or 120 degrees, a particle in the hollow of two
+/// below), and the mean tilt from horizontal (degrees, force-weighted) of
+/// the chords that carry the weight straight down the columns (within 15
+/// degrees of horizontal: a zigzag column tilts them).
 pub fn lattice(run: &FinishedRun) -> (f64, f64, f64) {
     let square = force_share(run, |c| !(15.0..=165.0).contains(&c) || (c - 90.0).abs() < 15.0);
-    let hexagonal = force_share(run, |c| (c - 60.0).abs() < 15.0 || (c - 120.0).abs() < 15.0);
+    let hexagonal = force_share(run, |c| (c - 30.0).abs() < 15.0 || (c - 150.0).abs() < 15.0);
     let (mut tilt, mut w) = (0.0, 0.0);
     for c in &run.record.state.contacts {
         let chord = c.omega_rad.rem_euclid(std::f64::consts::PI).to_degrees();
         let t = chord.min(180.0 - chord);
-        if t < 30.0 {
+        if t < 15.0 {
             let f = c.normal_force_n.max(0.0);
             tilt += f * t;
             w += f;
@@ -394,7 +396,8 @@ fn findings(sec: &mut Section, done: &[Ensemble]) {
     }
     sec.findings.push(format!(
         "Fabric at rest, means over the seeds (force-weighted shares of the particle contacts by the direction of \
-         their chord P1P2; 'column chords' are those within 30 degrees of horizontal, which carry the weight down): \
+         their chord P1P2, perpendicular to the line of centres; 'column chords' are those within 15 degrees of horizontal, \
+         which carry the weight straight down): \
          {}.",
         rows.join("; ")
     ));
