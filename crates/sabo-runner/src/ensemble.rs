@@ -18,7 +18,7 @@ use crate::cli::RunArgs;
 use crate::exit;
 use crate::output::ResultsDir;
 use crate::run::{EXAMPLE1, EXAMPLE1_NAME};
-use crate::sweep::{Board, finish, prepare_all, run_pool};
+use crate::sweep::{Board, prepare_all, run_local, run_pool};
 
 /// What happened to each member in this run of the ensemble (as a
 /// sweep's `sweep_report.json`).
@@ -92,17 +92,7 @@ fn run_members(args: &RunArgs, n: u32, registry: &LoadRegistry) -> Result<u8, (u
     };
     let sweep = sabo_sweep::ensemble::plan(&src, &file, n, &out, &options).map_err(|e| (exit::BAD_INPUT, e))?;
     let planned = prepare_all(sweep, out, started)?;
-    let jobs = args
-        .jobs
-        .map(|j| j as usize)
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |p| p.get()))
-        .min(planned.todo.len())
-        .max(1);
-    planned.log_start(&format!("{jobs} worker(s)"));
-    let board = Board::new(&planned, args.no_progress, false);
-    run_pool(&board, jobs, registry, None, |_| {});
-    let ran = board.into_ran();
-    finish(planned, ran, jobs, None)
+    run_local(planned, args.jobs, args.no_progress, registry)
 }
 
 /// `mean +- se (sd s, median m, 5-95 % lo-hi, n)` of a quantity.

@@ -249,15 +249,24 @@ impl Planned {
 
 /// The sweep on this machine's cores: `--jobs N` worker threads.
 pub(crate) fn sweep_local(args: &SweepArgs, registry: &LoadRegistry) -> Result<u8, (u8, String)> {
-    let planned = plan(args, registry)?;
-    let jobs = args
-        .jobs
+    run_local(plan(args, registry)?, args.jobs, args.no_progress, registry)
+}
+
+/// Runs `planned`'s variants (a sweep's or an ensemble's) on `jobs`
+/// worker threads (default: all cores), then writes the aggregate.
+pub(crate) fn run_local(
+    planned: Planned,
+    jobs: Option<u32>,
+    no_progress: bool,
+    registry: &LoadRegistry,
+) -> Result<u8, (u8, String)> {
+    let jobs = jobs
         .map(|j| j as usize)
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |p| p.get()))
         .min(planned.todo.len())
         .max(1);
     planned.log_start(&format!("{jobs} worker(s)"));
-    let board = Board::new(&planned, args.no_progress, false);
+    let board = Board::new(&planned, no_progress, false);
     run_pool(&board, jobs, registry, None, |_| {});
     let ran = board.into_ran();
     finish(planned, ran, jobs, None)
