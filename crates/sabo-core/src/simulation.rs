@@ -329,6 +329,21 @@ impl Simulation {
         false
     }
 
+    /// Puts the wall of index `index` (back) in place: from the next step
+    /// on it touches the particles again (the opposite of
+    /// [`Simulation::remove_wall`], e.g. a wall a stage adds). Returns false
+    /// if there is no such wall.
+    pub fn place_wall(&mut self, index: u32) -> bool {
+        let mut q = self.world.query::<(&WallIndex, &mut WallBody)>();
+        for (i, mut body) in q.iter_mut(&mut self.world) {
+            if i.0 == index {
+                body.active = true;
+                return true;
+            }
+        }
+        false
+    }
+
     /// Every wall's body as it is now (moved, removed), by wall index.
     pub fn wall_bodies(&mut self) -> Vec<WallBody> {
         let mut q = self.world.query::<(&WallIndex, &WallBody)>();

@@ -10,7 +10,8 @@
 //! Where the run stands is [`StageState`] (serializable, for checkpoints):
 //! the stage index and its start time and step. [`begin`] starts a stage
 //! on a world: it measures every wall's load (the at-rest loads ramps may
-//! start from), removes the stage's walls, switches its loads on, and sets
+//! start from), removes the stage's walls, puts its added walls in place
+//! (refusing one that would cut the fill), switches its loads on, and sets
 //! the core's [`RunControl`] to the stage's end condition, its times
 //! counted from the stage start.
 
@@ -30,6 +31,8 @@ pub struct PlannedStage<'a> {
     pub end: EndCondition,
     /// Walls removed at its start.
     pub remove_walls: &'a [String],
+    /// Walls put in place at its start (absent until then).
+    pub add_walls: &'a [String],
     /// Loads switched on at its start, with their labels.
     pub loads: Vec<(String, &'a Load)>,
 }
@@ -47,6 +50,7 @@ pub fn plan(s: &Scenario) -> Vec<PlannedStage<'_>> {
             name: None,
             end: s.end,
             remove_walls: &[],
+            add_walls: &[],
             loads: own,
         }];
     }
@@ -66,6 +70,7 @@ pub fn plan(s: &Scenario) -> Vec<PlannedStage<'_>> {
                 name: Some(st.name.as_str()),
                 end: st.end.unwrap_or(s.end),
                 remove_walls: &st.remove_walls,
+                add_walls: &st.add_walls,
                 loads,
             }
         })
@@ -110,13 +115,21 @@ pub fn begin(
     let stage = &stages[index];
     let t = sim.time();
     let at_rest = sim.wall_loads();
-    for name in stage.remove_walls {
-        let k = loaded
+    let index_of = |name: &str| {
+        loaded
             .walls
             .iter()
-            .position(|w| &w.name == name)
-            .ok_or_else(|| format!("wall `{name}` does not exist"))?;
-        sim.remove_wall(k as u32);
+            .position(|w| w.name == name)
+            .ok_or_else(|| format!("wall `{name}` does not exist"))
+    };
+    for name in stage.remove_walls {
+        sim.remove_wall(index_of(name)? as u32);
+    }
+    for name in stage.add_walls {
+        let k = index_of(name)?;
+        let segment = sim.wall_bodies()[k].segment;
+        check_clear(name, &segment, &sim.particle_ellipses())?;
+        sim.place_wall(k as u32);
     }
     for (label, load) in &stage.loads {
         loads::switch_on(load, label, sim, loaded, registry, &at_rest)
@@ -132,6 +145,29 @@ pub fn begin(
         start_time_s: t.time,
         start_step: t.step,
     })
+}
+
+/// Refuses to put `wall` in place where it would touch or cut a particle
+/// (or have one behind it within its extent, which it would push through):
+/// it must go in clear of the fill.
+fn check_clear(
+    name: &str,
+    seg: &sabo_core::sabo_geom::Wall,
+    ellipses: &[sabo_core::sabo_geom::Ellipse],
+) -> Result<(), String> {
+    let along = seg.end - seg.start;
+    for (i, e) in ellipses.iter().enumerate() {
+        let u = (e.center - seg.start).dot(along) / along.length_squared();
+        let behind = seg.signed_distance(e.center) < 0.0 && (0.0..=1.0).contains(&u);
+        if behind || sabo_core::sabo_geom::wall::ellipse_wall(e, seg).is_some() {
+            return Err(format!(
+                "wall `{}` cannot be added: particle {i} at ({:.4} m, {:.4} m) touches it or lies behind it; \
+                 allowed: a wall clear of the fill when its stage starts (place it further out)",
+                name, e.center.x, e.center.y
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// The results folder of stage `index` named `name`: `stage-<k>-<name>`,

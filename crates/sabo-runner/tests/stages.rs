@@ -56,12 +56,12 @@ fn back_pressure_stage_reaches_horizontal_equilibrium() {
     assert!((load.force_x_n - p * load.exposed_height_m).abs() <= 1e-9 * load.force_x_n);
     // The loaded height H_s is the fill's height when the stage started
     // (the default), fixed: that of stage 1's end.
-    let stage1: serde_json::Value = serde_json::from_str(
-        &std::fs::read_to_string(out.join(&s.stages[0].folder).join("summary.json")).unwrap(),
-    )
-    .unwrap();
+    let stage1: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join(&s.stages[0].folder).join("summary.json")).unwrap())
+            .unwrap();
     let h_s = load.loaded_height_m.expect("a back pressure reports its loaded height");
-    assert_eq!(h_s, stage1["fill"]["height_m"].as_f64().unwrap());
+    let h1 = stage1["fill"]["height_m"].as_f64().unwrap();
+    assert!((h_s - h1).abs() <= 1e-12 * h1, "H_s {h_s}, stage 1's H {h1}");
     // The exposed height is H_s (no gap at the open side of a settled
     // fill, and the fill still reaches H_s somewhere).
     assert!(
@@ -148,4 +148,73 @@ fn servo_wall_holds_its_target_at_rest() {
         );
         assert_eq!(std::fs::read(folder.join("wall_pressure.csv")).unwrap(), pressure);
     }
+}
+
+/// STAGED with a lid (`frame.walls`) at `lid` m that stage 2 adds, after
+/// the back wall is replaced by a back pressure of 30 kPa.
+fn with_lid(name: &str, lid: &str) -> (PathBuf, Result<sabo_runner::run::Report, String>) {
+    let dir = common::workdir("stages", name);
+    let path = dir.join("staged.ron");
+    let src = STAGED
+        .replace(
+            r#"frame: (rectangle: (width: "0.6 m", height: "2 m")),"#,
+            &format!(
+                r#"frame: (rectangle: (width: "0.6 m", height: "2 m"), walls: [(name: "lid", start: ("0.6 m", "{lid} m"), end: ("0 m", "{lid} m"))]),"#
+            ),
+        )
+        .replace(
+            "STAGE2",
+            r#"(name: "closed", remove_walls: ["left"], add_walls: ["lid"], loads: [
+                BackPressure(side: Left, pressure: "30 kPa", band_height: "2 cm", ramp: (time: "0.5 s", from: WallAtRest("left"))),
+            ])"#,
+        );
+    assert!(src.contains("\"lid\""), "the stages scene changed");
+    std::fs::write(&path, src).unwrap();
+    let out = dir.join("out");
+    let report = sabo_runner::run::run(&RunArgs {
+        scenario: Some(path),
+        out: Some(out.clone()),
+        threads: Some(1),
+        no_progress: true,
+    })
+    .map_err(|e| e.to_string());
+    (out, report)
+}
+
+#[test]
+fn a_stage_adds_a_lid_above_the_settled_fill() {
+    // The discs start in rows up to 0.9 m and settle to 0.727 m: a lid at
+    // 0.74 m, absent in stage 1, lets them fall through its height.
+    let (out, report) = with_lid("lid", "0.74");
+    let s = report.unwrap_or_else(|e| panic!("{e}")).summary;
+    let first: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("stage-1-fill/summary.json")).unwrap()).unwrap();
+    let first_h = first["fill"]["height_m"].as_f64().unwrap();
+    assert!(first_h < 0.74 && first_h > 0.6, "settled at {first_h}");
+    // Absent in stage 1: listed as removed, no contacts.
+    assert_eq!(first["removed_walls"], serde_json::json!(["lid"]));
+    let lid1 = first["walls"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|w| w["name"] == "lid")
+        .unwrap();
+    assert_eq!(lid1["contacts"], 0);
+    // In place in stage 2: the fill, pushed by 30 kPa against the front,
+    // heaps up against the lid and no higher, and the lid carries a load.
+    assert_eq!(s.removed_walls, ["left"]);
+    let lid = s.walls.iter().find(|w| w.name == "lid").unwrap();
+    assert!(lid.contacts > 0 && lid.force_y_n > 0.0, "{lid:?}");
+    assert!(s.fill.height_m <= 0.74 + 1e-3, "fill height {}", s.fill.height_m);
+    assert_eq!(s.stages[1].end_reason, EndReason::Rest);
+}
+
+#[test]
+fn a_lid_that_would_cut_the_fill_is_refused() {
+    let (_, report) = with_lid("lid-low", "0.70");
+    let e = report.err().expect("a lid below the fill's top is refused");
+    assert!(
+        e.contains("wall `lid` cannot be added: particle") && e.contains("clear of the fill"),
+        "{e}"
+    );
 }

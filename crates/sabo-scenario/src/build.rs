@@ -177,6 +177,13 @@ pub fn simulation(
     for w in walls {
         sim.add_wall(w.spec)?;
     }
+    // A wall a stage adds is absent until then.
+    let added: Vec<&str> = crate::validate::added_walls(s).collect();
+    for (k, w) in walls.iter().enumerate() {
+        if added.contains(&w.name.as_str()) {
+            sim.remove_wall(k as u32);
+        }
+    }
     for p in particles {
         sim.add_particle(*p)?;
     }

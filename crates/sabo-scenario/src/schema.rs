@@ -597,8 +597,8 @@ pub enum RampFrom {
 }
 
 /// One stage of a run: at its start the walls of `remove_walls` are taken
-/// away and the `loads` switched on; it ends by its own end condition and
-/// writes its own results.
+/// away, those of `add_walls` put in place and the `loads` switched on; it
+/// ends by its own end condition and writes its own results.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Stage {
@@ -612,6 +612,11 @@ pub struct Stage {
     /// Walls removed at the stage start. Default none.
     #[serde(default)]
     pub remove_walls: Vec<String>,
+    /// Walls put in place at the stage start (after `remove_walls`): walls
+    /// of the frame that are absent from the run's start until then, e.g.
+    /// a lid just above a settled fill. Default none.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub add_walls: Vec<String>,
     /// Loads switched on at the stage start. Default none.
     #[serde(default)]
     pub loads: Vec<Load>,

@@ -502,6 +502,12 @@ fn check_end(c: &mut Checks, path: &str, end: &EndCondition, dt: f64) {
     }
 }
 
+/// The walls some stage adds (`add_walls`): absent from the run's start
+/// until that stage.
+pub fn added_walls(s: &Scenario) -> impl Iterator<Item = &str> {
+    s.stages.iter().flat_map(|st| st.add_walls.iter().map(String::as_str))
+}
+
 /// The names of the scenario's walls, in world order.
 fn wall_names(s: &Scenario) -> Vec<String> {
     crate::build::walls(s).into_iter().map(|w| w.name).collect()
@@ -514,9 +520,16 @@ fn wall_names(s: &Scenario) -> Vec<String> {
 pub fn check_loads_and_stages(s: &Scenario, custom: &crate::loads::LoadRegistry) -> Vec<Diagnostic> {
     let mut c = Checks::default();
     let walls = wall_names(s);
+    // Walls not in place: removed by a stage so far, or added by a stage
+    // still to come.
     let mut removed: BTreeSet<String> = BTreeSet::new();
+    let mut absent: BTreeSet<String> = added_walls(s).map(str::to_string).collect();
+    let not_in_place = |removed: &BTreeSet<String>, absent: &BTreeSet<String>| -> BTreeSet<String> {
+        removed.union(absent).cloned().collect()
+    };
     for (k, l) in s.loads.iter().enumerate() {
-        check_load(&mut c, s, &format!("loads[{k}]"), l, &walls, &removed, custom);
+        let out = not_in_place(&removed, &absent);
+        check_load(&mut c, s, &format!("loads[{k}]"), l, &walls, &out, custom);
     }
     let mut names = BTreeSet::new();
     for (k, st) in s.stages.iter().enumerate() {
@@ -544,12 +557,32 @@ pub fn check_loads_and_stages(s: &Scenario, custom: &crate::loads::LoadRegistry)
             let wp = format!("{p}.remove_walls[{j}]");
             if !walls.contains(w) {
                 c.push(wp, format!("wall `{w}` does not exist; allowed: {}", walls.join(", ")));
+            } else if absent.contains(w) {
+                c.push(
+                    wp,
+                    format!("wall `{w}` is not in place yet (a stage's `add_walls` adds it); allowed: a wall in place"),
+                );
             } else if !removed.insert(w.clone()) {
                 c.push(wp, format!("wall `{w}` is already removed"));
             }
         }
+        for (j, w) in st.add_walls.iter().enumerate() {
+            let wp = format!("{p}.add_walls[{j}]");
+            if !walls.contains(w) {
+                c.push(wp, format!("wall `{w}` does not exist; allowed: {}", walls.join(", ")));
+            } else if !absent.remove(w) {
+                c.push(
+                    wp,
+                    format!(
+                        "wall `{w}` is added twice; allowed: each wall in one `add_walls` once (it is absent until \
+                         that stage)"
+                    ),
+                );
+            }
+        }
         for (j, l) in st.loads.iter().enumerate() {
-            check_load(&mut c, s, &format!("{p}.loads[{j}]"), l, &walls, &removed, custom);
+            let out = not_in_place(&removed, &absent);
+            check_load(&mut c, s, &format!("{p}.loads[{j}]"), l, &walls, &out, custom);
         }
     }
     c.out
@@ -603,7 +636,8 @@ fn check_load(
                 c.push(
                     format!("{path}.wall"),
                     format!(
-                        "wall `{}` is removed by this or an earlier stage; allowed: a wall in place",
+                        "wall `{}` is not in place (removed by this or an earlier stage, or added by a later \
+                         one); allowed: a wall in place",
                         w.wall
                     ),
                 );
@@ -688,8 +722,8 @@ fn describe(p: &ParticleSpec) -> String {
     )
 }
 
-/// Checks the generated particles: no two touch, none touches a wall, none
-/// lies outside the frame's rectangle. `origins[i]` says where particle `i`
+/// Checks the generated particles: no two touch, none touches a wall in
+/// place at the start, none lies outside the frame's rectangle. `origins[i]` says where particle `i`
 /// came from.
 pub fn check_particles(
     s: &Scenario,
@@ -738,9 +772,11 @@ pub fn check_particles(
             }
         }
     }
-    // Walls.
+    // Walls in place at the start (a wall a stage adds is absent until
+    // then; the stage checks it when it puts it in place).
+    let added: BTreeSet<&str> = added_walls(s).collect();
     for (i, e) in ellipses.iter().enumerate() {
-        for w in walls {
+        for w in walls.iter().filter(|w| !added.contains(w.name.as_str())) {
             if ellipse_wall(e, &w.segment).is_some() {
                 report(
                     &mut out,
