@@ -141,3 +141,60 @@ fn the_sweeps_of_the_scenarios_folder_plan_without_a_bad_variant() {
         }
     }
 }
+
+/// The Example 3 scenario of `pattern` (`A`..`E`) in `scenarios/`,
+/// parsed (defaults open, as a sweep's base is).
+fn example3(pattern: &str) -> sabo_scenario::Scenario {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../scenarios")
+        .join(format!("example3-pattern-{}.ron", pattern.to_lowercase()));
+    let src = std::fs::read_to_string(&path).unwrap();
+    sabo_scenario::parse_str(&src, &path.display().to_string()).unwrap().0
+}
+
+/// Each variant of the Example 3 study sweeps is its pattern's scenario
+/// file with only the back pressure, the seed, the names (and for the
+/// closed top, the lid that stage 2 adds) changed: the patterns are the
+/// scenario files', written once.
+#[test]
+fn the_example3_study_sweeps_are_the_pattern_files() {
+    use sabo_scenario::schema::Load;
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/sweeps");
+    let out = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("sweep-plan/example3");
+    for (file, variants, lid) in [
+        ("example3-back-pressure.ron", 75, false),
+        ("example3-closed-top.ron", 50, true),
+    ] {
+        let s = plan_file(&dir.join(file), &out, &LoadOptions::default()).unwrap();
+        assert_eq!(s.variants.len(), variants, "{file}");
+        let mut patterns = std::collections::BTreeSet::new();
+        for v in &s.variants {
+            assert!(v.error.is_none(), "{file}: {:?}", v.error);
+            let (mut got, _) = sabo_scenario::parse_str(v.scenario.as_deref().unwrap(), file).unwrap();
+            let pattern = got.description.strip_prefix("Pattern ").unwrap().to_string();
+            let mut want = example3(&pattern);
+            patterns.insert(pattern);
+            assert_eq!(got.seed, v.seed.unwrap());
+            let Load::BackPressure(b) = &got.stages[1].loads[0] else {
+                panic!("{file}: stage 2's load is not a back pressure")
+            };
+            let pressure = b.pressure;
+            let Load::BackPressure(w) = &mut want.stages[1].loads[0] else {
+                panic!("a pattern file's stage 2 load is not a back pressure")
+            };
+            w.pressure = pressure;
+            if lid {
+                assert_eq!(got.frame.walls.len(), 1, "{file}: one lid");
+                assert_eq!(got.frame.walls[0].name, "lid");
+                assert_eq!(got.stages[1].add_walls, ["lid"]);
+                got.frame.walls.clear();
+                got.stages[1].add_walls.clear();
+            }
+            want.name = got.name.clone();
+            want.description = got.description.clone();
+            want.seed = got.seed;
+            assert_eq!(got, want, "{file}: {}", v.folder);
+        }
+        assert_eq!(patterns.len(), 5, "{file}: {patterns:?}");
+    }
+}
