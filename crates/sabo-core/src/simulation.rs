@@ -467,7 +467,7 @@ impl Simulation {
         }
     }
 
-    /// The critical time step `2 sqrt(m_min / k_max)` (PHYSICS.md section
+    /// The critical time step `2 sqrt(m_min / k_max)` (docs/physics.md section
     /// 5) of the current bodies; infinite with no particles.
     pub fn critical_time_step(&mut self) -> f64 {
         let m_min = self

@@ -99,7 +99,7 @@ pub struct EnsembleSettings {
 /// The most members an ensemble may have.
 pub const MAX_ENSEMBLE_SEEDS: u32 = 10_000;
 
-/// The particle material (PHYSICS.md section 4, section 7). All fields are
+/// The particle material (docs/physics.md section 4, section 7). All fields are
 /// required: a scenario states its material.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -642,7 +642,7 @@ pub struct Stage {
     pub loads: Vec<Load>,
 }
 
-/// The time-stepping scheme (PHYSICS.md section 5).
+/// The time-stepping scheme (docs/physics.md section 5).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename = "Integrator")]
 pub enum IntegratorChoice {
@@ -752,7 +752,7 @@ impl Default for ClampSettings {
     }
 }
 
-/// Contact-law options (PHYSICS.md section 4).
+/// Contact-law options (docs/physics.md section 4).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 #[serde(rename = "Contact")]

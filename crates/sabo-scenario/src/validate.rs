@@ -20,7 +20,7 @@ use crate::schema::*;
 use crate::units::{Dim, Quantity, short};
 
 /// Largest aspect ratio `a / b` accepted: the contact kernel is tested up
-/// to 10 (PHYSICS.md section 2).
+/// to 10 (docs/physics.md section 2).
 pub const MAX_ASPECT_RATIO: f64 = 10.0;
 
 /// Most problems of one kind listed (overlaps), so that a badly wrong file
