@@ -178,6 +178,8 @@ fn with_lid(name: &str, lid: &str) -> (PathBuf, Result<sabo_runner::run::Report,
         out: Some(out.clone()),
         threads: Some(1),
         no_progress: true,
+        seeds: None,
+        jobs: None,
     })
     .map_err(|e| e.to_string());
     (out, report)
