@@ -110,13 +110,15 @@ fn remove(path: &Path) -> io::Result<()> {
 
 impl ResultsDir {
     /// Creates the folder (and its parents) and removes the files of an
-    /// earlier run from it, summary first, and the snapshots in `vtk/`
+    /// earlier run from it, summary first, the temporary files of an
+    /// atomic write that a kill interrupted, and the snapshots in `vtk/`
     /// (only the names a run writes; other files stay).
     pub fn prepare(path: &Path) -> io::Result<Self> {
         fs::create_dir_all(path)?;
         for name in all_files() {
             remove(&path.join(name))?;
         }
+        remove_temporaries(path)?;
         let vtk = path.join(VTK_DIR);
         if vtk.is_dir() {
             for e in fs::read_dir(&vtk)? {
@@ -235,5 +237,28 @@ impl ResultsDir {
     /// Reads `name` from the folder as text.
     pub fn read(&self, name: &str) -> io::Result<String> {
         fs::read_to_string(self.path.join(name))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn prepare_removes_an_earlier_runs_files_and_killed_writes_but_nothing_else() {
+        let dir = std::env::temp_dir().join(format!("sabo-results-dir-{}", std::process::id()));
+        let _ = fs::remove_dir_all(&dir);
+        fs::create_dir_all(&dir).unwrap();
+        for name in [SUMMARY, PARTICLES, ".scenario.resolved.ron.tmp-11549", "notes.txt"] {
+            fs::write(dir.join(name), "x").unwrap();
+        }
+        ResultsDir::prepare(&dir).unwrap();
+        let mut left: Vec<String> = fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        left.sort();
+        assert_eq!(left, ["notes.txt"]);
+        fs::remove_dir_all(&dir).unwrap();
     }
 }

@@ -216,7 +216,7 @@ fn a_stage_adds_a_lid_above_the_settled_fill() {
 #[test]
 fn a_lid_that_would_cut_the_fill_is_refused() {
     let (_, report) = with_lid("lid-low", "0.70");
-    let e = report.err().expect("a lid below the fill's top is refused");
+    let e = report.expect_err("a lid below the fill's top is refused");
     assert!(
         e.contains("wall `lid` cannot be added: particle") && e.contains("clear of the fill"),
         "{e}"
