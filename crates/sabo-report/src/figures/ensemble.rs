@@ -13,6 +13,9 @@ use super::{CHART_SIZE, plot_chart};
 const BAND_OPACITY: f64 = 0.22;
 /// Radius of a seed's dot (px).
 const DOT_RADIUS: f64 = 4.0;
+/// The y axis of [`seed_chart`] reaches this many times the largest value,
+/// so the legend (top right) hides no dot.
+const LEGEND_ROOM: f64 = 1.5;
 /// Horizontal offset between the series of one seed (px), so that equal
 /// values stay visible.
 const SERIES_OFFSET: f64 = 7.0;
@@ -118,7 +121,8 @@ pub fn seed_chart(title: &str, subtitle: &str, series: &[SeedSeries]) -> String 
         .flat_map(|s| s.values.iter().map(|v| v.1))
         .filter(|v| v.is_finite())
         .fold(0.0, f64::max);
-    let y_max = if y_max > 0.0 { 1.1 * y_max } else { 1.0 };
+    // Room above the data for the legend box in the top right corner.
+    let y_max = if y_max > 0.0 { LEGEND_ROOM * y_max } else { 1.0 };
     let n = seeds.len().max(1) as f64;
     let mut chart = plot_chart((-0.5, n - 0.5), nice_range(0.0, y_max));
     chart.x_step = Some(1.0);
