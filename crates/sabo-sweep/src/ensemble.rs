@@ -544,7 +544,12 @@ fn member_values(s: &Value) -> Vec<(&'static str, String, f64)> {
 /// The statistics of the ensemble `sweep` from its members' folders
 /// under `out`.
 pub fn summarise(sweep: &Sweep, out: &Path) -> EnsembleSummary {
-    let found = members(sweep, out);
+    summarise_found(sweep, members(sweep, out))
+}
+
+/// The statistics of `sweep` from its members as [`members`] found them
+/// (each with its summary when it finished).
+fn summarise_found(sweep: &Sweep, found: Vec<(Member, Option<Value>)>) -> EnsembleSummary {
     let mut quantities: Vec<QuantityStats> = Vec::new();
     for (m, s) in &found {
         let Some(s) = s else { continue };
@@ -729,14 +734,13 @@ fn band(
 
 /// The ensemble's figures: the side walls' pressure bands, the front
 /// wall's band per back pressure (with a back pressure), K by seed.
+/// `summaries` are the finished members' `summary.json`s, in member order.
 /// Returns `(stem, svg)` pairs.
-pub fn figures(e: &EnsembleSummary, out: &Path) -> Result<Vec<(String, String)>, String> {
-    let summaries: Vec<(Member, Value)> = e
-        .members
-        .iter()
-        .filter(|m| m.status == FINISHED)
-        .filter_map(|m| Some((m.clone(), read_summary(&out.join(&m.folder))?)))
-        .collect();
+pub fn figures(
+    e: &EnsembleSummary,
+    summaries: &[(Member, Value)],
+    out: &Path,
+) -> Result<Vec<(String, String)>, String> {
     let Some((_, first)) = summaries.first() else {
         return Ok(Vec::new());
     };
@@ -864,8 +868,14 @@ pub fn figures(e: &EnsembleSummary, out: &Path) -> Result<Vec<(String, String)>,
 /// figures (`.svg`, `.png`) of the ensemble `sweep` in `out`, atomically;
 /// returns the file names.
 pub fn write(sweep: &Sweep, out: &Path) -> Result<Vec<String>, String> {
-    let e = summarise(sweep, out);
-    let figures = figures(&e, out)?;
+    // Every summary read once, for the statistics and the figures.
+    let found = members(sweep, out);
+    let summaries: Vec<(Member, Value)> = found
+        .iter()
+        .filter_map(|(m, s)| Some((m.clone(), s.clone()?)))
+        .collect();
+    let e = summarise_found(sweep, found);
+    let figures = figures(&e, &summaries, out)?;
     let mut files: Vec<(String, Vec<u8>)> = Vec::new();
     for (stem, svg) in &figures {
         let png = sabo_report::figures::to_png(svg, sabo_report::figures::PNG_SCALE)

@@ -139,10 +139,17 @@ pub fn lattice(run: &FinishedRun) -> (f64, f64, f64) {
     (square, hexagonal, tilt / w)
 }
 
-/// The mean over the members of `f`.
+/// The mean over the members of `f` (its finite values).
 fn mean_of(e: &Ensemble, f: impl Fn(&FinishedRun) -> f64) -> f64 {
-    let v: Vec<f64> = e.members.iter().map(f).filter(|x| x.is_finite()).collect();
-    v.iter().sum::<f64>() / v.len() as f64
+    sabo_sweep::ensemble::SeedStats::of(e.members.iter().map(f)).mean
+}
+
+/// The mean over the members of each of three values of `f`, computed
+/// once per member.
+fn means3(e: &Ensemble, f: impl Fn(&FinishedRun) -> (f64, f64, f64)) -> (f64, f64, f64) {
+    let v: Vec<(f64, f64, f64)> = e.members.iter().map(f).collect();
+    let m = |k: fn(&(f64, f64, f64)) -> f64| sabo_sweep::ensemble::SeedStats::of(v.iter().map(k)).mean;
+    (m(|t| t.0), m(|t| t.1), m(|t| t.2))
 }
 
 /// Whether the member's side-wall pressure of its lowest 3 bins is below
@@ -156,11 +163,7 @@ fn bottom_lower(run: &FinishedRun) -> Option<bool> {
 /// A row of the K table.
 fn k_row(e: &Ensemble, paper: PaperRange) -> Vec<String> {
     let k = e.stat("k_height_mean", "sides");
-    let (solid, upright, horizontal) = (
-        mean_of(e, |r| fabric(r).0),
-        mean_of(e, |r| fabric(r).1),
-        mean_of(e, |r| fabric(r).2),
-    );
+    let (solid, upright, horizontal) = means3(e, fabric);
     vec![
         e.label.clone(),
         format!("{} / {}", e.at_rest(), e.stats.members.len()),
@@ -372,13 +375,8 @@ fn findings(sec: &mut Section, done: &[Ensemble]) {
     let k = |label: &str, q: &str| find(label).map_or(f64::NAN, |e| e.stat(q, "sides").mean);
     let mut rows = Vec::new();
     for e in done {
-        let (square, hex, tilt) = (
-            mean_of(e, |r| lattice(r).0),
-            mean_of(e, |r| lattice(r).1),
-            mean_of(e, |r| lattice(r).2),
-        );
-        let upright = mean_of(e, |r| fabric(r).1);
-        let horizontal = mean_of(e, |r| fabric(r).2);
+        let (square, hex, tilt) = means3(e, lattice);
+        let (_, upright, horizontal) = means3(e, fabric);
         rows.push(format!(
             "{}: {} of the normal force along the square lattice's directions, {} along the hexagonal diagonals, \
              column chords tilted {} deg on average, {} through near-horizontal forces{}",

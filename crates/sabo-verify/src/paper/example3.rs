@@ -167,13 +167,11 @@ impl Case3 {
     }
 }
 
-/// The mean over the members of `f`, NaN-free.
+/// Mean and sample standard deviation of the finite values (the
+/// ensembles' own statistics).
 fn mean(v: impl Iterator<Item = f64>) -> (f64, f64) {
-    let v: Vec<f64> = v.filter(|x| x.is_finite()).collect();
-    let n = v.len() as f64;
-    let m = v.iter().sum::<f64>() / n;
-    let sd = (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
-    (m, sd)
+    let s = sabo_sweep::ensemble::SeedStats::of(v);
+    (s.mean, s.sd)
 }
 
 /// The section; runs go under `runs/example3/`; at the back pressures
