@@ -304,6 +304,9 @@ pub struct WallResult {
     /// The aggregate K, `sum P_h / (sigma_vmax H t / 2)` (NaN off side
     /// walls and on a wall a stage removed).
     pub k_aggregate: f64,
+    /// A stage took the wall away (`remove_walls`): it holds nothing, and
+    /// averages over the side walls leave it out.
+    pub removed: bool,
 }
 
 /// K pooled over the contacts of all side walls (but those a stage
@@ -410,6 +413,42 @@ fn bin_size(record: &RunRecord, mean_diameter: f64) -> f64 {
         _ if mean_diameter > 0.0 => mean_diameter,
         _ => 1.0,
     }
+}
+
+/// A default profile bin longer than the mean particle diameter is this
+/// many times the wall's contact spacing `d`: a half-open bin at least as
+/// long as the pitch of a regular row of contacts holds at least one of
+/// them, and the margin covers the rounding of `d` and a mildly irregular
+/// row.
+pub const PROFILE_BIN_OVER_SPACING: f64 = 1.25;
+
+/// The bin of each wall's pressure profile: `output.pressure_bin` where
+/// the scenario sets it; by default the larger of the mean particle
+/// diameter `bin`, or where the contact spacing `d` is larger,
+/// [`PROFILE_BIN_OVER_SPACING`] times `d` (bins of one diameter against
+/// rows of contacts of a larger pitch alternate between empty and doubly
+/// loaded). The side walls share
+/// one bin, from the largest `d` of those with three contacts or more, so
+/// their profiles line up; a floor or roof has its own.
+fn profile_bins(record: &RunRecord, roles: &[WallRole], spacing: &[f64], counts: &[usize], bin: f64) -> Vec<f64> {
+    if matches!(record.facts.pressure_bin_m, Some(b) if b > 0.0) {
+        return vec![bin; roles.len()];
+    }
+    let usable = |k: usize| counts[k] >= 3 && spacing[k].is_finite() && !record.walls[k].removed;
+    let side_d = (0..roles.len())
+        .filter(|&k| roles[k] == WallRole::Side && usable(k))
+        .map(|k| spacing[k])
+        .fold(0.0, f64::max);
+    (0..roles.len())
+        .map(|k| {
+            let d = match roles[k] {
+                WallRole::Side => side_d,
+                _ if usable(k) => spacing[k],
+                _ => 0.0,
+            };
+            if d > bin { PROFILE_BIN_OVER_SPACING * d } else { bin }
+        })
+        .collect()
 }
 
 fn unit_dir(w: &WallGeometry) -> DVec2 {
@@ -568,6 +607,7 @@ pub fn analyse(record: &RunRecord) -> Analysis {
     // The resultant of the triangular pressure K sigma_vmax z / H with K =
     // 1, the aggregate K's denominator.
     let triangle = sigma_vmax * height * t / 2.0;
+    let profile_bins = profile_bins(record, &roles, &spacing, &counts, bin);
     let walls: Vec<WallResult> = record
         .walls
         .iter()
@@ -575,7 +615,7 @@ pub fn analyse(record: &RunRecord) -> Analysis {
         .map(|(k, w)| {
             let role = roles[k];
             let mine: Vec<&WallContactResult> = wall_contacts.iter().filter(|c| c.wall == k).collect();
-            let profile = pressure_profile(w, role, &mine, height, bin, t, k0, gamma);
+            let profile = pressure_profile(w, role, &mine, height, profile_bins[k], t, k0, gamma);
             let normal_force: f64 = mine.iter().map(|c| c.normal_force_n).sum();
             WallResult {
                 index: k,
@@ -596,6 +636,7 @@ pub fn analyse(record: &RunRecord) -> Analysis {
                 } else {
                     f64::NAN
                 },
+                removed: w.removed,
             }
         })
         .collect();

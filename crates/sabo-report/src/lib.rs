@@ -25,6 +25,7 @@ pub mod analysis;
 pub mod csv;
 pub mod figures;
 pub mod front_pressure;
+pub mod history;
 pub mod record;
 pub mod results_dir;
 pub mod stress;
@@ -154,6 +155,11 @@ fn table_files(
 /// With [`ReportOptions::parallel`] each figure is drawn on a thread of its
 /// own while this one writes the tables; the figures are written, in their
 /// fixed order, when all are drawn.
+///
+/// The folder's `wall_history.csv`, if it has one, is read back and
+/// written again with the figure and the summary's `convergence` drawn
+/// from it (`sabo report DIR`); a run hands its history to
+/// [`write_report_with_history`] instead.
 pub fn write_report(
     dir: &ResultsDir,
     record: &RunRecord,
@@ -161,7 +167,34 @@ pub fn write_report(
     options: &ReportOptions,
     extra_files: &[String],
 ) -> Result<Summary, ReportError> {
+    let mut history = if dir.path().join(names::WALL_HISTORY).is_file() {
+        let names: Vec<String> = record.walls.iter().map(|w| w.name.clone()).collect();
+        let text = read(dir, names::WALL_HISTORY)?;
+        let file = dir.path().join(names::WALL_HISTORY).display().to_string();
+        Some(history::WallHistory::parse(&text, &file, &names)?)
+    } else {
+        None
+    };
+    write_report_with_history(dir, record, meta, options, extra_files, history.as_mut())
+}
+
+/// [`write_report`] with the run's time history `history`: its last row
+/// is given the report's wall totals ([`history::WallHistory::set_last_walls`])
+/// and it is written as `wall_history.csv`, drawn as `convergence.svg`
+/// and `.png`, and summed up in the summary's `convergence`.
+pub fn write_report_with_history(
+    dir: &ResultsDir,
+    record: &RunRecord,
+    meta: &RunMeta,
+    options: &ReportOptions,
+    extra_files: &[String],
+    history: Option<&mut history::WallHistory>,
+) -> Result<Summary, ReportError> {
     let analysis = analyse(record);
+    let history = history.map(|h| {
+        h.set_last_walls(&analysis.walls);
+        &*h
+    });
     let fronts = front_pressure::front_pressure(&analysis, &meta.loads);
     let mut jobs: Vec<FigureJob> = Vec::new();
     if options.figures {
@@ -178,6 +211,12 @@ pub fn write_report(
                 Box::new(move || figures::front_pressure(r, a, f)),
             ));
         }
+        if let Some(h) = history.filter(|h| h.rows.len() >= 2) {
+            jobs.push((
+                names::CONVERGENCE_FIGURE,
+                Box::new(move || figures::convergence::convergence(&r.facts.scenario, h)),
+            ));
+        }
     }
     let (table_files, written, drawn) = std::thread::scope(|s| {
         let threads: Vec<_> = if options.parallel {
@@ -185,7 +224,10 @@ pub fn write_report(
         } else {
             jobs.iter().map(|_| None).collect()
         };
-        let table_files = table_files(record, &analysis, &fronts, options);
+        let mut table_files = table_files(record, &analysis, &fronts, options);
+        if let Some(h) = history {
+            table_files.push((names::WALL_HISTORY.to_string(), h.to_csv().into_bytes()));
+        }
         let written = write_files(dir, &table_files);
         let drawn: Vec<_> = threads
             .into_iter()
@@ -208,7 +250,8 @@ pub fn write_report(
     let mut files: Vec<String> = extra_files.to_vec();
     files.extend(table_files.into_iter().chain(figure_files).map(|(name, _)| name));
     files.push(names::SUMMARY.to_string());
-    let s = summary::summary(meta, &analysis, files);
+    let mut s = summary::summary(meta, &analysis, files);
+    s.convergence = history.and_then(history::WallHistory::convergence);
     let json = serde_json::to_string_pretty(&s).map_err(|e| ReportError::Format(e.to_string()))?;
     write_files(dir, &[(names::SUMMARY.to_string(), format!("{json}\n").into_bytes())])?;
     Ok(s)

@@ -33,6 +33,10 @@ pub const K_VS_OMEGA: &str = "k_vs_omega";
 pub const FRONT_PRESSURE_TABLE: &str = "front_pressure.csv";
 /// Its figure (`.svg`, `.png`).
 pub const FRONT_PRESSURE_FIGURE: &str = "front_pressure";
+/// The time history of the walls' loads and the rest measures.
+pub const WALL_HISTORY: &str = crate::history::WALL_HISTORY;
+/// The convergence figure (stem).
+pub const CONVERGENCE_FIGURE: &str = "convergence";
 /// The ParaView folder.
 pub const VTK_DIR: &str = "vtk";
 /// The ParaView time index of the particle snapshots.
@@ -56,11 +60,18 @@ pub fn all_files() -> Vec<String> {
         CONTACTS_PVD,
         RESOLVED,
         FRONT_PRESSURE_TABLE,
+        WALL_HISTORY,
     ]
     .iter()
     .map(|s| s.to_string())
     .collect();
-    for f in [FORCE_CHAINS, WALL_PRESSURE_FIGURE, K_VS_OMEGA, FRONT_PRESSURE_FIGURE] {
+    for f in [
+        FORCE_CHAINS,
+        WALL_PRESSURE_FIGURE,
+        K_VS_OMEGA,
+        FRONT_PRESSURE_FIGURE,
+        CONVERGENCE_FIGURE,
+    ] {
         v.push(format!("{f}.svg"));
         v.push(format!("{f}.png"));
     }

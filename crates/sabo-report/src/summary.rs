@@ -365,6 +365,10 @@ pub struct Summary {
     pub removed_walls: Vec<String>,
     /// Diagnostics.
     pub diagnostics: DiagnosticsSummary,
+    /// How far from rest the run ended, from `wall_history.csv` (none
+    /// without a history: left out).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub convergence: Option<crate::history::Convergence>,
     /// The definitions behind the numbers (docs/outputs.md).
     pub definitions: Definitions,
     /// The files of this run in the folder.
@@ -531,6 +535,7 @@ pub fn summary(meta: &RunMeta, analysis: &Analysis, files: Vec<String>) -> Summa
         moved_walls: meta.moved_walls.clone(),
         removed_walls: meta.removed_walls.clone(),
         diagnostics: meta.diagnostics.clone(),
+        convergence: None,
         definitions: DEFINITIONS,
         files,
     }

@@ -260,6 +260,7 @@ pub fn write_results(
     vtk: Option<&mut VtkSeries>,
     stages: Vec<StageSummary>,
     parallel: bool,
+    history: &mut sabo_report::history::WallHistory,
 ) -> io::Result<Summary> {
     let s = &loaded.scenario;
     let walls = walls_now(&loaded.walls, sim);
@@ -287,7 +288,17 @@ pub fn write_results(
         .filter(|w| w.removed)
         .map(|w| w.name.clone())
         .collect();
-    sabo_report::write_report(dir, &record, &meta, &options(s, parallel), &extra_files(dir)).map_err(report_err)
+    // The history's last row is the end's: the report gives it its totals.
+    let summary = sabo_report::write_report_with_history(
+        dir,
+        &record,
+        &meta,
+        &options(s, parallel),
+        &extra_files(dir),
+        Some(history),
+    )
+    .map_err(report_err)?;
+    Ok(summary)
 }
 
 /// A finished run read back from its folder: the resolved scenario, the

@@ -12,6 +12,7 @@
 
 use std::path::PathBuf;
 
+use sabo_report::history::WallHistory;
 use sabo_report::results_dir::{VTK_DIR, remove_temporaries};
 use sabo_report::vtk::VtkSeries;
 use sabo_report::{ResultsDir, StageSummary};
@@ -27,6 +28,8 @@ use crate::stages::StageState;
 
 /// The name of the runner's section in a checkpoint.
 pub const RUNNER_SECTION: &str = "runner";
+/// The name of the checkpoint section holding the wall history so far.
+pub const HISTORY_SECTION: &str = "wall_history";
 
 /// What the run loop carries besides the world: the runner's section of
 /// every checkpoint (JSON; `f64` values round-trip exactly).
@@ -50,6 +53,19 @@ pub struct RunnerState {
     pub next_checkpoint: u64,
     /// Wall-clock seconds of stepping so far, all sessions.
     pub wall_time_s: f64,
+    /// The next row of `wall_history.csv` is due at this many
+    /// `output.history_interval`s.
+    #[serde(default = "first_history_row")]
+    pub history_next: u64,
+    /// The rows of `wall_history.csv` so far: in the checkpoint's own
+    /// [`HISTORY_SECTION`] (every `f64` as its bits), not in this JSON.
+    #[serde(skip)]
+    pub history: WallHistory,
+}
+
+/// The first row of the history is due after one interval.
+fn first_history_row() -> u64 {
+    1
 }
 
 impl RunnerState {
@@ -65,6 +81,8 @@ impl RunnerState {
             vtk,
             next_checkpoint: 1,
             wall_time_s: 0.0,
+            history_next: first_history_row(),
+            history: WallHistory::default(),
         }
     }
 
@@ -138,11 +156,19 @@ pub fn resume_with(args: &ResumeArgs, registry: &LoadRegistry) -> Result<Report,
         };
         return run::run_with(&again, registry);
     };
-    let state = checkpoint
+    let mut state = checkpoint
         .get(RUNNER_SECTION)
         .ok_or_else(|| format!("no `{RUNNER_SECTION}` section"))
         .and_then(RunnerState::from_bytes)
         .map_err(|e| Failure::Io(format!("{}: {e}", file.display())))?;
+    // The history up to the checkpoint (a checkpoint without the section,
+    // of an older sabo, resumes with the history from here on).
+    let names: Vec<String> = loaded.walls.iter().map(|w| w.name.clone()).collect();
+    state.history = match checkpoint.get(HISTORY_SECTION) {
+        Some(bytes) => WallHistory::from_bytes(bytes, names)
+            .map_err(|e| Failure::Io(format!("{}: {e}", file.display())))?,
+        None => WallHistory::new(names),
+    };
     let mut sim = run::build(&loaded, registry, args.threads)?;
     sim.restore(&checkpoint)
         .map_err(|e| Failure::Io(format!("{}: {e}", file.display())))?;

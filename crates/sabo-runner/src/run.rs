@@ -10,6 +10,7 @@ use sabo_scenario::loads::LoadRegistry;
 use sabo_scenario::{LoadOptions, LoadedScenario, ScenarioError};
 
 use sabo_report::RunState;
+use sabo_report::history::{HistoryClock, HistoryRow, WallSample};
 use sabo_report::vtk::VtkSeries;
 
 use crate::checkpoint_files::{self, CheckpointClock};
@@ -17,7 +18,7 @@ use crate::cli::{CheckArgs, ReportArgs, RunArgs};
 use crate::exit;
 use crate::output::{self, ResultsDir, Timing};
 use crate::progress::Progress;
-use crate::resume::{RUNNER_SECTION, RunnerState};
+use crate::resume::{HISTORY_SECTION, RUNNER_SECTION, RunnerState};
 use crate::signals::StopRequest;
 use crate::snapshot_writer::SnapshotWriter;
 use crate::stages;
@@ -189,6 +190,7 @@ fn save_checkpoint(session: &Session, sim: &mut Simulation, state: &mut RunnerSt
         .checkpoint()
         .map_err(|e| Failure::Io(format!("cannot take a checkpoint at step {step}: {e}")))?;
     c.insert(RUNNER_SECTION, state.to_bytes());
+    c.insert(HISTORY_SECTION, state.history.to_bytes());
     let keep = session.loaded.scenario.checkpoint.keep as usize;
     checkpoint_files::write(&session.dir, step, &c, keep).map_err(|e| {
         let last = checkpoint_files::list(&session.dir_path)
@@ -238,6 +240,10 @@ pub fn drive(session: &Session, mut sim: Simulation, mut state: RunnerState) -> 
         checkpoint_time += t0.elapsed().as_secs_f64();
         checkpoints += 1;
     }
+    if state.history.walls.is_empty() {
+        state.history.walls = loaded.walls.iter().map(|w| w.name.clone()).collect();
+    }
+    let history_interval = s.output.history_interval.si();
     let mut end = RunEnd::TimeLimit { time: 0.0 };
     while state.stage < plan.len() {
         let k = state.stage;
@@ -270,11 +276,21 @@ pub fn drive(session: &Session, mut sim: Simulation, mut state: RunnerState) -> 
             sim.step();
             let d = sim.diagnostics();
             state.max_overlap_run_m = state.max_overlap_run_m.max(d.max_overlap);
-            if let Some(end) = d.end {
+            let ended = d.end;
+            // A row of the history when due, and always at the stage's end.
+            let t = sim.time();
+            let mut clock = HistoryClock {
+                interval: history_interval,
+                next: state.history_next,
+            };
+            if clock.due(t.time) || ended.is_some() {
+                state.history.rows.push(history_row(&mut sim, k as u32 + 1));
+            }
+            state.history_next = clock.next;
+            if let Some(end) = ended {
                 break end;
             }
             // Snapshots and checkpoints go between steps, never inside one.
-            let t = sim.time();
             if let Some(series) = state.vtk.as_mut()
                 && series.due(t.time)
             {
@@ -327,8 +343,23 @@ pub fn drive(session: &Session, mut sim: Simulation, mut state: RunnerState) -> 
                 end_reason,
                 steps: t.step - st.start_step,
             });
-            output::write_results(&stage_dir, loaded, &mut sim, end, timing, None, Vec::new(), parallel)
-                .map_err(|e| io_failure(dir_path, "the stage results", e))?;
+            let mut history = state.history.stage(k as u32 + 1);
+            output::write_results(
+                &stage_dir,
+                loaded,
+                &mut sim,
+                end,
+                timing,
+                None,
+                Vec::new(),
+                parallel,
+                &mut history,
+            )
+            .map_err(|e| io_failure(dir_path, "the stage results", e))?;
+            // The stage's last row as its folder has it: the report's totals.
+            if let (Some(row), Some(last)) = (state.history.rows.last_mut(), history.rows.pop()) {
+                *row = last;
+            }
         }
         state.stage += 1;
         state.stage_begun = false;
@@ -355,12 +386,50 @@ pub fn drive(session: &Session, mut sim: Simulation, mut state: RunnerState) -> 
         state.vtk.as_mut(),
         std::mem::take(&mut state.stage_summaries),
         parallel,
+        &mut state.history,
     )
     .map_err(|e| io_failure(dir_path, "the results", e))?;
     Ok(Report {
         dir: dir_path.clone(),
         summary,
     })
+}
+
+/// The history's row of the state of `sim` now, in stage `stage` (from
+/// 1): each wall's load (`WallLoad`) with its components along the wall's
+/// outward normal and its direction, as the report defines them
+/// (docs/outputs.md), and the rest criterion's measures.
+fn history_row(sim: &mut Simulation, stage: u32) -> HistoryRow {
+    let t = sim.time();
+    let walls = sim
+        .wall_loads()
+        .iter()
+        .zip(sim.wall_bodies())
+        .map(|(l, b)| {
+            let outward = -b.segment.normal;
+            let along = (b.segment.end - b.segment.start).normalize_or_zero();
+            WallSample {
+                fx_n: l.force.x,
+                fy_n: l.force.y,
+                normal_n: l.force.dot(outward),
+                tangential_n: l.force.dot(along),
+                contacts: l.contacts,
+            }
+        })
+        .collect();
+    let rest = sim.world().resource::<sabo_core::RunControl>().rest;
+    let d = sim.diagnostics();
+    HistoryRow {
+        stage,
+        step: t.step,
+        time_s: t.time,
+        walls,
+        kinetic_energy_j: d.kinetic_energy,
+        rest_energy_threshold_j: rest.map_or(f64::NAN, |r| r.energy_ratio * d.rest_reference_energy),
+        unbalanced_force_n: d.unbalanced_force,
+        weight_n: d.weight,
+        rest_force_threshold_n: rest.map_or(f64::NAN, |r| r.force_ratio * d.weight),
+    }
 }
 
 /// How a run stopped before its end.

@@ -880,6 +880,11 @@ pub struct OutputSettings {
     /// Default none: no snapshots.
     #[serde(default)]
     pub vtk_interval: Option<Time>,
+    /// Simulated time between the rows of `wall_history.csv` (the walls'
+    /// loads, the kinetic energy and the rest measures against time), > 0;
+    /// a row is also written at the end of each stage. Default 0.01 s.
+    #[serde(default = "defaults::history_interval")]
+    pub history_interval: Time,
 }
 
 impl Default for OutputSettings {
@@ -891,6 +896,7 @@ impl Default for OutputSettings {
             pressure_bin: None,
             figures: true,
             vtk_interval: None,
+            history_interval: defaults::history_interval(),
         }
     }
 }
@@ -974,6 +980,10 @@ pub mod defaults {
     /// The origin.
     pub fn origin() -> (Length, Length) {
         (Length::from_si(0.0), Length::from_si(0.0))
+    }
+    /// 0.01 s: `output.history_interval`.
+    pub fn history_interval() -> Time {
+        Time::from_si(0.01)
     }
     /// true.
     pub fn yes() -> bool {

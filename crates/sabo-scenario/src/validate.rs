@@ -221,6 +221,7 @@ fn check_output(c: &mut Checks, s: &Scenario) {
     if let Some(bin) = s.output.pressure_bin {
         c.positive("output.pressure_bin", bin);
     }
+    c.positive("output.history_interval", s.output.history_interval);
     if let Some(dt) = s.output.vtk_interval {
         c.positive("output.vtk_interval", dt);
     }

@@ -19,6 +19,7 @@
 //! the PNG look the same on a machine without fonts.
 
 pub mod chart;
+pub mod convergence;
 pub mod design_chart;
 pub mod ensemble;
 pub mod font;
@@ -30,6 +31,17 @@ use svg::Svg;
 
 use crate::analysis::{Analysis, WallRole};
 use crate::record::RunRecord;
+
+/// The contact angle `omega` in `[0, 180)` folded to the chord's
+/// inclination from the horizontal, `min(omega, 180 - omega)` in `[0,
+/// 90]`: a chord and its mirror image about the vertical (a wall's
+/// normal) are neighbours (15° and 165° both 15°, 178° 2°), as the
+/// earth pressure on a vertical wall cannot tell them apart. 0: a
+/// horizontal chord (the force vertical); 90: a vertical chord.
+pub fn fold_omega(omega_deg: f64) -> f64 {
+    let w = omega_deg.rem_euclid(180.0);
+    w.min(180.0 - w)
+}
 
 /// Pixels of the PNG per SVG pixel.
 pub const PNG_SCALE: f32 = 2.0;
@@ -339,8 +351,45 @@ fn plot_chart(x: (f64, f64), y: (f64, f64)) -> Chart {
     }
 }
 
-/// Pressure against wall height for the side walls (Figs. 6b, 8c).
+/// The wall-pressure figure while it is drawn: the chart, the SVG so far
+/// and the legend's entries. [`wall_pressure`] draws the axes and the
+/// profiles, then calls the overlays (each a function taking this), then
+/// closes the plot and draws the legend: a further overlay (a resultant's
+/// point of application, a reference theory's line) is one more call in
+/// [`wall_pressure`]'s list.
+pub struct PressureFigure<'a> {
+    /// The chart: pressure (kPa) against height (m).
+    pub chart: Chart,
+    /// The SVG, inside the plot's clip group while overlays draw.
+    pub svg: Svg,
+    /// The legend's entries so far.
+    pub keys: Vec<(String, Key<'a>)>,
+}
+
+/// How the secondary pressure definition is drawn: lighter than the
+/// primary (an opacity group).
+const SECONDARY_OPACITY: f64 = 0.4;
+
+/// Pressure against wall height for the side walls (Figs. 6b, 8c). The
+/// primary reading (solid steps) is each bin's `sum P_h / (bin length t)`,
+/// the pressure whose integral is the wall's thrust; the secondary, drawn
+/// lighter, is each contact's `P_h / (d t)` (eq. 23's `sigma_h`). Then the
+/// overlays: the geostatic line and `K0` times the measured stress.
 pub fn wall_pressure(record: &RunRecord, analysis: &Analysis) -> String {
+    let mut fig = pressure_axes(record, analysis);
+    pressure_profiles(&mut fig, analysis);
+    // Overlays, in drawing order.
+    geostatic_overlay(&mut fig, analysis);
+    measured_stress_overlay(&mut fig, analysis);
+    let PressureFigure { chart, mut svg, keys } = fig;
+    svg.end_group();
+    legend(&mut svg, chart.left + chart.width, chart.top, &keys);
+    svg.finish(&format!("Wall pressure: {}", record.facts.scenario))
+}
+
+/// The chart of the wall-pressure figure, its axes drawn and the plot's
+/// clip group open.
+fn pressure_axes<'a>(record: &RunRecord, analysis: &Analysis) -> PressureFigure<'a> {
     let fill = &analysis.fill;
     let h = fill.height_m;
     let k0 = fill.k0_jaky;
@@ -363,6 +412,9 @@ pub fn wall_pressure(record: &RunRecord, analysis: &Analysis) -> String {
         .flat_map(|w| w.profile.last().map(|b| b.to_m))
         .fold(h, f64::max);
     let chart = profile_chart(p_max / 1e3, y_hi);
+    let bin = side_walls(analysis)
+        .find_map(|w| w.profile.first().map(|b| b.to_m - b.from_m))
+        .unwrap_or(fill.pressure_bin_m);
     let mut svg = Svg::new(CHART_SIZE.0, CHART_SIZE.1);
     chart.axes(
         &mut svg,
@@ -373,13 +425,23 @@ pub fn wall_pressure(record: &RunRecord, analysis: &Analysis) -> String {
             "H = {:.3} m, σ_{{vmax}} = {:.2} kPa, bins of {:.3} m, K_0 = 1 - sin φ = {:.3} (φ = {:.1}°)",
             h,
             fill.sigma_vmax_pa / 1e3,
-            fill.pressure_bin_m,
+            bin,
             k0,
             fill.friction_angle_deg
         ),
     );
-    let mut keys: Vec<(String, Key<'_>)> = Vec::new();
     svg.begin_clip("plot", chart.left, chart.top, chart.width, chart.height);
+    PressureFigure {
+        chart,
+        svg,
+        keys: Vec::new(),
+    }
+}
+
+/// Each side wall's bins (primary) and its contacts' `P_h / (d t)`
+/// (secondary, lighter).
+fn pressure_profiles(fig: &mut PressureFigure<'_>, analysis: &Analysis) {
+    let chart = fig.chart;
     for (k, w) in side_walls(analysis).enumerate() {
         let color = PALETTE[k % PALETTE.len()];
         let mut pts = Vec::new();
@@ -388,29 +450,49 @@ pub fn wall_pressure(record: &RunRecord, analysis: &Analysis) -> String {
             pts.push((x, chart.py(b.from_m)));
             pts.push((x, chart.py(b.to_m)));
         }
-        svg.polyline(&pts, color, 2.2, "");
-        keys.push((format!("{} wall, bins", w.name), Key::Line(color, None)));
+        fig.svg.polyline(&pts, color, 2.4, "");
+        fig.keys.push((
+            format!("{} wall: Σ P_h / (bin t), primary", w.name),
+            Key::Line(color, None),
+        ));
+        fig.svg.raw(&format!(r#"<g opacity="{SECONDARY_OPACITY}">"#));
         for c in analysis.wall_contacts.iter().filter(|c| c.wall == w.index) {
             if c.sigma_h_pa.is_finite() {
-                svg.circle(
+                fig.svg.circle(
                     chart.px(c.sigma_h_pa / 1e3),
                     chart.py(c.height_m),
-                    3.5,
+                    3.0,
                     "none",
                     color,
-                    1.4,
+                    1.2,
                 );
             }
         }
-        keys.push((format!("{} wall, P_h/(d t) per contact", w.name), Key::Ring(color)));
+        fig.svg.end_group();
+        fig.keys.push((
+            format!("{} wall: P_h / (d t) per contact (eq. 23)", w.name),
+            Key::Ring(color),
+        ));
     }
-    // Geostatic line and K0 times the measured vertical stress.
+}
+
+/// The geostatic line `K0 gamma z` (Jaky, `phi = atan mu`).
+fn geostatic_overlay(fig: &mut PressureFigure<'_>, analysis: &Analysis) {
+    let (chart, fill) = (fig.chart, &analysis.fill);
+    let (h, k0) = (fill.height_m, fill.k0_jaky);
     let geo = [
         (chart.px(k0 * fill.unit_weight_n_per_m3 * h / 1e3), chart.py(0.0)),
         (chart.px(0.0), chart.py(h)),
     ];
-    svg.polyline(&geo, "#000000", 1.5, r#"stroke-dasharray="7 4""#);
-    keys.push(("K_0 γ z (Jaky, φ = atan μ)".into(), Key::Line("#000000", Some("7 4"))));
+    fig.svg.polyline(&geo, "#000000", 1.5, r#"stroke-dasharray="7 4""#);
+    fig.keys
+        .push(("K_0 γ z (Jaky, φ = atan μ)".into(), Key::Line("#000000", Some("7 4"))));
+}
+
+/// `K0` times the measured (Love-Weber) vertical stress.
+fn measured_stress_overlay(fig: &mut PressureFigure<'_>, analysis: &Analysis) {
+    let chart = fig.chart;
+    let k0 = analysis.fill.k0_jaky;
     let measured: Vec<(f64, f64)> = analysis
         .stress
         .iter()
@@ -418,15 +500,12 @@ pub fn wall_pressure(record: &RunRecord, analysis: &Analysis) -> String {
         .map(|s| (chart.px(k0 * s.sigma_v_pa / 1e3), chart.py(s.centre_m())))
         .collect();
     if measured.len() >= 2 {
-        svg.polyline(&measured, "#777777", 1.5, r#"stroke-dasharray="2 3""#);
-        keys.push((
+        fig.svg.polyline(&measured, "#777777", 1.5, r#"stroke-dasharray="2 3""#);
+        fig.keys.push((
             "K_0 σ_v, σ_v measured (Love-Weber)".into(),
             Key::Line("#777777", Some("2 3")),
         ));
     }
-    svg.end_group();
-    legend(&mut svg, chart.left + chart.width, chart.top, &keys);
-    svg.finish(&format!("Wall pressure: {}", record.facts.scenario))
 }
 
 /// The front wall's pressure per back pressure against height (Fig. 8
@@ -657,8 +736,8 @@ pub fn k_vs_omega(record: &RunRecord, analysis: &Analysis) -> String {
         let with_k0 = rings.is_some();
         let y_top = k_axis_top(&values, if with_k0 { k0 } else { 0.0 });
         let chart = Chart {
-            x: (0.0, 180.0),
-            x_step: Some(30.0),
+            x: (0.0, 90.0),
+            x_step: Some(15.0),
             y: (0.0, y_top),
             left: lefts[k],
             top,
@@ -667,7 +746,7 @@ pub fn k_vs_omega(record: &RunRecord, analysis: &Analysis) -> String {
         };
         chart.axes(
             &mut svg,
-            "contact angle ω of the wall particle (degrees)",
+            "chord inclination min(ω, 180° - ω) of the wall particle (degrees)",
             "coefficient of earth pressure K",
             "",
             "",
@@ -699,7 +778,7 @@ pub fn k_vs_omega(record: &RunRecord, analysis: &Analysis) -> String {
         for (n, w) in walls.iter().enumerate() {
             let color = PALETTE[n % PALETTE.len()];
             for c in pts.iter().filter(|c| c.wall == w.index) {
-                let x = chart.px(c.omega_deg);
+                let x = chart.px(fold_omega(c.omega_deg));
                 let v = pick(c);
                 if v.is_finite() {
                     if v > y_top {
@@ -755,7 +834,8 @@ pub const COMPARE_MERGE: usize = 3;
 pub fn side_wall_means(runs: &[(String, Analysis)]) -> Vec<(String, Vec<Step>)> {
     runs.iter()
         .map(|(label, a)| {
-            let walls: Vec<_> = side_walls(a).collect();
+            // A wall a stage removed holds nothing: not a zero pressure.
+            let walls: Vec<_> = side_walls(a).filter(|w| !w.removed).collect();
             let n = walls.iter().map(|w| w.profile.len()).max().unwrap_or(0);
             let bins = (0..n.div_ceil(COMPARE_MERGE))
                 .filter_map(|k| {
@@ -787,10 +867,14 @@ pub fn side_wall_means(runs: &[(String, Analysis)]) -> Vec<(String, Vec<Step>)> 
 pub fn compare(runs: &[(String, Analysis)]) -> String {
     let profiles = side_wall_means(runs);
     let names: Vec<&str> = runs.iter().map(|(l, _)| l.as_str()).collect();
-    let title = if names.join(", ").len() <= 60 {
-        format!("Side-wall pressure: {}", names.join(", "))
+    // The runs' names in the title where they fit in the figure's width
+    // (the title is centred on the plot); else their count (the legend
+    // names them).
+    let full = format!("Side-wall pressure: {}", names.join(", "));
+    let title = if font::width(&full, chart::TITLE_SIZE) <= 600.0 {
+        full
     } else {
-        "Side-wall pressure: comparison".to_string()
+        format!("Side-wall pressure: {} runs", names.len())
     };
     let p_max = profiles
         .iter()
