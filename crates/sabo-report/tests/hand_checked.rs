@@ -425,3 +425,51 @@ fn a_removed_side_wall_counts_in_no_aggregate() {
     assert_close!(s.k_aggregate, 71.0 / 160.0);
     assert_close!(s.k_height.median, 34.0 / 75.0);
 }
+
+/// Rows of contacts of a pitch larger than the bin of one diameter (the
+/// upright rows: pitch 0.2 m, `D = 2 sqrt(a b) = 0.141 m`) once filled
+/// every other bin and left the next empty (contacts at 0.1, 0.3 and 0.5
+/// m in bins of 0.141 m: bins 0, 2 and 3, bin 1 empty). The default bin
+/// follows the contact spacing `d = 0.2 m` instead: `1.25 d = 0.25 m`, one
+/// contact in each bin, none empty between two loaded ones; the bins still
+/// hold the whole load.
+#[test]
+fn default_pressure_bins_follow_the_contact_spacing_and_leave_no_gap() {
+    use common::{UPRIGHT_A, UPRIGHT_PITCH, UPRIGHT_ROWS};
+    use sabo_report::record::WallContactRow;
+    let mut r = common::upright_rows();
+    r.facts.pressure_bin_m = None;
+    let loads = [30.0, 20.0, 25.0];
+    for k in 0..UPRIGHT_ROWS {
+        let f = loads[k % loads.len()];
+        r.state.wall_contacts.push(WallContactRow {
+            wall: 1,
+            particle: (common::UPRIGHT_COLUMNS * k) as u32,
+            point: glam::DVec2::new(0.0, UPRIGHT_A + UPRIGHT_PITCH * k as f64),
+            width_m: 0.005,
+            normal: -glam::DVec2::X,
+            normal_force_n: f,
+            shear_force_n: 0.0,
+            force_on_wall: glam::DVec2::new(-f, 0.0),
+            overlap_m: 1e-5,
+        });
+    }
+    r.state.wall_contacts.sort_by_key(|c| (c.particle, c.wall));
+    let a = analyse(&r);
+    let left = &a.walls[1];
+    assert_eq!(left.role, WallRole::Side);
+    assert_close!(left.contact_spacing_m, UPRIGHT_PITCH);
+    let bin = left.profile[0].to_m - left.profile[0].from_m;
+    assert_close!(bin, 1.25 * UPRIGHT_PITCH);
+    let loaded: Vec<usize> = (0..left.profile.len())
+        .filter(|&k| left.profile[k].contacts > 0)
+        .collect();
+    let (first, last) = (loaded[0], *loaded.last().unwrap());
+    for b in &left.profile[first..=last] {
+        assert!(b.contacts > 0, "an empty bin between loaded ones: {:?}", left.profile);
+    }
+    let total: f64 = left.profile.iter().map(|b| b.pressure_pa * bin * common::T).sum();
+    assert_close!(total, loads.iter().take(UPRIGHT_ROWS).sum::<f64>());
+    // The stress slices keep the diameter: only the wall bins follow d.
+    assert_close!(a.fill.pressure_bin_m, 2.0 * (UPRIGHT_A * common::UPRIGHT_B).sqrt());
+}

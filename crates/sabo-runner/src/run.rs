@@ -279,14 +279,14 @@ pub fn drive(session: &Session, mut sim: Simulation, mut state: RunnerState) -> 
             let ended = d.end;
             // A row of the history when due, and always at the stage's end.
             let t = sim.time();
-            let mut clock = HistoryClock {
+            let mut history_clock = HistoryClock {
                 interval: history_interval,
                 next: state.history_next,
             };
-            if clock.due(t.time) || ended.is_some() {
+            if history_clock.due(t.time) || ended.is_some() {
                 state.history.rows.push(history_row(&mut sim, k as u32 + 1));
             }
-            state.history_next = clock.next;
+            state.history_next = history_clock.next;
             if let Some(end) = ended {
                 break end;
             }

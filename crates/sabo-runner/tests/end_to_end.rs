@@ -136,6 +136,23 @@ fn sabo_run_writes_a_complete_results_folder() {
     );
     assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
     assert_eq!(std::fs::read_to_string(again.join("particles.csv")).unwrap(), csv);
+
+    // wall_history.csv: a row every 0.01 s (the default interval) and the
+    // one at the end, 0.05 s, whose wall totals are the summary's.
+    let h = common::assert_history_ends_at_the_summary(&res);
+    let steps: Vec<u64> = h.rows.iter().map(|r| r.step).collect();
+    assert_eq!(steps, [100, 200, 300, 400, 500]);
+    assert!(h.rows.iter().all(|r| r.stage == 1 && r.kinetic_energy_j > 0.0));
+    assert!(res.join("convergence.svg").is_file() && res.join("convergence.png").is_file());
+    // `sabo report` rebuilds the figure and the summary from the CSV: the
+    // same bytes.
+    let before = std::fs::read(res.join("convergence.svg")).unwrap();
+    let history = std::fs::read(res.join("wall_history.csv")).unwrap();
+    let out = sabo(&[os("report"), res.as_os_str()], &dir);
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(std::fs::read(res.join("convergence.svg")).unwrap(), before);
+    assert_eq!(std::fs::read(res.join("wall_history.csv")).unwrap(), history);
+    common::assert_history_ends_at_the_summary(&res);
 }
 
 #[test]

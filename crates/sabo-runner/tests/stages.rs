@@ -113,6 +113,36 @@ fn back_pressure_stage_reaches_horizontal_equilibrium() {
     };
     assert_eq!(chains(&out), (true, true));
     assert_eq!(chains(&out.join("stage-1-fill")), (false, false));
+
+    // `--compare` leaves the removed wall out: the run's side-wall mean
+    // is the front wall's own profile, whose merged bins (equal widths,
+    // so each merged bin's mean times its length is its load per t) hold
+    // the front wall's whole normal force; averaged in as zero, the
+    // removed wall halved it (t = 1 m; to round-off of the sums).
+    let rows: Vec<Vec<f64>> = std::fs::read_to_string(cmp.join("pressure_comparison.csv"))
+        .unwrap()
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').skip(1).map(|c| c.parse().unwrap()).collect())
+        .collect();
+    assert!(rows.iter().all(|r| r[3] == 1.0), "one side wall in every bin: {rows:?}");
+    let thrust: f64 = rows.iter().map(|r| r[4] * (r[1] - r[0])).sum();
+    let right = s.walls.iter().find(|w| w.name == "right").unwrap();
+    assert!(
+        (thrust - right.normal_force_n).abs() <= 1e-9 * right.normal_force_n,
+        "{thrust} vs {}",
+        right.normal_force_n
+    );
+
+    // wall_history.csv: the run's, with both stages, ends at the run's
+    // summary; each stage folder's holds its stage's rows and ends at its
+    // summary, and the run's history has the same row there.
+    let h = common::assert_history_ends_at_the_summary(&out);
+    assert_eq!(h.rows.first().unwrap().stage, 1);
+    assert_eq!(h.rows.last().unwrap().stage, 2);
+    let h1 = common::assert_history_ends_at_the_summary(&out.join("stage-1-fill"));
+    assert!(h1.rows.iter().all(|r| r.stage == 1));
+    assert_eq!(h.stage(1).to_csv(), h1.to_csv());
 }
 
 #[test]

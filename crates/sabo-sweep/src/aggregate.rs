@@ -26,7 +26,7 @@ use std::path::Path;
 
 use sabo_report::analysis::Stats;
 use sabo_report::csv;
-use sabo_report::figures::design_chart::{Line, Point, design_chart};
+use sabo_report::figures::design_chart::{DesignChart, Line, Point, Reference, design_chart};
 use sabo_report::results_dir::{ResultsDir, SUMMARY};
 use serde_json::Value;
 
@@ -119,6 +119,10 @@ fn row(sweep: &Sweep, v: &Variant, summary: Option<&Value>) -> Vec<(String, Stri
     cells.push(("k_depth_mean_side".into(), reading(sides, "depth", "mean")));
     cells.push(("k_depth_median_side".into(), reading(sides, "depth", "median")));
     cells.push(("k_aggregate_side".into(), num(sides.and_then(|k| k.get("aggregate")))));
+    cells.push((
+        "k0_jaky".into(),
+        num(get("fill").and_then(|f| f.get("k0_jaky"))),
+    ));
     for w in &walls {
         let (Some(name), Some(k)) = (
             w.get("name").and_then(Value::as_str),
@@ -240,8 +244,30 @@ pub fn chart(sweep: &Sweep, t: &Table, k: usize) -> Result<(String, String), Str
         .as_deref()
         .map(|l| axis(l).ok_or_else(|| format!("no axis `{l}`")))
         .transpose()?;
-    // Lines in order of first appearance, points by x.
-    let mut groups: Vec<(String, Vec<(f64, f64)>)> = Vec::new();
+    let end_reason = t.column("end_reason");
+    let contacts = contact_columns(t, &f.y);
+    // A variant is unsettled when it ended on the time limit or its K
+    // rests on fewer than MIN_WALL_CONTACTS wall contacts.
+    let unsettled = |r: &[String]| {
+        let limit = end_reason.is_some_and(|c| r[c] == "time_limit");
+        let few = contacts.as_ref().is_some_and(|cols| {
+            let n: f64 = cols.iter().map(|&c| r[c].parse::<f64>().unwrap_or(0.0)).sum();
+            n < MIN_WALL_CONTACTS as f64
+        });
+        limit || few
+    };
+    // Lines in order of first appearance, points by x: (x, value, unsettled).
+    let mut groups: Vec<(String, Vec<(f64, f64, bool)>)> = Vec::new();
+    let mut references: Vec<Reference> = Vec::new();
+    let reference_columns: Vec<(usize, &str)> = if is_k(&f.y) {
+        REFERENCE_COLUMNS
+            .iter()
+            .filter_map(|(c, label)| t.column(c).map(|k| (k, *label)))
+            .collect()
+    } else {
+        Vec::new()
+    };
+    let mut reference_values: Vec<Vec<(f64, f64)>> = vec![Vec::new(); reference_columns.len()];
     for (v, r) in sweep.variants.iter().zip(&t.rows) {
         let Some(x) = v.settings[x_axis].number else {
             return Err(format!(
@@ -252,26 +278,44 @@ pub fn chart(sweep: &Sweep, t: &Table, k: usize) -> Result<(String, String), Str
         let label = line_axis.map_or_else(String::new, |a| {
             format!("{} = {}", sweep.def.axes[a].label(), v.settings[a].label)
         });
-        let value = if r[status] == FINISHED {
+        let finished = r[status] == FINISHED;
+        let value = if finished {
             r[y].parse::<f64>().unwrap_or(f64::NAN)
         } else {
             f64::NAN
         };
-        match groups.iter_mut().find(|(l, _)| *l == label) {
-            Some((_, g)) => g.push((x, value)),
-            None => groups.push((label, vec![(x, value)])),
+        if finished {
+            for (k, &(c, _)) in reference_columns.iter().enumerate() {
+                reference_values[k].push((x, r[c].parse::<f64>().unwrap_or(f64::NAN)));
+            }
         }
+        let entry = (x, value, finished && unsettled(r));
+        match groups.iter_mut().find(|(l, _)| *l == label) {
+            Some((_, g)) => g.push(entry),
+            None => groups.push((label, vec![entry])),
+        }
+    }
+    for ((_, label), values) in reference_columns.iter().zip(reference_values) {
+        references.push(Reference {
+            label: label.to_string(),
+            points: means_by_x(&values),
+        });
     }
     let lines: Vec<Line> = groups
         .into_iter()
         .map(|(label, values)| {
-            let mut xs: Vec<f64> = values.iter().map(|(x, _)| *x).collect();
+            let counted: Vec<(f64, f64)> = values
+                .iter()
+                .filter(|(_, _, u)| f.include_unsettled || !u)
+                .map(|&(x, v, _)| (x, v))
+                .collect();
+            let mut xs: Vec<f64> = values.iter().map(|(x, _, _)| *x).collect();
             xs.sort_by(f64::total_cmp);
             xs.dedup();
             let points = xs
                 .into_iter()
                 .map(|x| {
-                    let s = Stats::of(values.iter().filter(|(vx, _)| *vx == x).map(|(_, v)| *v));
+                    let s = Stats::of(counted.iter().filter(|(vx, _)| *vx == x).map(|(_, v)| *v));
                     Point {
                         x,
                         mean: s.mean,
@@ -280,22 +324,108 @@ pub fn chart(sweep: &Sweep, t: &Table, k: usize) -> Result<(String, String), Str
                     }
                 })
                 .collect();
-            Line { label, points }
+            let unsettled = values.iter().filter(|(_, _, u)| *u).map(|&(x, v, _)| (x, v)).collect();
+            Line {
+                label,
+                points,
+                unsettled,
+            }
         })
         .collect();
     let stem = match &f.lines {
         Some(l) => format!("{}_vs_{}_by_{l}", f.y, f.x),
         None => format!("{}_vs_{}", f.y, f.x),
     };
-    let title = format!("{}: {} against {}", sweep.def.name, f.y, f.x);
-    let x_label = format!("{} ({})", f.x, sweep.def.axes[x_axis].path);
     let y_label = describe(&f.y).unwrap_or_else(|| f.y.clone());
-    Ok((stem, design_chart(&title, &x_label, &y_label, &lines)))
+    let short = if is_k(&f.y) { "K".to_string() } else { y_label.clone() };
+    let title = format!("{}: {short} against {}", sweep.def.name, f.x);
+    let x_label = axis_label(&f.x, &sweep.def.axes[x_axis].path);
+    let rule = format!("time limit or < {MIN_WALL_CONTACTS} wall contacts");
+    let spec = DesignChart {
+        title: &title,
+        x_label: &x_label,
+        y_label: &y_label,
+        lines: &lines,
+        references: &references,
+        y_from_zero: is_k(&f.y) || f.y.starts_with("k_count_"),
+        unsettled_in_means: f.include_unsettled,
+        unsettled_rule: if contacts.is_some() { &rule } else { "time limit" },
+    };
+    Ok((stem, design_chart(&spec)))
+}
+
+/// A variant whose K rests on fewer wall contacts than this is marked
+/// unsettled on a design chart of that K: a K of one or two contacts is
+/// one particle's, not the wall's (the friction sweep's high-friction
+/// variants stood on one contact).
+pub const MIN_WALL_CONTACTS: usize = 5;
+
+/// The reference columns a K chart draws where `sweep.csv` has them, with
+/// their legend labels.
+pub const REFERENCE_COLUMNS: [(&str, &str); 4] = [
+    ("k0_jaky", "K0 = 1 - sin φ_μ (Jaky, contact friction)"),
+    ("ref_k0_jaky", "K0 (Jaky, the fill's friction angle)"),
+    ("ref_ka_rankine", "Ka (Rankine)"),
+    ("ref_ka_coulomb", "Ka (Coulomb)"),
+];
+
+/// True for a K column (`k_height_`, `k_depth_`, `k_aggregate_`).
+fn is_k(column: &str) -> bool {
+    ["k_height_", "k_depth_", "k_aggregate_"]
+        .iter()
+        .any(|p| column.starts_with(p))
+}
+
+/// The `k_count_` columns behind the K column `y`: its wall's, or every
+/// side wall's for a `_side` column (their contacts summed); none for
+/// other columns.
+fn contact_columns(t: &Table, y: &str) -> Option<Vec<usize>> {
+    if !is_k(y) {
+        return None;
+    }
+    if y.ends_with("_side") {
+        let cols: Vec<usize> = (0..t.columns.len())
+            .filter(|&k| t.columns[k].starts_with("k_count_"))
+            .collect();
+        return (!cols.is_empty()).then_some(cols);
+    }
+    let wall = y.rsplit_once('_').map(|(_, w)| w)?;
+    t.column(&format!("k_count_{wall}")).map(|c| vec![c])
+}
+
+/// The mean of the finite values at each x, by increasing x.
+fn means_by_x(values: &[(f64, f64)]) -> Vec<(f64, f64)> {
+    let mut xs: Vec<f64> = values.iter().map(|(x, _)| *x).collect();
+    xs.sort_by(f64::total_cmp);
+    xs.dedup();
+    xs.into_iter()
+        .map(|x| (x, Stats::of(values.iter().filter(|(vx, _)| *vx == x).map(|(_, v)| *v)).mean))
+        .filter(|(_, m)| m.is_finite())
+        .collect()
+}
+
+/// The x axis's label: the axis's name in words where it is a known
+/// field, with the field's path.
+pub fn axis_label(name: &str, path: &str) -> String {
+    let words = match path {
+        "material.friction" => Some("contact friction coefficient μ = tan φ_μ"),
+        "fill[0].grain.aspect_ratio" => Some("aspect ratio a/b"),
+        "thickness" => Some("thickness t (m)"),
+        _ => None,
+    };
+    match words {
+        Some(w) => format!("{w} ({path})"),
+        None if name == path => name.to_string(),
+        None => format!("{name} ({path})"),
+    }
 }
 
 /// A chart's axis label for a K column of `sweep.csv`, naming the reading
 /// (`None` for other columns: the column's name is the label).
 pub fn describe(column: &str) -> Option<String> {
+    if let Some(words) = describe_other(column) {
+        return Some(words);
+    }
     let (reading, rest) = [
         ("k_height_", "K height reading (h above the bottom)"),
         ("k_depth_", "K depth reading (z = H - h)"),
@@ -317,6 +447,36 @@ pub fn describe(column: &str) -> Option<String> {
         Some("median") => format!("{reading}, median, {over}"),
         Some(_) => format!("{reading}, sd, {over}"),
         None => format!("{reading}, {over}"),
+    })
+}
+
+/// A chart's label for the columns of `sweep.csv` other than K: words
+/// with units (`None`: a K column or an unknown one).
+fn describe_other(column: &str) -> Option<String> {
+    let fixed = match column {
+        "wall_time_s" => Some("wall-clock time of the run (s)"),
+        "simulated_time_s" => Some("simulated time at the end (s)"),
+        "steps" => Some("steps"),
+        "particles" => Some("particles"),
+        "k0_jaky" => Some("K0 = 1 - sin φ_μ (Jaky, contact friction)"),
+        _ => None,
+    };
+    if let Some(f) = fixed {
+        return Some(f.to_string());
+    }
+    if let Some(wall) = column.strip_prefix("k_count_") {
+        return Some(format!("wall contacts with a K, wall {wall}"));
+    }
+    let rest = column.strip_prefix("front_")?;
+    let (wall, what) = rest.split_once('_')?;
+    Some(match what {
+        "back_pressure_pa" => format!("back pressure p on the fill (Pa), front wall {wall}"),
+        "mean_over_p" => format!("mean pressure / p, front wall {wall}"),
+        "lower_over_p" | "middle_over_p" | "upper_over_p" => format!(
+            "pressure / p in the {} third of H, front wall {wall}",
+            what.trim_end_matches("_over_p")
+        ),
+        _ => return None,
     })
 }
 

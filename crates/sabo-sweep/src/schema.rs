@@ -117,4 +117,9 @@ pub struct FigureDef {
     /// The axis whose values are the lines; none: one line.
     #[serde(default)]
     pub lines: Option<String>,
+    /// Count the unsettled variants (ended on the time limit, or a K from
+    /// fewer than 5 wall contacts) in the means; default false: they are
+    /// drawn hollow and left out.
+    #[serde(default)]
+    pub include_unsettled: bool,
 }

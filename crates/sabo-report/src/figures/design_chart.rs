@@ -32,17 +32,57 @@ pub struct Point {
 /// One line of the chart.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Line {
-    /// Its legend label (`orientation = flat`).
+    /// Its legend label (`orientation = flat`; empty: the chart's only
+    /// line, labelled by what its points are).
     pub label: String,
     /// Its points, by increasing x.
     pub points: Vec<Point>,
+    /// Variants marked as not settled (x, value): drawn as hollow rings
+    /// at their own values; in the means only where the chart says so
+    /// ([`DesignChart::unsettled_in_means`]).
+    pub unsettled: Vec<(f64, f64)>,
 }
 
-/// The chart's SVG: `lines` of `y_label` against `x_label` (plain text:
-/// `_` is drawn as a space, not as the font's subscript mark).
-pub fn design_chart(title: &str, x_label: &str, y_label: &str, lines: &[Line]) -> String {
+/// A reference line (a theory's K against the same x), dashed.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Reference {
+    /// Its legend label.
+    pub label: String,
+    /// Its points (x, value), by increasing x.
+    pub points: Vec<(f64, f64)>,
+}
+
+/// What a design chart shows.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DesignChart<'a> {
+    /// The title (plain text: `_` is drawn as a space).
+    pub title: &'a str,
+    /// The x axis's label.
+    pub x_label: &'a str,
+    /// The y axis's label.
+    pub y_label: &'a str,
+    /// The lines.
+    pub lines: &'a [Line],
+    /// The reference lines.
+    pub references: &'a [Reference],
+    /// Start the y axis at 0 (a K, a count): the scale is then read
+    /// against the origin, and a band of error bars cannot push it below.
+    pub y_from_zero: bool,
+    /// Whether the unsettled variants count in the means (the legend
+    /// says which).
+    pub unsettled_in_means: bool,
+    /// What marks a variant unsettled, for the legend.
+    pub unsettled_rule: &'a str,
+}
+
+/// Dash patterns and greys of the reference lines, in order.
+const REFERENCE_STYLES: [(&str, &str); 3] = [("#000000", "7 4"), ("#555555", "2 3"), ("#888888", "10 3 2 3")];
+
+/// The chart's SVG.
+pub fn design_chart(c: &DesignChart<'_>) -> String {
     let plain = |s: &str| s.replace('_', " ");
-    let (title, x_label, y_label) = (&plain(title), &plain(x_label), &plain(y_label));
+    let (title, x_label, y_label) = (&plain(c.title), &plain(c.x_label), &plain(c.y_label));
+    let lines = c.lines;
     let pts = || {
         lines
             .iter()
@@ -50,15 +90,26 @@ pub fn design_chart(title: &str, x_label: &str, y_label: &str, lines: &[Line]) -
             .filter(|p| p.mean.is_finite())
     };
     let err = |p: &Point| if p.std_dev.is_finite() { p.std_dev } else { 0.0 };
-    let (x0, x1) = pts().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| (a.min(p.x), b.max(p.x)));
-    let (y0, y1) = pts().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
+    let extra = || {
+        lines
+            .iter()
+            .flat_map(|l| l.unsettled.iter().copied())
+            .chain(c.references.iter().flat_map(|r| r.points.iter().copied()))
+            .filter(|(x, y)| x.is_finite() && y.is_finite())
+    };
+    let (mut x0, mut x1) = pts().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| (a.min(p.x), b.max(p.x)));
+    let (mut y0, mut y1) = pts().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
         (a.min(p.mean - err(p)), b.max(p.mean + err(p)))
     });
+    for (x, y) in extra() {
+        (x0, x1, y0, y1) = (x0.min(x), x1.max(x), y0.min(y), y1.max(y));
+    }
     let (x0, x1) = if x0.is_finite() { (x0, x1) } else { (0.0, 1.0) };
     let (y0, y1) = if y0.is_finite() { (y0, y1) } else { (0.0, 1.0) };
     let pad = HEADROOM * (y1 - y0).max(y1.abs() * 1e-3).max(f64::MIN_POSITIVE);
     let x_pad = HEADROOM * (x1 - x0);
-    let chart = plot_chart(nice_range(x0 - x_pad, x1 + x_pad), nice_range(y0 - pad, y1 + pad));
+    let y_lo = if c.y_from_zero { 0.0 } else { y0 - pad };
+    let chart = plot_chart(nice_range(x0 - x_pad, x1 + x_pad), nice_range(y_lo, y1 + pad));
     let mut svg = Svg::new(CHART_SIZE.0, CHART_SIZE.1);
     chart.axes(
         &mut svg,
@@ -69,6 +120,18 @@ pub fn design_chart(title: &str, x_label: &str, y_label: &str, lines: &[Line]) -
     );
     let mut keys: Vec<(String, Key<'_>)> = Vec::new();
     svg.begin_clip("plot", chart.left, chart.top, chart.width, chart.height);
+    for (k, r) in c.references.iter().enumerate() {
+        let (color, dash) = REFERENCE_STYLES[k % REFERENCE_STYLES.len()];
+        let xy: Vec<(f64, f64)> = r
+            .points
+            .iter()
+            .filter(|(x, y)| x.is_finite() && y.is_finite())
+            .map(|&(x, y)| (chart.px(x), chart.py(y)))
+            .collect();
+        svg.polyline(&xy, color, 1.5, &format!(r#"stroke-dasharray="{dash}""#));
+        keys.push((plain(&r.label), Key::Line(color, Some(dash))));
+    }
+    let mut any_unsettled = false;
     for (k, line) in lines.iter().enumerate() {
         let color = PALETTE[k % PALETTE.len()];
         let drawn: Vec<&Point> = line.points.iter().filter(|p| p.mean.is_finite()).collect();
@@ -84,7 +147,24 @@ pub fn design_chart(title: &str, x_label: &str, y_label: &str, lines: &[Line]) -
             }
             svg.circle(x, y, POINT_RADIUS, color, "none", 0.0);
         }
-        keys.push((plain(&line.label), Key::Line(color, None)));
+        for &(x, y) in line.unsettled.iter().filter(|(x, y)| x.is_finite() && y.is_finite()) {
+            svg.circle(chart.px(x), chart.py(y), POINT_RADIUS + 1.0, "none", color, 1.5);
+            any_unsettled = true;
+        }
+        let label = if line.label.is_empty() {
+            "mean over the seeds".to_string()
+        } else {
+            plain(&line.label)
+        };
+        keys.push((label, Key::Line(color, None)));
+    }
+    if any_unsettled {
+        let how = if c.unsettled_in_means {
+            "in the means"
+        } else {
+            "left out of the means"
+        };
+        keys.push((format!("unsettled ({}), {how}", c.unsettled_rule), Key::Ring("#333333")));
     }
     svg.end_group();
     legend(&mut svg, chart.left + chart.width, chart.top, &keys);
