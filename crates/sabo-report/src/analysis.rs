@@ -415,19 +415,18 @@ fn bin_size(record: &RunRecord, mean_diameter: f64) -> f64 {
     }
 }
 
-/// A default profile bin longer than the mean particle diameter is this
-/// many times the wall's contact spacing `d`: a half-open bin at least as
-/// long as the pitch of a regular row of contacts holds at least one of
-/// them, and the margin covers the rounding of `d` and a mildly irregular
-/// row.
+/// A default profile bin is at least this many times the wall's contact
+/// spacing `d`: a half-open bin at least as long as the pitch of a regular
+/// row of contacts holds at least one of them, and the margin covers the
+/// rounding of `d` (a bin of exactly the pitch puts a contact on a bin's
+/// edge by chance of rounding) and a mildly irregular row.
 pub const PROFILE_BIN_OVER_SPACING: f64 = 1.25;
 
 /// The bin of each wall's pressure profile: `output.pressure_bin` where
 /// the scenario sets it; by default the larger of the mean particle
-/// diameter `bin`, or where the contact spacing `d` is larger,
-/// [`PROFILE_BIN_OVER_SPACING`] times `d` (bins of one diameter against
-/// rows of contacts of a larger pitch alternate between empty and doubly
-/// loaded). The side walls share
+/// diameter `bin` and [`PROFILE_BIN_OVER_SPACING`] times the contact
+/// spacing `d` (bins of one diameter against rows of contacts of a
+/// similar or larger pitch alternate between empty and doubly loaded). The side walls share
 /// one bin, from the largest `d` of those with three contacts or more, so
 /// their profiles line up; a floor or roof has its own.
 fn profile_bins(record: &RunRecord, roles: &[WallRole], spacing: &[f64], counts: &[usize], bin: f64) -> Vec<f64> {
@@ -446,7 +445,7 @@ fn profile_bins(record: &RunRecord, roles: &[WallRole], spacing: &[f64], counts:
                 _ if usable(k) => spacing[k],
                 _ => 0.0,
             };
-            if d > bin { PROFILE_BIN_OVER_SPACING * d } else { bin }
+            bin.max(PROFILE_BIN_OVER_SPACING * d)
         })
         .collect()
 }

@@ -13,9 +13,10 @@
 //! - sigma_vmax z / H = 500, 300, 100 Pa, so K (depth reading) = 0.6,
 //!   2/3, 2.5; sigma_vmax h / H = 100, 300, 500 Pa, so K (height reading) =
 //!   3, 2/3, 0.5; aggregate sum P / (sigma_vmax H t / 2) = 75 / 90 = 5/6;
-//! - bins of one diameter (0.2 m): one contact each, pressure P / (0.2 x
-//!   0.5) = 300, 200, 250 Pa; geostatic K0 gamma z with K0 = 0.5, gamma =
-//!   W / (B H t) = 1000 N/m^3 at the bins' centres: 250, 150, 50 Pa;
+//! - wall bins of 1.25 d = 0.25 m (larger than one diameter, 0.2 m): one
+//!   contact each, pressure P / (0.25 x 0.5) = 240, 160, 200 Pa; geostatic
+//!   K0 gamma z with K0 = 0.5, gamma = W / (B H t) = 1000 N/m^3 at the
+//!   bins' centres 0.125, 0.375, 0.625 m: 237.5, 112.5, 0 Pa (above H);
 //! - Love-Weber, row k: each disc has sum l_y f_y = -(2 N - 2 k - 1) m g r
 //!   (N = 3 rows), two discs, over B D t = 0.04 m^3: sigma_v = (5 - 2 k) x
 //!   100 = 500, 300, 100 Pa (no wall friction: the linear profile), and
@@ -96,14 +97,14 @@ fn wall_pressure_k_and_omega_match_the_hand_values() {
                 assert_close!(c.omega_deg, expected_omega[k]);
             }
         }
-        // The profile: one contact per bin, P over (0.2 m x 0.5 m).
+        // The profile: one contact per bin, P over (0.25 m x 0.5 m).
         assert_eq!(w.role.axis(), Axis::Height);
         assert_eq!(w.profile.len(), 3);
         for (k, b) in w.profile.iter().enumerate() {
-            assert_close!(b.from_m, 0.2 * k as f64);
+            assert_close!(b.from_m, 0.25 * k as f64);
             assert_eq!(b.contacts, 1);
-            assert_close!(b.pressure_pa, P[k] / 0.1);
-            assert_close!(b.geostatic_pa, 0.5 * 1000.0 * (0.5 - 0.2 * k as f64));
+            assert_close!(b.pressure_pa, P[k] / 0.125);
+            assert_close!(b.geostatic_pa, [237.5, 112.5, 0.0][k]);
         }
         let mean = expected_k.iter().sum::<f64>() / 3.0;
         assert_close!(w.k_depth.mean, mean);

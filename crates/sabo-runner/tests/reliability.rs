@@ -225,6 +225,9 @@ fn a_run_killed_at_several_points_resumes_to_the_uninterrupted_results() {
     assert_no_half_written_file(&out);
     let resumed = files(&out);
     assert!(!resumed.keys().any(|n| is_temporary(n)), "temporary files left");
+    // wall_history.csv among them: the rows before each kill come back
+    // from the checkpoints, neither lost nor doubled.
+    assert!(resumed.contains_key("wall_history.csv") && reference().contains_key("wall_history.csv"));
     assert_same_results(reference(), &resumed, true);
     // A finished run is not resumed again.
     let again = sabo(&[os("resume"), os("out")], &dir);

@@ -126,7 +126,9 @@ fn back_pressure_stage_reaches_horizontal_equilibrium() {
         .map(|l| l.split(',').skip(1).map(|c| c.parse().unwrap()).collect())
         .collect();
     assert!(rows.iter().all(|r| r[3] == 1.0), "one side wall in every bin: {rows:?}");
-    let thrust: f64 = rows.iter().map(|r| r[4] * (r[1] - r[0])).sum();
+    // The comparison above is of the run twice: half its rows are one run.
+    assert_eq!(rows.len() % 2, 0);
+    let thrust: f64 = rows[..rows.len() / 2].iter().map(|r| r[4] * (r[1] - r[0])).sum();
     let right = s.walls.iter().find(|w| w.name == "right").unwrap();
     assert!(
         (thrust - right.normal_force_n).abs() <= 1e-9 * right.normal_force_n,
