@@ -422,17 +422,13 @@ fn bin_size(record: &RunRecord, mean_diameter: f64) -> f64 {
 /// edge by chance of rounding) and a mildly irregular row.
 pub const PROFILE_BIN_OVER_SPACING: f64 = 1.25;
 
-/// The bin of each wall's pressure profile: `output.pressure_bin` where
-/// the scenario sets it; by default the larger of the mean particle
-/// diameter `bin` and [`PROFILE_BIN_OVER_SPACING`] times the contact
-/// spacing `d` (bins of one diameter against rows of contacts of a
+/// The bin of each wall's pressure profile: the larger of `bin`
+/// (`output.pressure_bin`, by default the mean particle diameter) and
+/// [`PROFILE_BIN_OVER_SPACING`] times the contact spacing `d` (bins of one diameter against rows of contacts of a
 /// similar or larger pitch alternate between empty and doubly loaded). The side walls share
 /// one bin, from the largest `d` of those with three contacts or more, so
 /// their profiles line up; a floor or roof has its own.
 fn profile_bins(record: &RunRecord, roles: &[WallRole], spacing: &[f64], counts: &[usize], bin: f64) -> Vec<f64> {
-    if matches!(record.facts.pressure_bin_m, Some(b) if b > 0.0) {
-        return vec![bin; roles.len()];
-    }
     let usable = |k: usize| counts[k] >= 3 && spacing[k].is_finite() && !record.walls[k].removed;
     let side_d = (0..roles.len())
         .filter(|&k| roles[k] == WallRole::Side && usable(k))

@@ -865,10 +865,12 @@ pub struct OutputSettings {
     /// Default true.
     #[serde(default = "defaults::yes")]
     pub contacts: bool,
-    /// Height of the bins of the wall-pressure profile (`wall_pressure.csv`)
-    /// and of the slices of the measured stress profile
-    /// (`stress_profile.csv`), > 0. Default none: the mean equal-area
-    /// particle diameter `2 sqrt(a b)`, about one particle per bin.
+    /// Height of the slices of the measured stress profile
+    /// (`stress_profile.csv`) and the smallest bin of the wall-pressure
+    /// profile (`wall_pressure.csv`; a wall's bin is the larger of this and
+    /// 1.25 times its contact spacing), > 0. Default none: the mean
+    /// equal-area particle diameter `2 sqrt(a b)`, about one particle per
+    /// bin.
     #[serde(default)]
     pub pressure_bin: Option<Length>,
     /// The figures (SVG and PNG): force chains, wall pressure against

@@ -482,7 +482,36 @@ fn describe_other(column: &str) -> Option<String> {
 
 #[cfg(test)]
 mod tests {
-    use super::describe;
+    use super::{Table, axis_label, contact_columns, describe};
+
+    #[test]
+    fn other_columns_and_axes_read_as_words_and_k_finds_its_contacts() {
+        assert_eq!(
+            describe("front_right_mean_over_p").as_deref(),
+            Some("mean pressure / p, front wall right")
+        );
+        assert_eq!(
+            describe("front_right_lower_over_p").as_deref(),
+            Some("pressure / p in the lower third of H, front wall right")
+        );
+        assert_eq!(
+            describe("wall_time_s").as_deref(),
+            Some("wall-clock time of the run (s)")
+        );
+        assert_eq!(
+            axis_label("friction", "material.friction"),
+            "contact friction coefficient μ = tan φ_μ (material.friction)"
+        );
+        let t = Table {
+            columns: ["status", "k_count_left", "k_aggregate_side", "k_count_right"]
+                .map(String::from)
+                .to_vec(),
+            rows: Vec::new(),
+        };
+        assert_eq!(contact_columns(&t, "k_aggregate_side"), Some(vec![1, 3]));
+        assert_eq!(contact_columns(&t, "k_depth_mean_right"), Some(vec![3]));
+        assert_eq!(contact_columns(&t, "wall_time_s"), None);
+    }
 
     #[test]
     fn k_columns_are_labelled_with_their_reading() {
@@ -499,7 +528,15 @@ mod tests {
             Some("K depth reading (z = H - h), sd, wall right")
         );
         assert!(describe("k_aggregate_side").unwrap().starts_with("K aggregate"));
-        assert_eq!(describe("k_count_left"), None);
-        assert_eq!(describe("front_front_mean_over_p"), None);
+        // The other columns read as words too (the design charts' labels).
+        assert_eq!(
+            describe("k_count_left").as_deref(),
+            Some("wall contacts with a K, wall left")
+        );
+        assert_eq!(
+            describe("front_front_mean_over_p").as_deref(),
+            Some("mean pressure / p, front wall front")
+        );
+        assert_eq!(describe("no_such_column"), None);
     }
 }

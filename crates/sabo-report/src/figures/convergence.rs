@@ -55,7 +55,7 @@ pub fn convergence(scenario: &str, history: &WallHistory) -> String {
         "time (s)",
         "wall normal force (kN)",
         &format!("Convergence: {scenario}"),
-        "wall_history.csv: each wall's normal force (sum P_h); kinetic energy below",
+        "from the wall history: each wall's normal force Σ P_h (top), the kinetic energy (below)",
     );
     stage_lines(&mut svg, &top, history);
     let mut keys = Vec::new();
@@ -88,7 +88,7 @@ pub fn convergence(scenario: &str, history: &WallHistory) -> String {
     }
     let y = (lo.floor(), hi.ceil().max(lo.floor() + 1.0));
     let bottom = chart(x, y, BOTTOM);
-    bottom.axes(&mut svg, "time (s)", "kinetic energy, log₁₀ (J)", "", "");
+    bottom.axes(&mut svg, "time (s)", "log_{10} of the kinetic energy (J)", "", "");
     stage_lines(&mut svg, &bottom, history);
     svg.begin_clip("bottom", bottom.left, bottom.top, bottom.width, bottom.height);
     let curve = |f: &dyn Fn(&crate::history::HistoryRow) -> f64| -> Vec<Vec<(f64, f64)>> {
@@ -116,13 +116,18 @@ pub fn convergence(scenario: &str, history: &WallHistory) -> String {
             svg.polyline(&p, "#000000", 1.5, r#"stroke-dasharray="7 4""#);
         }
         keys.push((
-            "rest threshold: energy_ratio Σ m g d".to_string(),
+            "rest threshold: energy ratio × Σ m g d".to_string(),
             Key::Line("#000000", Some("7 4")),
         ));
     }
     svg.end_group();
     legend(&mut svg, bottom.left + bottom.width, bottom.top, &keys);
-    let note = "log scale: tick k is 10^k J; grey lines: stage starts";
+    let staged = history.rows.windows(2).any(|w| w[0].stage != w[1].stage);
+    let note = if staged {
+        "log scale: tick k is 10^{k} J; grey lines: stage starts"
+    } else {
+        "log scale: tick k is 10^{k} J"
+    };
     svg.text(note, 0.5 * SIZE.0, SIZE.1 - 14.0, TICK_SIZE, Anchor::Middle, "#444444");
     svg.finish(&format!("Convergence: {scenario}"))
 }

@@ -170,3 +170,59 @@ pub fn design_chart(c: &DesignChart<'_>) -> String {
     legend(&mut svg, chart.left + chart.width, chart.top, &keys);
     svg.finish(title)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A chart of one unlabelled line (means 0.1, spread 0.3: its error
+    /// bars reach -0.2), a reference line and one unsettled variant.
+    fn chart(y_from_zero: bool) -> String {
+        let points = [0.3, 0.5]
+            .iter()
+            .map(|&x| Point {
+                x,
+                mean: 0.1,
+                std_dev: 0.3,
+                count: 3,
+            })
+            .collect();
+        let lines = [Line {
+            label: String::new(),
+            points,
+            unsettled: vec![(0.5, 0.9)],
+        }];
+        let references = [Reference {
+            label: "K0 (Jaky)".into(),
+            points: vec![(0.3, 0.6), (0.5, 0.5)],
+        }];
+        design_chart(&DesignChart {
+            title: "t",
+            x_label: "x",
+            y_label: "K",
+            lines: &lines,
+            references: &references,
+            y_from_zero,
+            unsettled_in_means: false,
+            unsettled_rule: "time limit",
+        })
+    }
+
+    #[test]
+    fn the_legend_names_every_line_and_a_k_axis_starts_at_zero() {
+        let svg = chart(true);
+        for label in [
+            "mean over the seeds",
+            "K0 (Jaky)",
+            "unsettled (time limit), left out of the means",
+        ] {
+            assert!(svg.contains(&format!(r#"aria-label="{label}""#)), "{label}");
+        }
+        // The error bars reach below 0, the axis does not.
+        assert!(svg.contains(r#"aria-label="0.0""#) || svg.contains(r#"aria-label="0""#));
+        assert!(!svg.contains(r#"aria-label="-"#), "a tick below 0");
+        // Without y_from_zero the axis follows the bars below 0.
+        let free = chart(false);
+        assert!(free.contains(r#"aria-label="-"#));
+    }
+}

@@ -179,7 +179,7 @@ mod tests {
 
     #[test]
     fn the_font_has_the_greek_of_the_labels_and_widths_add_up() {
-        for c in "σωφγΔ".chars() {
+        for c in "σωφγΔΣμ×".chars() {
             assert!(face().glyph_index(c).is_some(), "{c}");
         }
         let w = width("ab", 10.0);
