@@ -297,12 +297,7 @@ impl WallHistory {
         // The window: the last tenth of the stage's sampled time; its
         // start is the last row at or before `t_end - span / 10`.
         let from = last.time_s - WINDOW * (last.time_s - first);
-        let start = rows
-            .iter()
-            .rev()
-            .find(|r| r.time_s <= from)
-            .copied()
-            .unwrap_or(rows[0]);
+        let start = rows.iter().rev().find(|r| r.time_s <= from).copied().unwrap_or(rows[0]);
         let walls = self
             .walls
             .iter()
@@ -432,7 +427,8 @@ mod tests {
     fn bytes_round_trip_bit_for_bit_and_csv_reads_back() {
         let mut h = WallHistory::new(vec!["left".into()]);
         for k in 0..20 {
-            h.rows.push(row(1 + k / 10, k as u64 * 100, k as f64 * 0.01, 10.0 + k as f64));
+            h.rows
+                .push(row(1 + k / 10, k as u64 * 100, k as f64 * 0.01, 10.0 + k as f64));
         }
         let back = WallHistory::from_bytes(&h.to_bytes(), h.walls.clone()).unwrap();
         assert_eq!(back.to_bytes(), h.to_bytes());
@@ -466,7 +462,10 @@ mod tests {
 
     #[test]
     fn the_clock_is_due_once_per_interval() {
-        let mut c = HistoryClock { interval: 0.01, next: 1 };
+        let mut c = HistoryClock {
+            interval: 0.01,
+            next: 1,
+        };
         let due: Vec<u64> = (1..=50u64).filter(|&k| c.due(k as f64 * 1e-3)).collect();
         assert_eq!(due, vec![10, 20, 30, 40, 50]);
     }

@@ -165,8 +165,9 @@ pub fn resume_with(args: &ResumeArgs, registry: &LoadRegistry) -> Result<Report,
     // of an older sabo, resumes with the history from here on).
     let names: Vec<String> = loaded.walls.iter().map(|w| w.name.clone()).collect();
     state.history = match checkpoint.get(HISTORY_SECTION) {
-        Some(bytes) => WallHistory::from_bytes(bytes, names)
-            .map_err(|e| Failure::Io(format!("{}: {e}", file.display())))?,
+        Some(bytes) => {
+            WallHistory::from_bytes(bytes, names).map_err(|e| Failure::Io(format!("{}: {e}", file.display())))?
+        }
         None => WallHistory::new(names),
     };
     let mut sim = run::build(&loaded, registry, args.threads)?;

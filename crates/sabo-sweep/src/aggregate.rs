@@ -119,10 +119,7 @@ fn row(sweep: &Sweep, v: &Variant, summary: Option<&Value>) -> Vec<(String, Stri
     cells.push(("k_depth_mean_side".into(), reading(sides, "depth", "mean")));
     cells.push(("k_depth_median_side".into(), reading(sides, "depth", "median")));
     cells.push(("k_aggregate_side".into(), num(sides.and_then(|k| k.get("aggregate")))));
-    cells.push((
-        "k0_jaky".into(),
-        num(get("fill").and_then(|f| f.get("k0_jaky"))),
-    ));
+    cells.push(("k0_jaky".into(), num(get("fill").and_then(|f| f.get("k0_jaky")))));
     for w in &walls {
         let (Some(name), Some(k)) = (
             w.get("name").and_then(Value::as_str),
@@ -363,7 +360,7 @@ pub const MIN_WALL_CONTACTS: usize = 5;
 /// The reference columns a K chart draws where `sweep.csv` has them, with
 /// their legend labels.
 pub const REFERENCE_COLUMNS: [(&str, &str); 4] = [
-    ("k0_jaky", "K0 = 1 - sin φ_μ (Jaky, contact friction)"),
+    ("k0_jaky", "K0 = 1 - sin(atan μ) (Jaky, contact friction)"),
     ("ref_k0_jaky", "K0 (Jaky, the fill's friction angle)"),
     ("ref_ka_rankine", "Ka (Rankine)"),
     ("ref_ka_coulomb", "Ka (Coulomb)"),
@@ -399,7 +396,12 @@ fn means_by_x(values: &[(f64, f64)]) -> Vec<(f64, f64)> {
     xs.sort_by(f64::total_cmp);
     xs.dedup();
     xs.into_iter()
-        .map(|x| (x, Stats::of(values.iter().filter(|(vx, _)| *vx == x).map(|(_, v)| *v)).mean))
+        .map(|x| {
+            (
+                x,
+                Stats::of(values.iter().filter(|(vx, _)| *vx == x).map(|(_, v)| *v)).mean,
+            )
+        })
         .filter(|(_, m)| m.is_finite())
         .collect()
 }
@@ -408,7 +410,7 @@ fn means_by_x(values: &[(f64, f64)]) -> Vec<(f64, f64)> {
 /// field, with the field's path.
 pub fn axis_label(name: &str, path: &str) -> String {
     let words = match path {
-        "material.friction" => Some("contact friction coefficient μ = tan φ_μ"),
+        "material.friction" => Some("contact friction coefficient μ"),
         "fill[0].grain.aspect_ratio" => Some("aspect ratio a/b"),
         "thickness" => Some("thickness t (m)"),
         _ => None,
@@ -458,7 +460,7 @@ fn describe_other(column: &str) -> Option<String> {
         "simulated_time_s" => Some("simulated time at the end (s)"),
         "steps" => Some("steps"),
         "particles" => Some("particles"),
-        "k0_jaky" => Some("K0 = 1 - sin φ_μ (Jaky, contact friction)"),
+        "k0_jaky" => Some("K0 = 1 - sin(atan μ) (Jaky, contact friction)"),
         _ => None,
     };
     if let Some(f) = fixed {
@@ -500,7 +502,7 @@ mod tests {
         );
         assert_eq!(
             axis_label("friction", "material.friction"),
-            "contact friction coefficient μ = tan φ_μ (material.friction)"
+            "contact friction coefficient μ (material.friction)"
         );
         let t = Table {
             columns: ["status", "k_count_left", "k_aggregate_side", "k_count_right"]

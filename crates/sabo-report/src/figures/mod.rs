@@ -442,7 +442,8 @@ fn pressure_axes<'a>(record: &RunRecord, analysis: &Analysis) -> PressureFigure<
 /// (secondary, lighter).
 fn pressure_profiles(fig: &mut PressureFigure<'_>, analysis: &Analysis) {
     let chart = fig.chart;
-    for (k, w) in side_walls(analysis).enumerate() {
+    // A wall a stage removed holds nothing: not drawn as a zero profile.
+    for (k, w) in side_walls(analysis).filter(|w| !w.removed).enumerate() {
         let color = PALETTE[k % PALETTE.len()];
         let mut pts = Vec::new();
         for b in &w.profile {

@@ -51,14 +51,24 @@ pub fn assert_history_ends_at_the_summary(dir: &Path) -> sabo_report::history::W
     let names: Vec<String> = walls.iter().map(|w| w["name"].as_str().unwrap().to_string()).collect();
     let text = std::fs::read_to_string(dir.join("wall_history.csv")).unwrap();
     let h = sabo_report::history::WallHistory::parse(&text, "wall_history.csv", &names).unwrap();
-    assert!(h.rows.windows(2).all(|w| w[0].time_s < w[1].time_s && w[0].step < w[1].step));
+    assert!(
+        h.rows
+            .windows(2)
+            .all(|w| w[0].time_s < w[1].time_s && w[0].step < w[1].step)
+    );
     let last = h.rows.last().expect("a row at the end of the run");
     assert_eq!(last.step, s["steps"].as_u64().unwrap());
     assert_eq!(last.time_s, s["simulated_time_s"].as_f64().unwrap());
     for (w, got) in walls.iter().zip(&last.walls) {
         let num = |k: &str| w[k].as_f64().unwrap();
         assert_eq!(
-            (got.fx_n, got.fy_n, got.normal_n, got.tangential_n, u64::from(got.contacts)),
+            (
+                got.fx_n,
+                got.fy_n,
+                got.normal_n,
+                got.tangential_n,
+                u64::from(got.contacts)
+            ),
             (
                 num("force_x_n"),
                 num("force_y_n"),
