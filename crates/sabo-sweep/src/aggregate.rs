@@ -10,7 +10,8 @@
 //! all side walls (the summary's `earth_pressure_coefficient_sides`):
 //! `k_height_mean_side`, `k_height_median_side` (eq. 23, height reading),
 //! `k_depth_mean_side`, `k_depth_median_side` (depth reading),
-//! `k_aggregate_side` (`sum P_h / (walls sigma_vmax H t / 2)`); per side
+//! `k_aggregate_side` (`sum P_h / (walls sigma_vmax H t / 2)`), `k0_jaky`
+//! (the fill's `1 - sin(atan mu)`, a reference line of the K charts); per side
 //! wall `W`: `k_height_mean_W`, `k_height_median_W`, `k_depth_mean_W`,
 //! `k_depth_median_W`, `k_depth_sd_W` (the sample standard deviation over
 //! the wall's particles), `k_aggregate_W`, `k_count_W` (the particles with
@@ -253,8 +254,8 @@ pub fn chart(sweep: &Sweep, t: &Table, k: usize) -> Result<(String, String), Str
         });
         limit || few
     };
-    // Lines in order of first appearance, points by x: (x, value, unsettled).
-    let mut groups: Vec<(String, Vec<(f64, f64, bool)>)> = Vec::new();
+    // Lines in order of first appearance, points by x.
+    let mut groups: Vec<(String, Vec<Entry>)> = Vec::new();
     let mut references: Vec<Reference> = Vec::new();
     let reference_columns: Vec<(usize, &str)> = if is_k(&f.y) {
         REFERENCE_COLUMNS
@@ -350,6 +351,9 @@ pub fn chart(sweep: &Sweep, t: &Table, k: usize) -> Result<(String, String), Str
     };
     Ok((stem, design_chart(&spec)))
 }
+
+/// One variant on a chart: x, its value, and whether it is unsettled.
+type Entry = (f64, f64, bool);
 
 /// A variant whose K rests on fewer wall contacts than this is marked
 /// unsettled on a design chart of that K: a K of one or two contacts is
