@@ -824,10 +824,11 @@ pub fn k_vs_omega(record: &RunRecord, analysis: &Analysis) -> String {
 /// mean pressure (Pa).
 pub type Step = (f64, f64, usize, f64);
 
-/// How many of a run's profile bins one bin of the comparison merges: one
-/// particle diameter is too fine to tell runs apart on one chart (a DEM
-/// wall is loaded at points, so every other fine bin is empty).
-pub const COMPARE_MERGE: usize = 3;
+/// How many of a run's profile bins one bin of the comparison merges:
+/// one, now that a profile bin is at least 1.25 contact spacings long
+/// (bins of one particle diameter were merged three at a time, every
+/// other one being empty).
+pub const COMPARE_MERGE: usize = 1;
 
 /// Each run's side-wall profile for the comparison: its bins merged
 /// [`COMPARE_MERGE`] at a time (the mean pressure of the merged bins), then
@@ -896,7 +897,7 @@ pub fn compare(runs: &[(String, Analysis)]) -> String {
         "height above the bottom (m)",
         &title,
         &format!(
-            "{} runs; mean of each run's side walls over bins of {COMPARE_MERGE} profile bins, at the bins' centres",
+            "{} runs; mean of each run's side walls in place, bin by bin, at the bins' centres",
             runs.len()
         ),
     );
