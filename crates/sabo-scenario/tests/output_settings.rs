@@ -23,16 +23,21 @@ fn defaults_are_every_file_an_auto_bin_figures_and_no_snapshots() {
     assert!(o.particles && o.wall_contacts && o.contacts && o.figures);
     assert_eq!(o.pressure_bin, None);
     assert_eq!(o.vtk_interval, None);
+    // wall_history.csv every 0.01 s unless said otherwise.
+    assert_eq!(o.history_interval.si(), 0.01);
 }
 
 #[test]
 fn bin_and_interval_take_units_and_survive_the_resolved_form() {
-    let src = scenario(r#"output: (pressure_bin: "14 cm", figures: false, vtk_interval: "50 ms"),"#);
+    let src = scenario(
+        r#"output: (pressure_bin: "14 cm", figures: false, vtk_interval: "50 ms", history_interval: "2 ms"),"#,
+    );
     let l = load_str(&src, "out.ron").unwrap_or_else(|e| panic!("{e}"));
     let o = l.scenario.output;
     assert!((o.pressure_bin.unwrap().si() - 0.14).abs() < 1e-15);
     assert!((o.vtk_interval.unwrap().si() - 0.05).abs() < 1e-15);
     assert!(!o.figures);
+    assert!((o.history_interval.si() - 0.002).abs() < 1e-18);
     let again = load_str(&to_ron_string(&l.scenario), "resolved").unwrap();
     assert_eq!(again.scenario.output, o);
 }
@@ -43,6 +48,8 @@ fn a_bin_or_interval_that_is_not_positive_is_refused_with_its_field() {
         ("output.pressure_bin", r#"output: (pressure_bin: "0 m"),"#),
         ("output.pressure_bin", r#"output: (pressure_bin: "-1 cm"),"#),
         ("output.vtk_interval", r#"output: (vtk_interval: "0 s"),"#),
+        ("output.history_interval", r#"output: (history_interval: "0 s"),"#),
+        ("output.history_interval", r#"output: (history_interval: "-1 ms"),"#),
     ] {
         let e = load_str(&scenario(output), "out.ron").expect_err(output);
         let msg = e.to_string();
