@@ -353,6 +353,13 @@ pub struct Analysis {
     pub stress: Vec<StressSlice>,
     /// The conservation checks.
     pub conservation: Conservation,
+    /// The reference coefficients (Jaky, Rankine, Coulomb) and the angles
+    /// they come from.
+    pub reference: crate::reference::Reference,
+    /// The fill's solid fraction (porosity).
+    pub solid_fraction: crate::grading::SolidFraction,
+    /// The fill's grading and aspect ratios.
+    pub grading: crate::grading::Grading,
 }
 
 /// Angles within this much of 180 degrees are 0 (round-off of a
@@ -446,6 +453,18 @@ pub fn analyse(record: &RunRecord) -> Analysis {
         .map(|p| p.position.y + p.half_height())
         .fold(f64::NEG_INFINITY, f64::max);
     let height = if top.is_finite() { (top - base).max(0.0) } else { 0.0 };
+    // The bottom's left end (the floors' lowest x, else the particles').
+    let x_lo = if floors.is_empty() {
+        particles
+            .iter()
+            .map(|p| p.position.x - p.a_m)
+            .fold(f64::INFINITY, f64::min)
+    } else {
+        floors
+            .iter()
+            .map(|&k| record.walls[k].segment.start.x.min(record.walls[k].segment.end.x))
+            .fold(f64::INFINITY, f64::min)
+    };
     let bottom_width = if floors.is_empty() {
         let lo = particles
             .iter()
@@ -647,6 +666,9 @@ pub fn analyse(record: &RunRecord) -> Analysis {
             horizontal_wall_force_sum_over_weight: sum.x / weight,
             vertical_wall_load_minus_weight_over_weight: (-sum.y - weight) / weight,
         },
+        reference: crate::reference::Reference::of(&record.facts),
+        solid_fraction: crate::grading::SolidFraction::of(particles, x_lo, x_lo + bottom_width, base, height, mean_diameter),
+        grading: crate::grading::Grading::of(particles),
     }
 }
 

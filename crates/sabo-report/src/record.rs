@@ -23,6 +23,17 @@ pub struct RunFacts {
     /// The particle material's coefficient of friction `mu`; the friction
     /// angle is `phi = atan(mu)` (Jaky's `K0 = 1 - sin phi`).
     pub friction: f64,
+    /// The coefficient of friction `mu_w` of the particles' contacts with
+    /// the side walls (the smaller of the particle's and the walls'
+    /// material's, eq. 18): the fallback wall friction angle `atan(mu_w)`
+    /// of the reference coefficients ([`crate::reference`]).
+    pub wall_friction: f64,
+    /// The fill's friction angle given by the scenario's
+    /// `reference.friction_angle` (rad; `None`: not given).
+    pub reference_friction_angle_rad: Option<f64>,
+    /// The wall friction angle given by the scenario's
+    /// `reference.wall_friction_angle` (rad; `None`: not given).
+    pub reference_wall_friction_angle_rad: Option<f64>,
     /// Bin height of the pressure profile and slice height of the stress
     /// profile (m); `None`: the mean equal-area particle diameter.
     pub pressure_bin_m: Option<f64>,

@@ -344,6 +344,13 @@ pub struct Summary {
     pub earth_pressure_coefficient_sides: Option<SidesEarthPressureCoefficient>,
     /// The conservation checks.
     pub conservation: Conservation,
+    /// The reference coefficients (Jaky K0, Rankine Ka and Kp, Coulomb Ka)
+    /// and the friction angles they come from ([`crate::reference`]).
+    pub reference: crate::reference::Reference,
+    /// The fill's solid fraction and porosity ([`crate::grading`]).
+    pub solid_fraction: crate::grading::SolidFraction,
+    /// The fill's grading and aspect ratios ([`crate::grading`]).
+    pub grading: crate::grading::Grading,
     /// The boundary loads (none: left out).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub loads: Vec<LoadSummary>,
@@ -524,6 +531,9 @@ pub fn summary(meta: &RunMeta, analysis: &Analysis, files: Vec<String>) -> Summa
         walls,
         earth_pressure_coefficient_sides: sides,
         conservation: analysis.conservation,
+        reference: analysis.reference,
+        solid_fraction: analysis.solid_fraction,
+        grading: analysis.grading.clone(),
         loads: loads_with_gamma_h(&meta.loads, &analysis.fill),
         horizontal_equilibrium: horizontal_equilibrium(analysis, &meta.loads),
         front_pressure: crate::front_pressure::front_pressure(analysis, &meta.loads),

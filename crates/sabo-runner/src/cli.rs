@@ -1,6 +1,6 @@
 //! The command line: `sabo run [SCENARIO] [--out DIR] [--seeds N]`, `sabo resume DIR`, `sabo check
 //! SCENARIO...`, `sabo report DIR...`, `sabo report --compare DIR...`, `sabo sweep
-//! SWEEP [--out DIR] [--jobs N]`;
+//! SWEEP [--out DIR] [--jobs N]`, `sabo repose SCENARIO [--out DIR] [--seeds N]`;
 //! `sabo` alone runs the paper's Example 1.
 
 use std::path::PathBuf;
@@ -40,6 +40,29 @@ pub enum Command {
     /// Run every variant of a parameter sweep (docs/sweeps.md), several at
     /// once, resumable; then the aggregate sweep.csv and design charts.
     Sweep(SweepArgs),
+    /// Measure the fill's friction angle: the angle of repose of a heap of
+    /// the scenario's grains and material (the verification's collapse
+    /// scene), over seeds; prints the `reference` line to paste.
+    Repose(ReposeArgs),
+}
+
+/// Arguments of `sabo repose`.
+#[derive(Debug, Args)]
+pub struct ReposeArgs {
+    /// The scenario whose grains (its first packing's) and material the
+    /// heap is made of.
+    #[arg(value_name = "SCENARIO")]
+    pub scenario: PathBuf,
+    /// The results folder (DIR/seed-<s>/ each, DIR/repose.json). Default:
+    /// results/NAME-repose/.
+    #[arg(short, long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Heaps, one per seed from the scenario's seed on.
+    #[arg(long, value_name = "N", default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=1000))]
+    pub seeds: u32,
+    /// Heaps run at once (each on one thread). Default: all cores.
+    #[arg(short, long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..))]
+    pub jobs: Option<u32>,
 }
 
 /// Arguments of `sabo sweep`.

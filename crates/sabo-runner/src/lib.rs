@@ -1,7 +1,7 @@
 //! The headless `sabo` binary: command line ([`cli`]), logging
 //! ([`logging`]), progress ([`progress`]), the run ([`run`]), ParaView
 //! snapshots written beside the stepping ([`snapshot_writer`]), the
-//! results folder ([`output`]), ensembles over seeds ([`ensemble`]) and
+//! results folder ([`output`]), the fill's angle of repose ([`repose`]), ensembles over seeds ([`ensemble`]) and
 //! parameter sweeps ([`sweep`]; over MPI ranks with the `mpi` feature:
 //! `sweep_mpi`, [`mpi_launch`]).
 //!
@@ -15,6 +15,7 @@ pub mod logging;
 pub mod mpi_launch;
 pub mod output;
 pub mod progress;
+pub mod repose;
 pub mod resume;
 pub mod run;
 pub mod signals;
@@ -104,6 +105,7 @@ impl Runner {
             Some(cli::Command::Resume(args)) => self.finish(resume::resume_with(&args, &self.loads)),
             Some(cli::Command::Report(args)) => run::report(&args),
             Some(cli::Command::Sweep(args)) => sweep::sweep(&args, &self.loads),
+            Some(cli::Command::Repose(args)) => repose::repose(&args),
             None => self.finish(run::run_with(&cli::RunArgs::default(), &self.loads)),
         }
     }

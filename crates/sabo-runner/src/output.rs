@@ -39,8 +39,27 @@ pub fn facts(s: &Scenario) -> RunFacts {
         thickness_m: s.thickness.si(),
         gravity_m_per_s2: s.gravity.si(),
         friction: s.material.friction,
+        wall_friction: side_wall_friction(s),
+        reference_friction_angle_rad: s.reference.and_then(|r| r.friction_angle).map(|a| a.si()),
+        reference_wall_friction_angle_rad: s.reference.and_then(|r| r.wall_friction_angle).map(|a| a.si()),
         pressure_bin_m: s.output.pressure_bin.map(|b| b.si()),
     }
+}
+
+/// The coefficient of friction of the particles' contacts with the side
+/// walls: the smaller of the particle material's and the walls' material's
+/// (eq. 18), the walls being the rectangle's, or without one the frame's
+/// first wall.
+fn side_wall_friction(s: &Scenario) -> f64 {
+    let name = match (&s.frame.rectangle, s.frame.walls.first()) {
+        (Some(r), _) => Some(&r.material),
+        (None, Some(w)) => Some(&w.material),
+        (None, None) => None,
+    };
+    let wall = name
+        .and_then(|n| s.wall_materials.get(n))
+        .map_or(s.material.friction, |m| m.friction);
+    wall.min(s.material.friction)
 }
 
 /// The walls, named, for the report.

@@ -526,9 +526,18 @@ fn print_earth_pressure(s: &output::Summary) {
     {
         print_k(&format!("{:<13}", "side walls"), &sides.k, sides.k.depth.count);
     }
+    let r = &s.reference;
     println!(
-        "  K0 (Jaky, 1 - sin phi, phi = atan mu of the contacts) = {:.3}",
-        s.fill.k0_jaky
+        "  reference: K0 (Jaky) {:.3}, Ka Rankine {:.3}, Ka Coulomb {:.3}, Kp Rankine {:.3}; phi = {:.1} deg ({}), \
+         delta = {:.1} deg ({})",
+        r.k0_jaky,
+        r.ka_rankine,
+        r.ka_coulomb,
+        r.kp_rankine,
+        r.friction_angle_deg,
+        r.friction_angle_source,
+        r.wall_friction_angle_deg,
+        r.wall_friction_source
     );
 }
 

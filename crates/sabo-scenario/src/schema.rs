@@ -81,6 +81,29 @@ pub struct Scenario {
     /// without `--seeds`). Default: none, one run.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub ensemble: Option<EnsembleSettings>,
+    /// What the user knows of the fill's strength, for the reference
+    /// coefficients of the report (Jaky, Rankine, Coulomb;
+    /// docs/outputs.md): e.g. `reference: (friction_angle: "32 deg",
+    /// wall_friction_angle: "20 deg")`. Default: none, the report falls
+    /// back to `atan(mu)` of the contacts and says so.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reference: Option<ReferenceAngles>,
+}
+
+/// The fill's friction angle and the wall friction angle, when the user
+/// knows them (from `sabo repose`, which measures the angle of repose of
+/// the scenario's grains, or from laboratory tests).
+#[derive(Clone, Copy, Debug, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ReferenceAngles {
+    /// The fill's friction angle `phi`, in `[0, 90 deg)`. Default: none,
+    /// `atan(mu)` of the particle material.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub friction_angle: Option<Angle>,
+    /// The wall friction angle `delta` (Coulomb's `Ka`), in `[0, 90 deg)`.
+    /// Default: none, `atan(mu_w)` of the side walls' contacts.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wall_friction_angle: Option<Angle>,
 }
 
 /// An ensemble over seeds: the scenario run once per seed, every random

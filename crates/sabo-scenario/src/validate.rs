@@ -182,6 +182,24 @@ pub fn check_values(s: &Scenario) -> Vec<Diagnostic> {
             ),
         );
     }
+    if let Some(r) = &s.reference {
+        for (path, a) in [
+            ("reference.friction_angle", r.friction_angle),
+            ("reference.wall_friction_angle", r.wall_friction_angle),
+        ] {
+            if let Some(a) = a
+                && !(a.si() >= 0.0 && a.si() < std::f64::consts::FRAC_PI_2)
+            {
+                c.push(
+                    path,
+                    format!(
+                        "is {} deg; allowed: an angle from 0 up to (not including) 90 deg",
+                        a.si().to_degrees()
+                    ),
+                );
+            }
+        }
+    }
     c.out
 }
 

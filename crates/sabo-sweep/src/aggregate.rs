@@ -10,7 +10,11 @@
 //! all side walls (the summary's `earth_pressure_coefficient_sides`):
 //! `k_height_mean_side`, `k_height_median_side` (eq. 23, height reading),
 //! `k_depth_mean_side`, `k_depth_median_side` (depth reading),
-//! `k_aggregate_side` (`sum P_h / (walls sigma_vmax H t / 2)`); per side
+//! `k_aggregate_side` (`sum P_h / (walls sigma_vmax H t / 2)`); the
+//! reference coefficients of the summary's `reference` block,
+//! `ref_k0_jaky`, `ref_ka_rankine`, `ref_ka_coulomb`
+//! (`sabo_report::reference`), and `solid_fraction` (the whole fill's,
+//! `sabo_report::grading`); per side
 //! wall `W`: `k_height_mean_W`, `k_height_median_W`, `k_depth_mean_W`,
 //! `k_depth_median_W`, `k_depth_sd_W` (the sample standard deviation over
 //! the wall's particles), `k_aggregate_W`, `k_count_W` (the particles with
@@ -119,6 +123,14 @@ fn row(sweep: &Sweep, v: &Variant, summary: Option<&Value>) -> Vec<(String, Stri
     cells.push(("k_depth_mean_side".into(), reading(sides, "depth", "mean")));
     cells.push(("k_depth_median_side".into(), reading(sides, "depth", "median")));
     cells.push(("k_aggregate_side".into(), num(sides.and_then(|k| k.get("aggregate")))));
+    let reference = get("reference");
+    for k in ["k0_jaky", "ka_rankine", "ka_coulomb"] {
+        cells.push((format!("ref_{k}"), num(reference.and_then(|r| r.get(k)))));
+    }
+    cells.push((
+        "solid_fraction".into(),
+        num(get("solid_fraction").and_then(|r| r.get("whole_fill"))),
+    ));
     for w in &walls {
         let (Some(name), Some(k)) = (
             w.get("name").and_then(Value::as_str),

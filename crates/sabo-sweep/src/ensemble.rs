@@ -238,6 +238,16 @@ pub const SIDES: &str = "sides";
 const QUANTITIES: &[(&str, Source, &str)] = &[
     ("fill_height_m", Source::Top("fill.height_m"), "fill height H (m)"),
     (
+        "solid_fraction",
+        Source::Top("solid_fraction.whole_fill"),
+        "solid fraction of the fill: particle area / (B H)",
+    ),
+    (
+        "solid_fraction_window",
+        Source::Top("solid_fraction.window"),
+        "solid fraction in the window away from the walls and the top",
+    ),
+    (
         "sigma_vmax_pa",
         Source::Top("fill.sigma_vmax_pa"),
         "measured vertical pressure on the bottom (Pa)",

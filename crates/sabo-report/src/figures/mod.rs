@@ -22,6 +22,7 @@ pub mod chart;
 pub mod design_chart;
 pub mod ensemble;
 pub mod font;
+mod reference_lines;
 pub mod svg;
 
 use chart::{Chart, Key, LABEL_SIZE, PALETTE, TICK_SIZE, legend, nice_range};
@@ -424,6 +425,7 @@ pub fn wall_pressure(record: &RunRecord, analysis: &Analysis) -> String {
             Key::Line("#777777", Some("2 3")),
         ));
     }
+    reference_lines::draw(&mut svg, &chart, analysis, &mut keys);
     svg.end_group();
     legend(&mut svg, chart.left + chart.width, chart.top, &keys);
     svg.finish(&format!("Wall pressure: {}", record.facts.scenario))

@@ -144,6 +144,9 @@ pub fn packing_squeezed(squeeze: &[f64]) -> RunRecord {
             gravity_m_per_s2: G,
             // 30 degrees: Jaky's K0 = 1 - sin 30 = 0.5.
             friction: 30f64.to_radians().tan(),
+            wall_friction: 30f64.to_radians().tan(),
+            reference_friction_angle_rad: None,
+            reference_wall_friction_angle_rad: None,
             pressure_bin_m: None,
         },
         walls: vec![
@@ -248,6 +251,9 @@ pub fn upright_rows() -> RunRecord {
             thickness_m: T,
             gravity_m_per_s2: G,
             friction: 0.5,
+            wall_friction: 0.5,
+            reference_friction_angle_rad: None,
+            reference_wall_friction_angle_rad: None,
             pressure_bin_m: Some(UPRIGHT_SLICE),
         },
         walls: vec![
