@@ -425,3 +425,91 @@ fn a_removed_side_wall_counts_in_no_aggregate() {
     assert_close!(s.k_aggregate, 71.0 / 160.0);
     assert_close!(s.k_height.median, 34.0 / 75.0);
 }
+
+/// The reference theories against their closed forms: at phi = 30 deg,
+/// Jaky's K0 = 1 - 1/2, Rankine's Ka = tan^2 30 = 1/3 and Kp = tan^2 60 =
+/// 3 (exact values, so the 1e-12 of [`close`]); Coulomb's Ka with delta =
+/// 0 is Rankine's (the formula reduces to (1 - sin phi) / (1 + sin phi)
+/// exactly); and Coulomb's Ka at phi = 30, delta = 20 deg is 0.297 (Das,
+/// *Principles of Geotechnical Engineering*, table of Coulomb's Ka for
+/// alpha = 90, beta = 0: 0.2973; the table's four decimals give the 1e-4).
+#[test]
+fn reference_theories_match_their_closed_forms() {
+    use sabo_report::reference::{coulomb_ka, jaky_k0, rankine_ka, rankine_kp};
+    let phi = 30f64.to_radians();
+    assert_close!(jaky_k0(phi), 0.5);
+    assert_close!(rankine_ka(phi), 1.0 / 3.0);
+    assert_close!(rankine_kp(phi), 3.0);
+    for deg in [10.0, 20.0, 30.0, 40.0f64] {
+        let p = deg.to_radians();
+        assert_close!(coulomb_ka(p, 0.0), rankine_ka(p));
+        assert_close!(rankine_ka(p), (1.0 - p.sin()) / (1.0 + p.sin()));
+    }
+    let ka = coulomb_ka(phi, 20f64.to_radians());
+    assert!((ka - 0.2973).abs() < 1e-4, "Coulomb Ka(30, 20) = {ka}, Das: 0.2973");
+}
+
+/// The summary's reference block: without the scenario's angles, phi =
+/// atan(mu) of the contacts (30 deg in the hand packing) and delta = atan
+/// of the wall contacts' friction, each marked as the contacts'; with
+/// them, the given angles, marked as the scenario's.
+#[test]
+fn reference_block_takes_the_scenario_angles_else_the_contacts() {
+    use sabo_report::reference::{SOURCE_CONTACT, SOURCE_SCENARIO, SOURCE_WALL_CONTACT, coulomb_ka};
+    let mut record = packing();
+    let r = analyse(&record).reference;
+    assert_close!(r.friction_angle_deg, 30.0);
+    assert_close!(r.k0_jaky, 0.5);
+    assert_close!(r.ka_rankine, 1.0 / 3.0);
+    assert_close!(r.kp_rankine, 3.0);
+    assert_close!(r.wall_friction_angle_deg, 30.0);
+    assert_eq!(r.friction_angle_source, SOURCE_CONTACT);
+    assert_eq!(r.wall_friction_source, SOURCE_WALL_CONTACT);
+    record.facts.reference_friction_angle_rad = Some(40f64.to_radians());
+    record.facts.reference_wall_friction_angle_rad = Some(20f64.to_radians());
+    let r = analyse(&record).reference;
+    assert_close!(r.friction_angle_deg, 40.0);
+    assert_close!(r.wall_friction_angle_deg, 20.0);
+    assert_close!(r.k0_jaky, 1.0 - 40f64.to_radians().sin());
+    assert_close!(r.ka_coulomb, coulomb_ka(40f64.to_radians(), 20f64.to_radians()));
+    assert_eq!(r.friction_angle_source, SOURCE_SCENARIO);
+    assert_eq!(r.wall_friction_source, SOURCE_SCENARIO);
+}
+
+/// Solid fraction and grading of the hand packing: six discs of r = 0.1 m
+/// fill B H = 0.4 x 0.6 m, so the whole fill's solid fraction is 6 pi r^2
+/// / 0.24 = pi / 4; the packing is two diameters wide, narrower than the
+/// window's margins of two diameters each side, so no window; every
+/// diameter is 0.2 m (d10 = d90 = 0.2, Cu = 1) and every aspect ratio 1.
+/// The upright ellipses (a = 0.1, b = 0.05): 9 of area pi a b in B = 0.3
+/// (three columns of width 2 b) by H = 3 rows of pitch 0.2, all of aspect
+/// ratio 2 and diameter 2 sqrt(a b).
+#[test]
+fn solid_fraction_and_grading_of_the_hand_packings() {
+    let a = analyse(&packing());
+    let s = a.solid_fraction;
+    assert_close!(s.whole_fill, std::f64::consts::FRAC_PI_4);
+    assert_close!(s.porosity_whole_fill, 1.0 - std::f64::consts::FRAC_PI_4);
+    assert!(s.window.is_nan() && s.window_particles == 0, "{s:?}");
+    let g = &a.grading;
+    for d in [g.d10_m, g.d50_m, g.d60_m, g.d90_m] {
+        assert_close!(d, 0.2);
+    }
+    assert_close!(g.uniformity_coefficient, 1.0);
+    assert_close!(g.aspect_ratio_mean, 1.0);
+    assert_eq!(g.aspect_ratio_counts.len(), 1);
+    assert_eq!(g.aspect_ratio_counts[0].count, 2 * ROWS);
+
+    let a = analyse(&common::upright_rows());
+    let (ca, cb) = (common::UPRIGHT_A, common::UPRIGHT_B);
+    let width = 2.0 * cb * common::UPRIGHT_COLUMNS as f64;
+    let height = a.fill.height_m;
+    let n = (common::UPRIGHT_COLUMNS * common::UPRIGHT_ROWS) as f64;
+    assert_close!(
+        a.solid_fraction.whole_fill,
+        n * std::f64::consts::PI * ca * cb / (width * height)
+    );
+    assert_close!(a.grading.d50_m, 2.0 * (ca * cb).sqrt());
+    assert_close!(a.grading.aspect_ratio_min, 2.0);
+    assert_close!(a.grading.aspect_ratio_max, 2.0);
+}

@@ -243,3 +243,52 @@ fn the_built_in_example_is_the_scenarios_file() {
     assert_eq!(l.scenario.name, "example1-179-circles");
     assert_eq!(l.particles.len(), 179);
 }
+
+/// `sabo repose` builds its heap from the scenario's grains and material
+/// in the verification's collapse scene: from the verification's own discs
+/// (the Janssen box's: the same material, grains, time step and contact
+/// law) with the collapse scene's seed, it is that scene field for field,
+/// so it runs the same steps to the same bits and measures the same angle
+/// as `cargo xtask verify` (13.6 deg, docs/verification.md), without this
+/// test running the minute-long heap. Ellipses of another size scale every
+/// length by the ratio of the mean diameters.
+#[test]
+fn sabo_repose_builds_the_verification_heap_from_its_discs() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios");
+    let verify = |f: &str| sabo_scenario::parse_str(&std::fs::read_to_string(root.join(f)).unwrap(), f).unwrap().0;
+    let mut janssen = verify("verify/janssen-tall-box.ron");
+    let scene = verify("verify/repose-collapse.ron");
+    janssen.seed = scene.seed;
+    let (heap, scale) = sabo_runner::repose::heap_scenario(&janssen).unwrap();
+    assert_eq!(scale, 1.0);
+    assert_eq!(
+        sabo_scenario::schema::Scenario {
+            name: scene.name.clone(),
+            description: scene.description.clone(),
+            ..heap
+        },
+        scene
+    );
+    // Example 2's ellipses: equal-area radius 7 cm, 3.5 times the discs'
+    // mean 2 cm, so the box is 3.5 x 0.8 m wide.
+    let ex2 = verify("example2-pattern-a.ron");
+    let (heap, scale) = sabo_runner::repose::heap_scenario(&ex2).unwrap();
+    assert!((scale - 3.5).abs() < 1e-12, "{scale}");
+    let width = heap.frame.rectangle.unwrap().width.si();
+    assert!((width - 2.8).abs() < 1e-12, "{width}");
+    assert_eq!(heap.material, ex2.material);
+    assert_eq!(heap.contact, ex2.contact);
+}
+
+/// `sabo repose` refuses a scenario whose first packing lists its
+/// particles one by one (no grain to draw a heap from): exit 2, naming the
+/// file and the packing.
+#[test]
+fn sabo_repose_refuses_an_explicit_packing() {
+    let dir = workdir("repose-explicit");
+    std::fs::write(dir.join("div.ron"), DIVERGES).unwrap();
+    let out = sabo(&[os("repose"), os("div.ron")], &dir);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("div.ron") && stderr.contains("fill[0]") && stderr.contains("Explicit"), "{stderr}");
+}

@@ -103,3 +103,46 @@ fn bad_checkpoint_and_guard_values_are_refused_with_their_field() {
         assert_eq!(e.exit_code(), 2);
     }
 }
+
+/// The `reference` field: angles with their units, optional each, absent
+/// by default, and the same after the resolved form (written in radians).
+#[test]
+fn reference_angles_take_units_and_survive_the_resolved_form() {
+    assert_eq!(load_str(&scenario(""), "out.ron").unwrap().scenario.reference, None);
+    let src = scenario(r#"reference: (friction_angle: "32 deg", wall_friction_angle: "0.3 rad"),"#);
+    let l = load_str(&src, "out.ron").unwrap_or_else(|e| panic!("{e}"));
+    let r = l.scenario.reference.expect("given");
+    // 32 deg through the unit table's pi / 180: one rounding.
+    assert!((r.friction_angle.unwrap().si() - 32f64.to_radians()).abs() < 1e-15);
+    assert_eq!(r.wall_friction_angle.unwrap().si(), 0.3);
+    let again = load_str(&to_ron_string(&l.scenario), "resolved").unwrap();
+    assert_eq!(again.scenario.reference, l.scenario.reference);
+    let only_phi = load_str(&scenario(r#"reference: (friction_angle: "20 deg"),"#), "out.ron").unwrap();
+    assert_eq!(only_phi.scenario.reference.unwrap().wall_friction_angle, None);
+}
+
+/// A negative angle, one of 90 deg or more, a bare number and an unknown
+/// field are refused, naming the file, line and column (the field is on
+/// line 6 of [`scenario`]'s text) and the field, with exit code 2.
+#[test]
+fn bad_reference_angles_are_refused_at_their_place() {
+    for (field, text, problem) in [
+        ("reference.friction_angle", r#"reference: (friction_angle: "-5 deg"),"#, "allowed: an angle"),
+        ("reference.friction_angle", r#"reference: (friction_angle: "90 deg"),"#, "allowed: an angle"),
+        (
+            "reference.wall_friction_angle",
+            r#"reference: (wall_friction_angle: "2 rad"),"#,
+            "allowed: an angle",
+        ),
+        ("reference.friction_angle", r#"reference: (friction_angle: 30),"#, "unit"),
+        ("reference.phi", r#"reference: (phi: "30 deg"),"#, "friction_angle"),
+    ] {
+        let e = load_str(&scenario(text), "out.ron").expect_err(text);
+        let msg = e.to_string();
+        assert!(
+            msg.contains("out.ron:6:") && msg.contains(field) && msg.contains(problem),
+            "{text}: {msg}"
+        );
+        assert_eq!(e.exit_code(), 2);
+    }
+}
