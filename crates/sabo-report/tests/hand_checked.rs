@@ -432,7 +432,8 @@ fn a_removed_side_wall_counts_in_no_aggregate() {
 /// 0 is Rankine's (the formula reduces to (1 - sin phi) / (1 + sin phi)
 /// exactly); and Coulomb's Ka at phi = 30, delta = 20 deg is 0.297 (Das,
 /// *Principles of Geotechnical Engineering*, table of Coulomb's Ka for
-/// alpha = 90, beta = 0: 0.2973; the table's four decimals give the 1e-4).
+/// alpha = 90, beta = 0: 0.2973, and 0.3085 at delta = 10 deg; half the
+/// last of the table's four decimals, 5e-5, is the tolerance).
 #[test]
 fn reference_theories_match_their_closed_forms() {
     use sabo_report::reference::{coulomb_ka, jaky_k0, rankine_ka, rankine_kp};
@@ -445,8 +446,10 @@ fn reference_theories_match_their_closed_forms() {
         assert_close!(coulomb_ka(p, 0.0), rankine_ka(p));
         assert_close!(rankine_ka(p), (1.0 - p.sin()) / (1.0 + p.sin()));
     }
-    let ka = coulomb_ka(phi, 20f64.to_radians());
-    assert!((ka - 0.2973).abs() < 1e-4, "Coulomb Ka(30, 20) = {ka}, Das: 0.2973");
+    for (delta, das) in [(10.0, 0.3085), (20.0, 0.2973)] {
+        let ka = coulomb_ka(phi, f64::to_radians(delta));
+        assert!((ka - das).abs() <= 5e-5, "Coulomb Ka(30, {delta}) = {ka}, Das: {das}");
+    }
 }
 
 /// The summary's reference block: without the scenario's angles, phi =

@@ -78,9 +78,15 @@ fn small_sweep_writes_every_variant_and_an_aggregate_equal_to_the_summaries() {
             ("k_depth_mean_side", &sides["depth"]["mean"]),
             ("k_depth_median_side", &sides["depth"]["median"]),
             ("k_aggregate_side", &sides["aggregate"]),
+            // The reference coefficients and the solid fraction.
+            ("ref_k0_jaky", &summary["reference"]["k0_jaky"]),
+            ("ref_ka_rankine", &summary["reference"]["ka_rankine"]),
+            ("ref_ka_coulomb", &summary["reference"]["ka_coulomb"]),
+            ("solid_fraction", &summary["solid_fraction"]["whole_fill"]),
         ] {
             assert!(same(cell(row, &header, column), number(value)), "{column}");
         }
+        assert!(number(&summary["reference"]["ka_coulomb"]).is_finite());
         let side = number(&sides["depth"]["mean"]);
         with_k += usize::from(side.is_finite());
     }

@@ -35,7 +35,16 @@ pub fn draw(svg: &mut Svg, chart: &Chart, analysis: &Analysis, keys: &mut Vec<(S
         if !k.is_finite() {
             continue;
         }
-        let pts = [(chart.px(k * sigma / 1e3), chart.py(0.0)), (chart.px(0.0), chart.py(h))];
+        // The line from (K sigma_vmax, 0) to (0, H), cut where it leaves
+        // the pressure axis (a dashed path far off the canvas is not
+        // drawn, and costs the renderer).
+        let bottom = k * sigma / 1e3;
+        let start = if bottom > chart.x.1 {
+            (chart.x.1, h * (1.0 - chart.x.1 / bottom))
+        } else {
+            (bottom, 0.0)
+        };
+        let pts = [(chart.px(start.0), chart.py(start.1)), (chart.px(0.0), chart.py(h))];
         svg.polyline(&pts, color, 1.4, &format!(r#"stroke-dasharray="{dash}""#));
         keys.push((
             format!("{label} (φ = {:.1}°), K σ_vmax z / H", r.friction_angle_deg),
