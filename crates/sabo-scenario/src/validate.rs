@@ -194,7 +194,8 @@ pub fn check_values(s: &Scenario) -> Vec<Diagnostic> {
                     path,
                     format!(
                         "is {} deg; allowed: an angle from 0 up to (not including) 90 deg",
-                        a.si().to_degrees()
+                        // Rounded to 1e-9 deg: the unit conversion's round-off.
+                        (a.si().to_degrees() * 1e9).round() / 1e9
                     ),
                 );
             }
