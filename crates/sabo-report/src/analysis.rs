@@ -667,7 +667,14 @@ pub fn analyse(record: &RunRecord) -> Analysis {
             vertical_wall_load_minus_weight_over_weight: (-sum.y - weight) / weight,
         },
         reference: crate::reference::Reference::of(&record.facts),
-        solid_fraction: crate::grading::SolidFraction::of(particles, x_lo, x_lo + bottom_width, base, height, mean_diameter),
+        solid_fraction: crate::grading::SolidFraction::of(
+            particles,
+            x_lo,
+            x_lo + bottom_width,
+            base,
+            height,
+            mean_diameter,
+        ),
         grading: crate::grading::Grading::of(particles),
     }
 }

@@ -95,7 +95,7 @@ pub struct Grading {
 /// diameter and the result is continuous in `p`.
 fn percentile(sorted: &[(f64, f64)], p: f64) -> f64 {
     let total: f64 = sorted.iter().map(|s| s.1).sum();
-    if sorted.is_empty() || !(total > 0.0) {
+    if sorted.is_empty() || total.is_nan() || total <= 0.0 {
         return f64::NAN;
     }
     let mut below = 0.0;

@@ -29,6 +29,11 @@ pub struct Slope {
     pub points: usize,
     /// The heap's height (m).
     pub height_m: f64,
+    /// The mean of the fitted surface points `(x, y)` (m): the line
+    /// passes through it.
+    pub centre_m: (f64, f64),
+    /// The x range of the fitted points (m).
+    pub x_range_m: (f64, f64),
 }
 
 /// The free surface: for each column `[k bin, (k + 1) bin)` that holds a
@@ -73,14 +78,14 @@ pub fn fit_slope(surface: &[(f64, f64)], band: (f64, f64)) -> Option<Slope> {
         se_rad: se_b / (1.0 + b * b),
         points: n,
         height_m: height,
+        centre_m: (mx, my),
+        x_range_m: (pts[0].0, pts[n - 1].0),
     })
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    const SURFACE_BIN: f64 = 0.04;
 
     /// The fit recovers the angle of an exact ramp of points, ignoring the
     /// plateau before it and the runout after it.

@@ -16,7 +16,8 @@
 //! is the verification's scene exactly.
 //!
 //! Each seed's run goes in `DIR/seed-<s>/` (an ordinary results folder,
-//! with its scenario in `DIR/seed-<s>.ron`); `DIR/repose.json` holds the
+//! with its scenario in `DIR/seed-<s>.ron`, and `repose_heap.svg`: the heap
+//! with its fitted slope); `DIR/repose.json` holds the
 //! angles, their mean and spread, the reference coefficients they give
 //! and the scenario line to paste (docs/outputs.md).
 
@@ -39,6 +40,8 @@ pub const TEMPLATE: &str = include_str!("../../../scenarios/verify/repose-collap
 pub const TEMPLATE_NAME: &str = "<built-in scenarios/verify/repose-collapse.ron>";
 /// The file of the results.
 pub const REPOSE_JSON: &str = "repose.json";
+/// Each seed's figure of its heap with the fitted slope, in its folder.
+pub const HEAP_SVG: &str = "repose_heap.svg";
 
 /// The mean equal-area diameter `2 sqrt(a b)` of a grain (m): of a
 /// distribution, twice its mean radius (a truncated normal's mean taken as
@@ -183,7 +186,12 @@ fn run_seed(heap: &Scenario, seed: u64, out: &Path, bin: f64) -> Result<(SeedAng
     };
     let report = run::run(&args)?;
     let (_, _, record) = crate::output::read_run(&dir).map_err(Failure::Io)?;
-    let slope = fit_slope(&surface(&record.state.particles, bin), BAND);
+    let top = surface(&record.state.particles, bin);
+    let slope = fit_slope(&top, BAND);
+    let title = format!("Angle of repose: {} (seed {seed})", heap.name);
+    let svg = sabo_report::figures::repose::heap(&title, &record.state.particles, &top, slope.as_ref());
+    let figure = dir.join(HEAP_SVG);
+    std::fs::write(&figure, svg).map_err(|e| Failure::Io(format!("cannot write {}: {e}", figure.display())))?;
     let end_reason = serde_json::to_value(report.summary.run.end_reason)
         .ok()
         .and_then(|v| v.as_str().map(String::from))
@@ -206,9 +214,12 @@ fn run_seed(heap: &Scenario, seed: u64, out: &Path, bin: f64) -> Result<(SeedAng
 /// (from the scenario's own) into `out`, `jobs` heaps at once.
 pub fn measure(loaded: &LoadedScenario, seeds: u32, jobs: usize, out: &Path) -> Result<ReposeResult, Failure> {
     let user = &loaded.scenario;
-    let bad = |e: String| Failure::Scenario(sabo_scenario::ScenarioError::invalid(&loaded.file, vec![
-        sabo_scenario::Diagnostic::new("fill[0]", e),
-    ]));
+    let bad = |e: String| {
+        Failure::Scenario(sabo_scenario::ScenarioError::invalid(
+            &loaded.file,
+            vec![sabo_scenario::Diagnostic::new("fill[0]", e)],
+        ))
+    };
     let (heap, scale) = heap_scenario(user).map_err(bad)?;
     let (grain, _) = grain_of(user).map_err(bad)?;
     let d = mean_diameter(&grain);
@@ -233,7 +244,11 @@ pub fn measure(loaded: &LoadedScenario, seeds: u32, jobs: usize, out: &Path) -> 
     });
     let mut angles = vec![];
     for r in results {
-        let r = r.into_inner().ok().flatten().ok_or_else(|| Failure::Io("a heap's run was lost".into()))?;
+        let r = r
+            .into_inner()
+            .ok()
+            .flatten()
+            .ok_or_else(|| Failure::Io("a heap's run was lost".into()))?;
         angles.push(r?);
     }
     let fitted: Vec<f64> = angles.iter().map(|a| a.angle_deg).filter(|a| a.is_finite()).collect();
@@ -329,5 +344,9 @@ pub fn repose(args: &ReposeArgs) -> u8 {
         return exit::RUNTIME;
     }
     println!("  results: {}", path.display());
-    if r.angle_deg_mean.is_finite() { exit::OK } else { exit::RUNTIME }
+    if r.angle_deg_mean.is_finite() {
+        exit::OK
+    } else {
+        exit::RUNTIME
+    }
 }

@@ -255,7 +255,11 @@ fn the_built_in_example_is_the_scenarios_file() {
 #[test]
 fn sabo_repose_builds_the_verification_heap_from_its_discs() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios");
-    let verify = |f: &str| sabo_scenario::parse_str(&std::fs::read_to_string(root.join(f)).unwrap(), f).unwrap().0;
+    let verify = |f: &str| {
+        sabo_scenario::parse_str(&std::fs::read_to_string(root.join(f)).unwrap(), f)
+            .unwrap()
+            .0
+    };
     let mut janssen = verify("verify/janssen-tall-box.ron");
     let scene = verify("verify/repose-collapse.ron");
     janssen.seed = scene.seed;
@@ -290,5 +294,8 @@ fn sabo_repose_refuses_an_explicit_packing() {
     let out = sabo(&[os("repose"), os("div.ron")], &dir);
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{stderr}");
-    assert!(stderr.contains("div.ron") && stderr.contains("fill[0]") && stderr.contains("Explicit"), "{stderr}");
+    assert!(
+        stderr.contains("div.ron") && stderr.contains("fill[0]") && stderr.contains("Explicit"),
+        "{stderr}"
+    );
 }

@@ -127,14 +127,26 @@ fn reference_angles_take_units_and_survive_the_resolved_form() {
 #[test]
 fn bad_reference_angles_are_refused_at_their_place() {
     for (field, text, problem) in [
-        ("reference.friction_angle", r#"reference: (friction_angle: "-5 deg"),"#, "allowed: an angle"),
-        ("reference.friction_angle", r#"reference: (friction_angle: "90 deg"),"#, "allowed: an angle"),
+        (
+            "reference.friction_angle",
+            r#"reference: (friction_angle: "-5 deg"),"#,
+            "allowed: an angle",
+        ),
+        (
+            "reference.friction_angle",
+            r#"reference: (friction_angle: "90 deg"),"#,
+            "allowed: an angle",
+        ),
         (
             "reference.wall_friction_angle",
             r#"reference: (wall_friction_angle: "2 rad"),"#,
             "allowed: an angle",
         ),
-        ("reference.friction_angle", r#"reference: (friction_angle: 30),"#, "unit"),
+        (
+            "reference.friction_angle",
+            r#"reference: (friction_angle: 30),"#,
+            "unit",
+        ),
         ("reference.phi", r#"reference: (phi: "30 deg"),"#, "friction_angle"),
     ] {
         let e = load_str(&scenario(text), "out.ron").expect_err(text);

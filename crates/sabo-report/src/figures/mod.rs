@@ -23,6 +23,7 @@ pub mod design_chart;
 pub mod ensemble;
 pub mod font;
 mod reference_lines;
+pub mod repose;
 pub mod svg;
 
 use chart::{Chart, Key, LABEL_SIZE, PALETTE, TICK_SIZE, legend, nice_range};
