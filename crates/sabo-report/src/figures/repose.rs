@@ -100,3 +100,49 @@ pub fn heap(title: &str, particles: &[ParticleRow], surface: &[(f64, f64)], slop
     );
     svg.finish(title)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The heap figure draws every particle, every column top and the
+    /// fitted line, at one scale on both axes: the line's drawn slope is
+    /// the angle fitted.
+    #[test]
+    fn the_heap_figure_draws_the_particles_and_the_fitted_slope() {
+        let row = |x: f64, y: f64| ParticleRow {
+            index: 0,
+            position: sabo_core::DVec2::new(x, y),
+            angle_rad: 0.0,
+            a_m: 0.02,
+            b_m: 0.02,
+            velocity: sabo_core::DVec2::ZERO,
+            angular_velocity: 0.0,
+            force: sabo_core::DVec2::ZERO,
+            moment: 0.0,
+            mass_kg: 1.0,
+        };
+        // A staircase falling 0.02 m per column of 0.04 m (each disc in
+        // the middle of its column): slope atan(1/2).
+        let particles: Vec<ParticleRow> = (0..20)
+            .map(|k| row(0.04 * k as f64 + 0.02, 0.4 - 0.02 * k as f64))
+            .collect();
+        let top = crate::repose::surface(&particles, 0.04);
+        let slope = crate::repose::fit_slope(&top, crate::repose::BAND).unwrap();
+        assert!((slope.angle_rad - 0.5f64.atan()).abs() < 1e-9, "{slope:?}");
+        let svg = heap("heap", &particles, &top, Some(&slope));
+        assert_eq!(svg.matches("<ellipse class=\"particle\"").count(), particles.len());
+        let line = svg
+            .lines()
+            .find(|l| l.starts_with("<line") && l.contains("#b2182b"))
+            .expect("the fitted line");
+        let attr = |name: &str| -> f64 {
+            let at = line.find(&format!(" {name}=\"")).unwrap() + name.len() + 3;
+            line[at..].split('"').next().unwrap().parse().unwrap()
+        };
+        // Pixels are written to 0.01 px over a line of some 200 px: the
+        // drawn angle within 1e-3 rad.
+        let drawn = ((attr("y2") - attr("y1")) / (attr("x2") - attr("x1"))).atan();
+        assert!((drawn - slope.angle_rad).abs() < 1e-3, "{drawn} vs {}", slope.angle_rad);
+    }
+}
