@@ -16,7 +16,7 @@
 //! is the verification's scene exactly.
 //!
 //! Each seed's run goes in `DIR/seed-<s>/` (an ordinary results folder,
-//! with its scenario in `DIR/seed-<s>.ron`, and `repose_heap.svg`: the heap
+//! with its scenario in `DIR/seed-<s>.ron`, and `repose_heap.svg`, `.png`: the heap
 //! with its fitted slope); `DIR/repose.json` holds the
 //! angles, their mean and spread, the reference coefficients they give
 //! and the scenario line to paste (docs/outputs.md).
@@ -40,7 +40,8 @@ pub const TEMPLATE: &str = include_str!("../../../scenarios/verify/repose-collap
 pub const TEMPLATE_NAME: &str = "<built-in scenarios/verify/repose-collapse.ron>";
 /// The file of the results.
 pub const REPOSE_JSON: &str = "repose.json";
-/// Each seed's figure of its heap with the fitted slope, in its folder.
+/// Each seed's figure of its heap with the fitted slope, in its folder
+/// (and its PNG, `repose_heap.png`).
 pub const HEAP_SVG: &str = "repose_heap.svg";
 
 /// The mean equal-area diameter `2 sqrt(a b)` of a grain (m): of a
@@ -191,7 +192,10 @@ fn run_seed(heap: &Scenario, seed: u64, out: &Path, bin: f64) -> Result<(SeedAng
     let title = format!("Angle of repose: {} (seed {seed})", heap.name);
     let svg = sabo_report::figures::repose::heap(&title, &record.state.particles, &top, slope.as_ref());
     let figure = dir.join(HEAP_SVG);
+    let png = sabo_report::figures::to_png(&svg, sabo_report::figures::PNG_SCALE).map_err(Failure::Io)?;
     std::fs::write(&figure, svg).map_err(|e| Failure::Io(format!("cannot write {}: {e}", figure.display())))?;
+    let figure = figure.with_extension("png");
+    std::fs::write(&figure, png).map_err(|e| Failure::Io(format!("cannot write {}: {e}", figure.display())))?;
     let end_reason = serde_json::to_value(report.summary.run.end_reason)
         .ok()
         .and_then(|v| v.as_str().map(String::from))

@@ -27,11 +27,11 @@ pub fn heap(title: &str, particles: &[ParticleRow], surface: &[(f64, f64)], slop
         .iter()
         .map(|p| p.position.y + p.half_height())
         .fold(0.0, f64::max);
-    let x = if hi > lo {
-        nice_range(lo.min(0.0), hi)
-    } else {
-        (0.0, 1.0)
-    };
+    // From the left wall at 0: a particle pressed into it by a fraction
+    // of its size does not open a whole step of axis.
+    let a_max = particles.iter().map(|p| p.a_m).fold(0.0, f64::max);
+    let lo = if lo > -a_max { 0.0 } else { lo };
+    let x = if hi > lo { nice_range(lo, hi) } else { (0.0, 1.0) };
     let y_hi = top.max(1e-3 * (x.1 - x.0));
     let height = (WIDTH * y_hi / (x.1 - x.0)).max(60.0);
     let chart = Chart {
@@ -93,7 +93,7 @@ pub fn heap(title: &str, particles: &[ParticleRow], surface: &[(f64, f64)], slop
     svg.text(
         "surface: the highest particle top per column of one mean diameter; fit between 20% and 80% of the heap's height",
         chart.left + 0.5 * chart.width,
-        chart.top + chart.height + 52.0,
+        chart.top + chart.height + 72.0,
         TICK_SIZE,
         Anchor::Middle,
         "#444444",
