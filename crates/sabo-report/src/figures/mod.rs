@@ -6,8 +6,8 @@
 //!   contact an arrow of the force on the wall, with a length scale bar and
 //!   the force scales;
 //! - [`wall_pressure`] (Figs. 6b, 8c): the side walls' pressure against
-//!   height, with the geostatic line `K0 gamma z` (Jaky) and `K0` times the
-//!   measured vertical stress;
+//!   height, with the reference coefficients' lines `K sigma_vmax z / H`
+//!   (Jaky, Rankine, Coulomb) and `K0` times the measured vertical stress;
 //! - [`k_vs_omega`] (Fig. 7): K of every side-wall particle against its
 //!   contact angle omega, eq. 23's height reading in one panel, its depth
 //!   reading and K against the measured vertical stress in the other;
@@ -23,6 +23,8 @@ pub mod convergence;
 pub mod design_chart;
 pub mod ensemble;
 pub mod font;
+mod reference_lines;
+pub mod repose;
 pub mod svg;
 
 use chart::{Chart, Key, LABEL_SIZE, PALETTE, TICK_SIZE, legend, nice_range};
@@ -374,12 +376,13 @@ const SECONDARY_OPACITY: f64 = 0.4;
 /// primary reading (solid steps) is each bin's `sum P_h / (bin length t)`,
 /// the pressure whose integral is the wall's thrust; the secondary, drawn
 /// lighter, is each contact's `P_h / (d t)` (eq. 23's `sigma_h`). Then the
-/// overlays: the geostatic line and `K0` times the measured stress.
+/// overlays: the reference coefficients' lines and `K0` times the
+/// measured stress.
 pub fn wall_pressure(record: &RunRecord, analysis: &Analysis) -> String {
     let mut fig = pressure_axes(record, analysis);
     pressure_profiles(&mut fig, analysis);
     // Overlays, in drawing order.
-    geostatic_overlay(&mut fig, analysis);
+    reference_overlay(&mut fig, analysis);
     measured_stress_overlay(&mut fig, analysis);
     let PressureFigure { chart, mut svg, keys } = fig;
     svg.end_group();
@@ -477,23 +480,19 @@ fn pressure_profiles(fig: &mut PressureFigure<'_>, analysis: &Analysis) {
     }
 }
 
-/// The geostatic line `K0 gamma z` (Jaky, `phi = atan mu`).
-fn geostatic_overlay(fig: &mut PressureFigure<'_>, analysis: &Analysis) {
-    let (chart, fill) = (fig.chart, &analysis.fill);
-    let (h, k0) = (fill.height_m, fill.k0_jaky);
-    let geo = [
-        (chart.px(k0 * fill.unit_weight_n_per_m3 * h / 1e3), chart.py(0.0)),
-        (chart.px(0.0), chart.py(h)),
-    ];
-    fig.svg.polyline(&geo, "#000000", 1.5, r#"stroke-dasharray="7 4""#);
-    fig.keys
-        .push(("K_0 γ z (Jaky, φ = atan μ)".into(), Key::Line("#000000", Some("7 4"))));
+/// The reference coefficients' lines `K sigma_vmax z / H` (Jaky's K0,
+/// Rankine's and Coulomb's Ka, Rankine's Kp where it fits:
+/// [`reference_lines`]), from the scenario's `reference` angles or, without
+/// them, the contacts' friction.
+fn reference_overlay(fig: &mut PressureFigure<'_>, analysis: &Analysis) {
+    reference_lines::draw(&mut fig.svg, &fig.chart, analysis, &mut fig.keys);
 }
 
-/// `K0` times the measured (Love-Weber) vertical stress.
+/// Jaky's `K0` of the summary's `reference` times the measured
+/// (Love-Weber) vertical stress.
 fn measured_stress_overlay(fig: &mut PressureFigure<'_>, analysis: &Analysis) {
     let chart = fig.chart;
-    let k0 = analysis.fill.k0_jaky;
+    let k0 = analysis.reference.k0_jaky;
     let measured: Vec<(f64, f64)> = analysis
         .stress
         .iter()
