@@ -373,9 +373,8 @@ pub const MIN_WALL_CONTACTS: usize = 5;
 
 /// The reference columns a K chart draws where `sweep.csv` has them, with
 /// their legend labels.
-pub const REFERENCE_COLUMNS: [(&str, &str); 4] = [
-    ("k0_jaky", "K0 = 1 - sin(atan μ) (Jaky, contact friction)"),
-    ("ref_k0_jaky", "K0 (Jaky, the fill's friction angle)"),
+pub const REFERENCE_COLUMNS: [(&str, &str); 3] = [
+    ("ref_k0_jaky", "K0 (Jaky)"),
     ("ref_ka_rankine", "Ka (Rankine)"),
     ("ref_ka_coulomb", "Ka (Coulomb)"),
 ];
@@ -474,7 +473,6 @@ fn describe_other(column: &str) -> Option<String> {
         "simulated_time_s" => Some("simulated time at the end (s)"),
         "steps" => Some("steps"),
         "particles" => Some("particles"),
-        "k0_jaky" => Some("K0 = 1 - sin(atan μ) (Jaky, contact friction)"),
         _ => None,
     };
     if let Some(f) = fixed {

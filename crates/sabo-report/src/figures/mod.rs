@@ -395,8 +395,10 @@ pub fn wall_pressure(record: &RunRecord, analysis: &Analysis) -> String {
 fn pressure_axes<'a>(record: &RunRecord, analysis: &Analysis) -> PressureFigure<'a> {
     let fill = &analysis.fill;
     let h = fill.height_m;
-    let k0 = fill.k0_jaky;
-    let mut p_max: f64 = k0 * fill.unit_weight_n_per_m3 * h;
+    let (k0, phi) = (analysis.reference.k0_jaky, analysis.reference.friction_angle_deg);
+    // Room for the reference lines `K sigma_vmax z / H` of K0 and the Ka
+    // (Kp is drawn only where it fits).
+    let mut p_max: f64 = k0.max(analysis.reference.ka_rankine) * fill.sigma_vmax_pa;
     for w in side_walls(analysis) {
         for b in &w.profile {
             p_max = p_max.max(b.pressure_pa);
@@ -430,7 +432,7 @@ fn pressure_axes<'a>(record: &RunRecord, analysis: &Analysis) -> PressureFigure<
             fill.sigma_vmax_pa / 1e3,
             bin,
             k0,
-            fill.friction_angle_deg
+            phi
         ),
     );
     svg.begin_clip("plot", chart.left, chart.top, chart.width, chart.height);
@@ -668,7 +670,7 @@ pub fn k_vs_omega(record: &RunRecord, analysis: &Analysis) -> String {
         .iter()
         .filter(|c| analysis.walls[c.wall].role == WallRole::Side && c.omega_deg.is_finite())
         .collect();
-    let k0 = analysis.fill.k0_jaky;
+    let k0 = analysis.reference.k0_jaky;
     let (w, h) = K_OMEGA_SIZE;
     let (lefts, top, pw, ph) = K_OMEGA_PANELS;
     let mut svg = Svg::new(w, h);
