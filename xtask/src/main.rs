@@ -6,7 +6,8 @@
 //!   `scenarios/bench/`, beside the LAMMPS peer with `--lammps`; `cargo
 //!   xtask bench --help` lists the options. `cargo bench --workspace` runs
 //!   the criterion micro-benchmarks.
-//! - `cargo xtask ci`: the checks CI runs (format, clippy, tests).
+//! - `cargo xtask ci`: runs `.ci/run`, the one definition of CI (format,
+//!   clippy, tests, the verification, the MPI build).
 //! - `cargo xtask verify [--quick]`: the paper's examples and the physics
 //!   benchmarks, checked, with a report ([`verify`]).
 
@@ -28,11 +29,7 @@ fn main() -> ExitCode {
         Some("bench") => report(bench::main(&args[1..], &workspace_root())),
         Some("bench-case") => report(bench_case::main(&args[1..])),
         Some("verify") => verify::run(&args[1..]),
-        Some("ci") => run_all(&[
-            &["fmt", "--all", "--check"],
-            &["clippy", "--workspace", "--all-targets", "--", "-D", "warnings"],
-            &["test", "--workspace"],
-        ]),
+        Some("ci") => ci(&workspace_root()),
         Some(other) => {
             eprintln!("xtask: unknown task `{other}`\n\n{USAGE}");
             ExitCode::from(2)
@@ -44,7 +41,7 @@ fn main() -> ExitCode {
     }
 }
 
-const USAGE: &str = "usage: cargo xtask <task>\n\ntasks:\n  bench   the benchmark harness: scenes of scenarios/bench, beside LAMMPS (--help)\n  ci      format check, clippy with warnings as errors, tests\n  verify  the paper's examples and physics benchmarks, checked (--quick: the CI subset); report in target/verify/";
+const USAGE: &str = "usage: cargo xtask <task>\n\ntasks:\n  bench   the benchmark harness: scenes of scenarios/bench, beside LAMMPS (--help)\n  ci      what CI runs: .ci/run (format, clippy -D warnings, tests, verification, MPI)\n  verify  the paper's examples and physics benchmarks, checked (--quick: the CI subset); report in target/verify/";
 
 /// The workspace root: the parent of this crate's folder.
 fn workspace_root() -> PathBuf {
@@ -71,22 +68,19 @@ fn report(r: Result<(), String>) -> ExitCode {
     }
 }
 
-/// Runs each cargo invocation in turn, stopping at the first failure.
-fn run_all(commands: &[&[&str]]) -> ExitCode {
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    for args in commands {
-        eprintln!("xtask: cargo {}", args.join(" "));
-        match Command::new(&cargo).args(*args).status() {
-            Ok(s) if s.success() => {}
-            Ok(s) => {
-                eprintln!("xtask: `cargo {}` failed ({s})", args.join(" "));
-                return ExitCode::FAILURE;
-            }
-            Err(e) => {
-                eprintln!("xtask: could not run cargo: {e}");
-                return ExitCode::FAILURE;
-            }
+/// Runs `.ci/run`, the one definition of what CI checks, from the
+/// workspace root; its exit status is the task's.
+fn ci(root: &std::path::Path) -> ExitCode {
+    let script = root.join(".ci").join("run");
+    match Command::new("bash").arg(&script).current_dir(root).status() {
+        Ok(s) if s.success() => ExitCode::SUCCESS,
+        Ok(s) => {
+            eprintln!("xtask: {} failed ({s})", script.display());
+            ExitCode::FAILURE
+        }
+        Err(e) => {
+            eprintln!("xtask: could not run {}: {e}", script.display());
+            ExitCode::FAILURE
         }
     }
-    ExitCode::SUCCESS
 }

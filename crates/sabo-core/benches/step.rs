@@ -13,8 +13,7 @@
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use sabo_core::*;
 
-#[path = "../tests/common/mod.rs"]
-mod common;
+use sabo_test_support::worlds as common;
 
 /// The LAMMPS peer's lattice for `n` discs (frame width 0.2 m per column).
 fn lattice(n: usize, threads: usize, threshold: usize) -> Simulation {

@@ -6,8 +6,7 @@
 
 use sabo_core::*;
 
-#[path = "../tests/common/mod.rs"]
-mod common;
+use sabo_test_support::worlds as common;
 use std::time::Instant;
 
 fn main() {

@@ -13,7 +13,7 @@ use sabo_runner::cli::RunArgs;
 /// with all walls); stage 2 takes the left wall away and puts the
 /// hydrostatic load on the left side, surface above the fill.
 fn scenario() -> String {
-    include_str!("../../sabo-runner/tests/data/staged-box.ron").replace(
+    include_str!("../../sabo-runner/tests/it/data/staged-box.ron").replace(
         "STAGE2",
         r#"(name: "water", remove_walls: ["left"], loads: [
             Custom(name: "hydrostatic", params: (side: "left", pressure_at_bottom: "8 kPa", surface: "1 m", band_height: "2 cm")),

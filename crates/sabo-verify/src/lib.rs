@@ -14,10 +14,9 @@
 //!   each explained; they fail, but are told apart from new failures.
 //! - [`report`]: writes the two reports.
 //!
-//! The small worlds of the benchmarks are the core tests' own (the shared
-//! helper `crates/sabo-core/tests/physics/mod.rs`, included here as the
-//! private module `physics`), so a benchmark and its test build the same
-//! scene.
+//! The small worlds of the benchmarks are the core tests' own
+//! (`sabo_test_support::physics`, crates/sabo-test-support), so a
+//! benchmark and its test build the same scene.
 
 pub mod base64;
 pub mod bench;
@@ -27,8 +26,7 @@ pub mod paper;
 pub mod report;
 pub mod runs;
 
-#[path = "../../sabo-core/tests/physics/mod.rs"]
-mod physics;
+use sabo_test_support::physics;
 
 use std::path::Path;
 use std::time::Instant;

@@ -1,0 +1,427 @@
+//! The analysis of a small regular packing, every number worked out by
+//! hand (see `common/mod.rs` for the packing).
+//!
+//! By hand, with m g = 20 N, r = 0.1 m, B = 0.4 m, t = 0.5 m, P = (30, 20,
+//! 25) N:
+//!
+//! - weight W = 6 m g = 120 N; fill height H = 6 r = 0.6 m (the top row's
+//!   tops), base 0;
+//! - sigma_vmax = bottom load / (B t) = 120 / 0.2 = 600 Pa;
+//! - wall contacts at heights 0.1, 0.3, 0.5 m, depths z = 0.5, 0.3, 0.1 m,
+//!   spacing d = (0.5 - 0.1) / 2 = 0.2 m;
+//! - sigma_h = P / (d t) = P / 0.1 = 300, 200, 250 Pa;
+//! - sigma_vmax z / H = 500, 300, 100 Pa, so K (depth reading) = 0.6,
+//!   2/3, 2.5; sigma_vmax h / H = 100, 300, 500 Pa, so K (height reading) =
+//!   3, 2/3, 0.5; aggregate sum P / (sigma_vmax H t / 2) = 75 / 90 = 5/6;
+//! - bins of one diameter (0.2 m): one contact each, pressure P / (0.2 x
+//!   0.5) = 300, 200, 250 Pa; geostatic K0 gamma z with K0 = 0.5, gamma =
+//!   W / (B H t) = 1000 N/m^3 at the bins' centres: 250, 150, 50 Pa;
+//! - Love-Weber, row k: each disc has sum l_y f_y = -(2 N - 2 k - 1) m g r
+//!   (N = 3 rows), two discs, over B D t = 0.04 m^3: sigma_v = (5 - 2 k) x
+//!   100 = 500, 300, 100 Pa (no wall friction: the linear profile), and
+//!   sum l_x f_x = -2 P_k r per disc: sigma_h = 4 P_k r / 0.04 = 10 P_k; so
+//!   K against the measured sigma_v is K again;
+//! - omega of a left-column disc: its chords are horizontal (up and down
+//!   the column, weights the column loads) and vertical (across the row,
+//!   weight P_k); the axial mean is 0 degrees where the column load is
+//!   larger and 90 degrees where P_k is: row 0: 40 + 0 vs 30 -> 0; row 1:
+//!   20 + 40 vs 20 -> 0; row 2: 20 vs 25 -> 90.
+
+use crate::common;
+
+use common::{G, M, P, ROWS, packing, packing_squeezed};
+use sabo_report::analyse;
+use sabo_report::analysis::{Axis, Stats, WallRole, axial_mean_deg};
+
+/// Equal to 1e-12 relative (absolute below 1): every expected value here
+/// is a few exactly representable or simple decimal inputs put through a
+/// handful of operations, so the code's round-off is some 1e-16 relative
+/// and 1e-12 leaves room for the order of its sums, while any slip in a
+/// formula (a wrong reading, a lost factor 2) is off by far more.
+fn close(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-12 * b.abs().max(1.0)
+}
+
+macro_rules! assert_close {
+    ($a:expr, $b:expr) => {{
+        let (a, b) = ($a, $b);
+        assert!(close(a, b), "{} = {a}, expected {b}", stringify!($a));
+    }};
+}
+
+#[test]
+fn fill_height_bottom_pressure_and_conservation() {
+    let a = analyse(&packing());
+    let f = a.fill;
+    assert_close!(f.weight_n, 6.0 * M * G);
+    assert_close!(f.base_elevation_m, 0.0);
+    assert_close!(f.height_m, 0.6);
+    assert_close!(f.bottom_width_m, 0.4);
+    assert_close!(f.sigma_vmax_pa, 600.0);
+    assert_close!(f.geostatic_sigma_v_bottom_pa, 600.0);
+    assert_close!(f.unit_weight_n_per_m3, 1000.0);
+    assert_close!(f.k0_jaky, 0.5);
+    assert_close!(f.pressure_bin_m, 0.2);
+    let c = a.conservation;
+    assert_close!(c.sum_wall_fx_n, 0.0);
+    assert_close!(c.sum_wall_fy_n, -120.0);
+    assert_close!(c.vertical_wall_load_minus_weight_over_weight, 0.0);
+    let roles: Vec<WallRole> = a.walls.iter().map(|w| w.role).collect();
+    assert_eq!(roles, [WallRole::Floor, WallRole::Side, WallRole::Side]);
+}
+
+#[test]
+fn wall_pressure_k_and_omega_match_the_hand_values() {
+    let a = analyse(&packing());
+    let expected_k = [0.6, 200.0 / 300.0, 2.5];
+    let expected_sigma_h = [300.0, 200.0, 250.0];
+    let expected_omega = [0.0, 0.0, 90.0];
+    for wall in [1, 2] {
+        let w = &a.walls[wall];
+        assert_close!(w.contact_spacing_m, 0.2);
+        assert_eq!(w.contacts, ROWS);
+        assert_close!(w.normal_force_n, P.iter().sum::<f64>());
+        let mut cs: Vec<_> = a.wall_contacts.iter().filter(|c| c.wall == wall).collect();
+        cs.sort_by(|x, y| x.height_m.total_cmp(&y.height_m));
+        for (k, c) in cs.iter().enumerate() {
+            assert_close!(c.height_m, 0.1 + 0.2 * k as f64);
+            assert_close!(c.depth_m, 0.5 - 0.2 * k as f64);
+            assert_close!(c.normal_force_n, P[k]);
+            assert_close!(c.sigma_h_pa, expected_sigma_h[k]);
+            assert_close!(c.k_depth, expected_k[k]);
+            assert_close!(c.k_height, [3.0, 200.0 / 300.0, 0.5][k]);
+            assert_close!(c.sigma_v_measured_pa, 500.0 - 200.0 * k as f64);
+            assert_close!(c.k_measured, expected_k[k]);
+            if wall == 1 {
+                assert_close!(c.omega_deg, expected_omega[k]);
+            }
+        }
+        // The profile: one contact per bin, P over (0.2 m x 0.5 m).
+        assert_eq!(w.role.axis(), Axis::Height);
+        assert_eq!(w.profile.len(), 3);
+        for (k, b) in w.profile.iter().enumerate() {
+            assert_close!(b.from_m, 0.2 * k as f64);
+            assert_eq!(b.contacts, 1);
+            assert_close!(b.pressure_pa, P[k] / 0.1);
+            assert_close!(b.geostatic_pa, 0.5 * 1000.0 * (0.5 - 0.2 * k as f64));
+        }
+        let mean = expected_k.iter().sum::<f64>() / 3.0;
+        assert_close!(w.k_depth.mean, mean);
+        let var = expected_k.iter().map(|k| (k - mean).powi(2)).sum::<f64>() / 2.0;
+        assert_close!(w.k_depth.std_dev, var.sqrt());
+        assert_close!(w.k_depth.max, 2.5);
+        assert_close!(w.k_depth.median, 200.0 / 300.0);
+        assert_close!(w.k_aggregate, 75.0 / 90.0);
+    }
+    // The bottom: a floor, profiled along x, no K.
+    let b = &a.walls[0];
+    assert_eq!(b.role.axis(), Axis::X);
+    assert_eq!(b.profile.iter().map(|p| p.contacts).sum::<usize>(), 2);
+    assert_eq!(b.k_depth.count, 0);
+    assert_eq!(b.k_height.count, 0);
+    assert!(b.k_aggregate.is_nan());
+    assert_close!(b.profile[0].pressure_pa, 60.0 / (0.2 * 0.5));
+}
+
+#[test]
+fn the_love_weber_profile_matches_the_hand_values() {
+    let a = analyse(&packing());
+    assert_eq!(a.stress.len(), 3);
+    for (k, s) in a.stress.iter().enumerate() {
+        assert_eq!(s.particles, 2);
+        assert_close!(s.sigma_v_pa, 100.0 * (5.0 - 2.0 * k as f64));
+        assert_close!(s.sigma_h_pa, 10.0 * P[k]);
+        assert_close!(s.sigma_xy_pa, 0.0);
+    }
+    assert_close!(a.fill.sigma_v_lowest_slice_pa, 500.0);
+}
+
+#[test]
+fn the_axial_mean_of_chords_by_hand() {
+    // 30 and 60 degrees, weights 1 and 3: doubled angles 60 and 120,
+    // sum (sin, cos) = (2 sqrt 3, -1), half the angle of that.
+    let expected = 0.5 * (std::f64::consts::PI - (2.0 * 3f64.sqrt()).atan()).to_degrees();
+    assert_close!(
+        axial_mean_deg([(30f64.to_radians(), 1.0), (60f64.to_radians(), 3.0)]),
+        expected
+    );
+    // Chords are lines: 10 and 170 degrees average to 0, not 90; an angle
+    // and its reverse are the same chord.
+    assert!(axial_mean_deg([(10f64.to_radians(), 1.0), (170f64.to_radians(), 1.0)]).abs() < 1e-9);
+    assert_close!(axial_mean_deg([(-135f64.to_radians(), 2.0)]), 45.0);
+    assert!(axial_mean_deg([(0.3, 0.0)]).is_nan());
+    assert!(axial_mean_deg([]).is_nan());
+}
+
+/// Both readings of eq. 23, their medians and the aggregate, on the packing
+/// with four rows squeezed by P = (35, 20, 12, 4) N, by hand:
+///
+/// - W = 8 m g = 160 N, H = 8 r = 0.8 m, sigma_vmax = 160 / (0.4 x 0.5) =
+///   800 Pa, so sigma_vmax / H = 1000 Pa/m;
+/// - each side wall: contacts at h = 0.1, 0.3, 0.5, 0.7 m, d = 0.6 / 3 =
+///   0.2 m, sigma_h = P / (d t) = 10 P = 350, 200, 120, 40 Pa;
+/// - height reading: sigma_v = 1000 h = 100, 300, 500, 700 Pa, K = 3.5,
+///   2/3, 0.24, 2/35; mean (3.5 + 2/3 + 0.24 + 2/35) / 4, median of the
+///   sorted (2/35, 0.24, 2/3, 3.5) = (0.24 + 2/3) / 2 = 34/75;
+/// - depth reading: sigma_v = 1000 z = 700, 500, 300, 100 Pa, K = 0.5, 0.4,
+///   0.4, 0.4; mean 0.425, median 0.4;
+/// - aggregate: sum P = 71 N over sigma_vmax H t / 2 = 800 x 0.8 x 0.5 / 2
+///   = 160 N: 71/160 = 0.44375;
+/// - measured: the Love-Weber slices give sigma_v = (2 N - 2 k - 1) x 100 =
+///   700, 500, 300, 100 Pa (the linear profile, as in the three-row case),
+///   so K against it is the depth reading's K;
+/// - both walls alike, so the side walls pooled have the same medians,
+///   means and aggregate (two walls: 142 / (2 x 160)).
+#[test]
+fn both_readings_of_eq_23_medians_and_the_aggregate_by_hand() {
+    let a = analyse(&packing_squeezed(&[35.0, 20.0, 12.0, 4.0]));
+    assert_close!(a.fill.height_m, 0.8);
+    assert_close!(a.fill.sigma_vmax_pa, 800.0);
+    let k_height = [3.5, 2.0 / 3.0, 0.24, 2.0 / 35.0];
+    let k_depth = [0.5, 0.4, 0.4, 0.4];
+    let height_mean = k_height.iter().sum::<f64>() / 4.0;
+    for wall in [1, 2] {
+        let w = &a.walls[wall];
+        let mut cs: Vec<_> = a.wall_contacts.iter().filter(|c| c.wall == wall).collect();
+        cs.sort_by(|x, y| x.height_m.total_cmp(&y.height_m));
+        assert_eq!(cs.len(), 4);
+        for (k, c) in cs.iter().enumerate() {
+            let h = 0.1 + 0.2 * k as f64;
+            assert_close!(c.sigma_v_height_pa, 1000.0 * h);
+            assert_close!(c.sigma_v_depth_pa, 1000.0 * (0.8 - h));
+            assert_close!(c.k_height, k_height[k]);
+            assert_close!(c.k_depth, k_depth[k]);
+            assert_close!(c.k_measured, k_depth[k]);
+        }
+        assert_eq!(w.k_height.count, 4);
+        assert_close!(w.k_height.mean, height_mean);
+        assert_close!(w.k_height.median, 34.0 / 75.0);
+        assert_close!(w.k_height.min, 2.0 / 35.0);
+        assert_close!(w.k_height.max, 3.5);
+        assert_close!(w.k_depth.mean, 0.425);
+        assert_close!(w.k_depth.median, 0.4);
+        assert_close!(w.k_measured.median, 0.4);
+        assert_close!(w.k_aggregate, 71.0 / 160.0);
+    }
+    let s = a.sides.expect("two side walls");
+    assert_eq!(s.walls, 2);
+    assert_eq!(s.k_height.count, 8);
+    assert_close!(s.k_height.mean, height_mean);
+    assert_close!(s.k_height.median, 34.0 / 75.0);
+    assert_close!(s.k_depth.mean, 0.425);
+    assert_close!(s.k_depth.median, 0.4);
+    assert_close!(s.k_measured.mean, 0.425);
+    assert_close!(s.k_aggregate, 142.0 / 320.0);
+}
+
+/// The side walls pooled, when they differ: the same four-row packing
+/// with the right wall's top contact taken away (eq. 23 needs only the
+/// wall contacts, the floor load and H, so the broken balance of the top
+/// right disc does not matter). By hand:
+///
+/// - right wall: contacts at h = 0.1, 0.3, 0.5 m, still d = 0.2 m, so K
+///   height 3.5, 2/3, 0.24 and depth 0.5, 0.4, 0.4 as before; sum P = 67 N,
+///   aggregate 67/160; height median 2/3, depth median 0.4;
+/// - pooled, 7 contacts: height sorted (2/35, 0.24, 0.24, 2/3, 2/3, 3.5,
+///   3.5), median the 4th, 2/3; mean (2 x 3.5 + 2 x 2/3 + 2 x 0.24 + 2/35)
+///   / 7; depth (0.5, 0.5, 0.4 x 5), median 0.4, mean 3.0 / 7; aggregate
+///   (71 + 67) / (2 x 160) = 138/320.
+#[test]
+fn the_side_walls_pooled_by_hand() {
+    let mut r = packing_squeezed(&[35.0, 20.0, 12.0, 4.0]);
+    // The right wall's contact of the top row: particle 7.
+    r.state.wall_contacts.retain(|c| !(c.wall == 2 && c.particle == 7));
+    let a = analyse(&r);
+    let w = &a.walls[2];
+    assert_eq!(w.k_height.count, 3);
+    assert_close!(w.contact_spacing_m, 0.2);
+    assert_close!(w.k_height.median, 2.0 / 3.0);
+    assert_close!(w.k_depth.median, 0.4);
+    assert_close!(w.k_aggregate, 67.0 / 160.0);
+    let s = a.sides.unwrap();
+    assert_eq!((s.walls, s.k_height.count, s.k_depth.count), (2, 7, 7));
+    assert_close!(s.k_height.median, 2.0 / 3.0);
+    assert_close!(
+        s.k_height.mean,
+        (2.0 * 3.5 + 2.0 * 2.0 / 3.0 + 2.0 * 0.24 + 2.0 / 35.0) / 7.0
+    );
+    assert_close!(s.k_depth.median, 0.4);
+    assert_close!(s.k_depth.mean, 3.0 / 7.0);
+    assert_close!(s.k_aggregate, 138.0 / 320.0);
+}
+
+#[test]
+fn no_side_wall_no_pooled_k() {
+    let mut r = packing();
+    r.walls.truncate(1);
+    r.state.wall_contacts.retain(|c| c.wall == 0);
+    let a = analyse(&r);
+    assert!(a.sides.is_none());
+    assert!(a.walls.iter().all(|w| w.k_aggregate.is_nan()));
+}
+
+#[test]
+fn the_median_of_odd_and_even_counts_leaves_out_non_finite_values() {
+    let odd = Stats::of([3.0, f64::NAN, 1.0, 2.0]);
+    assert_eq!((odd.count, odd.median), (3, 2.0));
+    let even = Stats::of([4.0, 1.0, f64::INFINITY, 3.0, 2.0]);
+    assert_eq!((even.count, even.median, even.min, even.max), (4, 2.5, 1.0, 4.0));
+    assert!(Stats::of([f64::NAN]).median.is_nan());
+    assert_eq!(Stats::of([7.0]).median, 7.0);
+}
+
+/// The share of an ellipse's area below `u` times its half height above
+/// its centre, written out again here: `(u sqrt(1 - u^2) + asin u + pi /
+/// 2) / pi`.
+fn share_below(u: f64) -> f64 {
+    let u = u.clamp(-1.0, 1.0);
+    (u * (1.0 - u * u).sqrt() + u.asin() + std::f64::consts::FRAC_PI_2) / std::f64::consts::PI
+}
+
+/// The Love-Weber slices of upright ellipses in rows whose pitch (0.2 m)
+/// exceeds the slice height (0.14 m): slices 1 and 4 hold no particle
+/// centre, and a profile that gives each particle's stress to the slice of
+/// its centre had zero there. By hand (`common::upright_rows`: 3 x 3
+/// ellipses, vertical semi-axis a = 0.1 m, horizontal 0.05 m, tip on tip,
+/// m g = 20 N, B = 0.3 m, t = 0.5 m):
+///
+/// - an ellipse of row k (N = 3 rows) is pushed down at its top tip (lever
+///   +a) by the (N - 1 - k) m g above and up at its bottom tip (lever -a)
+///   by (N - k) m g: `-sum l_y f_y = a (2 N - 2 k - 1) m g` = 10, 6, 2 N m,
+///   30, 18, 6 N m per row of three;
+/// - its share of area below the height `y` is `F((y - y_c) / a)`, `F(u) =
+///   (u sqrt(1 - u^2) + asin u + pi/2) / pi` (an upright ellipse's chord is
+///   `2 b sqrt(1 - u^2)`); slice boundaries 0.14 k m, centres y_c = 0.1,
+///   0.3, 0.5 m, so F(0.4) = 0.747684212, F(-0.2) = 0.373530039,
+///   F(-0.8) = 0.052044019, F(0.6) = 0.857621510;
+/// - row 0 lies in slices 0 (F(0.4)) and 1 (1 - F(0.4)); row 1 in slices
+///   1 (F(-0.2)) and 2 (1 - F(-0.2)); row 2 in slices 2 (F(-0.8)), 3
+///   (F(0.6) - F(-0.8)) and 4 (1 - F(0.6));
+/// - over B D t = 0.3 x 0.14 x 0.5 = 0.021 m^3: sigma_v = 1068.1203,
+///   680.6197, 551.8440, 230.1650, 40.6796 Pa, slices 0 to 4; every slice
+///   overlapped, so none is empty; the solid fractions (3 pi a b shares /
+///   (B D)) 0.83890, 0.70220, 0.76129, 0.90386, 0.15975;
+/// - the shares of each ellipse sum to one, so sum sigma_v B D t = 54 N m,
+///   the whole `sum l_y f_y`.
+///
+/// The same tolerance as above (the shares are asin and sqrt of simple
+/// decimals, a few operations each), and the tabulated values to their
+/// printed digits.
+#[test]
+fn stress_slices_share_each_particle_by_its_area_in_them() {
+    use common::{UPRIGHT_SLICE, upright_rows};
+    let a = analyse(&upright_rows());
+    assert_close!(a.fill.height_m, 0.6);
+    assert_close!(a.fill.pressure_bin_m, UPRIGHT_SLICE);
+    assert_eq!(a.stress.len(), 5);
+    let f = share_below;
+    let per_row = [30.0, 18.0, 6.0];
+    let shares = [
+        [f(0.4), 1.0 - f(0.4), 0.0, 0.0, 0.0],
+        [0.0, f(-0.2), 1.0 - f(-0.2), 0.0, 0.0],
+        [0.0, 0.0, f(-0.8), f(0.6) - f(-0.8), 1.0 - f(0.6)],
+    ];
+    let volume = 0.3 * 0.14 * 0.5;
+    let tabulated = [1068.1203, 680.6197, 551.8440, 230.1650, 40.6796];
+    let solid = [0.83890, 0.70220, 0.76129, 0.90386, 0.15975];
+    let mut total = 0.0;
+    for (k, s) in a.stress.iter().enumerate() {
+        let expected: f64 = (0..3).map(|r| per_row[r] * shares[r][k]).sum::<f64>() / volume;
+        assert_close!(s.sigma_v_pa, expected);
+        assert!(
+            (s.sigma_v_pa - tabulated[k]).abs() < 1e-4,
+            "slice {k}: {}",
+            s.sigma_v_pa
+        );
+        let area: f64 = (0..3)
+            .map(|r| 3.0 * std::f64::consts::PI * 0.1 * 0.05 * shares[r][k])
+            .sum();
+        assert_close!(s.solid_fraction, area / (0.3 * 0.14));
+        assert!(
+            (s.solid_fraction - solid[k]).abs() < 1e-5,
+            "slice {k}: {}",
+            s.solid_fraction
+        );
+        // No sideways forces: no horizontal or shear stress.
+        assert_close!(s.sigma_h_pa, 0.0);
+        assert_close!(s.sigma_xy_pa, 0.0);
+        total += s.sigma_v_pa * volume;
+    }
+    assert_close!(total, 54.0);
+    // Centres only in slices 0, 2 and 3, yet slices 1 and 4 carry stress.
+    let centres: Vec<usize> = a.stress.iter().map(|s| s.particles).collect();
+    assert_eq!(centres, [3, 0, 3, 3, 0]);
+    assert!(a.stress[1].sigma_v_pa > 600.0 && a.stress[4].sigma_v_pa > 40.0);
+    // Between slice centres the measured stress is linear in height: at
+    // 0.14 m, halfway between the centres of slices 0 (0.07 m) and 1 (0.21
+    // m), it is their mean.
+    let at = sabo_report::stress::sigma_v_at(&a.stress, 0.14);
+    assert_close!(at, 0.5 * (a.stress[0].sigma_v_pa + a.stress[1].sigma_v_pa));
+    assert_close!(a.fill.sigma_v_lowest_slice_pa, a.stress[0].sigma_v_pa);
+}
+
+/// A slice that no particle overlaps has no stress (NaN, an empty cell),
+/// not zero, and the measured stress at a height passes over it. The
+/// upright rows with their ellipses shrunk to a vertical semi-axis of
+/// 0.06 m about the same centres (the contacts left as they were: only the
+/// slicing is tested): rows span 0.04-0.16, 0.24-0.36, 0.44-0.56 m, H =
+/// 0.56 m; slices of 0.037 m: [0, 0.037), [0.185, 0.222) and [0.37,
+/// 0.407) lie in the gaps.
+#[test]
+fn a_slice_no_particle_overlaps_has_no_stress_and_is_passed_over() {
+    let mut r = common::upright_rows();
+    for p in &mut r.state.particles {
+        p.a_m = 0.06;
+    }
+    r.facts.pressure_bin_m = Some(0.037);
+    let a = analyse(&r);
+    assert_close!(a.fill.height_m, 0.56);
+    assert_eq!(a.stress.len(), 16);
+    let empty: Vec<usize> = (0..16).filter(|&k| a.stress[k].sigma_v_pa.is_nan()).collect();
+    assert_eq!(empty, [0, 5, 10]);
+    for &k in &empty {
+        let s = &a.stress[k];
+        assert!(s.sigma_h_pa.is_nan() && s.sigma_xy_pa.is_nan() && s.k_bulk().is_nan());
+        assert_eq!(s.solid_fraction, 0.0);
+    }
+    assert!(
+        a.stress
+            .iter()
+            .filter(|s| s.sigma_v_pa.is_finite())
+            .all(|s| s.sigma_v_pa > 0.0)
+    );
+    // The lowest overlapped slice is slice 1; below its centre, its value.
+    assert_close!(a.fill.sigma_v_lowest_slice_pa, a.stress[1].sigma_v_pa);
+    let at = |h: f64| sabo_report::stress::sigma_v_at(&a.stress, h);
+    assert_close!(at(0.0), a.stress[1].sigma_v_pa);
+    // At the centre of the empty slice 5, halfway between the centres of
+    // slices 4 and 6.
+    assert_close!(
+        at(a.stress[5].centre_m()),
+        0.5 * (a.stress[4].sigma_v_pa + a.stress[6].sigma_v_pa)
+    );
+    // The table writes the empty slices' stresses as empty cells.
+    let csv = sabo_report::tables::stress_profile_csv(&a);
+    let row: Vec<&str> = csv.lines().nth(6).unwrap().split(',').collect();
+    assert_eq!(&row[5..], ["0", "", "", "", ""], "{row:?}");
+    // No slice at all: NaN.
+    assert!(sabo_report::stress::sigma_v_at(&[], 0.1).is_nan());
+    assert!(sabo_report::stress::sigma_v_at(&a.stress[5..6], 0.1).is_nan());
+}
+
+/// A side wall a stage removed holds nothing: no aggregate, and the side
+/// walls pooled are those in place (the four-row packing with the right
+/// wall taken away: the left wall's numbers alone, 71/160).
+#[test]
+fn a_removed_side_wall_counts_in_no_aggregate() {
+    let mut r = packing_squeezed(&[35.0, 20.0, 12.0, 4.0]);
+    r.walls[2].removed = true;
+    r.state.wall_contacts.retain(|c| c.wall != 2);
+    let a = analyse(&r);
+    assert!(a.walls[2].k_aggregate.is_nan());
+    assert_eq!(a.walls[2].k_depth.count, 0);
+    let s = a.sides.unwrap();
+    assert_eq!((s.walls, s.k_depth.count), (1, 4));
+    assert_close!(s.k_aggregate, 71.0 / 160.0);
+    assert_close!(s.k_height.median, 34.0 / 75.0);
+}

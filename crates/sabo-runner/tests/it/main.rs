@@ -1,0 +1,12 @@
+//! The integration tests of `sabo-runner`, in one test binary (one link
+//! instead of one per file: see docs/testing.md).
+
+mod common;
+
+mod bad_input;
+mod end_to_end;
+mod reliability;
+mod report;
+mod stages;
+mod sweep;
+mod sweep_mpi;

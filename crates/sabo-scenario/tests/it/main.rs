@@ -1,0 +1,7 @@
+//! The integration tests of `sabo-scenario`, in one test binary (one link
+//! instead of one per file: see docs/testing.md).
+
+mod fuzz;
+mod output_settings;
+mod packings;
+mod scenarios_folder;
