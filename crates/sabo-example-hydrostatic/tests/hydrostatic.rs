@@ -189,3 +189,136 @@ fn a_run_resumed_in_stage_two_keeps_the_load() {
         );
     }
 }
+
+/// A user's surcharge as docs/writing-a-system.md writes it: a uniform
+/// pressure `q` on the fill top, its total `q B t` shared equally by the
+/// particles of the top layer at the switch-on (their centres within one
+/// radius of the highest centre), each pushed down at its centre. Its
+/// entity has a `LoadLabel` and a `LoadRecord` whose `force_n` it writes
+/// each step: that is how the analysis learns of it.
+mod surcharge {
+    use bevy_ecs::prelude::*;
+    use sabo_core::{BoundaryLoads, DVec2, Force, LoadLabel, LoadRecord, ParticleIndex, Pose, Shape, Simulation};
+    use sabo_scenario::loads::{CustomLoad, LoadContext};
+    use sabo_scenario::units::Pressure;
+
+    /// The surcharge's settings: the loaded particles (sorted) and each
+    /// one's force.
+    #[derive(Component, Clone, Debug)]
+    pub struct Surcharge {
+        pub particles: Vec<u32>,
+        pub force_each: DVec2,
+        pub pressure_pa: f64,
+    }
+
+    /// Adds each loaded particle's force and records the total.
+    pub fn apply_surcharge(
+        mut loads: Query<(&Surcharge, &mut LoadRecord)>,
+        mut particles: Query<(&ParticleIndex, &mut Force)>,
+    ) {
+        for (load, mut record) in &mut loads {
+            let mut total = LoadRecord {
+                pressure_pa: load.pressure_pa,
+                ..LoadRecord::default()
+            };
+            for (i, mut force) in &mut particles {
+                if load.particles.binary_search(&i.0).is_ok() {
+                    force.bypass_change_detection().force += load.force_each;
+                    total.force_n += load.force_each;
+                    total.particles += 1;
+                }
+            }
+            *record.bypass_change_detection() = total;
+        }
+    }
+
+    #[derive(serde::Deserialize)]
+    struct Params {
+        pressure: Pressure,
+    }
+
+    pub struct SurchargeLoad;
+
+    impl CustomLoad for SurchargeLoad {
+        fn check(&self, params: &ron::Value) -> Result<(), String> {
+            params.clone().into_rust::<Params>().map(|_| ()).map_err(|e| e.to_string())
+        }
+
+        fn add_systems(&self, sim: &mut Simulation) {
+            sim.add_systems(apply_surcharge.in_set(BoundaryLoads));
+        }
+
+        fn switch_on(&self, params: &ron::Value, ctx: &LoadContext, sim: &mut Simulation) -> Result<(), String> {
+            let p: Params = params.clone().into_rust().map_err(|e| e.to_string())?;
+            let rect = ctx.scenario.frame.rectangle.as_ref().ok_or("a rectangle frame")?;
+            let (width, t) = (rect.width.si(), ctx.scenario.thickness.si());
+            let world = sim.world_mut();
+            let bodies: Vec<(u32, f64, f64)> = world
+                .query::<(&ParticleIndex, &Pose, &Shape)>()
+                .iter(world)
+                .map(|(i, pose, shape)| (i.0, pose.position.y, shape.b))
+                .collect();
+            let top = bodies.iter().map(|b| b.1).fold(f64::NEG_INFINITY, f64::max);
+            let mut particles: Vec<u32> = bodies.iter().filter(|b| b.1 > top - b.2).map(|b| b.0).collect();
+            particles.sort_unstable();
+            let force_each = DVec2::new(0.0, -p.pressure.si() * width * t / particles.len() as f64);
+            world.spawn((
+                Surcharge {
+                    particles,
+                    force_each,
+                    pressure_pa: p.pressure.si(),
+                },
+                LoadRecord::default(),
+                LoadLabel(ctx.label.to_string()),
+            ));
+            Ok(())
+        }
+    }
+}
+
+/// The surcharge enters the balance: the walls carry the weight and the
+/// surcharge, so the walls-only check reads the surcharge as an error of
+/// `q B t / W` (some +26 % here), while the balance with the loads closes
+/// to 1e-3 of the weight (the rest criterion bounds the particles'
+/// unbalanced force by 1e-4 of it). The analysis takes the load as `q`
+/// on the fill top.
+#[test]
+fn a_user_surcharge_closes_the_balance_with_the_loads() {
+    let text = include_str!("../../sabo-runner/tests/data/staged-box.ron").replace(
+        "STAGE2",
+        r#"(name: "surcharge", loads: [Custom(name: "surcharge", params: (pressure: "3.5 kPa"))])"#,
+    );
+    let (dir, path) = fresh_dir_with("surcharge", &text);
+    let runner = sabo_runner::Runner::new().with_load("surcharge", Arc::new(surcharge::SurchargeLoad));
+    let args = RunArgs {
+        scenario: Some(path),
+        out: Some(dir.join("out")),
+        threads: Some(1),
+        no_progress: true,
+        seeds: None,
+        jobs: None,
+    };
+    let s = sabo_runner::run::run_with(&args, runner.loads())
+        .unwrap_or_else(|e| panic!("{e}"))
+        .summary;
+    let load = &s.loads[0];
+    assert_eq!(load.kind, "surcharge");
+    // q B t with B = 0.6 m, t = 1 m, to the round-off of the shares' sum.
+    let applied = 3500.0 * 0.6;
+    assert!((load.force_y_n + applied).abs() <= 1e-9 * applied, "{load:?}");
+    assert!(s.stages.iter().all(|st| st.end_reason == sabo_runner::output::EndReason::Rest));
+    let w = s.weight_n;
+    // Before: the walls alone.
+    let walls_only = s.conservation.vertical_wall_load_minus_weight_over_weight;
+    assert!(
+        (walls_only - applied / w).abs() <= 1e-3,
+        "walls-only check {walls_only}, surcharge / W {}",
+        applied / w
+    );
+    assert!(walls_only > 0.2, "the walls-only check reads unbalanced: {walls_only}");
+    // Now: with the loads.
+    assert!(s.balance.y_over_weight.abs() <= 1e-3, "{:?}", s.balance);
+    assert!(s.balance.x_over_weight.abs() <= 1e-3, "{:?}", s.balance);
+    assert!(s.balance.over_applied <= 1e-3, "{:?}", s.balance);
+    assert!((s.fill.surcharge_pa - 3500.0).abs() <= 1e-9 * 3500.0, "{}", s.fill.surcharge_pa);
+}

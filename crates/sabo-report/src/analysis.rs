@@ -209,6 +209,16 @@ pub struct Fill {
     pub pressure_bin_m: f64,
     /// Mean equal-area particle diameter `2 sqrt(a b)` (m).
     pub mean_particle_diameter_m: f64,
+    /// The surcharge `q` on the fill top (Pa) the K readings and the
+    /// geostatic line account for ([`analyse_loaded`]); zero (left out of
+    /// the summary) without a load pushing down.
+    #[serde(skip_serializing_if = "is_zero")]
+    pub surcharge_pa: f64,
+}
+
+/// Zero: the field is left out of the summary.
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
 }
 
 /// One particle-wall contact, analysed.
@@ -304,6 +314,8 @@ pub struct WallResult {
     /// The aggregate K, `sum P_h / (sigma_vmax H t / 2)` (NaN off side
     /// walls and on a wall a stage removed).
     pub k_aggregate: f64,
+    /// Taken away by a stage (`remove_walls`): listed as removed, no K.
+    pub removed: bool,
 }
 
 /// K pooled over the contacts of all side walls (but those a stage
@@ -353,6 +365,9 @@ pub struct Analysis {
     pub stress: Vec<StressSlice>,
     /// The conservation checks.
     pub conservation: Conservation,
+    /// Each wall's design quantities (thrust, its height, the moment about
+    /// the foot, the shear; [`crate::design`]), in world order.
+    pub design: Vec<crate::design::WallDesign>,
 }
 
 /// Angles within this much of 180 degrees are 0 (round-off of a
@@ -416,8 +431,20 @@ fn unit_dir(w: &WallGeometry) -> DVec2 {
     (w.segment.end - w.segment.start).normalize_or_zero()
 }
 
-/// Analyses a run.
+/// Analyses a run (no surcharge on the fill top).
 pub fn analyse(record: &RunRecord) -> Analysis {
+    analyse_loaded(record, 0.0)
+}
+
+/// Analyses a run whose fill top carries the downward load force `F` (N,
+/// [`crate::design::surcharge_force_n`]), the surcharge `q = F / (B t)`
+/// (Pa): the depth
+/// reading's vertical stress becomes `q + (sigma_vmax - q) z / H` (linear
+/// from `q` at the top to the measured `sigma_vmax` at the bottom), the
+/// aggregate K's reference resultant `(q + sigma_vmax) H t / 2`, the
+/// geostatic line `K0 (q + gamma z)` (floors `gamma H + q`). With `q = 0`
+/// it is [`analyse`], bit for bit.
+pub fn analyse_loaded(record: &RunRecord, surcharge_force_n: f64) -> Analysis {
     let t = record.facts.thickness_m;
     let particles = &record.state.particles;
     let roles: Vec<WallRole> = record.walls.iter().map(|w| WallRole::of(w.segment.normal)).collect();
@@ -484,6 +511,11 @@ pub fn analyse(record: &RunRecord) -> Analysis {
         floor_load / (bottom_width * t)
     };
     let gamma = weight / (bottom_width * height * t);
+    let q = if surcharge_force_n > 0.0 && bottom_width > 0.0 {
+        surcharge_force_n / (bottom_width * t)
+    } else {
+        0.0
+    };
     let phi = record.facts.friction.atan();
     let k0 = 1.0 - phi.sin();
 
@@ -528,7 +560,11 @@ pub fn analyse(record: &RunRecord) -> Analysis {
             let side = roles[c.wall] == WallRole::Side;
             let sigma_h = p_h / (spacing[c.wall] * t);
             let sigma_v_height = sigma_vmax * h / height;
-            let sigma_v_depth = sigma_vmax * z / height;
+            let sigma_v_depth = if q == 0.0 {
+                sigma_vmax * z / height
+            } else {
+                q + (sigma_vmax - q) * z / height
+            };
             let sigma_v_measured = stress::sigma_v_at(&stress, h);
             let k_height = if side && h > 0.0 {
                 sigma_h / sigma_v_height
@@ -567,7 +603,12 @@ pub fn analyse(record: &RunRecord) -> Analysis {
 
     // The resultant of the triangular pressure K sigma_vmax z / H with K =
     // 1, the aggregate K's denominator.
-    let triangle = sigma_vmax * height * t / 2.0;
+    // With a surcharge, of the trapezoid from q at the top to sigma_vmax.
+    let triangle = if q == 0.0 {
+        sigma_vmax * height * t / 2.0
+    } else {
+        (q + sigma_vmax) * height * t / 2.0
+    };
     let walls: Vec<WallResult> = record
         .walls
         .iter()
@@ -575,7 +616,7 @@ pub fn analyse(record: &RunRecord) -> Analysis {
         .map(|(k, w)| {
             let role = roles[k];
             let mine: Vec<&WallContactResult> = wall_contacts.iter().filter(|c| c.wall == k).collect();
-            let profile = pressure_profile(w, role, &mine, height, bin, t, k0, gamma);
+            let profile = pressure_profile(w, role, &mine, height, bin, t, k0, gamma, q);
             let normal_force: f64 = mine.iter().map(|c| c.normal_force_n).sum();
             WallResult {
                 index: k,
@@ -596,6 +637,7 @@ pub fn analyse(record: &RunRecord) -> Analysis {
                 } else {
                     f64::NAN
                 },
+                removed: w.removed,
             }
         })
         .collect();
@@ -620,7 +662,7 @@ pub fn analyse(record: &RunRecord) -> Analysis {
     });
 
     let sum: DVec2 = totals.iter().copied().sum();
-    Analysis {
+    let mut analysis = Analysis {
         fill: Fill {
             base_elevation_m: base,
             height_m: height,
@@ -635,6 +677,7 @@ pub fn analyse(record: &RunRecord) -> Analysis {
             k0_jaky: k0,
             pressure_bin_m: bin,
             mean_particle_diameter_m: mean_diameter,
+            surcharge_pa: q,
         },
         walls,
         sides,
@@ -647,7 +690,10 @@ pub fn analyse(record: &RunRecord) -> Analysis {
             horizontal_wall_force_sum_over_weight: sum.x / weight,
             vertical_wall_load_minus_weight_over_weight: (-sum.y - weight) / weight,
         },
-    }
+        design: Vec::new(),
+    };
+    analysis.design = crate::design::design(record, &analysis);
+    analysis
 }
 
 /// The pressure profile of one wall: bins of height (sides) or x (floors,
@@ -663,6 +709,7 @@ fn pressure_profile(
     t: f64,
     k0: f64,
     gamma: f64,
+    q: f64,
 ) -> Vec<PressureBin> {
     let dir = unit_dir(w);
     let (s, e) = (w.segment.start, w.segment.end);
@@ -687,8 +734,9 @@ fn pressure_profile(
             let to = from + bin;
             let centre = 0.5 * (from + to);
             let geostatic = match role {
+                WallRole::Side if q != 0.0 => k0 * (q + gamma * (height - centre).max(0.0)),
                 WallRole::Side => k0 * gamma * (height - centre).max(0.0),
-                WallRole::Floor => gamma * height,
+                WallRole::Floor => gamma * height + q,
                 WallRole::Roof => 0.0,
             };
             PressureBin {

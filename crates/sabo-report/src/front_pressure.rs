@@ -40,6 +40,20 @@ pub struct FrontPressure {
     pub upper_third_pa: f64,
     /// `lower_third_pa / upper_third_pa` (NaN without load in the upper third).
     pub lower_over_upper: f64,
+    /// The wall's thrust `P = sum P_h` (N per slab thickness;
+    /// [`crate::design`]).
+    pub thrust_n: f64,
+    /// `P / (p t)` (m): the thrust per back pressure, per metre of
+    /// thickness (the height of a uniform pressure `p` giving `P`).
+    pub thrust_per_back_pressure_m: f64,
+    /// The thrust's height of application above the wall's foot (m).
+    pub height_of_application_m: f64,
+    /// The overturning moment about the foot (N m per slab thickness).
+    pub moment_about_foot_n_m: f64,
+    /// `M / (p t)` (m^2): the moment per back pressure, per metre.
+    pub moment_per_back_pressure_m2: f64,
+    /// `P / |L_x|`: the thrust over the load's applied horizontal force.
+    pub thrust_over_applied: f64,
 }
 
 /// The front walls of every pressure load in `loads`.
@@ -52,6 +66,9 @@ pub fn front_pressure(analysis: &Analysis, loads: &[LoadSummary]) -> Vec<FrontPr
             if w.role != WallRole::Side || w.force.x * load.force_x_n <= 0.0 {
                 continue;
             }
+            let Some(d) = analysis.design.get(w.index) else {
+                continue;
+            };
             let mut thirds = [0.0; 3];
             for c in analysis.wall_contacts.iter().filter(|c| c.wall == w.index) {
                 let k = ((c.height_m / h * 3.0).floor().max(0.0) as usize).min(2);
@@ -67,6 +84,12 @@ pub fn front_pressure(analysis: &Analysis, loads: &[LoadSummary]) -> Vec<FrontPr
                 middle_third_pa: middle,
                 upper_third_pa: upper,
                 lower_over_upper: if upper > 0.0 { lower / upper } else { f64::NAN },
+                thrust_n: d.thrust_n,
+                thrust_per_back_pressure_m: d.thrust_n / (load.pressure_pa * t),
+                height_of_application_m: d.height_of_application_m,
+                moment_about_foot_n_m: d.moment_about_foot_n_m,
+                moment_per_back_pressure_m2: d.moment_about_foot_n_m / (load.pressure_pa * t),
+                thrust_over_applied: d.thrust_n / load.force_x_n.abs(),
             });
         }
     }

@@ -23,6 +23,7 @@
 
 pub mod analysis;
 pub mod csv;
+pub mod design;
 pub mod figures;
 pub mod front_pressure;
 pub mod record;
@@ -138,6 +139,7 @@ fn table_files(
         tables::earth_pressure_coefficient_csv(analysis),
     );
     table(names::STRESS_PROFILE, tables::stress_profile_csv(analysis));
+    table(design::WALL_DESIGN, design::wall_design_csv(analysis));
     if !fronts.is_empty() {
         table(
             names::FRONT_PRESSURE_TABLE,
@@ -161,7 +163,7 @@ pub fn write_report(
     options: &ReportOptions,
     extra_files: &[String],
 ) -> Result<Summary, ReportError> {
-    let analysis = analyse(record);
+    let analysis = analysis::analyse_loaded(record, design::surcharge_force_n(&meta.loads));
     let fronts = front_pressure::front_pressure(&analysis, &meta.loads);
     let mut jobs: Vec<FigureJob> = Vec::new();
     if options.figures {

@@ -292,6 +292,13 @@ pub struct WallSummary {
     pub contacts: usize,
     /// `d`: the mean spacing of its contacts along it (m).
     pub contact_spacing_m: f64,
+    /// `in_place`, or `removed` (a stage took it away: no load, no K, no
+    /// design quantities).
+    pub status: &'static str,
+    /// Thrust, its height of application, the moment about the foot, the
+    /// shear ([`crate::design`]); none on a removed wall.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub design: Option<crate::design::WallDesign>,
     /// K over its particles, both readings of eq. 23, against the measured
     /// vertical stress, and the aggregate: side walls only.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -344,6 +351,13 @@ pub struct Summary {
     pub earth_pressure_coefficient_sides: Option<SidesEarthPressureCoefficient>,
     /// The conservation checks.
     pub conservation: Conservation,
+    /// The balance with every applied load and the weight
+    /// ([`crate::design::Balance`]).
+    pub balance: crate::design::Balance,
+    /// The warnings of the analysis: K from too few contacts, a stage that
+    /// never settled (none: left out); the run's own are in `diagnostics`.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub warnings: Vec<String>,
     /// The boundary loads (none: left out).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub loads: Vec<LoadSummary>,
@@ -499,7 +513,9 @@ pub fn summary(meta: &RunMeta, analysis: &Analysis, files: Vec<String>) -> Summa
                 tangential_force_n: w.tangential_force_n,
                 contacts: w.contacts,
                 contact_spacing_m: w.contact_spacing_m,
-                earth_pressure_coefficient: side.then_some(EarthPressureCoefficient {
+                status: crate::design::status(w.removed),
+                design: analysis.design.get(w.index).copied().filter(|_| !w.removed),
+                earth_pressure_coefficient: (side && !w.removed).then_some(EarthPressureCoefficient {
                     height: w.k_height,
                     depth: w.k_depth,
                     measured_sigma_v: w.k_measured,
@@ -524,6 +540,8 @@ pub fn summary(meta: &RunMeta, analysis: &Analysis, files: Vec<String>) -> Summa
         walls,
         earth_pressure_coefficient_sides: sides,
         conservation: analysis.conservation,
+        balance: crate::design::balance(analysis, &meta.loads),
+        warnings: crate::design::warnings(analysis, &meta.stages),
         loads: loads_with_gamma_h(&meta.loads, &analysis.fill),
         horizontal_equilibrium: horizontal_equilibrium(analysis, &meta.loads),
         front_pressure: crate::front_pressure::front_pressure(analysis, &meta.loads),

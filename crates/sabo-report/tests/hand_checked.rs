@@ -425,3 +425,134 @@ fn a_removed_side_wall_counts_in_no_aggregate() {
     assert_close!(s.k_aggregate, 71.0 / 160.0);
     assert_close!(s.k_height.median, 34.0 / 75.0);
 }
+
+/// The design quantities by hand (the packing above, walls bottom, left,
+/// right; t = 0.5 m). Side walls, foot at y = 0: thrust P = 30 + 20 + 25 =
+/// 75 N (150 N/m), moment about the foot M = 30 x 0.1 + 20 x 0.3 + 25 x
+/// 0.5 = 21.5 N m (43 N m/m), height of application M / P = 21.5 / 75 m;
+/// no friction, no shear. The floor, foot its left end (0, 0): P = 120 N
+/// (the weight), at 0.2 m (60 N at x = 0.1 and at 0.3), M = 24 N m.
+#[test]
+fn thrust_height_and_moment_of_the_hand_packing() {
+    let a = analyse(&packing());
+    for k in [1, 2] {
+        let d = a.design[k];
+        // Left wall x = 0, right wall x = 4 r = 0.4 m; both from y = 0.
+        assert_eq!(d.foot_m, [if k == 1 { 0.0 } else { 0.4 }, 0.0]);
+        assert_close!(d.thrust_n, 75.0);
+        assert_close!(d.thrust_n_per_m, 150.0);
+        assert_close!(d.moment_about_foot_n_m, 21.5);
+        assert_close!(d.moment_about_foot_n_m_per_m, 43.0);
+        assert_close!(d.height_of_application_m, 21.5 / 75.0);
+        assert_close!(d.position_m, 21.5 / 75.0);
+        assert_close!(d.shear_n, 0.0);
+    }
+    let floor = a.design[0];
+    assert_eq!(floor.foot_m, [0.0, 0.0]);
+    assert_close!(floor.thrust_n, 120.0);
+    assert_close!(floor.position_m, 0.2);
+    assert_close!(floor.moment_about_foot_n_m, 24.0);
+    assert!(floor.height_of_application_m.is_nan(), "a floor has no height of application");
+    // The CSV carries the same numbers, one row per wall.
+    let csv = sabo_report::design::wall_design_csv(&a);
+    let rows: Vec<&str> = csv.lines().collect();
+    assert_eq!(rows.len(), 4, "{csv}");
+    assert!(rows[2].starts_with("left,side,in_place,3,0,0,75,150,"), "{}", rows[2]);
+}
+
+/// A pressure linear in depth (hydrostatic-like, zero at the top): its
+/// resultant acts at H / 3. The packing samples it at the row centres
+/// `h_k = (2k + 1) r` with `P_k` proportional to `z_k = H - h_k`, which is
+/// the midpoint rule of the integrals `int z dh = H^2 / 2` (exact for a
+/// linear integrand) and `int h z dh = H^3 / 6` (a quadratic: the midpoint
+/// rule's error is `-H D^2 f'' / 24 = + H D^2 / 12`, D = 2 r): so by hand
+/// `h_P = H / 3 + D^2 / (6 H)`, and the resultant tends to H / 3 as the
+/// rows get finer.
+#[test]
+fn a_linear_profile_acts_at_a_third_of_the_height() {
+    for rows in [3usize, 10, 40] {
+        let h = 2.0 * common::R * rows as f64;
+        let squeeze: Vec<f64> = (0..rows)
+            .map(|k| 7.0 * (h - (2 * k + 1) as f64 * common::R))
+            .collect();
+        let a = analyse(&packing_squeezed(&squeeze));
+        assert_close!(a.fill.height_m, h);
+        let dd = 2.0 * common::R;
+        let d = a.design[1];
+        assert_close!(d.height_of_application_m, h / 3.0 + dd * dd / (6.0 * h));
+        assert_close!(d.thrust_n, 7.0 * h * h / 2.0 / dd);
+        assert_close!(d.moment_about_foot_n_m, d.thrust_n * d.height_of_application_m);
+    }
+}
+
+/// Wall friction: a down-drag of 5 N at each left-wall contact and 2 N at
+/// each right-wall contact reads as a shear towards the foot of 15 N and
+/// 6 N (the walls run opposite ways: the sign follows the foot, not the
+/// wall's start), and leaves thrust and moment as they were.
+#[test]
+fn the_shear_resultant_points_to_the_foot() {
+    let mut r = packing();
+    for c in &mut r.state.wall_contacts {
+        match c.wall {
+            1 => c.force_on_wall.y = -5.0,
+            2 => c.force_on_wall.y = -2.0,
+            _ => {}
+        }
+    }
+    let a = analyse(&r);
+    assert_close!(a.design[1].shear_n, 15.0);
+    assert_close!(a.design[2].shear_n, 6.0);
+    assert_close!(a.design[2].shear_n_per_m, 12.0);
+    assert_close!(a.design[1].thrust_n, 75.0);
+    assert_close!(a.design[1].moment_about_foot_n_m, 21.5);
+}
+
+/// A surcharge on the fill top: 40 N down over B t = 0.2 m^2, q = 200 Pa.
+/// The depth reading's vertical stress runs from q at the top to the
+/// measured sigma_vmax = 600 Pa at the bottom: at z = 0.5 m, 200 + 400 x
+/// 0.5 / 0.6 = 1600/3 Pa, so K = 300 / (1600/3) = 0.5625; the aggregate's
+/// reference resultant (q + sigma_vmax) H t / 2 = 120 N, K = 75 / 120 =
+/// 0.625; the geostatic line K0 (q + gamma z) at the lowest bin's centre
+/// (z = 0.5 m, gamma = 1000 N/m^3) 0.5 x 700 = 350 Pa. Without a
+/// surcharge the loaded analysis is the plain one, bit for bit.
+#[test]
+fn a_surcharge_enters_the_depth_reading_and_the_aggregate() {
+    let r = packing();
+    let a = sabo_report::analysis::analyse_loaded(&r, 40.0);
+    assert_close!(a.fill.surcharge_pa, 200.0);
+    let first = a.wall_contacts.iter().find(|c| c.wall == 1 && c.height_m < 0.2).unwrap();
+    assert_close!(first.sigma_v_depth_pa, 1600.0 / 3.0);
+    assert_close!(first.k_depth, 0.5625);
+    assert_close!(a.walls[1].k_aggregate, 0.625);
+    assert_close!(a.walls[1].profile[0].geostatic_pa, 350.0);
+    let plain = format!("{:?}", analyse(&r));
+    assert_eq!(format!("{:?}", sabo_report::analysis::analyse_loaded(&r, 0.0)), plain);
+}
+
+/// The analysis's warnings: the packing's side walls have three contacts
+/// each (fewer than five: K from too few points), and a stage that ended
+/// on its time limit before the next began never settled; the last
+/// stage's time limit is the run's own warning, not repeated here.
+#[test]
+fn too_few_contacts_and_an_unsettled_stage_are_warned() {
+    use sabo_report::summary::{EndReason, StageSummary};
+    let a = analyse(&packing());
+    let stage = |name: &str, end_reason| StageSummary {
+        name: name.into(),
+        folder: format!("stage-{name}"),
+        start_time_s: 0.0,
+        end_time_s: 1.0,
+        end_reason,
+        steps: 10,
+    };
+    let w = sabo_report::design::warnings(
+        &a,
+        &[stage("fill", EndReason::TimeLimit), stage("push", EndReason::TimeLimit)],
+    );
+    assert_eq!(w.len(), 3, "{w:?}");
+    assert!(w[0].contains("`left`") && w[0].contains("3 contact"), "{w:?}");
+    assert!(w[1].contains("`right`"), "{w:?}");
+    assert!(w[2].contains("stage 1 `fill`") && w[2].contains("never settled"), "{w:?}");
+    let settled = sabo_report::design::warnings(&a, &[stage("fill", EndReason::Rest), stage("push", EndReason::Rest)]);
+    assert_eq!(settled.len(), 2, "{settled:?}");
+}

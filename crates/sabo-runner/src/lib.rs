@@ -10,6 +10,7 @@
 
 pub mod checkpoint_files;
 pub mod cli;
+pub mod design_console;
 pub mod ensemble;
 pub mod logging;
 pub mod mpi_launch;

@@ -487,18 +487,20 @@ pub fn print_report(r: &Report) {
     );
     println!("  {} particles, weight {:.6e} N", s.run.particles, s.weight_n);
     for w in &s.walls {
-        println!(
-            "  wall {:<8} force ({:+.6e}, {:+.6e}) N from {} contacts",
-            w.name, w.force_x_n, w.force_y_n, w.contacts
-        );
+        if w.status == "removed" {
+            println!("  wall {:<8} removed (a stage took it away): no load, no K", w.name);
+        } else {
+            println!(
+                "  wall {:<8} force ({:+.6e}, {:+.6e}) N from {} contacts",
+                w.name, w.force_x_n, w.force_y_n, w.contacts
+            );
+        }
     }
-    println!(
-        "  conservation: sum Fx / W = {:+.3e}, (-sum Fy - W) / W = {:+.3e}",
-        s.conservation.horizontal_wall_force_sum_over_weight,
-        s.conservation.vertical_wall_load_minus_weight_over_weight
-    );
+    crate::design_console::print_balance(s);
+    crate::design_console::print_design(s);
     print_earth_pressure(s);
-    for w in &s.diagnostics.warnings {
+    crate::design_console::print_loaded(s);
+    for w in s.diagnostics.warnings.iter().chain(&s.warnings) {
         println!("  warning: {w}");
     }
     println!("  results: {}", r.dir.display());
@@ -516,6 +518,9 @@ fn print_earth_pressure(s: &output::Summary) {
         if let Some(k) = &w.earth_pressure_coefficient {
             if k.depth.count == 0 && k.height.count == 0 {
                 println!("  wall {:<8} no contacts: no K", w.name);
+            } else if crate::design_console::pushed(s, &w.name) {
+                // Not the fill's K: the load's pressure reaches this wall.
+                print_k(&format!("wall {:<8} (pushed by a load, pressure ratio not K)", w.name), k, k.depth.count);
             } else {
                 print_k(&format!("wall {:<8}", w.name), k, k.depth.count);
             }

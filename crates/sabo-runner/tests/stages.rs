@@ -113,6 +113,45 @@ fn back_pressure_stage_reaches_horizontal_equilibrium() {
     };
     assert_eq!(chains(&out), (true, true));
     assert_eq!(chains(&out.join("stage-1-fill")), (false, false));
+    // The balance includes every applied load: at rest the particles'
+    // forces sum to at most the rest criterion's unbalanced force (1e-4 of
+    // the weight), so walls + back pressure + weight close to 1e-3 of the
+    // weight and of the applied force, at the end of every stage; the
+    // walls-only check leaves the back pressure out and reads it as a
+    // failure (its x sum is the applied force, some 0.3 W).
+    for dir in [out.clone(), out.join("stage-1-fill")] {
+        let v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+        let b = &v["balance"];
+        for key in ["x_over_weight", "y_over_weight"] {
+            let r = b[key].as_f64().unwrap();
+            assert!(r.abs() <= 1e-3, "{}: {key} = {r}", dir.display());
+        }
+        assert!(dir.join("wall_design.csv").is_file());
+    }
+    assert!(s.balance.over_applied <= 1e-3, "{:?}", s.balance);
+    assert_eq!(s.balance.applied_x_n, load.force_x_n);
+    assert!(
+        s.conservation.horizontal_wall_force_sum_over_weight.abs() > 0.1,
+        "without the load the balance reads open: {:?}",
+        s.conservation
+    );
+    // The removed wall is listed as removed, with no K and no design
+    // numbers; in stage 1 it was in place.
+    let left = s.walls.iter().find(|w| w.name == "left").unwrap();
+    assert_eq!(left.status, "removed");
+    assert!(left.earth_pressure_coefficient.is_none() && left.design.is_none());
+    let left1 = first["walls"].as_array().unwrap().iter().find(|w| w["name"] == "left").unwrap();
+    assert_eq!(left1["status"], "in_place");
+    // The front wall's thrust per back pressure: a vertical wall's thrust
+    // is its x force, so its ratio to the applied force is its share of
+    // the horizontal equilibrium (to round-off); its height of application
+    // lies within the fill.
+    let f = &s.front_pressure[0];
+    assert!((f.thrust_over_applied - share("right")).abs() <= 1e-12, "{f:?}");
+    assert!((f.thrust_per_back_pressure_m - f.thrust_n / p).abs() <= 1e-12 * f.thrust_n / p);
+    assert!(f.height_of_application_m > 0.0 && f.height_of_application_m < s.fill.height_m, "{f:?}");
+    assert!((f.moment_about_foot_n_m - f.thrust_n * f.height_of_application_m).abs() <= 1e-9 * f.moment_about_foot_n_m);
 }
 
 #[test]

@@ -425,6 +425,8 @@ pub fn wall_pressure(record: &RunRecord, analysis: &Analysis) -> String {
         ));
     }
     svg.end_group();
+    // Each side wall's resultant thrust at its height of application.
+    crate::design::mark_resultants(&mut svg, &chart, analysis);
     legend(&mut svg, chart.left + chart.width, chart.top, &keys);
     svg.finish(&format!("Wall pressure: {}", record.facts.scenario))
 }
