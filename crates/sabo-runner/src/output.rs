@@ -339,7 +339,8 @@ pub fn compare_dirs(dirs: &[PathBuf], out: &Path) -> Result<Vec<PathBuf>, String
     let mut fronts = Vec::new();
     for path in dirs {
         let (scenario, meta, record) = read_run(path)?;
-        let analysis = sabo_report::analyse(&record);
+        let analysis =
+            sabo_report::analysis::analyse_loaded(&record, sabo_report::design::surcharge_force_n(&meta.loads));
         fronts.push((
             scenario.name.clone(),
             sabo_report::front_pressure::front_pressure(&analysis, &meta.loads),

@@ -67,6 +67,10 @@ pub struct VariantReport {
     /// The MPI rank that ran it (MPI sweeps only).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub rank: Option<i32>,
+    /// The warnings of its summary (the run's and the analysis's; none:
+    /// left out).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub warnings: Vec<String>,
 }
 
 /// `sweep_report.json`: what happened to every variant.
@@ -458,6 +462,9 @@ pub(crate) fn finish(
                 settings: v.describe(),
                 outcome: o.clone(),
                 rank: *rank,
+                warnings: sabo_sweep::aggregate::read_summary(&out.join(&v.folder))
+                    .map(|s| sabo_sweep::aggregate::summary_warnings(&s))
+                    .unwrap_or_default(),
             })
             .collect(),
     };

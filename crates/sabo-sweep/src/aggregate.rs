@@ -74,6 +74,21 @@ pub fn read_summary(dir: &Path) -> Option<Value> {
     serde_json::from_str(&text).ok()
 }
 
+/// The warnings of a run's `summary`: the run's own
+/// (`diagnostics.warnings`: a time limit, clamps, the load) and the
+/// analysis's (`warnings`: K from too few contacts, a stage that never
+/// settled), in that order.
+pub fn summary_warnings(summary: &Value) -> Vec<String> {
+    let list = |v: Option<&Value>| -> Vec<String> {
+        v.and_then(Value::as_array)
+            .map(|a| a.iter().filter_map(Value::as_str).map(String::from).collect())
+            .unwrap_or_default()
+    };
+    let mut out = list(summary.get("diagnostics").and_then(|d| d.get("warnings")));
+    out.extend(list(summary.get("warnings")));
+    out
+}
+
 /// Whether `summary` is that of a finished run.
 pub fn is_finished(summary: &Value) -> bool {
     summary.get("status").and_then(Value::as_str) == Some(FINISHED)

@@ -326,6 +326,36 @@ const QUANTITIES: &[(&str, Source, &str)] = &[
     ("force_y_n", Source::Wall("force_y_n"), "the wall's total force, y (N)"),
     ("contacts", Source::Wall("contacts"), "particles touching the wall"),
     (
+        "thrust_n_per_m",
+        Source::Wall("design.thrust_n_per_m"),
+        "the wall's thrust sum P_h per m of thickness (N/m)",
+    ),
+    (
+        "height_of_application_m",
+        Source::Wall("design.height_of_application_m"),
+        "the thrust's height above the wall's foot (m)",
+    ),
+    (
+        "moment_about_foot_n_m_per_m",
+        Source::Wall("design.moment_about_foot_n_m_per_m"),
+        "the overturning moment of the normal forces about the wall's foot per m (N m/m)",
+    ),
+    (
+        "shear_n_per_m",
+        Source::Wall("design.shear_n_per_m"),
+        "the shear along the wall, towards its foot, per m (N/m)",
+    ),
+    (
+        "balance_x",
+        Source::Top("balance.x_over_weight"),
+        "(sum of horizontal wall forces - loads' x force) / W",
+    ),
+    (
+        "balance_y",
+        Source::Top("balance.y_over_weight"),
+        "(vertical wall load - W - loads' downward force) / W",
+    ),
+    (
         "front_mean_over_p",
         Source::Front("mean_over_back_pressure"),
         "the front wall's mean pressure over H per back pressure",
@@ -349,6 +379,26 @@ const QUANTITIES: &[(&str, Source, &str)] = &[
         "front_lower_over_upper",
         Source::Front("lower_over_upper"),
         "the front wall's lower-third over upper-third mean pressure",
+    ),
+    (
+        "front_thrust_over_p",
+        Source::Front("thrust_per_back_pressure_m"),
+        "the front wall's thrust per back pressure, P / (p t) (m)",
+    ),
+    (
+        "front_height_of_application_m",
+        Source::Front("height_of_application_m"),
+        "the front wall's thrust's height above its foot (m)",
+    ),
+    (
+        "front_moment_over_p",
+        Source::Front("moment_per_back_pressure_m2"),
+        "the front wall's moment about its foot per back pressure, M / (p t) (m^2)",
+    ),
+    (
+        "front_thrust_over_applied",
+        Source::Front("thrust_over_applied"),
+        "the front wall's thrust over the load's applied force",
     ),
 ];
 
@@ -605,6 +655,15 @@ fn summarise_found(sweep: &Sweep, found: Vec<(Member, Option<Value>)>) -> Ensemb
     }
     if finished == 1 {
         warnings.push("one finished member: no spread can be given".into());
+    }
+    // Each member's own warnings (a stage that never settled, K from too
+    // few contacts, ...), named by its folder.
+    for (m, s) in &found {
+        if let Some(s) = s {
+            for w in crate::aggregate::summary_warnings(s) {
+                warnings.push(format!("{}: {w}", m.folder));
+            }
+        }
     }
     EnsembleSummary {
         ensemble: sweep.def.name.clone(),

@@ -139,7 +139,7 @@ fn jobs() -> usize {
 /// from its files, as `sabo report` does, without writing).
 pub fn read_finished(name: &str, dir: &Path) -> Result<FinishedRun, String> {
     let (_, meta, record) = sabo_runner::output::read_run(dir)?;
-    let analysis = sabo_report::analyse(&record);
+    let analysis = sabo_report::analysis::analyse_loaded(&record, sabo_report::design::surcharge_force_n(&meta.loads));
     let summary = sabo_report::summary::summary(&meta, &analysis, Vec::new());
     Ok(FinishedRun {
         name: name.to_string(),

@@ -293,6 +293,26 @@ fn pressure_cases(sec: &mut Section, cases: &[Case3], p: f64, split: f64) {
     for c in cases.iter().filter(|c| c.p_kpa == p) {
         let e = &c.ensemble;
         sec.cases.push(ensemble_rest_case(e));
+        // Walls + back pressure + weight = 0 at rest, every member: never
+        // excused (the rest criterion bounds the particles' unbalanced
+        // force by 1e-4 of the weight).
+        let worst = e
+            .members
+            .iter()
+            .map(|m| m.summary.balance.x_over_weight.abs().max(m.summary.balance.y_over_weight.abs()))
+            .fold(0.0, |a: f64, b| if b.is_nan() { f64::INFINITY } else { a.max(b) });
+        sec.cases.push(crate::case::Case::absolute(
+            Claim {
+                name: &format!("{}: balance with the back pressure", e.label),
+                checked: "largest over the seeds of |sum of wall forces - back pressure's force + weight| / weight, \
+                          x and y",
+                source: "statics: zero at rest",
+                why: "rest bounds the unbalanced force by 1e-4 of the weight; 1e-3 leaves room for the seeds",
+            },
+            0.0,
+            worst,
+            1e-3,
+        ));
         let f = |q: &str| crate::runs::spread(&e.stat(q, &front_name(e)));
         let pg = mean(
             e.members
