@@ -234,7 +234,7 @@ pub fn balance(analysis: &Analysis, loads: &[LoadSummary]) -> Balance {
         applied_y_n: applied.y,
         weight_n: weight,
         x_over_weight: residual.x / weight,
-        y_over_weight: -residual.y / weight,
+        y_over_weight: (-c.sum_wall_fy_n - weight + applied.y) / weight,
         over_applied: if norm > 0.0 { residual.length() / norm } else { f64::NAN },
     }
 }
