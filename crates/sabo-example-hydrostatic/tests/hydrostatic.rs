@@ -241,7 +241,11 @@ mod surcharge {
 
     impl CustomLoad for SurchargeLoad {
         fn check(&self, params: &ron::Value) -> Result<(), String> {
-            params.clone().into_rust::<Params>().map(|_| ()).map_err(|e| e.to_string())
+            params
+                .clone()
+                .into_rust::<Params>()
+                .map(|_| ())
+                .map_err(|e| e.to_string())
         }
 
         fn add_systems(&self, sim: &mut Simulation) {
@@ -306,7 +310,11 @@ fn a_user_surcharge_closes_the_balance_with_the_loads() {
     // q B t with B = 0.6 m, t = 1 m, to the round-off of the shares' sum.
     let applied = 3500.0 * 0.6;
     assert!((load.force_y_n + applied).abs() <= 1e-9 * applied, "{load:?}");
-    assert!(s.stages.iter().all(|st| st.end_reason == sabo_runner::output::EndReason::Rest));
+    assert!(
+        s.stages
+            .iter()
+            .all(|st| st.end_reason == sabo_runner::output::EndReason::Rest)
+    );
     let w = s.weight_n;
     // Before: the walls alone.
     let walls_only = s.conservation.vertical_wall_load_minus_weight_over_weight;
@@ -320,5 +328,9 @@ fn a_user_surcharge_closes_the_balance_with_the_loads() {
     assert!(s.balance.y_over_weight.abs() <= 1e-3, "{:?}", s.balance);
     assert!(s.balance.x_over_weight.abs() <= 1e-3, "{:?}", s.balance);
     assert!(s.balance.over_applied <= 1e-3, "{:?}", s.balance);
-    assert!((s.fill.surcharge_pa - 3500.0).abs() <= 1e-9 * 3500.0, "{}", s.fill.surcharge_pa);
+    assert!(
+        (s.fill.surcharge_pa - 3500.0).abs() <= 1e-9 * 3500.0,
+        "{}",
+        s.fill.surcharge_pa
+    );
 }

@@ -290,11 +290,7 @@ pub fn warnings(analysis: &Analysis, stages: &[StageSummary]) -> Vec<String> {
 /// diamond at the thrust's height of application, on the pressure axis at
 /// the wall's mean pressure `P / (H t)`, an arrow towards the wall (the
 /// height axis), and the label `P = .. kN/m at h = .. m`.
-pub fn mark_resultants(
-    svg: &mut crate::figures::svg::Svg,
-    chart: &crate::figures::chart::Chart,
-    analysis: &Analysis,
-) {
+pub fn mark_resultants(svg: &mut crate::figures::svg::Svg, chart: &crate::figures::chart::Chart, analysis: &Analysis) {
     use crate::figures::chart::PALETTE;
     use crate::figures::font::Anchor;
     let h = analysis.fill.height_m;
@@ -307,7 +303,7 @@ pub fn mark_resultants(
         // Heights on the figure are above the base; the foot of a side
         // wall on the floor is at the base.
         let y = d.height_of_application_m + d.foot_m[1] - analysis.fill.base_elevation_m;
-        if !y.is_finite() || !(h > 0.0) {
+        if !y.is_finite() || h.is_nan() || h <= 0.0 {
             continue;
         }
         let color = PALETTE[k % PALETTE.len()];

@@ -452,7 +452,10 @@ fn thrust_height_and_moment_of_the_hand_packing() {
     assert_close!(floor.thrust_n, 120.0);
     assert_close!(floor.position_m, 0.2);
     assert_close!(floor.moment_about_foot_n_m, 24.0);
-    assert!(floor.height_of_application_m.is_nan(), "a floor has no height of application");
+    assert!(
+        floor.height_of_application_m.is_nan(),
+        "a floor has no height of application"
+    );
     // The CSV carries the same numbers, one row per wall.
     let csv = sabo_report::design::wall_design_csv(&a);
     let rows: Vec<&str> = csv.lines().collect();
@@ -472,9 +475,7 @@ fn thrust_height_and_moment_of_the_hand_packing() {
 fn a_linear_profile_acts_at_a_third_of_the_height() {
     for rows in [3usize, 10, 40] {
         let h = 2.0 * common::R * rows as f64;
-        let squeeze: Vec<f64> = (0..rows)
-            .map(|k| 7.0 * (h - (2 * k + 1) as f64 * common::R))
-            .collect();
+        let squeeze: Vec<f64> = (0..rows).map(|k| 7.0 * (h - (2 * k + 1) as f64 * common::R)).collect();
         let a = analyse(&packing_squeezed(&squeeze));
         assert_close!(a.fill.height_m, h);
         let dd = 2.0 * common::R;
@@ -520,7 +521,11 @@ fn a_surcharge_enters_the_depth_reading_and_the_aggregate() {
     let r = packing();
     let a = sabo_report::analysis::analyse_loaded(&r, 40.0);
     assert_close!(a.fill.surcharge_pa, 200.0);
-    let first = a.wall_contacts.iter().find(|c| c.wall == 1 && c.height_m < 0.2).unwrap();
+    let first = a
+        .wall_contacts
+        .iter()
+        .find(|c| c.wall == 1 && c.height_m < 0.2)
+        .unwrap();
     assert_close!(first.sigma_v_depth_pa, 1600.0 / 3.0);
     assert_close!(first.k_depth, 0.5625);
     assert_close!(a.walls[1].k_aggregate, 0.625);
@@ -552,7 +557,10 @@ fn too_few_contacts_and_an_unsettled_stage_are_warned() {
     assert_eq!(w.len(), 3, "{w:?}");
     assert!(w[0].contains("`left`") && w[0].contains("3 contact"), "{w:?}");
     assert!(w[1].contains("`right`"), "{w:?}");
-    assert!(w[2].contains("stage 1 `fill`") && w[2].contains("never settled"), "{w:?}");
+    assert!(
+        w[2].contains("stage 1 `fill`") && w[2].contains("never settled"),
+        "{w:?}"
+    );
     let settled = sabo_report::design::warnings(&a, &[stage("fill", EndReason::Rest), stage("push", EndReason::Rest)]);
     assert_eq!(settled.len(), 2, "{settled:?}");
 }

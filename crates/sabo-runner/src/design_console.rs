@@ -31,6 +31,21 @@ pub fn print_balance(s: &Summary) {
     }
 }
 
+/// One line on a stage's results: its balance with the loads and its
+/// analysis's warnings, for the log.
+pub fn stage_line(s: &Summary) -> String {
+    let b = &s.balance;
+    let mut line = format!(
+        "balance with the loads x {:+.3e} W, y {:+.3e} W",
+        b.x_over_weight, b.y_over_weight
+    );
+    for w in &s.warnings {
+        line.push_str("; warning: ");
+        line.push_str(w);
+    }
+    line
+}
+
 /// Each wall's design quantities, per metre of thickness.
 pub fn print_design(s: &Summary) {
     let h = s.fill.height_m;

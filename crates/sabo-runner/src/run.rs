@@ -327,8 +327,14 @@ pub fn drive(session: &Session, mut sim: Simulation, mut state: RunnerState) -> 
                 end_reason,
                 steps: t.step - st.start_step,
             });
-            output::write_results(&stage_dir, loaded, &mut sim, end, timing, None, Vec::new(), parallel)
-                .map_err(|e| io_failure(dir_path, "the stage results", e))?;
+            let stage_summary =
+                output::write_results(&stage_dir, loaded, &mut sim, end, timing, None, Vec::new(), parallel)
+                    .map_err(|e| io_failure(dir_path, "the stage results", e))?;
+            tracing::info!(
+                "stage {} `{name}`: {}",
+                k + 1,
+                crate::design_console::stage_line(&stage_summary)
+            );
         }
         state.stage += 1;
         state.stage_begun = false;
@@ -520,7 +526,11 @@ fn print_earth_pressure(s: &output::Summary) {
                 println!("  wall {:<8} no contacts: no K", w.name);
             } else if crate::design_console::pushed(s, &w.name) {
                 // Not the fill's K: the load's pressure reaches this wall.
-                print_k(&format!("wall {:<8} (pushed by a load, pressure ratio not K)", w.name), k, k.depth.count);
+                print_k(
+                    &format!("wall {:<8} (pushed by a load, pressure ratio not K)", w.name),
+                    k,
+                    k.depth.count,
+                );
             } else {
                 print_k(&format!("wall {:<8}", w.name), k, k.depth.count);
             }

@@ -141,7 +141,12 @@ fn back_pressure_stage_reaches_horizontal_equilibrium() {
     let left = s.walls.iter().find(|w| w.name == "left").unwrap();
     assert_eq!(left.status, "removed");
     assert!(left.earth_pressure_coefficient.is_none() && left.design.is_none());
-    let left1 = first["walls"].as_array().unwrap().iter().find(|w| w["name"] == "left").unwrap();
+    let left1 = first["walls"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|w| w["name"] == "left")
+        .unwrap();
     assert_eq!(left1["status"], "in_place");
     // The front wall's thrust per back pressure: a vertical wall's thrust
     // is its x force, so its ratio to the applied force is its share of
@@ -150,7 +155,10 @@ fn back_pressure_stage_reaches_horizontal_equilibrium() {
     let f = &s.front_pressure[0];
     assert!((f.thrust_over_applied - share("right")).abs() <= 1e-12, "{f:?}");
     assert!((f.thrust_per_back_pressure_m - f.thrust_n / p).abs() <= 1e-12 * f.thrust_n / p);
-    assert!(f.height_of_application_m > 0.0 && f.height_of_application_m < s.fill.height_m, "{f:?}");
+    assert!(
+        f.height_of_application_m > 0.0 && f.height_of_application_m < s.fill.height_m,
+        "{f:?}"
+    );
     assert!((f.moment_about_foot_n_m - f.thrust_n * f.height_of_application_m).abs() <= 1e-9 * f.moment_about_foot_n_m);
 }
 

@@ -299,7 +299,13 @@ fn pressure_cases(sec: &mut Section, cases: &[Case3], p: f64, split: f64) {
         let worst = e
             .members
             .iter()
-            .map(|m| m.summary.balance.x_over_weight.abs().max(m.summary.balance.y_over_weight.abs()))
+            .map(|m| {
+                m.summary
+                    .balance
+                    .x_over_weight
+                    .abs()
+                    .max(m.summary.balance.y_over_weight.abs())
+            })
             .fold(0.0, |a: f64, b| if b.is_nan() { f64::INFINITY } else { a.max(b) });
         sec.cases.push(crate::case::Case::absolute(
             Claim {
