@@ -56,6 +56,7 @@ pub fn all_files() -> Vec<String> {
         CONTACTS_PVD,
         RESOLVED,
         FRONT_PRESSURE_TABLE,
+        crate::design::WALL_DESIGN,
     ]
     .iter()
     .map(|s| s.to_string())

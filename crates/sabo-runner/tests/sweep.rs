@@ -327,6 +327,42 @@ mod ensembles {
                 );
             }
         }
+        // Each member's own warnings (its summary's diagnostics.warnings and
+        // warnings) are in the ensemble's, prefixed with its folder, and in
+        // ensemble_report.json's outcome of the member.
+        let warnings: Vec<&str> = ens["warnings"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|w| w.as_str().unwrap())
+            .collect();
+        let report = json(&out.join("ensemble_report.json"));
+        let mut seen = 0;
+        for seed in 1..=4u64 {
+            let m = json(&out.join(format!("seed-{seed}/summary.json")));
+            let own: Vec<String> = ["diagnostics.warnings", "warnings"]
+                .iter()
+                .flat_map(|path| {
+                    let v = path.split('.').fold(&m, |v, k| &v[k]);
+                    v.as_array().cloned().unwrap_or_default()
+                })
+                .map(|w| w.as_str().unwrap().to_string())
+                .collect();
+            for w in &own {
+                assert!(
+                    warnings.contains(&format!("seed-{seed}: {w}").as_str()),
+                    "{w} not in {warnings:?}"
+                );
+                seen += 1;
+            }
+            let outcome = &report["outcomes"][(seed - 1) as usize];
+            assert_eq!(
+                outcome["warnings"].as_array().map_or(0, Vec::len),
+                own.len(),
+                "{outcome}"
+            );
+        }
+        assert!(seen > 0, "the test needs a member with a warning: {warnings:?}");
         // Each member's values, recomputed from its CSV files.
         let mut per_quantity: Vec<(String, String, Vec<f64>)> = Vec::new();
         let mut push = |q: &str, w: &str, v: f64| match per_quantity.iter_mut().find(|(a, b, _)| a == q && b == w) {
