@@ -150,6 +150,23 @@ fn row(sweep: &Sweep, v: &Variant, summary: Option<&Value>) -> Vec<(String, Stri
         cells.push((format!("k_aggregate_{name}"), num(k.and_then(|k| k.get("aggregate")))));
         cells.push((format!("k_count_{name}"), reading(k, "depth", "count")));
     }
+    // Each wall's design quantities (per m of thickness), walls in place.
+    for w in &walls {
+        let (Some(name), Some(d)) = (w.get("name").and_then(Value::as_str), w.get("design")) else {
+            continue;
+        };
+        for (column, key) in [
+            ("thrust_n_per_m", "thrust_n_per_m"),
+            ("height_of_application_m", "height_of_application_m"),
+            ("moment_n_m_per_m", "moment_about_foot_n_m_per_m"),
+            ("shear_n_per_m", "shear_n_per_m"),
+        ] {
+            cells.push((format!("{column}_{name}"), num(d.get(key))));
+        }
+    }
+    let balance = get("balance");
+    cells.push(("balance_x".into(), num(balance.and_then(|b| b.get("x_over_weight")))));
+    cells.push(("balance_y".into(), num(balance.and_then(|b| b.get("y_over_weight")))));
     let fronts = get("front_pressure")
         .and_then(Value::as_array)
         .cloned()
@@ -172,6 +189,14 @@ fn row(sweep: &Sweep, v: &Variant, summary: Option<&Value>) -> Vec<(String, Stri
                 format!("front_{wall}_{third}_over_p"),
                 csv::num(field(&format!("{third}_third_pa")) / p),
             ));
+        }
+        for (column, key) in [
+            ("thrust_over_p_m", "thrust_per_back_pressure_m"),
+            ("height_of_application_m", "height_of_application_m"),
+            ("moment_over_p_m2", "moment_per_back_pressure_m2"),
+            ("thrust_over_applied", "thrust_over_applied"),
+        ] {
+            cells.push((format!("front_{wall}_{column}"), csv::num(field(key))));
         }
     }
     cells
