@@ -8,8 +8,9 @@
 //! it applied in the last step, which reports read); every one derives
 //! `serde` so a checkpoint can store it. The systems run every step and do
 //! nothing without a load entity. A user's own load (docs/writing-a-system.md)
-//! spawns the same label and record, so reports and the equilibrium check
-//! include it.
+//! spawns the same label and record and writes the force it applied into
+//! [`LoadRecord::force_n`] each step, so reports, the equilibrium check and
+//! the balance of the fill (wall forces = loads + weight) include it.
 
 pub mod back_pressure;
 pub mod ramp;
