@@ -38,11 +38,16 @@
 //!   - L_x) / W` and `y_over_weight = (-sum F_wy - W + L_y) / W`, both zero
 //!   at rest (without loads they are the paper's two checks), and, with
 //!   loads, `over_applied = |residual| / |L|`.
+//! - **Surcharge**: a load that pushes the fill down is taken as a uniform
+//!   surcharge `q = -L_y / (B t)` on the fill top
+//!   ([`surcharge_force_n`], [`crate::analysis::analyse_loaded`]).
+//! - **Warnings**: a side wall's K from fewer than [`FEW_CONTACTS`]
+//!   contacts; a stage that ended on its time limit before the next began.
 
 use glam::DVec2;
 use serde::Serialize;
 
-use crate::analysis::{Analysis, WallResult, WallRole};
+use crate::analysis::{Analysis, WallRole};
 use crate::csv;
 use crate::record::{RunRecord, WallGeometry};
 use crate::summary::{LoadSummary, StageSummary};
@@ -245,15 +250,6 @@ pub fn balance(analysis: &Analysis, loads: &[LoadSummary]) -> Balance {
 /// 6). Zero without such a load.
 pub fn surcharge_force_n(loads: &[LoadSummary]) -> f64 {
     loads.iter().map(|l| (-l.force_y_n).max(0.0)).sum()
-}
-
-/// Is `w` a wall a load pushes the fill against (the front wall of a
-/// pressure load, [`crate::front_pressure`])?
-pub fn is_pushed(w: &WallResult, loads: &[LoadSummary]) -> bool {
-    w.role == WallRole::Side
-        && loads
-            .iter()
-            .any(|l| l.pressure_pa > 0.0 && l.force_x_n != 0.0 && w.force.x * l.force_x_n > 0.0)
 }
 
 /// The warnings the analysis finds: a side wall's K from fewer than
