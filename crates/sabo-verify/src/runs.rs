@@ -66,12 +66,12 @@ pub fn run_scenario(file: &str, out: &Path) -> Result<FinishedRun, String> {
         jobs: None,
     };
     let report = sabo_runner::run::run(&args).map_err(|e| format!("{file}: {e}"))?;
-    let (_, _, record) = sabo_runner::output::read_run(&dir)?;
+    let (_, meta, record) = sabo_runner::output::read_run(&dir)?;
     Ok(FinishedRun {
         name: stem,
         dir,
         summary: report.summary,
-        analysis: sabo_report::analyse(&record),
+        analysis: sabo_report::analysis::analyse_loaded(&record, sabo_report::design::surcharge_force_n(&meta.loads)),
         record,
     })
 }
