@@ -258,7 +258,9 @@ pub fn surcharge_force_n(loads: &[LoadSummary]) -> f64 {
 pub fn warnings(analysis: &Analysis, stages: &[StageSummary]) -> Vec<String> {
     let mut out = Vec::new();
     for w in &analysis.walls {
-        if w.role == WallRole::Side && !w.removed && w.contacts < FEW_CONTACTS {
+        if w.role == WallRole::Side && !w.removed && w.contacts == 0 {
+            out.push(format!("wall `{}`: no contact, no K", w.name));
+        } else if w.role == WallRole::Side && !w.removed && w.contacts < FEW_CONTACTS {
             out.push(format!(
                 "wall `{}`: K from {} contact(s), fewer than {FEW_CONTACTS}: too few points for a mean, read the \
                  aggregate and the thrust",

@@ -120,8 +120,9 @@ fn spread(e: &EnsembleSummary, quantity: &str, wall: &str, digits: usize) -> Opt
 
 /// Prints the ensemble's statistics: K of the side walls pooled and per
 /// wall in both readings of eq. 23 and the aggregate (mean +- standard
-/// error over the seeds), each wall's normal force, the front wall's
-/// pressure per back pressure, and the warnings.
+/// error over the seeds), each wall's thrust, its height and the moment
+/// about its foot, the balance with the loads, the front wall's pressure
+/// and thrust per back pressure, and the warnings.
 pub fn print_statistics(sweep: &Sweep, out: &std::path::Path) {
     let e = summarise(sweep, out);
     println!(
@@ -151,9 +152,14 @@ pub fn print_statistics(sweep: &Sweep, out: &std::path::Path) {
         .chain(walls.iter().cloned())
         .filter(|w| e.get("k_aggregate", w).is_some())
         .collect();
+    // A front wall of a pressure load: its ratios are the load's pressure
+    // over the fill's vertical stress, not the fill's K.
+    let pushed = |w: &str| e.get("front_thrust_over_p", w).is_some();
     for w in &with_k {
         let title = if w == SIDES {
             "side walls pooled".to_string()
+        } else if pushed(w) {
+            format!("wall {w} (pushed by a load: pressure ratios, not K)")
         } else {
             format!("wall {w}")
         };
@@ -165,15 +171,35 @@ pub fn print_statistics(sweep: &Sweep, out: &std::path::Path) {
         }
     }
     for w in &walls {
-        if let Some(s) = spread(&e, "normal_force_n", w, 0) {
-            println!("  wall {w}: normal force (N) {s}");
+        // A wall a stage removed has no design quantities: left out.
+        let Some(thrust) = spread(&e, "thrust_n_per_m", w, 0) else {
+            continue;
+        };
+        // Floors have no height of application (all values undefined).
+        let height = e
+            .get("height_of_application_m", w)
+            .filter(|q| q.stats.n > 0)
+            .and_then(|_| spread(&e, "height_of_application_m", w, 4));
+        let moment = spread(&e, "moment_about_foot_n_m_per_m", w, 0).unwrap_or_default();
+        match height {
+            Some(h) => {
+                println!("  wall {w}: thrust (N/m) {thrust} at h (m) {h}, moment about the foot (N m/m) {moment}")
+            }
+            None => println!("  wall {w}: thrust (N/m) {thrust}, moment about the foot (N m/m) {moment}"),
         }
+    }
+    if let (Some(x), Some(y)) = (spread(&e, "balance_x", "", 6), spread(&e, "balance_y", "", 6)) {
+        println!("  balance with the loads (/ W): x {x}, y {y}");
     }
     for q in e.quantities.iter().filter(|q| q.quantity == "front_lower_over_upper") {
         let w = &q.wall;
         for (quantity, label) in [
             ("front_mean_over_p", "mean pressure / p"),
             ("front_lower_over_upper", "lower third / upper third"),
+            ("front_thrust_over_p", "thrust / (p t) (m)"),
+            ("front_height_of_application_m", "thrust's height (m)"),
+            ("front_moment_over_p", "moment / (p t) (m^2)"),
+            ("front_thrust_over_applied", "thrust / applied force"),
         ] {
             if let Some(s) = spread(&e, quantity, w, 3) {
                 println!("  front wall {w}: {label} {s}");
