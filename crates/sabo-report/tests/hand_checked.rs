@@ -563,4 +563,9 @@ fn too_few_contacts_and_an_unsettled_stage_are_warned() {
     );
     let settled = sabo_report::design::warnings(&a, &[stage("fill", EndReason::Rest), stage("push", EndReason::Rest)]);
     assert_eq!(settled.len(), 2, "{settled:?}");
+    // A side wall without a contact has no K at all, and says so.
+    let mut r = packing();
+    r.state.wall_contacts.retain(|c| c.wall != 2);
+    let w = sabo_report::design::warnings(&analyse(&r), &[]);
+    assert!(w[1].contains("`right`: no contact, no K"), "{w:?}");
 }
