@@ -294,30 +294,52 @@ fn pressure_cases(sec: &mut Section, cases: &[Case3], p: f64, split: f64) {
         let e = &c.ensemble;
         sec.cases.push(ensemble_rest_case(e));
         // Walls + back pressure + weight = 0 at rest, every member: never
-        // excused (the rest criterion bounds the particles' unbalanced
-        // force by 1e-4 of the weight).
-        let worst = e
-            .members
-            .iter()
-            .map(|m| {
-                m.summary
-                    .balance
-                    .x_over_weight
-                    .abs()
-                    .max(m.summary.balance.y_over_weight.abs())
-            })
-            .fold(0.0, |a: f64, b| if b.is_nan() { f64::INFINITY } else { a.max(b) });
+        // excused. At rest the rest criterion bounds the particles'
+        // unbalanced force by 1e-4 of the weight; a member still moving
+        // (its time limit came first: the rest case above says so) is
+        // bounded by its own unbalanced force sum |F_i|, which the balance's
+        // residual, -sum F_i, can never exceed without a lost force.
+        let residual = |m: &crate::runs::FinishedRun| {
+            let b = &m.summary.balance;
+            b.x_over_weight.abs().max(b.y_over_weight.abs())
+        };
+        let worst = |v: &mut dyn Iterator<Item = f64>| {
+            v.fold(0.0, |a: f64, b| if b.is_nan() { f64::INFINITY } else { a.max(b) })
+        };
+        let at_rest = || {
+            e.members
+                .iter()
+                .filter(|m| m.summary.run.end_reason == sabo_report::EndReason::Rest)
+        };
         sec.cases.push(crate::case::Case::absolute(
             Claim {
                 name: &format!("{}: balance with the back pressure", e.label),
-                checked: "largest over the seeds of |sum of wall forces - back pressure's force + weight| / weight, \
-                          x and y",
+                checked: "largest over the seeds at rest of |sum of wall forces - back pressure's force + weight| / \
+                          weight, x and y",
                 source: "statics: zero at rest",
                 why: "rest bounds the unbalanced force by 1e-4 of the weight; 1e-3 leaves room for the seeds",
             },
             0.0,
-            worst,
+            worst(&mut at_rest().map(residual)),
             1e-3,
+        ));
+        let ratio = worst(
+            &mut e
+                .members
+                .iter()
+                .map(|m| residual(m) / m.summary.diagnostics.unbalanced_force_over_weight),
+        );
+        sec.cases.push(crate::case::Case::holds(
+            Claim {
+                name: &format!("{}: balance within the unbalanced force", e.label),
+                checked: "every seed, at rest or not: the balance's residual over the particles' unbalanced force \
+                          sum |F_i| (both over the weight)",
+                source: "statics: the residual is -sum F_i",
+                why: "no force lost from the account; 1 + 1e-9 for round-off",
+            },
+            "<= 1".to_string(),
+            format!("{ratio:.4}"),
+            ratio <= 1.0 + 1e-9,
         ));
         let f = |q: &str| crate::runs::spread(&e.stat(q, &front_name(e)));
         let pg = mean(
