@@ -23,6 +23,7 @@
 
 pub mod analysis;
 pub mod csv;
+pub mod design;
 pub mod figures;
 pub mod front_pressure;
 pub mod grading;
@@ -142,6 +143,7 @@ fn table_files(
         tables::earth_pressure_coefficient_csv(analysis),
     );
     table(names::STRESS_PROFILE, tables::stress_profile_csv(analysis));
+    table(design::WALL_DESIGN, design::wall_design_csv(analysis));
     if !fronts.is_empty() {
         table(
             names::FRONT_PRESSURE_TABLE,
@@ -193,7 +195,7 @@ pub fn write_report_with_history(
     extra_files: &[String],
     history: Option<&mut history::WallHistory>,
 ) -> Result<Summary, ReportError> {
-    let analysis = analyse(record);
+    let analysis = analysis::analyse_loaded(record, design::surcharge_force_n(&meta.loads));
     let history = history.map(|h| {
         h.set_last_walls(&analysis.walls);
         &*h

@@ -61,6 +61,7 @@ pub fn all_files() -> Vec<String> {
         RESOLVED,
         FRONT_PRESSURE_TABLE,
         WALL_HISTORY,
+        crate::design::WALL_DESIGN,
     ]
     .iter()
     .map(|s| s.to_string())

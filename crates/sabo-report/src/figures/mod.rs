@@ -386,6 +386,9 @@ pub fn wall_pressure(record: &RunRecord, analysis: &Analysis) -> String {
     measured_stress_overlay(&mut fig, analysis);
     let PressureFigure { chart, mut svg, keys } = fig;
     svg.end_group();
+    // Each side wall's resultant thrust at its height of application,
+    // outside the clip so its label may pass the plot's edge.
+    crate::design::mark_resultants(&mut svg, &chart, analysis);
     legend(&mut svg, chart.left + chart.width, chart.top, &keys);
     svg.finish(&format!("Wall pressure: {}", record.facts.scenario))
 }
