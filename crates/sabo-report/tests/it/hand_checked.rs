@@ -654,7 +654,8 @@ fn the_shear_resultant_points_to_the_foot() {
 /// 0.5 / 0.6 = 1600/3 Pa, so K = 300 / (1600/3) = 0.5625; the aggregate's
 /// reference resultant (q + sigma_vmax) H t / 2 = 120 N, K = 75 / 120 =
 /// 0.625; the geostatic line K0 (q + gamma z) at the lowest bin's centre
-/// (z = 0.5 m, gamma = 1000 N/m^3) 0.5 x 700 = 350 Pa. Without a
+/// (bins of 1.25 d = 0.25 m, d = 0.2 m the contact spacing: centre 0.125
+/// m, z = 0.475 m, gamma = 1000 N/m^3) 0.5 x 675 = 337.5 Pa. Without a
 /// surcharge the loaded analysis is the plain one, bit for bit.
 #[test]
 fn a_surcharge_enters_the_depth_reading_and_the_aggregate() {
@@ -669,7 +670,7 @@ fn a_surcharge_enters_the_depth_reading_and_the_aggregate() {
     assert_close!(first.sigma_v_depth_pa, 1600.0 / 3.0);
     assert_close!(first.k_depth, 0.5625);
     assert_close!(a.walls[1].k_aggregate, 0.625);
-    assert_close!(a.walls[1].profile[0].geostatic_pa, 350.0);
+    assert_close!(a.walls[1].profile[0].geostatic_pa, 337.5);
     let plain = format!("{:?}", analyse(&r));
     assert_eq!(format!("{:?}", sabo_report::analysis::analyse_loaded(&r, 0.0)), plain);
 }
