@@ -293,9 +293,15 @@ pub fn mark_resultants(svg: &mut crate::figures::svg::Svg, chart: &crate::figure
     use crate::figures::font::Anchor;
     let h = analysis.fill.height_m;
     let t = analysis.fill.thickness_m;
-    let sides = analysis.walls.iter().filter(|w| w.role == WallRole::Side);
+    // Coloured as the pressure figure colours its walls: the k-th side
+    // wall still in place.
+    let sides = analysis.walls.iter().filter(|w| w.role == WallRole::Side && !w.removed);
+    // Labels: (text, x, baseline y, colour), placed after the markers so
+    // that two resultants at nearly the same height do not overwrite
+    // each other's label.
+    let mut labels: Vec<(String, f64, f64, &str)> = Vec::new();
     for (k, w) in sides.enumerate() {
-        let Some(d) = analysis.design.get(w.index).filter(|_| !w.removed) else {
+        let Some(d) = analysis.design.get(w.index) else {
             continue;
         };
         // Heights on the figure are above the base; the foot of a side
@@ -318,17 +324,37 @@ pub fn mark_resultants(svg: &mut crate::figures::svg::Svg, chart: &crate::figure
             ],
             color,
         );
-        svg.text(
-            &format!(
+        labels.push((
+            format!(
                 "P = {:.3} kN/m at h = {:.3} m",
                 d.thrust_n_per_m / 1e3,
                 d.height_of_application_m
             ),
             x + r + 4.0,
             py - 6.0,
-            11.0,
-            Anchor::Start,
             color,
-        );
+        ));
+    }
+    const SIZE: f64 = 11.0;
+    let gap = SIZE * 1.35;
+    labels.sort_by(|a, b| a.2.total_cmp(&b.2));
+    for i in 1..labels.len() {
+        let floor = labels[i - 1].2 + gap;
+        if labels[i].2 < floor {
+            labels[i].2 = floor;
+        }
+    }
+    for (text, x, y, color) in &labels {
+        let w = crate::figures::font::width(text, SIZE);
+        // A translucent backing: the label stays readable over the
+        // profiles without hiding them.
+        svg.raw(&format!(
+            r##"<rect x="{:.2}" y="{:.2}" width="{:.2}" height="{:.2}" fill="#ffffff" fill-opacity="0.7"/>"##,
+            x - 2.0,
+            y - SIZE,
+            w + 4.0,
+            SIZE * 1.3
+        ));
+        svg.text(text, *x, *y, SIZE, Anchor::Start, color);
     }
 }

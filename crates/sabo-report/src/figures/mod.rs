@@ -323,6 +323,16 @@ fn side_walls(analysis: &Analysis) -> impl Iterator<Item = &crate::analysis::Wal
     analysis.walls.iter().filter(|w| w.role == WallRole::Side)
 }
 
+/// The bin the profiles are drawn in (the first wall's, which may be wider
+/// than the scenario's `pressure_bin` where the wall contacts are spaced
+/// wider), or `fallback` where no wall has a profile.
+fn drawn_bin<'a>(walls: impl Iterator<Item = &'a crate::analysis::WallResult>, fallback: f64) -> f64 {
+    walls
+        .filter_map(|w| w.profile.first().map(|b| b.to_m - b.from_m))
+        .next()
+        .unwrap_or(fallback)
+}
+
 /// The plot rectangle of the charts (px).
 /// Colour of a wall a stage removed (drawn dashed where it was).
 const REMOVED_WALL: &str = "#9a9a9a";
@@ -420,9 +430,7 @@ fn pressure_axes<'a>(record: &RunRecord, analysis: &Analysis) -> PressureFigure<
         .flat_map(|w| w.profile.last().map(|b| b.to_m))
         .fold(h, f64::max);
     let chart = profile_chart(p_max / 1e3, y_hi);
-    let bin = side_walls(analysis)
-        .find_map(|w| w.profile.first().map(|b| b.to_m - b.from_m))
-        .unwrap_or(fill.pressure_bin_m);
+    let bin = drawn_bin(side_walls(analysis), fill.pressure_bin_m);
     let mut svg = Svg::new(CHART_SIZE.0, CHART_SIZE.1);
     chart.axes(
         &mut svg,
@@ -555,7 +563,7 @@ pub fn front_pressure(
         &format!("Front wall pressure per back pressure: {}", record.facts.scenario),
         &format!(
             "H = {h:.3} m, bins of {:.3} m; {subtitle}",
-            analysis.fill.pressure_bin_m
+            drawn_bin(walls.iter().map(|(_, w)| *w), analysis.fill.pressure_bin_m)
         ),
     );
     let mut keys: Vec<(String, Key<'_>)> = Vec::new();

@@ -13,6 +13,12 @@ pub struct Svg {
     body: String,
 }
 
+/// Whether two points print alike with the two decimals the file uses.
+fn same_point(a: (f64, f64), b: (f64, f64)) -> bool {
+    let r = |v: f64| (v * 100.0).round();
+    r(a.0) == r(b.0) && r(a.1) == r(b.1)
+}
+
 /// Escapes text for an attribute or element.
 pub fn escape(s: &str) -> String {
     s.replace('&', "&amp;")
@@ -54,16 +60,25 @@ impl Svg {
     }
 
     /// A line segment; `extra` holds further attributes (e.g. a dash).
+    /// A segment of zero length at the file's resolution (0.01 px) is
+    /// left out: it draws nothing, and rasterizers warn on it.
     #[allow(clippy::too_many_arguments)]
     pub fn line(&mut self, x1: f64, y1: f64, x2: f64, y2: f64, stroke: &str, width: f64, extra: &str) {
+        if same_point((x1, y1), (x2, y2)) {
+            return;
+        }
         let _ = writeln!(
             self.body,
             r#"<line x1="{x1:.2}" y1="{y1:.2}" x2="{x2:.2}" y2="{y2:.2}" stroke="{stroke}" stroke-width="{width:.3}" {extra}/>"#
         );
     }
 
-    /// A polyline through `points`.
+    /// A polyline through `points`; left out when all its points are one
+    /// at the file's resolution (it would draw nothing).
     pub fn polyline(&mut self, points: &[(f64, f64)], stroke: &str, width: f64, extra: &str) {
+        if points.iter().all(|&q| same_point(q, points[0])) {
+            return;
+        }
         let mut p = String::new();
         for (x, y) in points {
             let _ = write!(p, "{x:.2},{y:.2} ");
@@ -159,5 +174,26 @@ impl Svg {
             w = self.width,
             h = self.height,
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Svg;
+
+    /// A segment or polyline of zero length draws nothing and makes the
+    /// PNG rasterizer warn ("path stroking failed"): it is left out, and
+    /// only it.
+    #[test]
+    fn zero_length_strokes_are_left_out() {
+        let mut svg = Svg::new(10.0, 10.0);
+        let background = svg.body.lines().count();
+        svg.line(1.0, 1.0, 1.001, 1.0, "#000", 1.0, "");
+        svg.polyline(&[(2.0, 2.0), (2.0, 2.0)], "#000", 1.0, "");
+        svg.polyline(&[], "#000", 1.0, "");
+        assert_eq!(svg.body.lines().count(), background, "{}", svg.body);
+        svg.line(1.0, 1.0, 1.1, 1.0, "#000", 1.0, "");
+        svg.polyline(&[(2.0, 2.0), (2.0, 2.5)], "#000", 1.0, "");
+        assert_eq!(svg.body.lines().count(), background + 2, "{}", svg.body);
     }
 }
