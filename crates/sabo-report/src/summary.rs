@@ -459,6 +459,33 @@ pub struct Definitions {
     pub earth_pressure_coefficient_sides: &'static str,
     /// omega.
     pub omega: &'static str,
+    /// A wall's `design` block.
+    pub design: DesignDefinitions,
+    /// The `balance` block.
+    pub balance: &'static str,
+    /// The `reference` block.
+    pub reference: &'static str,
+    /// The `solid_fraction` block.
+    pub solid_fraction: &'static str,
+    /// The `grading` block.
+    pub grading: &'static str,
+    /// The `convergence` block.
+    pub convergence: &'static str,
+}
+
+/// The definitions of a wall's design quantities (crate::design).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct DesignDefinitions {
+    /// The foot.
+    pub foot: &'static str,
+    /// The thrust.
+    pub thrust: &'static str,
+    /// The height of application.
+    pub height_of_application: &'static str,
+    /// The moment about the foot.
+    pub moment_about_foot: &'static str,
+    /// The shear.
+    pub shear: &'static str,
 }
 
 /// The definitions of K's readings.
@@ -493,6 +520,26 @@ pub const DEFINITIONS: Definitions = Definitions {
                                        P_h of the side walls / (walls x sigma_vmax H t / 2)",
     omega: "normal-force-weighted axial mean of the angles of the particle's contact chords P1P2, degrees in [0, \
             180), 0 = horizontal chord",
+    design: DesignDefinitions {
+        foot: "a side wall's lower end; a floor's or roof's left end; positions s along the wall from it",
+        thrust: "P = sum P_h over the wall's contacts (N for the slab thickness t; _per_m: P / t)",
+        height_of_application: "side walls: sum P_h (y_c - y_foot) / sum P_h, the height above the foot of the \
+                                resultant's line of action (H / 3 for a pressure linear in depth from zero at the \
+                                top)",
+        moment_about_foot: "M = sum P_h s_c = P s_P, the overturning moment of the normal forces about the foot",
+        shear: "S = sum of the contact forces along the wall, positive towards the foot (wall friction)",
+    },
+    balance: "at rest sum F_walls = L - W e_y (L the loads' applied forces, W the weight): x_over_weight = (sum F_x - \
+              L_x) / W, y_over_weight = (-sum F_y - W + L_y) / W, over_applied = |residual| / |L|",
+    reference: "Jaky K0 = 1 - sin phi, Rankine Ka = (1 - sin phi) / (1 + sin phi), Kp = 1 / Ka, Coulomb's active Ka \
+                with wall friction delta, vertical wall, level fill; phi and delta from the scenario's `reference` \
+                or, where absent, atan of the contact friction (each angle says its source)",
+    solid_fraction: "whole_fill: sum pi a b / (B H); window: the particles whose centres lie in a rectangle away \
+                     from the walls and the top over its area; porosity = 1 - solid fraction",
+    grading: "equal-area diameter d = 2 sqrt(a b); d10..d90 percent finer by area; Cu = d60 / d10; aspect ratios a / b",
+    convergence: "the kinetic energy and the unbalanced force at the end over the rest thresholds (at most 1: at \
+                  rest), and each wall's normal force drift over the last tenth of the sampled time, from \
+                  wall_history.csv",
 };
 
 /// The loads with `pressure_over_gamma_h` set from the fill: `p / (gamma
