@@ -78,8 +78,17 @@ pub fn step_schedule() -> Schedule {
             .in_set(SimSet::Forces)
             .before(BoundaryLoads),
     );
-    // The core's own loads; each does nothing without a load entity.
-    schedule.add_systems((loads::apply_back_pressure, loads::control_servo_walls).in_set(BoundaryLoads));
+    // The core's own loads; each does nothing without a load entity. The
+    // surcharge adds to `Force` after the back pressure, in a fixed order,
+    // so the sums do not depend on the executor.
+    schedule.add_systems(
+        (
+            loads::apply_back_pressure,
+            loads::apply_surcharge.after(loads::apply_back_pressure),
+            loads::control_servo_walls,
+        )
+            .in_set(BoundaryLoads),
+    );
     schedule.add_systems(integrate::integrate.in_set(SimSet::Integrate));
     // Chained: the wall loads add the walls' work to the energy guard before
     // the guards check the step.

@@ -210,7 +210,8 @@ impl GuardSummary {
 pub struct LoadSummary {
     /// Its label: `loads[k]`, `stages[i].loads[k]`, or a user load's own.
     pub label: String,
-    /// `back_pressure`, `servo_wall` or the registered name of a user's load.
+    /// `back_pressure`, `surcharge`, `servo_wall` or the registered name of
+    /// a user's load.
     pub kind: String,
     /// The pressure applied (Pa): `p`, or a varying load's mean; for a
     /// servo wall the target pressure.
@@ -221,7 +222,8 @@ pub struct LoadSummary {
     /// The same, y (N).
     pub force_y_n: f64,
     /// The exposed height (m): the loaded bands' heights summed; for a
-    /// servo wall its loaded height.
+    /// surcharge the loaded columns' widths summed; for a servo wall its
+    /// loaded height.
     pub exposed_height_m: f64,
     /// Loaded bands (back pressure).
     pub bands: u32,

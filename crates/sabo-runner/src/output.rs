@@ -99,19 +99,20 @@ pub struct Timing {
     pub scenario_file: String,
 }
 
-/// Every load acting now: the back pressures and user loads (their
-/// [`sabo_core::LoadRecord`]) and the servo walls, in label order.
+/// Every load acting now: the back pressures, surcharges and user loads
+/// (their [`sabo_core::LoadRecord`]; a surcharge's exposed height is its
+/// exposed width) and the servo walls, in label order.
 pub fn load_summaries(loaded: &LoadedScenario, sim: &mut Simulation) -> Vec<LoadSummary> {
-    use sabo_core::{BackPressure, LoadLabel, LoadRecord, ServoWall, ServoWallState};
+    use sabo_core::{BackPressure, LoadLabel, LoadRecord, ServoWall, ServoWallState, Surcharge};
     let world = sim.world_mut();
     let mut out = Vec::new();
     {
-        let mut q = world.query::<(&LoadLabel, &LoadRecord, Option<&BackPressure>)>();
-        for (label, r, back) in q.iter(world) {
-            let kind = if back.is_some() {
-                "back_pressure".to_string()
-            } else {
-                custom_kind(&loaded.scenario, &label.0)
+        let mut q = world.query::<(&LoadLabel, &LoadRecord, Option<&BackPressure>, Option<&Surcharge>)>();
+        for (label, r, back, surcharge) in q.iter(world) {
+            let kind = match (back, surcharge) {
+                (Some(_), _) => "back_pressure".to_string(),
+                (None, Some(_)) => "surcharge".to_string(),
+                (None, None) => custom_kind(&loaded.scenario, &label.0),
             };
             out.push(LoadSummary {
                 label: label.0.clone(),

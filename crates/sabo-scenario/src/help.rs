@@ -24,7 +24,7 @@ pub fn field_help(name: &str) -> Option<&'static str> {
         }
         "start" | "end" => "a point of two lengths, e.g. (\"0 m\", \"1.5 m\")",
         "position" => "a point of two lengths, e.g. (\"0.5 m\", \"0.2 m\")",
-        "x_min" | "x_max" | "y_min" | "y_max" => "a coordinate with its unit, e.g. \"0 m\"",
+        "x_min" | "x_max" | "y_min" | "y_max" | "left" => "a coordinate with its unit, e.g. \"0 m\"",
         "grain" => {
             "a shape: Circle(radius: ..), Ellipse(a: .., b: ..), EqualArea(radius: .., aspect_ratio: ..) or Distribution(radius: .., aspect_ratio: ..)"
         }
@@ -40,7 +40,7 @@ pub fn field_help(name: &str) -> Option<&'static str> {
         "normal" => "a stiffness with its unit, > 0, e.g. \"1e7 N/m\"",
         "side" => "the open side loaded, `Left` or `Right`",
         "pressure" => "a pressure with its unit, >= 0, e.g. \"10 kPa\"",
-        "band_height" => "a length with its unit, > 0, e.g. \"2 cm\" (about a quarter of a particle)",
+        "band_height" | "band_width" => "a length with its unit, > 0, e.g. \"2 cm\" (about a quarter of a particle)",
         "wall" => "the name of a wall, e.g. \"right\"",
         "max_speed" => "a speed with its unit, > 0, e.g. \"2 mm/s\"",
         "time" => "a duration with its unit, >= 0, e.g. \"1 s\"",

@@ -11,7 +11,7 @@
 use std::collections::BTreeMap;
 use std::sync::Arc;
 
-use sabo_core::loads::{BackPressure, Ramp, ServoWall, ServoWallState, Side};
+use sabo_core::loads::{BackPressure, Ramp, ServoWall, ServoWallState, Side, Surcharge};
 use sabo_core::{LoadLabel, LoadRecord, Simulation, WallLoad};
 use sabo_geom::Ellipse;
 
@@ -115,8 +115,46 @@ pub fn labelled(s: &Scenario) -> Vec<(String, &Load)> {
     out
 }
 
-/// Adds the systems of every registered load the scenario uses, once.
+/// Name of the surcharges' checkpoint section.
+pub const SURCHARGE_PART: &str = "surcharge";
+
+/// A surcharge entity in a checkpoint: settings, last record, label.
+type SavedSurcharge = (Surcharge, LoadRecord, LoadLabel);
+
+/// The surcharges' checkpoint writer: every surcharge entity, in query
+/// order, as RON (serde; every `f64` written so it reads back to the same
+/// bits).
+fn save_surcharges(world: &mut sabo_core::bevy_ecs::world::World) -> Vec<u8> {
+    let mut query = world.query::<(&Surcharge, &LoadRecord, &LoadLabel)>();
+    let saved: Vec<SavedSurcharge> = query.iter(world).map(|(q, r, l)| (*q, *r, l.clone())).collect();
+    ron::to_string(&saved).map(String::into_bytes).unwrap_or_default()
+}
+
+/// The surcharges' checkpoint reader: replaces the world's surcharge
+/// entities by the saved ones, spawned in the saved order, so the system
+/// visits them, and adds their forces, in the same order as before.
+fn load_surcharges(world: &mut sabo_core::bevy_ecs::world::World, bytes: &[u8]) -> Result<(), String> {
+    use sabo_core::bevy_ecs::prelude::{Entity, With};
+    let text = std::str::from_utf8(bytes).map_err(|e| format!("surcharge loads: {e}"))?;
+    let saved: Vec<SavedSurcharge> = ron::from_str(text).map_err(|e| format!("surcharge loads: {e}"))?;
+    let old: Vec<Entity> = world.query_filtered::<Entity, With<Surcharge>>().iter(world).collect();
+    for e in old {
+        world.despawn(e);
+    }
+    for entity in saved {
+        world.spawn(entity);
+    }
+    Ok(())
+}
+
+/// Adds what the scenario's loads need beyond the core's schedule, once:
+/// the systems of every registered load the scenario uses, and the
+/// surcharges' checkpoint section where the scenario has a surcharge (the
+/// core's schedule holds its system).
 pub fn add_custom_systems(s: &Scenario, registry: &LoadRegistry, sim: &mut Simulation) {
+    if labelled(s).iter().any(|(_, l)| matches!(l, Load::Surcharge(_))) {
+        sim.add_checkpoint_part(SURCHARGE_PART, save_surcharges, load_surcharges);
+    }
     for (name, load) in registry.iter() {
         let used = labelled(s)
             .iter()
@@ -170,6 +208,28 @@ pub fn back_pressure(s: &Scenario, b: &BackPressureDef, ellipses: &[Ellipse]) ->
         band_height_m: b.band_height.si(),
         bottom_m,
         top_m,
+    }
+}
+
+/// The core's surcharge for `q` (its ramp still to set): the loaded range
+/// `[left, left + width]`, by default the frame rectangle's.
+pub fn surcharge(s: &Scenario, q: &SurchargeDef) -> Surcharge {
+    let rect = s.frame.rectangle.as_ref();
+    let left_m = q
+        .left
+        .map(|l| l.si())
+        .or_else(|| rect.map(|r| r.origin.0.si()))
+        .unwrap_or(0.0);
+    let width_m = q
+        .width
+        .map(|w| w.si())
+        .or_else(|| rect.map(|r| r.width.si()))
+        .unwrap_or(0.0);
+    Surcharge {
+        pressure_pa: Ramp::constant(q.pressure.si()),
+        band_width_m: q.band_width.si(),
+        left_m,
+        right_m: left_m + width_m,
     }
 }
 
@@ -228,6 +288,22 @@ pub fn switch_on(
                 }
             };
             core.pressure_pa = ramp(&b.ramp, b.pressure.si(), time_s, walls, start_pressure)?;
+            sim.world_mut()
+                .spawn((core, LoadRecord::default(), LoadLabel(label.to_string())));
+        }
+        Load::Surcharge(q) => {
+            let mut core = surcharge(s, q);
+            // A ramp from a wall's load at rest: that force as a pressure
+            // on the loaded width.
+            let width = core.loaded_width_m();
+            let start_pressure = |k: usize| {
+                if width > 0.0 {
+                    rest_force(k) / (width * thickness)
+                } else {
+                    0.0
+                }
+            };
+            core.pressure_pa = ramp(&q.ramp, q.pressure.si(), time_s, walls, start_pressure)?;
             sim.world_mut()
                 .spawn((core, LoadRecord::default(), LoadLabel(label.to_string())));
         }

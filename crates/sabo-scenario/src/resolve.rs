@@ -60,10 +60,15 @@ pub fn resolve(s: &Scenario) -> Scenario {
         }
     }
     let bottom = s.frame.rectangle.as_ref().map(|r| r.origin.1);
-    let resolve_load = |l: &mut Load| {
-        if let Load::BackPressure(b) = l {
-            b.bottom = b.bottom.or(bottom);
+    let left = s.frame.rectangle.as_ref().map(|r| r.origin.0);
+    let width = s.frame.rectangle.as_ref().map(|r| r.width);
+    let resolve_load = |l: &mut Load| match l {
+        Load::BackPressure(b) => b.bottom = b.bottom.or(bottom),
+        Load::Surcharge(q) => {
+            q.left = q.left.or(left);
+            q.width = q.width.or(width);
         }
+        Load::ServoWall(_) | Load::Custom(_) => {}
     };
     out.loads.iter_mut().for_each(resolve_load);
     for st in &mut out.stages {

@@ -526,6 +526,9 @@ pub enum Load {
     /// A uniform pressure on an open side, applied to the exposed
     /// particles (sabo-core's `BackPressure`).
     BackPressure(BackPressureDef),
+    /// A uniform pressure on the fill's top, applied to the exposed
+    /// particles (sabo-core's `Surcharge`).
+    Surcharge(SurchargeDef),
     /// A wall moved to keep the fill's normal force on it at a target
     /// (sabo-core's `ServoWall`).
     ServoWall(ServoWallDef),
@@ -568,6 +571,31 @@ pub struct BackPressureDef {
     /// up later does not raise it.
     #[serde(default)]
     pub height: Option<Length>,
+    /// How the pressure switches on. Default none: at once.
+    #[serde(default)]
+    pub ramp: Option<RampDef>,
+}
+
+/// A uniform pressure `q` on the fill's top (a surcharge): in each
+/// column of `band_width` the highest particle gets the downward force
+/// `q w t` at its top point in the column (sabo-core's
+/// `loads::surcharge`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[serde(rename = "Surcharge")]
+pub struct SurchargeDef {
+    /// The pressure `q` (>= 0).
+    pub pressure: Pressure,
+    /// Width of the columns (> 0), e.g. a quarter of the particle size.
+    pub band_width: Length,
+    /// Left end of the loaded range. Default: the frame rectangle's left
+    /// side (required without a rectangle).
+    #[serde(default)]
+    pub left: Option<Length>,
+    /// Width of the loaded range (> 0): `[left, left + width]`. Default:
+    /// the frame rectangle's width (required without a rectangle).
+    #[serde(default)]
+    pub width: Option<Length>,
     /// How the pressure switches on. Default none: at once.
     #[serde(default)]
     pub ramp: Option<RampDef>,

@@ -658,6 +658,25 @@ fn check_load(
             }
             check_ramp(c, path, &b.ramp, walls);
         }
+        Load::Surcharge(q) => {
+            c.non_negative(&format!("{path}.pressure"), q.pressure);
+            c.positive(&format!("{path}.band_width"), q.band_width);
+            for (field, given) in [("left", q.left.is_some()), ("width", q.width.is_some())] {
+                if !given && s.frame.rectangle.is_none() {
+                    c.push(
+                        format!("{path}.{field}"),
+                        format!(
+                            "is missing and the frame has no rectangle to take it from; allowed: a length, e.g. \
+                             `{field}: \"2 m\"`"
+                        ),
+                    );
+                }
+            }
+            if let Some(w) = q.width {
+                c.positive(&format!("{path}.width"), w);
+            }
+            check_ramp(c, path, &q.ramp, walls);
+        }
         Load::ServoWall(w) => {
             if !walls.contains(&w.wall) {
                 c.push(

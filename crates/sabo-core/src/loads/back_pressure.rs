@@ -227,7 +227,7 @@ pub fn expose(load: &BackPressure, ellipses: &[Ellipse], scratch: &mut ExposureS
 /// sum of the load (force, moment, touched), kept between steps.
 #[derive(Default)]
 pub struct BackPressureScratch {
-    exposure: ExposureScratch,
+    pub(crate) exposure: ExposureScratch,
     per_particle: Vec<Option<(DVec2, f64)>>,
     touched: Vec<u32>,
 }
@@ -251,24 +251,44 @@ pub fn apply_back_pressure(
         return;
     }
     let scratch = &mut *scratch;
-    scratch.per_particle.resize(bodies.len(), None);
     for (load, mut record) in &mut loads {
         let p = load.pressure_pa.value(time.time);
         if !load.pressure_pa.done(time.time) {
             unsettled.bypass_change_detection().0 = true;
         }
         expose(load, &bodies.ellipse, &mut scratch.exposure);
+        let push = -load.side.outward();
+        let total = scratch.apply(&bodies.ellipse, &mut particles, p, |b| {
+            (b.point, DVec2::new(push * p * b.height_m * thickness.0, 0.0))
+        });
+        *record.bypass_change_detection() = total;
+    }
+}
+
+impl BackPressureScratch {
+    /// Adds the load of every exposed band of `self.exposure` to its
+    /// particle's [`Force`] (`band` gives the point of action and the force,
+    /// in world coordinates) and returns the totals, with `pressure_pa`
+    /// `p`. Sums run in band order, so they do not depend on the thread
+    /// count; a particle exposed in several bands gets one sum.
+    pub(crate) fn apply(
+        &mut self,
+        ellipses: &[Ellipse],
+        particles: &mut Query<(&ParticleIndex, &mut Force)>,
+        p: f64,
+        band: impl Fn(&BandExposure) -> (DVec2, DVec2),
+    ) -> LoadRecord {
+        self.per_particle.resize(ellipses.len(), None);
         let mut total = LoadRecord {
             pressure_pa: p,
             ..LoadRecord::default()
         };
-        let push = -load.side.outward();
-        for b in &scratch.exposure.exposed {
-            let f = DVec2::new(push * p * b.height_m * thickness.0, 0.0);
-            let r = b.point - bodies.ellipse[b.particle as usize].center;
-            let slot = &mut scratch.per_particle[b.particle as usize];
+        for b in &self.exposure.exposed {
+            let (point, f) = band(b);
+            let r = point - ellipses[b.particle as usize].center;
+            let slot = &mut self.per_particle[b.particle as usize];
             if slot.is_none() {
-                scratch.touched.push(b.particle);
+                self.touched.push(b.particle);
                 total.particles += 1;
             }
             let (sf, sm) = slot.get_or_insert((DVec2::ZERO, 0.0));
@@ -278,18 +298,18 @@ pub fn apply_back_pressure(
             total.exposed_height_m += b.height_m;
             total.bands += 1;
         }
-        *record.bypass_change_detection() = total;
         // Apply this load's forces before the next load's search.
-        if !scratch.touched.is_empty() {
-            for (i, mut force) in &mut particles {
-                if let Some((f, m)) = scratch.per_particle[i.0 as usize].take() {
+        if !self.touched.is_empty() {
+            for (i, mut force) in particles.iter_mut() {
+                if let Some((f, m)) = self.per_particle[i.0 as usize].take() {
                     let force = force.bypass_change_detection();
                     force.force += f;
                     force.moment += m;
                 }
             }
-            scratch.touched.clear();
+            self.touched.clear();
         }
+        total
     }
 }
 

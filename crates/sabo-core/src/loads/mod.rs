@@ -1,7 +1,8 @@
 //! Boundary loads of the core, in the [`crate::BoundaryLoads`] set: a
-//! uniform pressure on an open side ([`back_pressure`]), a
-//! stress-controlled wall ([`servo_wall`]), and the ramp both use to switch
-//! on gradually ([`ramp`]).
+//! uniform pressure on an open side ([`back_pressure`]), a uniform
+//! pressure on the fill's top ([`surcharge`]), a stress-controlled wall
+//! ([`servo_wall`]), and the ramp they use to switch on gradually
+//! ([`ramp`]).
 //!
 //! A load is an entity with the load's component (its settings, which
 //! never change while it acts), a [`LoadLabel`] and a [`LoadRecord`] (what
@@ -15,10 +16,12 @@
 pub mod back_pressure;
 pub mod ramp;
 pub mod servo_wall;
+pub mod surcharge;
 
 pub use back_pressure::{BackPressure, Side, apply_back_pressure};
 pub use ramp::Ramp;
 pub use servo_wall::{ServoWall, ServoWallState, control_servo_walls};
+pub use surcharge::{Surcharge, apply_surcharge};
 
 use bevy_ecs::component::Component;
 use glam::DVec2;

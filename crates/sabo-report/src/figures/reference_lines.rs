@@ -1,7 +1,9 @@
 //! The reference coefficients ([`crate::reference`]) drawn on the
 //! wall-pressure figure: each `K` as the line `K sigma_vmax z / H`, eq.
 //! 23's triangular pressure with that `K`, from `K sigma_vmax` at the
-//! bottom to zero at the fill surface.
+//! bottom to zero at the fill surface; under a surcharge `q` on the fill
+//! top, `K (q + (sigma_vmax - q) z / H)`, from `K q` at the surface (the
+//! vertical stress of K's depth reading, [`crate::analysis::analyse_loaded`]).
 
 use super::chart::{Chart, Key};
 use super::svg::Svg;
@@ -31,23 +33,32 @@ pub fn draw<'a>(svg: &mut Svg, chart: &Chart, analysis: &Analysis, keys: &mut Ve
     if kp <= chart.x.1 {
         lines.push((format!("Rankine Kp = {:.3}", r.kp_rankine), r.kp_rankine));
     }
+    let q = fill.surcharge_pa;
+    let formula = if q != 0.0 {
+        "K (q + (σ_vmax - q) z / H)"
+    } else {
+        "K σ_vmax z / H"
+    };
     for ((label, k), (color, dash)) in lines.into_iter().zip(STYLES) {
         if !k.is_finite() {
             continue;
         }
-        // The line from (K sigma_vmax, 0) to (0, H), cut where it leaves
+        // The line from (K sigma_vmax, 0) to (K q, H), cut where it leaves
         // the pressure axis (a dashed path far off the canvas is not
         // drawn, and costs the renderer).
-        let bottom = k * sigma / 1e3;
+        let (bottom, top) = (k * sigma / 1e3, k * q / 1e3);
+        if top > chart.x.1 {
+            continue;
+        }
         let start = if bottom > chart.x.1 {
-            (chart.x.1, h * (1.0 - chart.x.1 / bottom))
+            (chart.x.1, h * (1.0 - (chart.x.1 - top) / (bottom - top)))
         } else {
             (bottom, 0.0)
         };
-        let pts = [(chart.px(start.0), chart.py(start.1)), (chart.px(0.0), chart.py(h))];
+        let pts = [(chart.px(start.0), chart.py(start.1)), (chart.px(top), chart.py(h))];
         svg.polyline(&pts, color, 1.4, &format!(r#"stroke-dasharray="{dash}""#));
         keys.push((
-            format!("{label} (φ = {:.1}°), K σ_vmax z / H", r.friction_angle_deg),
+            format!("{label} (φ = {:.1}°), {formula}", r.friction_angle_deg),
             Key::Line(color, Some(dash)),
         ));
     }

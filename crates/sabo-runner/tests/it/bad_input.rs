@@ -365,6 +365,22 @@ const CASES: &[Case] = &[
         line: Line::Of("loads:"),
     },
     Case {
+        name: "a surcharge with no columns",
+        from: "    time:",
+        to: "    loads: [Surcharge(pressure: \"1 kPa\", band_width: \"-1 cm\")],\n    time:",
+        path: "loads[0].band_width",
+        says: "not positive",
+        line: Line::Of("loads:"),
+    },
+    Case {
+        name: "a surcharge of negative pressure",
+        from: "    time:",
+        to: "    loads: [Surcharge(pressure: \"-1 kPa\", band_width: \"1 cm\")],\n    time:",
+        path: "loads[0].pressure",
+        says: "negative",
+        line: Line::Of("loads:"),
+    },
+    Case {
         name: "name unfit for a folder",
         from: "\"bad-input-base\"",
         to: "\"bad/input\"",

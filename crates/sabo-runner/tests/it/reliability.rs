@@ -434,10 +434,9 @@ fn one_and_three_threads_write_the_same_bytes() {
 /// The stages test's scene: twenty discs settle, then the left wall goes
 /// and a back pressure ramps up in its place; a checkpoint every 0.25 s,
 /// all kept.
-fn staged() -> String {
-    let stage2 = r#"(name: "back-pressure", remove_walls: ["left"], loads: [
-            BackPressure(side: Left, pressure: "5 kPa", band_height: "2 cm", ramp: (time: "0.5 s", from: WallAtRest("left"))),
-        ])"#;
+/// The stages scene with `stage2`, checkpointed every 0.25 s and keeping
+/// every checkpoint.
+fn staged(stage2: &str) -> String {
     let src = include_str!("data/staged-box.ron").replace("STAGE2", stage2).replace(
         "output: (figures: false),",
         r#"output: (figures: false), checkpoint: (interval: "0.25 s", wall_interval: None, keep: 1000),"#,
@@ -446,10 +445,14 @@ fn staged() -> String {
     src
 }
 
-#[test]
-fn a_staged_run_resumed_in_its_first_stage_crosses_into_the_second_identically() {
-    let dir = workdir("staged");
-    std::fs::write(dir.join("staged.ron"), staged()).unwrap();
+/// Runs the stages scene with `stage2` to the end, then resumes a copy
+/// from the checkpoint that `pick(step, stage 2's first step)` chooses (the
+/// newest such), alone with the resolved scenario as a run killed then
+/// would leave it; the resumed run's folders and results must be the
+/// uninterrupted run's.
+fn resumes_identically(name: &str, stage2: &str, pick: impl Fn(u64, u64) -> bool) {
+    let dir = workdir(name);
+    std::fs::write(dir.join("staged.ron"), staged(stage2)).unwrap();
     let run = sabo(
         &[os("run"), os("staged.ron"), os("--out"), os("ref"), os("--no-progress")],
         &dir,
@@ -458,20 +461,52 @@ fn a_staged_run_resumed_in_its_first_stage_crosses_into_the_second_identically()
     let reference = files(&dir.join("ref"));
     let s: serde_json::Value = serde_json::from_slice(&reference["summary.json"]).unwrap();
     let stage2_step = (s["stages"][1]["start_time_s"].as_f64().unwrap() / 1e-4).round() as u64;
-    // The last checkpoint of the first stage, alone with the resolved
-    // scenario, as a run killed then would leave it.
     let (step, file) = sabo_runner::checkpoint_files::list(&dir.join("ref"))
         .unwrap()
         .into_iter()
-        .find(|(s, _)| *s < stage2_step)
-        .unwrap();
+        .find(|(s, _)| pick(*s, stage2_step))
+        .expect("a checkpoint where asked");
     assert!(step > 0);
     let out = dir.join("out");
     std::fs::create_dir_all(out.join("checkpoints")).unwrap();
     std::fs::copy(dir.join("ref/scenario.resolved.ron"), out.join("scenario.resolved.ron")).unwrap();
     std::fs::copy(&file, out.join("checkpoints").join(file.file_name().unwrap())).unwrap();
+    // Killed in the second stage, the run had written the first stage's
+    // folder already.
+    if step >= stage2_step {
+        let stage1 = s["stages"][0]["folder"].as_str().unwrap();
+        std::fs::create_dir_all(out.join(stage1)).unwrap();
+        for e in std::fs::read_dir(dir.join("ref").join(stage1)).unwrap() {
+            let e = e.unwrap().path();
+            std::fs::copy(&e, out.join(stage1).join(e.file_name().unwrap())).unwrap();
+        }
+    }
     let done = sabo(&[os("resume"), os("out"), os("--no-progress")], &dir);
     assert_eq!(done.status.code(), Some(0), "{}", stderr(&done));
     // Both stages' folders and the run's results, as the run never stopped.
     assert_same_results(&reference, &files(&out), true);
+}
+
+#[test]
+fn a_staged_run_resumed_in_its_first_stage_crosses_into_the_second_identically() {
+    let stage2 = r#"(name: "back-pressure", remove_walls: ["left"], loads: [
+            BackPressure(side: Left, pressure: "5 kPa", band_height: "2 cm", ramp: (time: "0.5 s", from: WallAtRest("left"))),
+        ])"#;
+    // The last checkpoint of the first stage.
+    resumes_identically("staged", stage2, |step, stage2| step < stage2);
+}
+
+/// A surcharge switched on by the second stage lives in the checkpoint's
+/// `surcharge` section: resumed during its ramp, the run goes on as if it
+/// never stopped (without the section the resumed world has no surcharge
+/// and the fill rebounds).
+#[test]
+fn a_run_resumed_under_a_stage_surcharge_continues_identically() {
+    let stage2 = r#"(name: "surcharge", loads: [
+            Surcharge(pressure: "5 kPa", band_width: "2 cm", ramp: (time: "0.6 s")),
+        ])"#;
+    // A checkpoint inside the ramp (0.25 s interval, 0.6 s ramp).
+    resumes_identically("staged-surcharge", stage2, |step, stage2| {
+        step > stage2 && step < stage2 + 6000
+    });
 }

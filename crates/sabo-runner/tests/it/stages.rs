@@ -302,3 +302,63 @@ fn a_lid_that_would_cut_the_fill_is_refused() {
         "{e}"
     );
 }
+
+/// The built-in surcharge: a second stage puts `q` on the settled fill's
+/// top. It applies `q` times its exposed width times `t` (t = 1 m) straight
+/// down, over the frame's width `B` (the fill spans it), the balance
+/// closes with it (floor + walls = weight + q B t), and the report reads it
+/// as the surcharge `q` on the fill top.
+#[test]
+fn a_surcharge_stage_closes_the_balance_with_q_b_t() {
+    let q = 5000.0;
+    let b = 0.6;
+    let (out, s) = run(
+        "surcharge",
+        r#"(name: "surcharge", loads: [
+            Surcharge(pressure: "5 kPa", band_width: "2 cm", ramp: (time: "0.5 s")),
+        ])"#,
+    );
+    assert_eq!(s.stages.len(), 2);
+    for st in &s.stages {
+        assert_eq!(st.end_reason, EndReason::Rest, "stage {}", st.name);
+    }
+    // Rest is not declared before the ramp is done.
+    assert!(s.stages[1].end_time_s - s.stages[1].start_time_s >= 0.5);
+    let load = &s.loads[0];
+    assert_eq!(load.kind, "surcharge");
+    assert_eq!(load.pressure_pa, q);
+    assert_eq!(load.force_x_n, 0.0);
+    // Applied = -q times the exposed width (round-off of the column sum).
+    assert!(
+        (load.force_y_n + q * load.exposed_height_m).abs() <= 1e-9 * q * b,
+        "{load:?}"
+    );
+    // The exposed width is the frame's width: some particle touches each
+    // side wall at rest, so the fill's horizontal extent reaches both ends
+    // of the range, where the columns are clipped (to round-off of the
+    // column edges).
+    assert!((load.exposed_height_m - b).abs() <= 1e-9, "{load:?}");
+    // Balance with the load: at rest the particles' forces sum to at most
+    // the rest criterion's unbalanced force (1e-4 of the weight), so floor
+    // + walls = weight + q B t to 1e-3 of the weight and of the load; the
+    // walls-only check reads the surcharge as an error of q B t / W.
+    assert!(s.balance.x_over_weight.abs() <= 1e-3, "{:?}", s.balance);
+    assert!(s.balance.y_over_weight.abs() <= 1e-3, "{:?}", s.balance);
+    assert!(s.balance.over_applied <= 1e-3, "{:?}", s.balance);
+    let w = s.fill.weight_n;
+    let walls_only = s.conservation.vertical_wall_load_minus_weight_over_weight;
+    assert!(
+        (walls_only - q * b / w).abs() <= 1e-3,
+        "walls only {walls_only} against q B t / W = {}",
+        q * b / w
+    );
+    // K's depth reading takes the surcharge: the summary's fill carries q.
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let sq = v["fill"]["surcharge_pa"].as_f64().expect("the fill's surcharge");
+    assert!((sq - q).abs() <= 1e-9 * q, "{sq}");
+    // The first stage has no load.
+    let first: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("stage-1-fill/summary.json")).unwrap()).unwrap();
+    assert!(first.get("loads").is_none());
+}
