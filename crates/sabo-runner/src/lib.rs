@@ -1,7 +1,7 @@
 //! The headless `sabo` binary: command line ([`cli`]), logging
 //! ([`logging`]), progress ([`progress`]), the run ([`run`]), ParaView
 //! snapshots written beside the stepping ([`snapshot_writer`]), the
-//! results folder ([`output`]), the fill's angle of repose ([`repose`]), ensembles over seeds ([`ensemble`]) and
+//! results folder ([`output`]) and its lock ([`lock`]), the fill's angle of repose ([`repose`]), ensembles over seeds ([`ensemble`]) and
 //! parameter sweeps ([`sweep`]; over MPI ranks with the `mpi` feature:
 //! `sweep_mpi`, [`mpi_launch`]).
 //!
@@ -12,6 +12,7 @@ pub mod checkpoint_files;
 pub mod cli;
 pub mod design_console;
 pub mod ensemble;
+pub mod lock;
 pub mod logging;
 pub mod mpi_launch;
 pub mod output;

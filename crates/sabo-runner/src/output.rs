@@ -206,7 +206,10 @@ pub fn meta(loaded: &LoadedScenario, sim: &Simulation, end_reason: EndReason, ti
     let min_b = loaded.particles.iter().map(|p| p.shape.b).fold(f64::INFINITY, f64::min);
     let mut warnings = loaded.warnings.clone();
     warnings.extend(d.warnings.iter().cloned());
-    if end_reason == EndReason::TimeLimit {
+    // Without a rest criterion (`rest: None`) the time limit is the end
+    // the scenario asks for: nothing to warn about.
+    let rest = sim.world().resource::<sabo_core::RunControl>().rest;
+    if end_reason == EndReason::TimeLimit && rest.is_some() {
         warnings.push(format!(
             "the time limit {} s was reached before the rest criterion held: the fill may still be moving",
             t.time

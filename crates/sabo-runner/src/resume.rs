@@ -108,6 +108,8 @@ pub fn resume_with(args: &ResumeArgs, registry: &LoadRegistry) -> Result<Report,
             path.display()
         )));
     }
+    // Locked before anything in it is touched; released when this returns.
+    let _lock = crate::lock::FolderLock::acquire(path)?;
     let dir = ResultsDir::open(path);
     if let Ok(meta) = sabo_report::read_meta(&dir)
         && meta.info.status == RunStatus::Finished

@@ -39,6 +39,15 @@ pub enum Failure {
     Diverged(String),
     /// Ctrl-C or SIGTERM stopped the run (a checkpoint was written).
     Interrupted(String),
+    /// The results folder is locked by another run, or its lock could not
+    /// be taken.
+    Locked(crate::lock::LockError),
+}
+
+impl From<crate::lock::LockError> for Failure {
+    fn from(e: crate::lock::LockError) -> Self {
+        Failure::Locked(e)
+    }
 }
 
 impl Failure {
@@ -48,6 +57,7 @@ impl Failure {
             Failure::Scenario(e) => e.exit_code(),
             Failure::Io(_) | Failure::Diverged(_) => exit::RUNTIME,
             Failure::Interrupted(_) => exit::INTERRUPTED,
+            Failure::Locked(e) => e.code(),
         }
     }
 }
@@ -57,6 +67,7 @@ impl std::fmt::Display for Failure {
         match self {
             Failure::Scenario(e) => write!(f, "{e}"),
             Failure::Io(s) | Failure::Diverged(s) | Failure::Interrupted(s) => f.write_str(s),
+            Failure::Locked(e) => write!(f, "{e}"),
         }
     }
 }
@@ -101,15 +112,17 @@ pub fn run_with(args: &RunArgs, registry: &LoadRegistry) -> Result<Report, Failu
         .unwrap_or_else(|| PathBuf::from("results").join(&s.name));
     let prepare_err =
         |e: std::io::Error| Failure::Io(format!("cannot prepare the results folder {}: {e}", dir_path.display()));
+    // Locked before anything in it is touched; released when this returns.
+    let _lock = crate::lock::FolderLock::acquire(&dir_path)?;
     let dir = ResultsDir::prepare(&dir_path).map_err(prepare_err)?;
     checkpoint_files::clear(&dir_path).map_err(prepare_err)?;
     dir.write_atomic(output::RESOLVED, sabo_scenario::to_ron_string(s).as_bytes())
         .map_err(|e| io_failure(&dir_path, output::RESOLVED, e))?;
     tracing::info!(
-        "{}: {} particles, {} walls, dt = {:e} s ({:.3} of the critical step), {} stage(s); results in {}",
+        "{}: {}, {}, dt = {:e} s ({:.3} of the critical step), {} stage(s); results in {}",
         s.name,
-        loaded.particles.len(),
-        loaded.walls.len(),
+        particles(loaded.particles.len()),
+        plural(loaded.walls.len(), "wall"),
         s.time.dt.si(),
         s.time.dt.si() / loaded.critical_time_step,
         stages::plan(s).len(),
@@ -546,11 +559,30 @@ fn failed(session: &Session, sim: &mut Simulation, state: &mut RunnerState, time
     }
 }
 
+/// `n` and `word`, `word` in the plural unless `n` is 1: `1 particle`,
+/// `2 particles`.
+pub fn plural(n: usize, word: &str) -> String {
+    if n == 1 { format!("1 {word}") } else { format!("{n} {word}s") }
+}
+
+/// `n particles`, or `1 particle`.
+fn particles(n: usize) -> String {
+    plural(n, "particle")
+}
+
 /// Prints the short account of a finished run to stdout.
 pub fn print_report(r: &Report) {
     let s = &r.summary;
+    // Without a rest criterion (`rest: None`) the time limit is the end
+    // asked for, not a failure to settle (the history then has no
+    // thresholds to measure against).
+    let no_rest = s
+        .convergence
+        .as_ref()
+        .is_some_and(|c| c.kinetic_energy_over_rest_threshold.is_nan());
     let how = match s.run.end_reason {
         output::EndReason::Rest => "at rest",
+        output::EndReason::TimeLimit if no_rest => "at its time limit (no rest criterion: `rest: None`)",
         output::EndReason::TimeLimit => "TIME LIMIT reached before rest",
         output::EndReason::Diverged => "diverged",
         output::EndReason::Interrupted => "interrupted",
@@ -559,7 +591,7 @@ pub fn print_report(r: &Report) {
         "{}: {how} at t = {:.4} s after {} steps ({:.2} s wall, {:.0} steps/s)",
         s.run.scenario, s.run.simulated_time_s, s.run.steps, s.run.wall_time_s, s.run.steps_per_second
     );
-    println!("  {} particles, weight {:.6e} N", s.run.particles, s.weight_n);
+    println!("  {}, weight {:.6e} N", particles(s.run.particles), s.weight_n);
     for w in &s.walls {
         if w.status == "removed" {
             println!("  wall {:<8} removed (a stage took it away): no load, no K", w.name);
@@ -572,7 +604,11 @@ pub fn print_report(r: &Report) {
     }
     crate::design_console::print_balance(s);
     crate::design_console::print_design(s);
-    print_earth_pressure(s);
+    if s.run.particles > 1 {
+        print_earth_pressure(s);
+    } else {
+        println!("  no earth-pressure analysis: one particle is not a fill (K, H and sigma_vmax need several)");
+    }
     crate::design_console::print_loaded(s);
     for w in s.diagnostics.warnings.iter().chain(&s.warnings) {
         println!("  warning: {w}");
@@ -629,8 +665,14 @@ fn print_earth_pressure(s: &output::Summary) {
 fn print_k(label: &str, k: &sabo_report::summary::EarthPressureCoefficient, n: usize) {
     println!(
         "  {label} K mean/median: height reading {:.3}/{:.3}, depth reading {:.3}/{:.3}; aggregate {:.3}; \
-         against measured sigma_v {:.3} ({n} particles)",
-        k.height.mean, k.height.median, k.depth.mean, k.depth.median, k.aggregate, k.measured_sigma_v.mean
+         against measured sigma_v {:.3} ({})",
+        k.height.mean,
+        k.height.median,
+        k.depth.mean,
+        k.depth.median,
+        k.aggregate,
+        k.measured_sigma_v.mean,
+        particles(n)
     );
 }
 
@@ -680,11 +722,11 @@ pub fn check(args: &CheckArgs, registry: &LoadRegistry) -> u8 {
             Ok(l) => {
                 let s = &l.scenario;
                 println!(
-                    "{}: ok: `{}`, {} particles, {} walls, dt = {:e} s = {:.3} of the critical step {:.3e} s",
+                    "{}: ok: `{}`, {}, {}, dt = {:e} s = {:.3} of the critical step {:.3e} s",
                     path.display(),
                     s.name,
-                    l.particles.len(),
-                    l.walls.len(),
+                    particles(l.particles.len()),
+                    plural(l.walls.len(), "wall"),
                     s.time.dt.si(),
                     s.time.dt.si() / l.critical_time_step,
                     l.critical_time_step

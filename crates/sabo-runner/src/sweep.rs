@@ -91,8 +91,11 @@ pub struct SweepReport {
     pub finished: usize,
     /// Finished earlier, skipped.
     pub skipped: usize,
-    /// Failed (bad value, diverged, I/O).
+    /// Failed (bad value, diverged, I/O, a panic).
     pub failed: usize,
+    /// Stopped by Ctrl-C or SIGTERM, or not started because of it: the
+    /// same command runs them.
+    pub interrupted: usize,
     /// Wall time of this sweep (s).
     pub wall_time_s: f64,
     /// Every variant.
@@ -133,11 +136,29 @@ pub(crate) fn run_variant(dir: &Path, registry: &LoadRegistry) -> Outcome {
         seeds: None,
         jobs: None,
     };
-    match run::run_with(&args, registry) {
-        Ok(_) => Outcome::Finished,
-        Err(Failure::Interrupted(_)) => Outcome::Interrupted,
-        Err(e) => Outcome::Failed(e.to_string()),
+    // A panic inside the run (a bug, or a program's own load) fails this
+    // variant alone: the other variants run on, and under MPI the rank
+    // reports it to rank 0 like any failure instead of ending the job. The
+    // run's folder lock is released as the panic unwinds.
+    let run = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| run::run_with(&args, registry)));
+    match run {
+        Ok(Ok(_)) => Outcome::Finished,
+        Ok(Err(Failure::Interrupted(_))) => Outcome::Interrupted,
+        Ok(Err(e)) => Outcome::Failed(e.to_string()),
+        Err(panic) => {
+            crate::logging::set_active_bar(None);
+            Outcome::Failed(format!("the run panicked: {}", panic_message(panic.as_ref())))
+        }
     }
+}
+
+/// The message of a panic's payload.
+pub fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
+    payload
+        .downcast_ref::<String>()
+        .cloned()
+        .or_else(|| payload.downcast_ref::<&str>().map(|s| s.to_string()))
+        .unwrap_or_else(|| "(no message)".into())
 }
 
 /// The results folder of the sweep: `--out`, or `results/NAME/`.
@@ -185,6 +206,8 @@ pub(crate) struct Planned {
     pub todo: Vec<usize>,
     /// When the sweep started.
     pub started: Instant,
+    /// The lock of the results folder, held until the sweep is finished.
+    pub lock: crate::lock::FolderLock,
 }
 
 /// Reads and plans the sweep file, creates its results folder and every
@@ -200,6 +223,8 @@ pub(crate) fn plan(args: &SweepArgs, registry: &LoadRegistry) -> Result<Planned,
         ..LoadOptions::default()
     };
     let sweep = sabo_sweep::plan::plan(&args.sweep, def, &out, &options).map_err(bad)?;
+    // A figure of a result no variant can have is refused before any runs.
+    sabo_sweep::plan::check_figures(&sweep).map_err(bad)?;
     prepare_all(sweep, out, started)
 }
 
@@ -213,6 +238,7 @@ pub(crate) fn prepare_all(sweep: Sweep, out: PathBuf, started: Instant) -> Resul
             format!("cannot create the sweep folder {}: {e}", out.display()),
         )
     })?;
+    let lock = crate::lock::FolderLock::acquire(&out).map_err(|e| (e.code(), e.to_string()))?;
     let mut outcomes: Vec<Option<Outcome>> = vec![None; sweep.variants.len()];
     let mut todo = Vec::new();
     for (k, v) in sweep.variants.iter().enumerate() {
@@ -229,6 +255,7 @@ pub(crate) fn prepare_all(sweep: Sweep, out: PathBuf, started: Instant) -> Resul
         outcomes,
         todo,
         started,
+        lock,
     })
 }
 
@@ -417,6 +444,26 @@ pub(crate) fn run_pool(
     });
 }
 
+/// The sweep's one-line account: `NAME: N variants: ... finished now, ...
+/// failed[, K interrupted], in T s on ON`; an interrupted sweep says so
+/// first.
+pub fn summary_line(report: &SweepReport, what: &str, on: &str) -> String {
+    let stopped = if report.interrupted > 0 {
+        format!(", {} interrupted", report.interrupted)
+    } else {
+        String::new()
+    };
+    let head = if report.interrupted > 0 {
+        format!("{} (INTERRUPTED)", report.sweep)
+    } else {
+        report.sweep.clone()
+    };
+    format!(
+        "{head}: {} {what}: {} finished now, {} finished earlier, {} failed{stopped}, in {:.1} s on {on}",
+        report.variants, report.finished, report.skipped, report.failed, report.wall_time_s
+    )
+}
+
 /// Writes the aggregate and the sweep report of `planned` after the runs
 /// `ran` (`jobs` at once; `mpi_ranks` under MPI), prints the summary;
 /// returns the exit code.
@@ -431,6 +478,7 @@ pub(crate) fn finish(
         out,
         mut outcomes,
         started,
+        lock: _lock,
         ..
     } = planned;
     let n = sweep.variants.len();
@@ -451,6 +499,10 @@ pub(crate) fn finish(
         finished: outcomes.iter().filter(|o| **o == Outcome::Finished).count(),
         skipped: outcomes.iter().filter(|o| **o == Outcome::Skipped).count(),
         failed: outcomes.iter().filter(|o| matches!(o, Outcome::Failed(_))).count(),
+        interrupted: outcomes
+            .iter()
+            .filter(|o| matches!(o, Outcome::Interrupted | Outcome::NotStarted))
+            .count(),
         wall_time_s: started.elapsed().as_secs_f64(),
         outcomes: sweep
             .variants
@@ -489,10 +541,14 @@ pub(crate) fn finish(
         Kind::Sweep => "variants",
         Kind::Ensemble => "members",
     };
-    println!(
-        "{}: {n} {what}: {} finished now, {} finished earlier, {} failed, in {:.1} s on {on}",
-        report.sweep, report.finished, report.skipped, report.failed, report.wall_time_s
-    );
+    println!("{}", summary_line(&report, what, &on));
+    if interrupted {
+        println!(
+            "  INTERRUPTED: {} {what} stopped or not started; the same command runs them (finished ones are \
+             skipped)",
+            report.interrupted
+        );
+    }
     for (v, o) in sweep.variants.iter().zip(&outcomes) {
         if let Outcome::Failed(why) = o {
             println!("  FAILED {} ({}): {why}", v.folder, v.describe());

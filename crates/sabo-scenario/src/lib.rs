@@ -328,9 +328,36 @@ pub fn load_file(path: &Path) -> Result<LoadedScenario, ScenarioError> {
 /// [`load_file`] with limits.
 pub fn load_file_with(path: &Path, options: &LoadOptions) -> Result<LoadedScenario, ScenarioError> {
     let name = path.display().to_string();
-    let src = std::fs::read_to_string(path)
-        .map_err(|e| ScenarioError::io(&name, format!("cannot read the scenario file: {e}")))?;
+    let src = read_text(path, "scenario file")?;
     load_str_with(&src, &name, options)
+}
+
+/// Reads the text file at `path` (`what` names it in messages: "scenario
+/// file", "sweep file"). A file that cannot be read is an I/O error (exit
+/// code 1); one that is not UTF-8 text is bad input (exit code 2), named
+/// with the line and column of its first byte that is not.
+pub fn read_text(path: &Path, what: &str) -> Result<String, ScenarioError> {
+    let name = path.display().to_string();
+    let bytes = std::fs::read(path).map_err(|e| ScenarioError::io(&name, format!("cannot read the {what}: {e}")))?;
+    String::from_utf8(bytes).map_err(|e| {
+        let good = &e.as_bytes()[..e.utf8_error().valid_up_to()];
+        // Valid UTF-8 up to there: count lines and characters.
+        let text = std::str::from_utf8(good).unwrap_or_default();
+        let line = text.matches('\n').count() + 1;
+        let col = text.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+        let byte = e.as_bytes().get(good.len()).copied().unwrap_or(0);
+        ScenarioError::invalid(
+            &name,
+            vec![Diagnostic {
+                path: String::new(),
+                position: Some(Position { line, col }),
+                message: format!(
+                    "the {what} is not UTF-8 text (byte 0x{byte:02X} here); allowed: a text file in UTF-8 (save \
+                     it as UTF-8; RON strings hold any character)"
+                ),
+            }],
+        )
+    })
 }
 
 /// The resolved scenario as RON text: every field written, SI units, with a

@@ -51,6 +51,32 @@ pub fn max_semi_axes(grain: &Grain) -> (f64, f64) {
     }
 }
 
+/// The smallest semi-minor axis a grain can have: every particle of the
+/// grain holds a disc of this radius about its centre.
+pub fn min_semi_minor(grain: &Grain) -> f64 {
+    match *grain {
+        Grain::Circle { radius } => radius.si(),
+        Grain::Ellipse { b, .. } => b.si(),
+        Grain::EqualArea { radius, aspect_ratio } => radius.si() / aspect_ratio.sqrt(),
+        Grain::Distribution { radius, aspect_ratio } => {
+            dist_min(&radius.map(|q| q.si())) / dist_max(&aspect_ratio).sqrt()
+        }
+    }
+}
+
+/// The smallest area (m²) a particle of the grain can have.
+pub fn min_area(grain: &Grain) -> f64 {
+    use std::f64::consts::PI;
+    match *grain {
+        Grain::Circle { radius } | Grain::EqualArea { radius, .. } => PI * radius.si() * radius.si(),
+        Grain::Ellipse { a, b } => PI * a.si() * b.si(),
+        Grain::Distribution { radius, .. } => {
+            let r = dist_min(&radius.map(|q| q.si()));
+            PI * r * r
+        }
+    }
+}
+
 impl<T: Copy> Distribution<T> {
     /// The distribution with `f` applied to its parameters.
     pub fn map<U>(&self, f: impl Fn(T) -> U) -> Distribution<U> {
@@ -292,6 +318,39 @@ fn lattice(path: &str, p: &LatticePacking, budget: usize) -> Result<Vec<Particle
     if wanted > budget as f64 {
         return Err(too_many(path, format!("about {wanted:.0}"), budget));
     }
+    // Neighbours closer than the smallest grain is wide overlap whatever
+    // their shapes and angles (each holds a disc of radius `b_min`): refuse
+    // from the numbers, before generating (a pitch of 1e-30 m would
+    // otherwise make every particle and then test every overlap).
+    let b_min = min_semi_minor(&p.grain);
+    let in_row = cols_f >= 2.0 && wanted >= 2.0;
+    // A second row is made; staggered, its shifted particles sit between
+    // two of the first row's only where that row has two.
+    let (rows_needed, between_rows) = match p.arrangement {
+        Arrangement::Square => (rows_f >= 2.0 && wanted > cols_f, py),
+        Arrangement::Staggered => (rows_f >= 2.0 && wanted > cols_f && cols_f >= 2.0, (0.5 * px).hypot(py)),
+    };
+    let nearest = [(in_row, px), (rows_needed, between_rows)]
+        .into_iter()
+        .filter(|(on, _)| *on)
+        .map(|(_, d)| d)
+        .fold(f64::INFINITY, f64::min);
+    if nearest < 2.0 * b_min * (1.0 - FIT_EPS) {
+        return Err(Diagnostic::new(
+            format!("{path}.spacing"),
+            format!(
+                "the pitch {} x {} m puts neighbouring particles {} m apart, less than the smallest grain is wide \
+                 ({} m): every particle would overlap its neighbours; allowed: a pitch of at least the grain's \
+                 bounding box, {} x {} m (or `Gap(x: .., y: ..)`, which adds the gaps to the grain's size)",
+                short(px),
+                short(py),
+                short(nearest),
+                short(2.0 * b_min),
+                short(2.0 * hx),
+                short(2.0 * hy)
+            ),
+        ));
+    }
     let cols = cols_f as usize;
     let x_first = x0 + 0.5 * (width - (cols as f64 - 1.0) * px);
     let mut rng = Rng::new(p.seed.unwrap_or(0));
@@ -435,6 +494,23 @@ fn random(path: &str, p: &RandomPacking, walls: &[Wall], budget: usize) -> Resul
         return Err(too_many(&format!("{path}.count"), p.count, budget));
     }
     let (x0, x1, y0, y1) = bounds(&region);
+    // More particles than the region holds even packed without gaps:
+    // refused from the numbers, before any placement is tried.
+    let area = (x1 - x0) * (y1 - y0);
+    let least = f64::from(p.count) * min_area(&p.grain);
+    if least > area {
+        return Err(Diagnostic::new(
+            format!("{path}.count"),
+            format!(
+                "{} particles of at least {} m² each cover {} m², more than the region's {} m²; allowed: a \
+                 lower count, a larger region or smaller grains (random placement fills about half of a region)",
+                p.count,
+                short(min_area(&p.grain)),
+                short(least),
+                short(area)
+            ),
+        ));
+    }
     let gap = p.min_gap.si();
     let (amax, _) = max_semi_axes(&p.grain);
     let mut grid = Grid::new(2.0 * amax + gap);
@@ -505,9 +581,27 @@ fn pile(path: &str, p: &PilePacking, walls: &[Wall], budget: usize) -> Result<Ve
     }
     let cols = cols.min(budget as f64) as usize;
     let x_first = x0 + 0.5 * (width - cols as f64 * cell) + 0.5 * cell;
+    let eps = FIT_EPS * (y1 - y0).abs();
+    // The cells of the region: more particles than cells is refused from
+    // the numbers, before any is made.
+    // (An upper bound: the loop below skips cells next to walls, and the
+    // margin keeps round-off from costing a row the loop would fill.)
+    let rows = ((y1 - y0 + eps) / cell * (1.0 + FIT_EPS)).floor().max(0.0);
+    if f64::from(p.count) > cols as f64 * rows {
+        return Err(Diagnostic::new(
+            format!("{path}.count"),
+            format!(
+                "{} particles need more cells than the region has ({cols} cells of {} m per row, {} rows up to y = \
+                 {} m); allowed: a lower count, a taller region or a smaller gap",
+                p.count,
+                short(cell),
+                rows,
+                short(y1)
+            ),
+        ));
+    }
     let mut rng = Rng::new(p.seed.unwrap_or(0));
     let mut out = Vec::with_capacity(p.count as usize);
-    let eps = FIT_EPS * (y1 - y0).abs();
     let mut row = 0usize;
     while out.len() < p.count as usize {
         let yc = y0 + (row as f64 + 0.5) * cell;

@@ -27,6 +27,50 @@ pub const MAX_ASPECT_RATIO: f64 = 10.0;
 /// does not print thousands of lines.
 pub const MAX_LISTED: usize = 20;
 
+/// Most problems the particle check counts beyond the listed ones before it
+/// stops looking (`... and at least N more`): a fill that is wrong
+/// everywhere (a million particles on top of each other) is refused at
+/// once instead of after every pair has been tested.
+pub const MAX_COUNTED: usize = 10_000;
+
+/// The problems of the particle check: the first [`MAX_LISTED`] listed,
+/// the next ones counted up to [`MAX_COUNTED`].
+#[derive(Default)]
+struct Problems {
+    out: Vec<Diagnostic>,
+    more: usize,
+}
+
+impl Problems {
+    fn report(&mut self, d: Diagnostic) {
+        if self.out.len() < MAX_LISTED {
+            self.out.push(d);
+        } else {
+            self.more += 1;
+        }
+    }
+
+    /// Enough found: the check stops.
+    fn full(&self) -> bool {
+        self.more >= MAX_COUNTED
+    }
+
+    fn finish(mut self) -> Vec<Diagnostic> {
+        if self.full() {
+            self.out.push(Diagnostic::new(
+                "fill",
+                format!("and at least {} more problems like the above (the check stopped there)", self.more),
+            ));
+        } else if self.more > 0 {
+            self.out.push(Diagnostic::new(
+                "fill",
+                format!("and {} more problems like the above", self.more),
+            ));
+        }
+        self.out
+    }
+}
+
 /// An interval of allowed values, each end open or closed.
 #[derive(Clone, Copy)]
 struct Interval {
@@ -763,110 +807,150 @@ pub fn check_particles(
     origins: &[Origin],
     walls: &[NamedWall],
 ) -> Vec<Diagnostic> {
-    let mut out = Vec::new();
-    let mut listed = 0usize;
-    let mut more = 0usize;
-    let ellipses: Vec<Ellipse> = particles
-        .iter()
-        .map(|p| Ellipse::new(p.position, p.shape.a, p.shape.b, p.angle))
-        .collect();
-    let mut report = |out: &mut Vec<Diagnostic>, d: Diagnostic| {
-        if listed < MAX_LISTED {
-            out.push(d);
-            listed += 1;
-        } else {
-            more += 1;
-        }
-    };
+    let mut problems = Problems::default();
     // Outside the frame's rectangle.
     if let Some(r) = &s.frame.rectangle {
         let (x0, y0) = (r.origin.0.si(), r.origin.1.si());
         let (x1, y1) = (x0 + r.width.si(), y0 + r.height.si());
         for (i, p) in particles.iter().enumerate() {
+            if problems.full() {
+                return problems.finish();
+            }
             let (hx, hy) = half_extents(p.shape.a, p.shape.b, p.angle);
             let (x, y) = (p.position.x, p.position.y);
             if x - hx < x0 || x + hx > x1 || y - hy < y0 || y + hy > y1 {
-                report(
-                    &mut out,
-                    Diagnostic::new(
-                        origins[i].path(s),
-                        format!(
-                            "{} lies (partly) outside the frame [{}, {}] x [{}, {}] m; allowed: particles wholly \
-                             inside the frame's rectangle (its height too, even with an open top)",
-                            describe(p),
-                            short(x0),
-                            short(x1),
-                            short(y0),
-                            short(y1)
-                        ),
+                problems.report(Diagnostic::new(
+                    origins[i].path(s),
+                    format!(
+                        "{} lies (partly) outside the frame [{}, {}] x [{}, {}] m; allowed: particles wholly \
+                         inside the frame's rectangle (its height too, even with an open top)",
+                        describe(p),
+                        short(x0),
+                        short(x1),
+                        short(y0),
+                        short(y1)
                     ),
-                );
+                ));
             }
         }
     }
+    let ellipses: Vec<Ellipse> = particles
+        .iter()
+        .map(|p| Ellipse::new(p.position, p.shape.a, p.shape.b, p.angle))
+        .collect();
     // Walls in place at the start (a wall a stage adds is absent until
-    // then; the stage checks it when it puts it in place).
+    // then; the stage checks it when it puts it in place). A particle whose
+    // centre lies behind a wall (on its right going from `start` to `end`,
+    // the side that holds nothing) is not listed one by one: the wall gets
+    // one problem, most likely a wall whose `start` and `end` are swapped.
     let added: BTreeSet<&str> = added_walls(s).collect();
+    let in_place: Vec<&NamedWall> = walls.iter().filter(|w| !added.contains(w.name.as_str())).collect();
+    let mut behind = vec![0usize; in_place.len()];
     for (i, e) in ellipses.iter().enumerate() {
-        for w in walls.iter().filter(|w| !added.contains(w.name.as_str())) {
-            if ellipse_wall(e, &w.segment).is_some() {
-                report(
-                    &mut out,
-                    Diagnostic::new(
-                        origins[i].path(s),
-                        format!(
-                            "{} touches or crosses wall `{}`; allowed: no initial contacts (move it, or give more \
-                             clearance)",
-                            describe(&particles[i]),
-                            w.name
-                        ),
-                    ),
-                );
+        if problems.full() {
+            return problems.finish();
+        }
+        for (k, w) in in_place.iter().enumerate() {
+            if ellipse_wall(e, &w.segment).is_none() {
+                continue;
             }
+            if w.segment.signed_distance(e.center) < 0.0 {
+                behind[k] += 1;
+                continue;
+            }
+            problems.report(Diagnostic::new(
+                origins[i].path(s),
+                format!(
+                    "{} touches or crosses wall `{}`; allowed: no initial contacts (move it, or give more \
+                     clearance)",
+                    describe(&particles[i]),
+                    w.name
+                ),
+            ));
         }
     }
-    // Pairs: sweep along x over bounding circles, exact test for the rest.
-    let mut order: Vec<usize> = (0..ellipses.len()).collect();
-    let lo = |i: usize| ellipses[i].center.x - ellipses[i].a;
-    order.sort_by(|&i, &j| lo(i).total_cmp(&lo(j)));
-    for (k, &i) in order.iter().enumerate() {
-        let hi = ellipses[i].center.x + ellipses[i].a;
-        for &j in &order[k + 1..] {
-            if lo(j) > hi {
-                break;
-            }
-            let (ei, ej) = (&ellipses[i], &ellipses[j]);
+    for (w, &n) in in_place.iter().zip(&behind) {
+        if n > 0 {
+            problems.report(reversed_wall(s, w, n, particles.len()));
+        }
+    }
+    // Pairs: a uniform grid of cells as wide as the largest particle, each
+    // particle against those of its own and the 8 neighbouring cells
+    // (bounding circles first, the exact test for the rest), so that a
+    // tall column of particles costs no more than a wide row.
+    let cell = ellipses.iter().map(|e| 2.0 * e.a).fold(0.0f64, f64::max);
+    let cell = if cell > 0.0 && cell.is_finite() { cell } else { 1.0 };
+    // `as` saturates for huge coordinates: far-away particles share edge
+    // cells, which costs time, never a missed pair.
+    let key = |e: &Ellipse| ((e.center.x / cell).floor() as i64, (e.center.y / cell).floor() as i64);
+    let mut grid: std::collections::HashMap<(i64, i64), Vec<usize>> = std::collections::HashMap::new();
+    for (i, e) in ellipses.iter().enumerate() {
+        grid.entry(key(e)).or_default().push(i);
+    }
+    for (j, ej) in ellipses.iter().enumerate() {
+        let (kx, ky) = key(ej);
+        let mut earlier: Vec<usize> = (-1i64..=1)
+            .flat_map(|dx| (-1i64..=1).map(move |dy| (kx.saturating_add(dx), ky.saturating_add(dy))))
+            .filter_map(|k| grid.get(&k))
+            .flatten()
+            .copied()
+            .filter(|&i| i < j)
+            .collect();
+        // In index order; saturated edge cells can repeat.
+        earlier.sort_unstable();
+        earlier.dedup();
+        for i in earlier {
+            let ei = &ellipses[i];
             if (ei.center - ej.center).length() >= ei.a + ej.a {
                 continue;
             }
             if ellipse_ellipse(ei, ej, ContactMethod::Implicit, None).is_some() {
                 // Reported at the later particle (the one placed onto the
                 // other), naming the earlier.
-                let (i, j) = (i.min(j), i.max(j));
-                report(
-                    &mut out,
-                    Diagnostic::new(
-                        origins[j].path(s),
-                        format!(
-                            "{} overlaps the {}{}; allowed: no initial contacts (a larger spacing or gap)",
-                            describe(&particles[j]),
-                            describe(&particles[i]),
-                            if origins[j].packing != origins[i].packing {
-                                format!(" of fill[{}]", origins[i].packing)
-                            } else {
-                                String::new()
-                            }
-                        ),
+                problems.report(Diagnostic::new(
+                    origins[j].path(s),
+                    format!(
+                        "{} overlaps the {}{}; allowed: no initial contacts (a larger spacing or gap)",
+                        describe(&particles[j]),
+                        describe(&particles[i]),
+                        if origins[j].packing != origins[i].packing {
+                            format!(" of fill[{}]", origins[i].packing)
+                        } else {
+                            String::new()
+                        }
                     ),
-                );
+                ));
+                if problems.full() {
+                    return problems.finish();
+                }
             }
         }
     }
-    if more > 0 {
-        out.push(Diagnostic::new(
-            "fill",
-            format!("and {more} more problems like the above"),
-        ));
-    }
-    out
+    problems.finish()
+}
+
+/// The problem of wall `w` with `behind` of the `total` particles behind
+/// it: named at the wall's own entry (`frame.walls[k]`) where it has one.
+fn reversed_wall(s: &Scenario, w: &NamedWall, behind: usize, total: usize) -> Diagnostic {
+    let entry = s.frame.walls.iter().position(|d| d.name == w.name);
+    let path = entry.map_or_else(|| "frame".to_string(), |k| format!("frame.walls[{k}]"));
+    let (a, b) = (w.segment.start, w.segment.end);
+    let swap = if entry.is_some() {
+        "if the fill is meant to be on that side, the wall is reversed: swap its `start` and `end`"
+    } else {
+        "move them inside the frame"
+    };
+    Diagnostic::new(
+        path,
+        format!(
+            "{behind} of the {total} particles lie behind wall `{}` (on its right going from start ({}, {}) m to \
+             end ({}, {}) m, its back, which holds nothing); {swap}; allowed: the fill on a wall's left going \
+             from `start` to `end`",
+            w.name,
+            short(a.x),
+            short(a.y),
+            short(b.x),
+            short(b.y)
+        ),
+    )
 }

@@ -214,6 +214,70 @@ fn row(sweep: &Sweep, v: &Variant, summary: Option<&Value>) -> Vec<(String, Stri
     cells
 }
 
+/// Every column `sweep.csv` can have for `sweep` whose variants have the
+/// walls `walls` (the columns [`row`] makes, per wall for each wall: which
+/// of them a run fills depends on its results, e.g. K only for side
+/// walls, `front_` only under a back pressure). Keep in step with [`row`].
+pub fn possible_columns(sweep: &Sweep, walls: &[String]) -> Vec<String> {
+    let mut c: Vec<String> = ["variant", "folder"].map(String::from).to_vec();
+    c.extend(sweep.axis_names());
+    if sweep.def.replicates.is_some() {
+        c.push("seed".into());
+    }
+    for k in [
+        "status",
+        "end_reason",
+        "wall_time_s",
+        "simulated_time_s",
+        "steps",
+        "particles",
+        "k_height_mean_side",
+        "k_height_median_side",
+        "k_depth_mean_side",
+        "k_depth_median_side",
+        "k_aggregate_side",
+        "ref_k0_jaky",
+        "ref_ka_rankine",
+        "ref_ka_coulomb",
+        "solid_fraction",
+        "balance_x",
+        "balance_y",
+    ] {
+        c.push(k.into());
+    }
+    for w in walls {
+        for k in [
+            "k_height_mean",
+            "k_height_median",
+            "k_depth_mean",
+            "k_depth_median",
+            "k_depth_sd",
+            "k_aggregate",
+            "k_count",
+            "thrust_n_per_m",
+            "height_of_application_m",
+            "moment_n_m_per_m",
+            "shear_n_per_m",
+        ] {
+            c.push(format!("{k}_{w}"));
+        }
+        for k in [
+            "back_pressure_pa",
+            "mean_over_p",
+            "lower_over_p",
+            "middle_over_p",
+            "upper_over_p",
+            "thrust_over_p_m",
+            "height_of_application_m",
+            "moment_over_p_m2",
+            "thrust_over_applied",
+        ] {
+            c.push(format!("front_{w}_{k}"));
+        }
+    }
+    c
+}
+
 /// The aggregate of `sweep` from the variants' folders under `out`.
 pub fn table(sweep: &Sweep, out: &Path) -> Table {
     let rows: Vec<Vec<(String, String)>> = sweep

@@ -118,11 +118,17 @@ fn value_number(v: &ron::Value) -> Option<f64> {
 }
 
 /// Reads and parses a sweep file; errors name the file, line, column and
-/// field.
+/// field. A file that is not UTF-8 text is named as such, with the place.
 pub fn read(path: &Path) -> Result<SweepFile, String> {
     let file = path.display().to_string();
-    let src = std::fs::read_to_string(path).map_err(|e| format!("{file}: cannot read the sweep file: {e}"))?;
+    let src = sabo_scenario::read_text(path, "sweep file").map_err(|e| e.to_string())?;
     parse_str(&src, &file)
+}
+
+/// Whether the RON text `src` is a sweep file rather than a scenario: its
+/// top level names a `base` scenario (no scenario has that field).
+pub fn is_sweep_text(src: &str) -> bool {
+    sabo_scenario::SpanIndex::new(src).exact("base").is_some()
 }
 
 /// Parses the text of a sweep file named `file`.
@@ -144,21 +150,34 @@ pub fn parse_str(src: &str, file: &str) -> Result<SweepFile, String> {
         let spanned = de.span_error(e);
         format!("{}: {}", at(spanned.span.start), spanned.code)
     })?;
-    check(&def).map_err(|e| format!("{file}: {e}"))?;
+    check(&def).map_err(|(path, e)| format!("{}: {e}", place(file, src, &path)))?;
     Ok(def)
 }
 
-/// The checks of a sweep file that need no scenario.
-fn check(def: &SweepFile) -> Result<(), String> {
+/// `FILE:LINE:COL` of the field `path` in the sweep file's text `src`
+/// (of its nearest enclosing field the file names), or `FILE`.
+pub fn place(file: &str, src: &str, path: &str) -> String {
+    match sabo_scenario::SpanIndex::new(src).locate(path) {
+        Some(p) => format!("{file}:{}:{}", p.line, p.col),
+        None => file.to_string(),
+    }
+}
+
+/// The checks of a sweep file that need no scenario; an error is the
+/// field's path (for its place) and the message.
+fn check(def: &SweepFile) -> Result<(), (String, String)> {
     let name_ok = !def.name.is_empty()
         && def
             .name
             .chars()
             .all(|c| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.'));
     if !name_ok {
-        return Err(format!(
-            "name: `{}` is not a sweep name; allowed: letters, digits, `-`, `_`, `.`",
-            def.name
+        return Err((
+            "name".into(),
+            format!(
+                "name: `{}` is not a sweep name; allowed: letters, digits, `-`, `_`, `.`",
+                def.name
+            ),
         ));
     }
     let rows = match &def.combine {
@@ -166,66 +185,127 @@ fn check(def: &SweepFile) -> Result<(), String> {
         Combine::Rows(rows) => Some(rows),
     };
     for (k, a) in def.axes.iter().enumerate() {
+        let field = format!("axes[{k}]");
         let at = format!("axes[{k}] (`{}`)", a.label());
-        field_path::parse(&a.path).map_err(|e| format!("{at}: {e}"))?;
+        let fail = |sub: &str, m: String| Err((format!("{field}{sub}"), format!("{at}: {m}")));
+        if let Err(e) = field_path::parse(&a.path) {
+            return fail(".path", e);
+        }
         if def.axes[..k].iter().any(|b| b.label() == a.label()) {
-            return Err(format!("{at}: a second axis of this name; allowed: one axis per name"));
+            return fail("", "a second axis of this name; allowed: one axis per name".into());
         }
         let given = usize::from(!a.values.is_empty()) + usize::from(a.range.is_some());
         match (rows, given) {
             (None, 1) => {}
             (None, _) => {
-                return Err(format!(
-                    "{at}: give either `values: [..]` or `range: (from: .., to: .., count: ..)`"
-                ));
+                return fail(
+                    "",
+                    "give either `values: [..]` or `range: (from: .., to: .., count: ..)`".into(),
+                );
             }
             (Some(_), 0) => {}
             (Some(_), _) => {
-                return Err(format!(
-                    "{at}: with `combine: Rows(..)` the rows hold the values; allowed: no `values` or `range` on the \
-                     axis"
-                ));
+                return fail(
+                    "",
+                    "with `combine: Rows(..)` the rows hold the values; allowed: no `values` or `range` on the axis"
+                        .into(),
+                );
             }
         }
         if let Some(r) = &a.range
             && (r.count == 0 || !r.from.is_finite() || !r.to.is_finite())
         {
-            return Err(format!("{at}: range: allowed: finite `from` and `to`, `count` >= 1"));
+            return fail(".range", "range: allowed: finite `from` and `to`, `count` >= 1".into());
         }
         let n = axis_values(a).len();
         if !a.labels.is_empty() && rows.is_none() && a.labels.len() != n {
-            return Err(format!(
-                "{at}: {} label(s) for {n} value(s); allowed: one label per value, or none",
-                a.labels.len()
-            ));
+            return fail(
+                ".labels",
+                format!(
+                    "{} label(s) for {n} value(s); allowed: one label per value, or none",
+                    a.labels.len()
+                ),
+            );
         }
     }
     if let Some(rows) = rows {
         for (k, r) in rows.iter().enumerate() {
             if r.len() != def.axes.len() {
-                return Err(format!(
-                    "combine: row {k} has {} value(s); allowed: one per axis ({})",
-                    r.len(),
-                    def.axes.len()
+                return Err((
+                    "combine".into(),
+                    format!(
+                        "combine: row {k} has {} value(s); allowed: one per axis ({})",
+                        r.len(),
+                        def.axes.len()
+                    ),
                 ));
             }
         }
     }
     if let Some(r) = &def.replicates {
-        field_path::parse(&r.path).map_err(|e| format!("replicates: {e}"))?;
+        field_path::parse(&r.path).map_err(|e| ("replicates.path".to_string(), format!("replicates: {e}")))?;
         if r.seeds.is_empty() {
-            return Err("replicates: no seeds; allowed: a list of one or more seeds".into());
+            return Err((
+                "replicates.seeds".into(),
+                "replicates: no seeds; allowed: a list of one or more seeds".into(),
+            ));
         }
     }
     let names: Vec<&str> = def.axes.iter().map(|a| a.label()).collect();
     for (k, f) in def.figures.iter().enumerate() {
-        for axis in std::iter::once(&f.x).chain(&f.lines) {
+        for (field, axis) in std::iter::once(("x", &f.x)).chain(f.lines.iter().map(|l| ("lines", l))) {
             if !names.contains(&axis.as_str()) {
-                return Err(format!(
-                    "figures[{k}]: no axis `{axis}`; allowed: one of {}",
-                    names.join(", ")
+                return Err((
+                    format!("figures[{k}].{field}"),
+                    format!("figures[{k}]: no axis `{axis}`; allowed: one of {}", names.join(", ")),
                 ));
             }
+        }
+    }
+    Ok(())
+}
+
+/// Checks the planned sweep's figures against the columns its variants'
+/// results can have ([`crate::aggregate::possible_columns`], from the
+/// variants' walls), so that a bad `figures[k].y` is refused before any
+/// variant runs, not after all of them. An error names the file, line and
+/// column.
+pub fn check_figures(sweep: &Sweep) -> Result<(), String> {
+    if sweep.def.figures.is_empty() {
+        return Ok(());
+    }
+    let mut walls: Vec<String> = Vec::new();
+    for v in &sweep.variants {
+        let Some(text) = &v.scenario else { continue };
+        if let Ok((s, _)) = sabo_scenario::parse_str(text, &v.folder) {
+            for w in sabo_scenario::build::walls(&s) {
+                if !walls.contains(&w.name) {
+                    walls.push(w.name);
+                }
+            }
+        }
+    }
+    let columns = crate::aggregate::possible_columns(sweep, &walls);
+    let file = sweep.file.display().to_string();
+    let src = std::fs::read_to_string(&sweep.file).unwrap_or_default();
+    for (k, f) in sweep.def.figures.iter().enumerate() {
+        if !columns.contains(&f.y) {
+            let near = columns
+                .iter()
+                .map(String::as_str)
+                .filter(|c| c.starts_with(f.y.split('_').next().unwrap_or("")))
+                .collect::<Vec<_>>();
+            let shown = if near.is_empty() || near.len() == columns.len() {
+                columns.join(", ")
+            } else {
+                near.join(", ")
+            };
+            return Err(format!(
+                "{}: figures[{k}].y: no result `{}` in {}; allowed: a column of it, e.g. {shown} (docs/sweeps.md)",
+                place(&file, &src, &format!("figures[{k}].y")),
+                f.y,
+                crate::SWEEP_CSV
+            ));
         }
     }
     Ok(())
