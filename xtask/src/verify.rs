@@ -21,12 +21,36 @@ pub fn run(args: &[String]) -> ExitCode {
     let root = manifest.parent().map_or(manifest.clone(), PathBuf::from);
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let out = report_dir(&root);
+    // The release build first, with cargo's own progress (a fresh one
+    // takes minutes, which a quiet `cargo run` spent printing nothing);
+    // then the verification, which prints a line as each section starts
+    // and ends.
+    eprintln!("xtask: building sabo-verify (release; a first build takes several minutes)");
+    match Command::new(&cargo)
+        .current_dir(&root)
+        .args(["build", "--release", "-p", "sabo-verify"])
+        .status()
+    {
+        Ok(s) if s.success() => {}
+        Ok(s) => {
+            eprintln!("xtask: the build of sabo-verify failed ({s})");
+            return ExitCode::FAILURE;
+        }
+        Err(e) => {
+            eprintln!("xtask: could not run cargo: {e}");
+            return ExitCode::FAILURE;
+        }
+    }
     let mut cmd = Command::new(cargo);
     cmd.current_dir(&root)
         .args(["run", "--release", "--quiet", "-p", "sabo-verify", "--", "--out"])
         .arg(&out)
         .args(args);
-    eprintln!("xtask: cargo run --release -p sabo-verify -- {}", args.join(" "));
+    eprintln!(
+        "xtask: running the verification: cargo run --release -p sabo-verify -- {} (a line per section as it starts \
+         and ends)",
+        args.join(" ")
+    );
     match cmd.status() {
         Ok(s) if s.success() => ExitCode::SUCCESS,
         Ok(s) => {

@@ -32,7 +32,8 @@ pub enum Command {
     /// checkpoint in its results folder, to the same results as a run
     /// that was never stopped.
     Resume(ResumeArgs),
-    /// Validate scenarios without running them (exit code 2 if any is bad).
+    /// Validate scenarios and sweep files without running them (exit code
+    /// 2 if any is bad).
     Check(CheckArgs),
     /// Rebuild the tables, figures and summary of finished runs from their
     /// results folders, or compare several runs' wall pressure (--compare).
@@ -125,7 +126,8 @@ pub struct ResumeArgs {
 /// Arguments of `sabo check`.
 #[derive(Debug, Args)]
 pub struct CheckArgs {
-    /// The scenario files.
+    /// The scenario files, or sweep files (told by their `base` field:
+    /// every variant is planned and checked, and the figures' columns).
     #[arg(required = true)]
     pub scenarios: Vec<PathBuf>,
     /// Print each resolved scenario (every default, SI units) to stdout.

@@ -28,6 +28,12 @@ pub const EXAMPLE1: &str = include_str!("../../../scenarios/example1-179-circles
 /// The name the built-in Example 1 has in messages.
 pub const EXAMPLE1_NAME: &str = "<built-in scenarios/example1-179-circles.ron>";
 
+/// Fault injection for the tests of panic isolation (a sweep's variant
+/// that panics fails alone, locally and under MPI): a run whose scenario
+/// is named as this variable says panics at its start, after taking its
+/// folder's lock. Unset in any ordinary use.
+pub const TEST_PANIC_VAR: &str = "SABO_TEST_PANIC";
+
 /// Why a command failed, with its exit code.
 #[derive(Debug)]
 pub enum Failure {
@@ -114,6 +120,9 @@ pub fn run_with(args: &RunArgs, registry: &LoadRegistry) -> Result<Report, Failu
         |e: std::io::Error| Failure::Io(format!("cannot prepare the results folder {}: {e}", dir_path.display()));
     // Locked before anything in it is touched; released when this returns.
     let _lock = crate::lock::FolderLock::acquire(&dir_path)?;
+    if std::env::var(TEST_PANIC_VAR).is_ok_and(|n| n == s.name) {
+        panic!("{TEST_PANIC_VAR}: the run of `{}` panics here, as the variable asks", s.name);
+    }
     let dir = ResultsDir::prepare(&dir_path).map_err(prepare_err)?;
     checkpoint_files::clear(&dir_path).map_err(prepare_err)?;
     dir.write_atomic(output::RESOLVED, sabo_scenario::to_ron_string(s).as_bytes())
@@ -713,11 +722,63 @@ pub fn report(args: &ReportArgs) -> u8 {
     code
 }
 
-/// `sabo check`: validates each file (custom loads against `registry`);
-/// the exit code is the worst.
+/// `sabo check SWEEP`: the sweep file read and checked (axes, field
+/// paths, combinations), every variant planned and loaded as a run would
+/// load it (values), and the figures' columns checked, without running
+/// anything; prints each problem, returns the exit code.
+fn check_sweep(path: &Path, registry: &LoadRegistry) -> u8 {
+    let options = LoadOptions {
+        custom_loads: registry.clone(),
+        ..LoadOptions::default()
+    };
+    let planned = sabo_sweep::plan::read(path).and_then(|def| {
+        let out = PathBuf::from("results").join(&def.name);
+        let sweep = sabo_sweep::plan::plan(path, def, &out, &options)?;
+        sabo_sweep::plan::check_figures(&sweep)?;
+        Ok(sweep)
+    });
+    let sweep = match planned {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("{e}");
+            return exit::BAD_INPUT;
+        }
+    };
+    let bad: Vec<&String> = sweep.variants.iter().filter_map(|v| v.error.as_ref()).collect();
+    for e in &bad {
+        eprintln!("{e}");
+    }
+    if !bad.is_empty() {
+        eprintln!(
+            "{}: {} of {} variants are bad (above); allowed: values every variant's scenario accepts",
+            path.display(),
+            bad.len(),
+            sweep.variants.len()
+        );
+        return exit::BAD_INPUT;
+    }
+    println!(
+        "{}: ok: sweep `{}`, {} of the base {}, {}",
+        path.display(),
+        sweep.def.name,
+        plural(sweep.variants.len(), "variant"),
+        sweep.def.base,
+        plural(sweep.def.figures.len(), "figure")
+    );
+    exit::OK
+}
+
+/// `sabo check`: validates each file, a scenario or a sweep file (custom
+/// loads against `registry`); the exit code is the worst.
 pub fn check(args: &CheckArgs, registry: &LoadRegistry) -> u8 {
     let mut code = exit::OK;
     for path in &args.scenarios {
+        if let Ok(src) = sabo_scenario::read_text(path, "file")
+            && sabo_sweep::plan::is_sweep_text(&src)
+        {
+            code = code.max(check_sweep(path, registry));
+            continue;
+        }
         match load(Some(path), registry) {
             Ok(l) => {
                 let s = &l.scenario;

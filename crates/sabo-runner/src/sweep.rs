@@ -279,7 +279,7 @@ impl Planned {
 }
 
 /// The sweep on this machine's cores: `--jobs N` worker threads.
-pub(crate) fn sweep_local(args: &SweepArgs, registry: &LoadRegistry) -> Result<u8, (u8, String)> {
+pub fn sweep_local(args: &SweepArgs, registry: &LoadRegistry) -> Result<u8, (u8, String)> {
     run_local(plan(args, registry)?, args.jobs, args.no_progress, registry)
 }
 

@@ -70,9 +70,29 @@ impl Plan {
     }
 }
 
-/// Runs `f`, timing it; a panic inside becomes a failed case of a section
-/// titled `title`, so one broken benchmark cannot hide the others.
+/// When the verification began (the first section's start), for the
+/// progress lines.
+static BEGAN: std::sync::OnceLock<Instant> = std::sync::OnceLock::new();
+
+/// Runs `f`, timing it, with its progress lines on stderr (see
+/// [`timed_with`]).
 pub fn timed(title: &str, f: impl FnOnce() -> Section) -> Section {
+    timed_with(title, f, &mut |line| eprintln!("{line}"))
+}
+
+/// Runs `f`, timing it; a panic inside becomes a failed case of a section
+/// titled `title`, so one broken benchmark cannot hide the others. `log`
+/// gets a progress line when the section starts (`verify: [mm:ss] TITLE
+/// ...`, the minutes since the verification began: a section of Example 2
+/// runs for minutes, and nothing else is printed meanwhile) and one when
+/// it ends, with its cases passed and its time.
+pub fn timed_with(title: &str, f: impl FnOnce() -> Section, log: &mut dyn FnMut(String)) -> Section {
+    let began = *BEGAN.get_or_init(Instant::now);
+    let clock = |now: Instant| {
+        let s = now.duration_since(began).as_secs();
+        format!("{:02}:{:02}", s / 60, s % 60)
+    };
+    log(format!("verify: [{}] {title} ...", clock(Instant::now())));
     let start = Instant::now();
     let mut sec = match std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)) {
         Ok(s) => s,
@@ -96,13 +116,14 @@ pub fn timed(title: &str, f: impl FnOnce() -> Section) -> Section {
         }
     };
     sec.wall_time_s = start.elapsed().as_secs_f64();
-    eprintln!(
-        "verify: {} ({}/{} pass, {:.1} s)",
+    log(format!(
+        "verify: [{}] {} done: {}/{} pass, {:.1} s",
+        clock(Instant::now()),
         sec.title,
         sec.passed().0,
         sec.passed().1,
         sec.wall_time_s
-    );
+    ));
     sec
 }
 
@@ -112,4 +133,32 @@ pub fn sections(plan: &Plan, out: &Path) -> Vec<Section> {
     let mut all = bench::sections(plan, &runs);
     all.extend(paper::sections(plan, &runs));
     all
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_section_says_when_it_starts_and_when_it_ends() {
+        let lines = std::cell::RefCell::new(Vec::<String>::new());
+        let sec = timed_with(
+            "Slow section",
+            || {
+                // The start line is out before the section's work begins.
+                let before = lines.borrow().clone();
+                assert_eq!(before.len(), 1, "{before:?}");
+                assert!(
+                    before[0].starts_with("verify: [") && before[0].ends_with("] Slow section ..."),
+                    "{before:?}"
+                );
+                Section::new("Slow section", "")
+            },
+            &mut |l| lines.borrow_mut().push(l),
+        );
+        assert_eq!(sec.title, "Slow section");
+        let lines = lines.into_inner();
+        assert_eq!(lines.len(), 2, "{lines:?}");
+        assert!(lines[1].contains("Slow section done: 0/0 pass"), "{lines:?}");
+    }
 }

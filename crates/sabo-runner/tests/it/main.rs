@@ -7,6 +7,7 @@ mod bad_input;
 mod end_to_end;
 mod reliability;
 mod report;
+mod robust;
 mod stages;
 mod sweep;
 mod sweep_mpi;

@@ -145,6 +145,9 @@ fn assert_no_half_written_file(dir: &Path) {
             "csv" => assert!(text().ends_with('\n'), "{name} is cut short"),
             "svg" => assert!(text().trim_end().ends_with("</svg>"), "{name} is cut short"),
             "png" => assert!(bytes.ends_with(&[0xae, 0x42, 0x60, 0x82]), "{name} has no IEND"),
+            // The folder lock a killed run could not release (the next
+            // run finds it stale and takes it over).
+            "lock" if name == sabo_runner::lock::LOCK_FILE => {}
             _ => panic!("unexpected file {name}"),
         }
     }

@@ -140,3 +140,52 @@ fn a_bad_value_fails_alone_under_mpi_with_the_local_exit_code() {
     assert!(why.contains("aspect_ratio") && why.contains("[1, 10]"), "{why}");
     assert!(text.contains("FAILED v001"), "{text}");
 }
+
+/// A variant that panics (`SABO_TEST_PANIC`, the runner's fault
+/// injection) fails alone under MPI, with its message: the rank that ran
+/// it reports it to rank 0 instead of ending the job.
+#[test]
+fn a_panic_in_a_variant_fails_it_alone_under_mpi() {
+    let Some(mpirun) = launcher() else {
+        return;
+    };
+    let dir = setup("mpi-panic", SWEEP);
+    let out = Command::new(&mpirun)
+        .args([
+            "-np",
+            "2",
+            "-x",
+            sabo_runner::run::TEST_PANIC_VAR,
+            env!("CARGO_BIN_EXE_sabo"),
+            "sweep",
+            "sweep.ron",
+            "--out",
+            "out",
+            "--no-progress",
+        ])
+        .current_dir(&dir)
+        .env_remove("RUST_LOG")
+        .env(sabo_runner::run::TEST_PANIC_VAR, "small-v003")
+        .env("OMPI_ALLOW_RUN_AS_ROOT", "1")
+        .env("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
+        .env("OMPI_MCA_rmaps_base_oversubscribe", "1")
+        .output()
+        .unwrap();
+    let text = format!(
+        "{}\n{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(out.status.code(), Some(1), "{text}");
+    let report = json(&dir.join("out/sweep_report.json"));
+    let outcomes = report["outcomes"].as_array().unwrap();
+    for (k, o) in outcomes.iter().enumerate() {
+        if k == 3 {
+            let why = o["outcome"]["failed"].as_str().unwrap_or_default();
+            assert!(why.contains("the run panicked") && why.contains("small-v003"), "{report}");
+        } else {
+            assert_eq!(o["outcome"], "finished", "{report}");
+        }
+    }
+    assert_eq!(report["failed"], 1, "{report}");
+}

@@ -2,6 +2,7 @@
 //! instead of one per file: see docs/testing.md).
 
 mod fuzz;
+mod limits;
 mod output_settings;
 mod packings;
 mod scenarios_folder;
