@@ -97,7 +97,7 @@ impl std::fmt::Display for LockError {
                     dir.join(LOCK_FILE).display()
                 )
             }
-            LockError::Io(dir, e) => write!(f, "cannot lock the results folder {}: {e}", dir.display()),
+            LockError::Io(dir, e) => write!(f, "cannot prepare the results folder {}: {e} (taking its lock)", dir.display()),
         }
     }
 }

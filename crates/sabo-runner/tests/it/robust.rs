@@ -271,7 +271,7 @@ fn check_validates_sweep_files_before_anything_runs() {
     let (code, t) = check(&dir, "figure.ron");
     assert_eq!(code, Some(2), "{t}");
     assert!(
-        t.contains("figure.ron:7:15: figures[0].y: no result `k_depth_mean_sides`") && t.contains("k_depth_mean_side"),
+        t.contains("figure.ron:7:16: figures[0].y: no result `k_depth_mean_sides`") && t.contains("k_depth_mean_side"),
         "{t}"
     );
     // An axis of a field path that cannot be one.
