@@ -85,9 +85,14 @@ impl std::fmt::Display for LockError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             LockError::InUse(dir, h) => {
-                let pid = h.pid.map_or_else(|| "an unknown process".to_string(), |p| format!("process {p}"));
+                let pid = h
+                    .pid
+                    .map_or_else(|| "an unknown process".to_string(), |p| format!("process {p}"));
                 let host = h.host.as_deref().map_or_else(String::new, |h| format!(" on {h}"));
-                let since = h.started.as_deref().map_or_else(String::new, |s| format!(", started at {s} s since 1970"));
+                let since = h
+                    .started
+                    .as_deref()
+                    .map_or_else(String::new, |s| format!(", started at {s} s since 1970"));
                 write!(
                     f,
                     "{}: the results folder is in use by another sabo run ({pid}{host}{since}); allowed: a folder no \
@@ -97,7 +102,11 @@ impl std::fmt::Display for LockError {
                     dir.join(LOCK_FILE).display()
                 )
             }
-            LockError::Io(dir, e) => write!(f, "cannot prepare the results folder {}: {e} (taking its lock)", dir.display()),
+            LockError::Io(dir, e) => write!(
+                f,
+                "cannot prepare the results folder {}: {e} (taking its lock)",
+                dir.display()
+            ),
         }
     }
 }

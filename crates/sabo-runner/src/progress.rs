@@ -90,7 +90,11 @@ pub struct View {
 /// measure against its threshold, the ETA, and as far as they fit the
 /// simulated time against the limit and the step rate.
 pub fn render(v: &View, width: usize) -> String {
-    let f = if v.fraction.is_finite() { v.fraction.clamp(0.0, 1.0) } else { 0.0 };
+    let f = if v.fraction.is_finite() {
+        v.fraction.clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
     let cells = ((f * BAR_CELLS as f64).floor() as usize).min(BAR_CELLS);
     let mut bar = String::with_capacity(BAR_CELLS + 2);
     bar.push('[');
@@ -360,7 +364,19 @@ mod tests {
 
     #[test]
     fn the_line_fits_80_columns_whatever_the_numbers() {
-        let extremes = [0.0, 1e-300, 0.5, 3.25, 41.0, 999.9, 4321.0, 1e300, f64::NAN, f64::INFINITY, -1.0];
+        let extremes = [
+            0.0,
+            1e-300,
+            0.5,
+            3.25,
+            41.0,
+            999.9,
+            4321.0,
+            1e300,
+            f64::NAN,
+            f64::INFINITY,
+            -1.0,
+        ];
         for &x in &extremes {
             for measure in [
                 Measure::Rest {
@@ -378,7 +394,11 @@ mod tests {
                 for eta in [Eta::Rest(x), Eta::Limit(x), Eta::Limit(1e12)] {
                     let v = view(measure, x, x, x, eta);
                     let line = render(&v, WIDTH);
-                    assert!(line.chars().count() <= WIDTH, "{} columns: {line}", line.chars().count());
+                    assert!(
+                        line.chars().count() <= WIDTH,
+                        "{} columns: {line}",
+                        line.chars().count()
+                    );
                     assert!(line.is_ascii(), "{line}");
                 }
             }
@@ -442,6 +462,9 @@ mod tests {
         let mut t = view(Measure::Time, 15.0, 30.0, 5000.0, Eta::Limit(3.0));
         t.fraction = 0.5;
         let line = render(&t, WIDTH);
-        assert!(line.starts_with("[==========>         ]  50% of time | ETA <3.0s"), "{line}");
+        assert!(
+            line.starts_with("[==========>         ]  50% of time | ETA <3.0s"),
+            "{line}"
+        );
     }
 }

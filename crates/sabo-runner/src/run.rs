@@ -121,7 +121,10 @@ pub fn run_with(args: &RunArgs, registry: &LoadRegistry) -> Result<Report, Failu
     // Locked before anything in it is touched; released when this returns.
     let _lock = crate::lock::FolderLock::acquire(&dir_path)?;
     if std::env::var(TEST_PANIC_VAR).is_ok_and(|n| n == s.name) {
-        panic!("{TEST_PANIC_VAR}: the run of `{}` panics here, as the variable asks", s.name);
+        panic!(
+            "{TEST_PANIC_VAR}: the run of `{}` panics here, as the variable asks",
+            s.name
+        );
     }
     let dir = ResultsDir::prepare(&dir_path).map_err(prepare_err)?;
     checkpoint_files::clear(&dir_path).map_err(prepare_err)?;
@@ -571,7 +574,11 @@ fn failed(session: &Session, sim: &mut Simulation, state: &mut RunnerState, time
 /// `n` and `word`, `word` in the plural unless `n` is 1: `1 particle`,
 /// `2 particles`.
 pub fn plural(n: usize, word: &str) -> String {
-    if n == 1 { format!("1 {word}") } else { format!("{n} {word}s") }
+    if n == 1 {
+        format!("1 {word}")
+    } else {
+        format!("{n} {word}s")
+    }
 }
 
 /// `n particles`, or `1 particle`.

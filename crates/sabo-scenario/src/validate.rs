@@ -59,7 +59,10 @@ impl Problems {
         if self.full() {
             self.out.push(Diagnostic::new(
                 "fill",
-                format!("and at least {} more problems like the above (the check stopped there)", self.more),
+                format!(
+                    "and at least {} more problems like the above (the check stopped there)",
+                    self.more
+                ),
             ));
         } else if self.more > 0 {
             self.out.push(Diagnostic::new(

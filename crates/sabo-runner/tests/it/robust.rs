@@ -44,13 +44,19 @@ fn text(o: &std::process::Output) -> String {
 fn one_particle_without_a_rest_criterion_reads_right() {
     let dir = workdir("robust", "one-particle");
     std::fs::write(dir.join("one.ron"), ONE).unwrap();
-    let out = sabo(&[os("run"), os("one.ron"), os("--out"), os("out"), os("--no-progress")], &dir);
+    let out = sabo(
+        &[os("run"), os("one.ron"), os("--out"), os("out"), os("--no-progress")],
+        &dir,
+    );
     let t = text(&out);
     assert_eq!(out.status.code(), Some(0), "{t}");
     assert!(t.contains("  1 particle, weight"), "{t}");
     assert!(!t.contains("1 particles"), "{t}");
     // No earth-pressure analysis of one particle, and it says why.
-    assert!(t.contains("no earth-pressure analysis: one particle is not a fill"), "{t}");
+    assert!(
+        t.contains("no earth-pressure analysis: one particle is not a fill"),
+        "{t}"
+    );
     assert!(!t.contains("fill height H =") && !t.contains("K mean/median"), "{t}");
     // `rest: None`: the time limit is the end asked for, not a warning.
     assert!(t.contains("at its time limit (no rest criterion"), "{t}");
@@ -99,19 +105,32 @@ fn a_second_run_into_a_folder_in_use_is_refused_and_ctrl_c_releases_the_lock() {
     std::fs::write(dir.join("long.ron"), long()).unwrap();
     std::fs::write(dir.join("one.ron"), ONE).unwrap();
     let out = dir.join("out");
-    let mut first = spawn(&["run", "long.ron", "--out", "out", "--no-progress"], &dir, Stdio::null());
+    let mut first = spawn(
+        &["run", "long.ron", "--out", "out", "--no-progress"],
+        &dir,
+        Stdio::null(),
+    );
     wait_for(&mut first, &out.join("scenario.resolved.ron"));
     let lock = std::fs::read_to_string(out.join(LOCK_FILE)).unwrap();
     assert!(lock.contains(&format!("pid {}", first.id())), "{lock}");
     // The second run, another scenario into the same folder: refused
     // before it touches a file, exit code 2, naming the holder.
-    let second = sabo(&[os("run"), os("one.ron"), os("--out"), os("out"), os("--no-progress")], &dir);
+    let second = sabo(
+        &[os("run"), os("one.ron"), os("--out"), os("out"), os("--no-progress")],
+        &dir,
+    );
     let t = text(&second);
     assert_eq!(second.status.code(), Some(2), "{t}");
-    assert!(t.contains("in use by another sabo run") && t.contains(&format!("process {}", first.id())), "{t}");
+    assert!(
+        t.contains("in use by another sabo run") && t.contains(&format!("process {}", first.id())),
+        "{t}"
+    );
     assert!(t.contains(".sabo.lock"), "{t}");
     let resolved = std::fs::read_to_string(out.join("scenario.resolved.ron")).unwrap();
-    assert!(resolved.contains("long-disc"), "the second run wrote into the first one's folder");
+    assert!(
+        resolved.contains("long-disc"),
+        "the second run wrote into the first one's folder"
+    );
     // `sabo resume` of the folder while it runs: refused alike.
     let resume = sabo(&[os("resume"), os("out"), os("--no-progress")], &dir);
     assert_eq!(resume.status.code(), Some(2), "{}", text(&resume));
@@ -119,7 +138,10 @@ fn a_second_run_into_a_folder_in_use_is_refused_and_ctrl_c_releases_the_lock() {
     interrupt(&first);
     assert_eq!(first.wait().unwrap().code(), Some(130));
     assert!(!out.join(LOCK_FILE).exists(), "the lock outlived Ctrl-C");
-    let again = sabo(&[os("run"), os("one.ron"), os("--out"), os("out"), os("--no-progress")], &dir);
+    let again = sabo(
+        &[os("run"), os("one.ron"), os("--out"), os("out"), os("--no-progress")],
+        &dir,
+    );
     assert_eq!(again.status.code(), Some(0), "{}", text(&again));
 }
 
@@ -132,8 +154,15 @@ fn a_stale_lock_is_taken_over_and_a_live_one_held_in_process_refuses() {
     // A killed run's lock: a process id no process has (above any
     // pid_max), this host.
     let host = std::fs::read_to_string("/proc/sys/kernel/hostname").unwrap_or_default();
-    std::fs::write(out.join(LOCK_FILE), format!("pid 999999999\nhost {}\nstarted 0\n", host.trim())).unwrap();
-    let run = sabo(&[os("run"), os("one.ron"), os("--out"), os("out"), os("--no-progress")], &dir);
+    std::fs::write(
+        out.join(LOCK_FILE),
+        format!("pid 999999999\nhost {}\nstarted 0\n", host.trim()),
+    )
+    .unwrap();
+    let run = sabo(
+        &[os("run"), os("one.ron"), os("--out"), os("out"), os("--no-progress")],
+        &dir,
+    );
     assert_eq!(run.status.code(), Some(0), "{}", text(&run));
     assert!(!out.join(LOCK_FILE).exists());
     // A lock held by a live process (this one): refused, from the library
@@ -163,7 +192,11 @@ impl CustomLoad for Boom {
     fn add_systems(&self, _: &mut sabo_core::Simulation) {}
 
     fn switch_on(&self, _: &ron::Value, ctx: &LoadContext, _: &mut sabo_core::Simulation) -> Result<(), String> {
-        assert!(ctx.scenario.material.friction <= 0.5, "boom: friction {}", ctx.scenario.material.friction);
+        assert!(
+            ctx.scenario.material.friction <= 0.5,
+            "boom: friction {}",
+            ctx.scenario.material.friction
+        );
         Ok(())
     }
 }
@@ -200,7 +233,10 @@ fn a_panic_in_one_variant_fails_that_variant_alone_with_its_message() {
     assert_eq!(outcomes[0]["outcome"], "finished", "{report}");
     assert_eq!(outcomes[2]["outcome"], "finished", "{report}");
     let failed = outcomes[1]["outcome"]["failed"].as_str().unwrap();
-    assert!(failed.contains("panicked") && failed.contains("boom: friction 0.6"), "{failed}");
+    assert!(
+        failed.contains("panicked") && failed.contains("boom: friction 0.6"),
+        "{failed}"
+    );
     assert_eq!(report["failed"], 1);
     // The panicking run's folder lock was released as the panic unwound.
     assert!(!dir.join("out/v001").join(LOCK_FILE).exists());
@@ -231,7 +267,10 @@ fn an_interrupted_sweep_says_so() {
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert_eq!(out.status.code(), Some(130), "{stdout}");
     assert!(stdout.contains("long (INTERRUPTED): 3 variants"), "{stdout}");
-    assert!(stdout.contains("3 interrupted") && stdout.contains("the same command runs them"), "{stdout}");
+    assert!(
+        stdout.contains("3 interrupted") && stdout.contains("the same command runs them"),
+        "{stdout}"
+    );
     let report = json(&dir.join("out/sweep_report.json"));
     assert_eq!(report["interrupted"], 3, "{report}");
     assert!(!dir.join("out").join(LOCK_FILE).exists());
@@ -261,7 +300,10 @@ fn check_validates_sweep_files_before_anything_runs() {
     put("good.ron", CHECKED_SWEEP);
     let (code, t) = check(&dir, "good.ron");
     assert_eq!(code, Some(0), "{t}");
-    assert!(t.contains("good.ron: ok: sweep `checked`, 2 variants of the base base.ron, 1 figure"), "{t}");
+    assert!(
+        t.contains("good.ron: ok: sweep `checked`, 2 variants of the base base.ron, 1 figure"),
+        "{t}"
+    );
     // A figure of a column no variant has: the file, line and column of
     // the field, and the columns there are.
     put(
@@ -275,16 +317,25 @@ fn check_validates_sweep_files_before_anything_runs() {
         "{t}"
     );
     // An axis of a field path that cannot be one.
-    put("path.ron", &CHECKED_SWEEP.replace("material.friction", "material..friction"));
+    put(
+        "path.ron",
+        &CHECKED_SWEEP.replace("material.friction", "material..friction"),
+    );
     let (code, t) = check(&dir, "path.ron");
     assert_eq!(code, Some(2), "{t}");
-    assert!(t.contains("path.ron:5:") && t.contains("axes[0]") && t.contains("empty field name"), "{t}");
+    assert!(
+        t.contains("path.ron:5:") && t.contains("axes[0]") && t.contains("empty field name"),
+        "{t}"
+    );
     // A value the scenario refuses: that variant, its field and what is
     // allowed.
     put("value.ron", &CHECKED_SWEEP.replace("[0.3, 0.6]", "[0.3, -2.0]"));
     let (code, t) = check(&dir, "value.ron");
     assert_eq!(code, Some(2), "{t}");
-    assert!(t.contains("variant v001") && t.contains("material.friction") && t.contains("allowed"), "{t}");
+    assert!(
+        t.contains("variant v001") && t.contains("material.friction") && t.contains("allowed"),
+        "{t}"
+    );
     assert!(t.contains("1 of 2 variants are bad"), "{t}");
     // A figure's axis that is no axis.
     put("axis.ron", &CHECKED_SWEEP.replace("x: \"friction\"", "x: \"fricton\""));
@@ -306,11 +357,21 @@ fn a_bad_figure_column_is_refused_before_any_variant_runs() {
     .unwrap();
     let t0 = Instant::now();
     let o = sabo(
-        &[os("sweep"), os("sweep.ron"), os("--out"), os("out"), os("--no-progress")],
+        &[
+            os("sweep"),
+            os("sweep.ron"),
+            os("--out"),
+            os("out"),
+            os("--no-progress"),
+        ],
         &dir,
     );
     assert_eq!(o.status.code(), Some(2), "{}", text(&o));
-    assert!(text(&o).contains("figures[0].y: no result `no_such_result`"), "{}", text(&o));
+    assert!(
+        text(&o).contains("figures[0].y: no result `no_such_result`"),
+        "{}",
+        text(&o)
+    );
     assert!(!dir.join("out/v000/summary.json").exists(), "a variant ran");
     assert!(t0.elapsed() < Duration::from_secs(30));
 }
@@ -323,12 +384,19 @@ fn a_file_that_is_not_utf8_is_bad_input_with_its_place() {
     std::fs::write(dir.join("latin1.ron"), &bytes).unwrap();
     let (code, t) = check(&dir, "latin1.ron");
     assert_eq!(code, Some(2), "{t}");
-    assert!(t.contains("latin1.ron:2:15: the scenario file is not UTF-8 text (byte 0xE9 here)"), "{t}");
+    assert!(
+        t.contains("latin1.ron:2:15: the scenario file is not UTF-8 text (byte 0xE9 here)"),
+        "{t}"
+    );
     let run = sabo(&[os("run"), os("latin1.ron"), os("--no-progress")], &dir);
     assert_eq!(run.status.code(), Some(2), "{}", text(&run));
     let sweep = sabo(&[os("sweep"), os("latin1.ron"), os("--no-progress")], &dir);
     assert_eq!(sweep.status.code(), Some(2), "{}", text(&sweep));
-    assert!(text(&sweep).contains("the sweep file is not UTF-8 text"), "{}", text(&sweep));
+    assert!(
+        text(&sweep).contains("the sweep file is not UTF-8 text"),
+        "{}",
+        text(&sweep)
+    );
     // A missing file is still not the file's fault: exit 1.
     let (code, _) = check(&dir, "missing.ron");
     assert_eq!(code, Some(1));

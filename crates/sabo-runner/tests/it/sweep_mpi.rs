@@ -182,7 +182,10 @@ fn a_panic_in_a_variant_fails_it_alone_under_mpi() {
     for (k, o) in outcomes.iter().enumerate() {
         if k == 3 {
             let why = o["outcome"]["failed"].as_str().unwrap_or_default();
-            assert!(why.contains("the run panicked") && why.contains("small-v003"), "{report}");
+            assert!(
+                why.contains("the run panicked") && why.contains("small-v003"),
+                "{report}"
+            );
         } else {
             assert_eq!(o["outcome"], "finished", "{report}");
         }

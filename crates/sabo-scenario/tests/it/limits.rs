@@ -41,7 +41,10 @@ fn example1_with(edits: &[(&str, &str)]) -> String {
 #[test]
 fn a_pitch_of_1e_30_m_on_a_million_particles_is_refused_at_once() {
     let src = example1_with(&[
-        (r#"Pitch(x: "20 cm", y: "20 cm")"#, r#"Pitch(x: "1e-30 m", y: "1e-30 m")"#),
+        (
+            r#"Pitch(x: "20 cm", y: "20 cm")"#,
+            r#"Pitch(x: "1e-30 m", y: "1e-30 m")"#,
+        ),
         ("count: 179", "count: 1000000"),
     ]);
     let (r, took) = timed_check(&src);
@@ -53,7 +56,10 @@ fn a_pitch_of_1e_30_m_on_a_million_particles_is_refused_at_once() {
         msg.contains("field `fill[0].spacing`") && msg.contains("less than the smallest grain is wide (0.14 m)"),
         "{msg}"
     );
-    assert!(msg.contains("allowed: a pitch of at least the grain's bounding box, 0.14 x 0.14 m"), "{msg}");
+    assert!(
+        msg.contains("allowed: a pitch of at least the grain's bounding box, 0.14 x 0.14 m"),
+        "{msg}"
+    );
 }
 
 #[test]
@@ -96,12 +102,18 @@ fn random_and_pile_fills_beyond_their_region_are_refused_from_the_numbers() {
     let (r, took) = timed_check(&random);
     let msg = r.unwrap_err().to_string();
     assert!(took < BOUND, "took {took:?}");
-    assert!(msg.contains("fill[0].count") && msg.contains("more than the region's"), "{msg}");
+    assert!(
+        msg.contains("fill[0].count") && msg.contains("more than the region's"),
+        "{msg}"
+    );
     let pile = random.replacen("Random(", "NaturalPile(", 1);
     let (r, took) = timed_check(&pile);
     let msg = r.unwrap_err().to_string();
     assert!(took < BOUND, "took {took:?}");
-    assert!(msg.contains("fill[0].count") && msg.contains("need more cells than the region has"), "{msg}");
+    assert!(
+        msg.contains("fill[0].count") && msg.contains("need more cells than the region has"),
+        "{msg}"
+    );
 }
 
 #[test]
@@ -153,7 +165,10 @@ fn a_wall_whose_start_and_end_are_swapped_is_named_as_reversed() {
     let msg = e.to_string();
     assert!(msg.starts_with("walled.ron:6:9: field `frame.walls[1]`:"), "{msg}");
     assert!(msg.contains("20 of the 20 particles lie behind wall `floor`"), "{msg}");
-    assert!(msg.contains("the wall is reversed: swap its `start` and `end`"), "{msg}");
+    assert!(
+        msg.contains("the wall is reversed: swap its `start` and `end`"),
+        "{msg}"
+    );
     assert!(!msg.contains("touches or crosses"), "{msg}");
 }
 
@@ -167,7 +182,10 @@ fn a_file_that_is_not_utf8_is_invalid_input_with_its_line_and_column() {
     assert_eq!(e.kind, ErrorKind::Invalid);
     assert_eq!(e.exit_code(), 2);
     let msg = e.to_string();
-    assert!(msg.contains("latin1.ron:2:10: the scenario file is not UTF-8 text (byte 0xE9 here)"), "{msg}");
+    assert!(
+        msg.contains("latin1.ron:2:10: the scenario file is not UTF-8 text (byte 0xE9 here)"),
+        "{msg}"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 
