@@ -65,7 +65,17 @@ pub fn run_scenario(file: &str, out: &Path) -> Result<FinishedRun, String> {
         seeds: None,
         jobs: None,
     };
+    // A scenario run takes up to minutes and prints nothing of its own
+    // here (no progress bar, no log subscriber): a line before and after.
+    eprintln!("verify:   running {file} ...");
+    let t0 = std::time::Instant::now();
     let report = sabo_runner::run::run(&args).map_err(|e| format!("{file}: {e}"))?;
+    eprintln!(
+        "verify:   {file}: {:?} at t = {:.3} s, {:.1} s",
+        report.summary.run.end_reason,
+        report.summary.run.simulated_time_s,
+        t0.elapsed().as_secs_f64()
+    );
     let (_, meta, record) = sabo_runner::output::read_run(&dir)?;
     Ok(FinishedRun {
         name: stem,
