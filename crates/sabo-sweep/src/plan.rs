@@ -384,12 +384,19 @@ pub fn plan_file(path: &Path, out: &Path, options: &LoadOptions) -> Result<Sweep
 pub fn plan(path: &Path, def: SweepFile, out: &Path, options: &LoadOptions) -> Result<Sweep, String> {
     let base_path = path.parent().unwrap_or(Path::new(".")).join(&def.base);
     let base_name = base_path.display().to_string();
-    let src = std::fs::read_to_string(&base_path).map_err(|e| {
-        format!(
-            "{}: base: cannot read the base scenario {base_name}: {e}; allowed: a scenario file, relative to the \
-             sweep file's folder",
-            path.display()
-        )
+    let src = sabo_scenario::read_text(&base_path, "base scenario").map_err(|e| {
+        let here = place(
+            &path.display().to_string(),
+            &std::fs::read_to_string(path).unwrap_or_default(),
+            "base",
+        );
+        match e.kind {
+            sabo_scenario::ErrorKind::Io => format!(
+                "{here}: base: {} ({base_name}); allowed: a scenario file, relative to the sweep file's folder",
+                e.diagnostics.first().map_or("", |d| d.message.as_str())
+            ),
+            sabo_scenario::ErrorKind::Invalid => e.to_string(),
+        }
     })?;
     let (base, _) = sabo_scenario::parse_str(&src, &base_name).map_err(|e| e.to_string())?;
     let tree = serde_json::to_value(&base).map_err(|e| format!("{base_name}: cannot take the scenario apart: {e}"))?;

@@ -342,6 +342,11 @@ fn check_validates_sweep_files_before_anything_runs() {
     let (code, t) = check(&dir, "axis.ron");
     assert_eq!(code, Some(2), "{t}");
     assert!(t.contains("axis.ron:7:") && t.contains("no axis `fricton`"), "{t}");
+    // A base that is not there: the place of `base`.
+    put("nobase.ron", &CHECKED_SWEEP.replace("base.ron", "no-such-base.ron"));
+    let (code, t) = check(&dir, "nobase.ron");
+    assert_eq!(code, Some(2), "{t}");
+    assert!(t.contains("nobase.ron:3:5: base: cannot read the base scenario"), "{t}");
     // Nothing ran: no results folder.
     assert!(!dir.join("results").exists());
 }
