@@ -228,6 +228,9 @@ pub fn measure(loaded: &LoadedScenario, seeds: u32, jobs: usize, out: &Path) -> 
     let (grain, _) = grain_of(user).map_err(bad)?;
     let d = mean_diameter(&grain);
     std::fs::create_dir_all(out).map_err(|e| Failure::Io(format!("cannot create {}: {e}", out.display())))?;
+    // One measurement in the folder at a time (each heap's run locks its
+    // own); released when this returns.
+    let _lock = crate::lock::FolderLock::acquire(out)?;
     let seeds: Vec<u64> = (0..u64::from(seeds)).map(|k| user.seed.wrapping_add(k)).collect();
     let next = std::sync::atomic::AtomicUsize::new(0);
     let results: Vec<std::sync::Mutex<Option<Result<SeedAngle, Failure>>>> =
