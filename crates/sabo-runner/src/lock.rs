@@ -137,6 +137,21 @@ fn is_stale(h: &Holder, dir: &Path) -> bool {
     Path::new("/proc/self").exists() && !Path::new(&format!("/proc/{pid}")).exists()
 }
 
+/// Removes the lock of the folder `dir` if a process that is gone left it
+/// (a run killed between its last file and its exit); a live one stays.
+/// For folders no run will take over: a sweep's finished variant, which it
+/// skips.
+pub fn clear_stale(dir: &Path) {
+    let path = dir.join(LOCK_FILE);
+    let Ok(text) = std::fs::read_to_string(&path) else {
+        return;
+    };
+    let key = std::path::absolute(dir).unwrap_or_else(|_| dir.to_path_buf());
+    if is_stale(&Holder::parse(&text), &key) {
+        let _ = std::fs::remove_file(&path);
+    }
+}
+
 impl FolderLock {
     /// Locks the folder `dir` (created if missing), taking over a stale
     /// lock; refuses when another live run holds it.

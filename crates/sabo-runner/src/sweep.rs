@@ -117,6 +117,8 @@ fn prepare(out: &Path, v: &Variant) -> Result<bool, String> {
         return Ok(false);
     };
     if already_done(&path, text) {
+        // Killed after its summary, before its exit: its lock is stale.
+        crate::lock::clear_stale(&path);
         return Ok(true);
     }
     ResultsDir::open(&path)
