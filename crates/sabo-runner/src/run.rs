@@ -28,6 +28,12 @@ pub const EXAMPLE1: &str = include_str!("../../../scenarios/example1-179-circles
 /// The name the built-in Example 1 has in messages.
 pub const EXAMPLE1_NAME: &str = "<built-in scenarios/example1-179-circles.ron>";
 
+/// Fault injection for the tests of panic isolation (a sweep's variant
+/// that panics fails alone, locally and under MPI): a run whose scenario
+/// is named as this variable says panics at its start, after taking its
+/// folder's lock. Unset in any ordinary use.
+pub const TEST_PANIC_VAR: &str = "SABO_TEST_PANIC";
+
 /// Why a command failed, with its exit code.
 #[derive(Debug)]
 pub enum Failure {
@@ -39,6 +45,15 @@ pub enum Failure {
     Diverged(String),
     /// Ctrl-C or SIGTERM stopped the run (a checkpoint was written).
     Interrupted(String),
+    /// The results folder is locked by another run, or its lock could not
+    /// be taken.
+    Locked(crate::lock::LockError),
+}
+
+impl From<crate::lock::LockError> for Failure {
+    fn from(e: crate::lock::LockError) -> Self {
+        Failure::Locked(e)
+    }
 }
 
 impl Failure {
@@ -48,6 +63,7 @@ impl Failure {
             Failure::Scenario(e) => e.exit_code(),
             Failure::Io(_) | Failure::Diverged(_) => exit::RUNTIME,
             Failure::Interrupted(_) => exit::INTERRUPTED,
+            Failure::Locked(e) => e.code(),
         }
     }
 }
@@ -57,6 +73,7 @@ impl std::fmt::Display for Failure {
         match self {
             Failure::Scenario(e) => write!(f, "{e}"),
             Failure::Io(s) | Failure::Diverged(s) | Failure::Interrupted(s) => f.write_str(s),
+            Failure::Locked(e) => write!(f, "{e}"),
         }
     }
 }
@@ -101,15 +118,23 @@ pub fn run_with(args: &RunArgs, registry: &LoadRegistry) -> Result<Report, Failu
         .unwrap_or_else(|| PathBuf::from("results").join(&s.name));
     let prepare_err =
         |e: std::io::Error| Failure::Io(format!("cannot prepare the results folder {}: {e}", dir_path.display()));
+    // Locked before anything in it is touched; released when this returns.
+    let _lock = crate::lock::FolderLock::acquire(&dir_path)?;
+    if std::env::var(TEST_PANIC_VAR).is_ok_and(|n| n == s.name) {
+        panic!(
+            "{TEST_PANIC_VAR}: the run of `{}` panics here, as the variable asks",
+            s.name
+        );
+    }
     let dir = ResultsDir::prepare(&dir_path).map_err(prepare_err)?;
     checkpoint_files::clear(&dir_path).map_err(prepare_err)?;
     dir.write_atomic(output::RESOLVED, sabo_scenario::to_ron_string(s).as_bytes())
         .map_err(|e| io_failure(&dir_path, output::RESOLVED, e))?;
     tracing::info!(
-        "{}: {} particles, {} walls, dt = {:e} s ({:.3} of the critical step), {} stage(s); results in {}",
+        "{}: {}, {}, dt = {:e} s ({:.3} of the critical step), {} stage(s); results in {}",
         s.name,
-        loaded.particles.len(),
-        loaded.walls.len(),
+        particles(loaded.particles.len()),
+        plural(loaded.walls.len(), "wall"),
         s.time.dt.si(),
         s.time.dt.si() / loaded.critical_time_step,
         stages::plan(s).len(),
@@ -546,11 +571,34 @@ fn failed(session: &Session, sim: &mut Simulation, state: &mut RunnerState, time
     }
 }
 
+/// `n` and `word`, `word` in the plural unless `n` is 1: `1 particle`,
+/// `2 particles`.
+pub fn plural(n: usize, word: &str) -> String {
+    if n == 1 {
+        format!("1 {word}")
+    } else {
+        format!("{n} {word}s")
+    }
+}
+
+/// `n particles`, or `1 particle`.
+fn particles(n: usize) -> String {
+    plural(n, "particle")
+}
+
 /// Prints the short account of a finished run to stdout.
 pub fn print_report(r: &Report) {
     let s = &r.summary;
+    // Without a rest criterion (`rest: None`) the time limit is the end
+    // asked for, not a failure to settle (the history then has no
+    // thresholds to measure against).
+    let no_rest = s
+        .convergence
+        .as_ref()
+        .is_some_and(|c| c.kinetic_energy_over_rest_threshold.is_nan());
     let how = match s.run.end_reason {
         output::EndReason::Rest => "at rest",
+        output::EndReason::TimeLimit if no_rest => "at its time limit (no rest criterion: `rest: None`)",
         output::EndReason::TimeLimit => "TIME LIMIT reached before rest",
         output::EndReason::Diverged => "diverged",
         output::EndReason::Interrupted => "interrupted",
@@ -559,7 +607,7 @@ pub fn print_report(r: &Report) {
         "{}: {how} at t = {:.4} s after {} steps ({:.2} s wall, {:.0} steps/s)",
         s.run.scenario, s.run.simulated_time_s, s.run.steps, s.run.wall_time_s, s.run.steps_per_second
     );
-    println!("  {} particles, weight {:.6e} N", s.run.particles, s.weight_n);
+    println!("  {}, weight {:.6e} N", particles(s.run.particles), s.weight_n);
     for w in &s.walls {
         if w.status == "removed" {
             println!("  wall {:<8} removed (a stage took it away): no load, no K", w.name);
@@ -572,7 +620,11 @@ pub fn print_report(r: &Report) {
     }
     crate::design_console::print_balance(s);
     crate::design_console::print_design(s);
-    print_earth_pressure(s);
+    if s.run.particles > 1 {
+        print_earth_pressure(s);
+    } else {
+        println!("  no earth-pressure analysis: one particle is not a fill (K, H and sigma_vmax need several)");
+    }
     crate::design_console::print_loaded(s);
     for w in s.diagnostics.warnings.iter().chain(&s.warnings) {
         println!("  warning: {w}");
@@ -629,8 +681,14 @@ fn print_earth_pressure(s: &output::Summary) {
 fn print_k(label: &str, k: &sabo_report::summary::EarthPressureCoefficient, n: usize) {
     println!(
         "  {label} K mean/median: height reading {:.3}/{:.3}, depth reading {:.3}/{:.3}; aggregate {:.3}; \
-         against measured sigma_v {:.3} ({n} particles)",
-        k.height.mean, k.height.median, k.depth.mean, k.depth.median, k.aggregate, k.measured_sigma_v.mean
+         against measured sigma_v {:.3} ({})",
+        k.height.mean,
+        k.height.median,
+        k.depth.mean,
+        k.depth.median,
+        k.aggregate,
+        k.measured_sigma_v.mean,
+        particles(n)
     );
 }
 
@@ -671,20 +729,72 @@ pub fn report(args: &ReportArgs) -> u8 {
     code
 }
 
-/// `sabo check`: validates each file (custom loads against `registry`);
-/// the exit code is the worst.
+/// `sabo check SWEEP`: the sweep file read and checked (axes, field
+/// paths, combinations), every variant planned and loaded as a run would
+/// load it (values), and the figures' columns checked, without running
+/// anything; prints each problem, returns the exit code.
+fn check_sweep(path: &Path, registry: &LoadRegistry) -> u8 {
+    let options = LoadOptions {
+        custom_loads: registry.clone(),
+        ..LoadOptions::default()
+    };
+    let planned = sabo_sweep::plan::read(path).and_then(|def| {
+        let out = PathBuf::from("results").join(&def.name);
+        let sweep = sabo_sweep::plan::plan(path, def, &out, &options)?;
+        sabo_sweep::plan::check_figures(&sweep)?;
+        Ok(sweep)
+    });
+    let sweep = match planned {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("{e}");
+            return exit::BAD_INPUT;
+        }
+    };
+    let bad: Vec<&String> = sweep.variants.iter().filter_map(|v| v.error.as_ref()).collect();
+    for e in &bad {
+        eprintln!("{e}");
+    }
+    if !bad.is_empty() {
+        eprintln!(
+            "{}: {} of {} variants are bad (above); allowed: values every variant's scenario accepts",
+            path.display(),
+            bad.len(),
+            sweep.variants.len()
+        );
+        return exit::BAD_INPUT;
+    }
+    println!(
+        "{}: ok: sweep `{}`, {} of the base {}, {}",
+        path.display(),
+        sweep.def.name,
+        plural(sweep.variants.len(), "variant"),
+        sweep.def.base,
+        plural(sweep.def.figures.len(), "figure")
+    );
+    exit::OK
+}
+
+/// `sabo check`: validates each file, a scenario or a sweep file (custom
+/// loads against `registry`); the exit code is the worst.
 pub fn check(args: &CheckArgs, registry: &LoadRegistry) -> u8 {
     let mut code = exit::OK;
     for path in &args.scenarios {
+        if let Ok(src) = sabo_scenario::read_text(path, "file")
+            && sabo_sweep::plan::is_sweep_text(&src)
+        {
+            code = code.max(check_sweep(path, registry));
+            continue;
+        }
         match load(Some(path), registry) {
             Ok(l) => {
                 let s = &l.scenario;
                 println!(
-                    "{}: ok: `{}`, {} particles, {} walls, dt = {:e} s = {:.3} of the critical step {:.3e} s",
+                    "{}: ok: `{}`, {}, {}, dt = {:e} s = {:.3} of the critical step {:.3e} s",
                     path.display(),
                     s.name,
-                    l.particles.len(),
-                    l.walls.len(),
+                    particles(l.particles.len()),
+                    plural(l.walls.len(), "wall"),
                     s.time.dt.si(),
                     s.time.dt.si() / l.critical_time_step,
                     l.critical_time_step
