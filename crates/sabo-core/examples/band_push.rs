@@ -35,7 +35,7 @@ pub fn push_band(push: Res<BandPush>, mut particles: Query<(&Pose, &mut Force)>)
 impl SaboPlugin for BandPush {
     fn build(&self, sim: &mut Simulation) {
         sim.world_mut().insert_resource(*self);
-        sim.add_systems(push_band.in_set(BoundaryLoads));
+        sim.add_systems(push_band.in_set(BoundaryLoads).after(CoreLoads));
     }
 }
 

@@ -39,7 +39,7 @@ pub use loads::{BackPressure, LoadLabel, LoadRecord, Ramp, ServoWall, ServoWallS
 pub use material::{Material, MaterialId};
 pub use parallel::{DEFAULT_PARALLEL_THRESHOLD, ParallelThreshold};
 pub use resources::*;
-pub use schedule::{BoundaryLoads, SimSet, Step};
+pub use schedule::{BoundaryLoads, CoreLoads, SimSet, Step};
 pub use simulation::{BuildError, ParticleSpec, ParticleState, SaboPlugin, Simulation, SimulationConfig, WallSpec};
 
 pub use bevy_ecs;

@@ -35,12 +35,27 @@ pub enum SimSet {
     Gather,
 }
 
-/// Loads added from outside the core (e.g. a back pressure, a push on a
-/// band of particles): systems here run after the contact forces and
-/// gravity have been written to [`crate::Force`] and add to it. Add a
-/// system with `sim.add_systems(my_load.in_set(BoundaryLoads))`.
+/// Boundary loads (a back pressure, a surcharge, a push on a band of
+/// particles): systems here run after the contact forces and gravity have
+/// been written to [`crate::Force`] and add to it. Add a system with
+/// `sim.add_systems(my_load.in_set(BoundaryLoads).after(CoreLoads))`.
+///
+/// **The order rule.** Floating-point addition is not associative, so two
+/// systems that add to `Force` give bits that depend on which runs first:
+/// every system in this set that writes a component another one reads or
+/// writes must be ordered against it (`.after(CoreLoads)` against the
+/// core's loads, `.chain()` or `.before`/`.after` among a plugin's own).
+/// bevy's ambiguity detection checks it:
+/// [`crate::Simulation::check_system_order`] fails on any unordered pair,
+/// and the tests run it on the core's schedule and on the example plugin's.
 #[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub struct BoundaryLoads;
+
+/// The core's own loads, inside [`BoundaryLoads`], in a fixed order: the
+/// back pressure, the surcharge, the servo walls. A plugin's load goes
+/// `.after(CoreLoads)`.
+#[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct CoreLoads;
 
 /// The label of the step schedule.
 #[derive(ScheduleLabel, Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -78,16 +93,17 @@ pub fn step_schedule() -> Schedule {
             .in_set(SimSet::Forces)
             .before(BoundaryLoads),
     );
-    // The core's own loads; each does nothing without a load entity. The
-    // surcharge adds to `Force` after the back pressure, in a fixed order,
-    // so the sums do not depend on the executor.
+    // The core's own loads, in a fixed order (each does nothing without a
+    // load entity), so the sums into `Force` do not depend on the executor.
+    schedule.configure_sets(CoreLoads.in_set(BoundaryLoads));
     schedule.add_systems(
         (
             loads::apply_back_pressure,
-            loads::apply_surcharge.after(loads::apply_back_pressure),
+            loads::apply_surcharge,
             loads::control_servo_walls,
         )
-            .in_set(BoundaryLoads),
+            .chain()
+            .in_set(CoreLoads),
     );
     schedule.add_systems(integrate::integrate.in_set(SimSet::Integrate));
     // Chained: the wall loads add the walls' work to the energy guard before

@@ -369,10 +369,28 @@ impl Simulation {
     }
 
     /// Adds systems to the step schedule: the plugin point. Put a load in
-    /// [`crate::BoundaryLoads`], e.g. `sim.add_systems(push.in_set(BoundaryLoads))`.
+    /// [`crate::BoundaryLoads`] after the core's loads, e.g.
+    /// `sim.add_systems(push.in_set(BoundaryLoads).after(CoreLoads))`.
     pub fn add_systems<M>(&mut self, systems: impl IntoScheduleConfigs<ScheduleSystem, M>) -> &mut Self {
         self.schedule.add_systems(systems);
         self
+    }
+
+    /// Checks that no two systems of the step schedule with conflicting
+    /// access (e.g. two loads adding to `Force`) are left unordered
+    /// (bevy's ambiguity detection as an error; the rule is at
+    /// [`crate::BoundaryLoads`]). Call it on a new world, after adding the
+    /// plugins' systems and before the first step; the error lists each
+    /// unordered pair and what they both touch.
+    pub fn check_system_order(&mut self) -> Result<(), String> {
+        use bevy_ecs::schedule::{LogLevel, ScheduleBuildSettings};
+        self.schedule.set_build_settings(ScheduleBuildSettings {
+            ambiguity_detection: LogLevel::Error,
+            ..ScheduleBuildSettings::default()
+        });
+        let built = self.schedule.initialize(&mut self.world).map(|_| ());
+        self.schedule.set_build_settings(ScheduleBuildSettings::default());
+        built.map_err(|e| e.to_string(self.schedule.graph(), &self.world))
     }
 
     /// Configures system sets of the step schedule (ordering a user's own

@@ -18,7 +18,7 @@ use bevy_ecs::prelude::*;
 use sabo_core::loads::back_pressure::{ExposureScratch, expose};
 use sabo_core::loads::{BackPressure, Ramp, Side};
 use sabo_core::snapshot::BodySnapshot;
-use sabo_core::{BoundaryLoads, DVec2, Force, LoadLabel, LoadRecord, ParticleIndex, Simulation, Thickness};
+use sabo_core::{BoundaryLoads, CoreLoads, DVec2, Force, LoadLabel, LoadRecord, ParticleIndex, Simulation, Thickness};
 use sabo_scenario::loads::{CustomLoad, LoadContext};
 use sabo_scenario::units::{Length, Pressure};
 use serde::{Deserialize, Serialize};
@@ -182,7 +182,7 @@ impl CustomLoad for Hydrostatic {
     }
 
     fn add_systems(&self, sim: &mut Simulation) {
-        sim.add_systems(apply_hydrostatic.in_set(BoundaryLoads));
+        sim.add_systems(apply_hydrostatic.in_set(BoundaryLoads).after(CoreLoads));
         // A resumed run rebuilds the world from the scenario, where a load
         // switched on in a stage before the checkpoint does not exist yet:
         // the load entities travel in the checkpoint instead.

@@ -198,7 +198,9 @@ fn a_run_resumed_in_stage_two_keeps_the_load() {
 /// each step: that is how the analysis learns of it.
 mod surcharge {
     use bevy_ecs::prelude::*;
-    use sabo_core::{BoundaryLoads, DVec2, Force, LoadLabel, LoadRecord, ParticleIndex, Pose, Shape, Simulation};
+    use sabo_core::{
+        BoundaryLoads, CoreLoads, DVec2, Force, LoadLabel, LoadRecord, ParticleIndex, Pose, Shape, Simulation,
+    };
     use sabo_scenario::loads::{CustomLoad, LoadContext};
     use sabo_scenario::units::Pressure;
 
@@ -249,7 +251,7 @@ mod surcharge {
         }
 
         fn add_systems(&self, sim: &mut Simulation) {
-            sim.add_systems(apply_surcharge.in_set(BoundaryLoads));
+            sim.add_systems(apply_surcharge.in_set(BoundaryLoads).after(CoreLoads));
         }
 
         fn switch_on(&self, params: &ron::Value, ctx: &LoadContext, sim: &mut Simulation) -> Result<(), String> {
@@ -333,4 +335,18 @@ fn a_user_surcharge_closes_the_balance_with_the_loads() {
         "{}",
         s.fill.surcharge_pa
     );
+}
+
+/// The example's system is ordered after the core's loads: bevy's
+/// ambiguity detection finds no unordered pair in a world with it (the
+/// order rule of `sabo_core::BoundaryLoads`).
+#[test]
+fn the_example_load_is_ordered_after_the_core_loads() {
+    use sabo_runner::CustomLoad;
+    let mut sim = sabo_core::Simulation::new(
+        sabo_core::SimulationConfig::default(),
+        vec![sabo_core::Material::paper_fill()],
+    );
+    Hydrostatic.add_systems(&mut sim);
+    sim.check_system_order().unwrap_or_else(|e| panic!("{e}"));
 }

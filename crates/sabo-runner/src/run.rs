@@ -169,6 +169,15 @@ pub fn build(loaded: &LoadedScenario, registry: &LoadRegistry, threads: Option<u
         .simulation(threads.map(|n| n as usize))
         .map_err(|e| Failure::Io(format!("cannot build the world: {e}")))?;
     sabo_scenario::loads::add_custom_systems(&loaded.scenario, registry, &mut sim);
+    // A program's load left unordered against another (both adding to
+    // `Force`) would make the results depend on the executor's order: a
+    // program error, refused before the first step.
+    sim.check_system_order().map_err(|e| {
+        Failure::Io(format!(
+            "cannot build the world: systems of this program's loads are not ordered (sabo_core::BoundaryLoads \
+             says how): {e}"
+        ))
+    })?;
     Ok(sim)
 }
 

@@ -159,7 +159,7 @@ fn ramp(mut r: ResMut<Counter>, mut q: Query<(&ParticleIndex, &mut Force)>) {
 fn with_ramp() -> Simulation {
     let mut sim = common::lattice_of_discs(SimulationConfig::default(), 10, 18, 179, 3);
     sim.world_mut().insert_resource(Counter::default());
-    sim.add_systems(ramp.in_set(BoundaryLoads));
+    sim.add_systems(ramp.in_set(BoundaryLoads).after(CoreLoads));
     sim.add_checkpoint_part(
         "ramp",
         |w| w.resource::<Counter>().0.to_le_bytes().to_vec(),

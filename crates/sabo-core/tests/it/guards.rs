@@ -35,7 +35,7 @@ fn poison(time: Res<SimTime>, mut q: Query<(&ParticleIndex, &mut Force)>) {
 #[test]
 fn nan_from_a_system_is_caught_in_the_step_it_appears() {
     let mut sim = common::lattice_of_discs(SimulationConfig::default(), 10, 18, 179, 3);
-    sim.add_systems(poison.in_set(BoundaryLoads));
+    sim.add_systems(poison.in_set(BoundaryLoads).after(CoreLoads));
     let t = trip(&mut sim);
     assert_eq!(t.kind, GuardKind::NonFinite);
     // The system runs in step POISON_AT + 1 (steps counted from 1).

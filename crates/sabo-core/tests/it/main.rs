@@ -12,3 +12,4 @@ mod impact;
 mod plugin;
 mod rest_on_wall;
 mod sliding;
+mod system_order;
