@@ -9,14 +9,22 @@
 //! - [`Ellipse`]: area, mass and inertia, boundary point at a polar angle
 //!   (eqs. 2-3, Appendix I), radius of curvature, support point, bounding
 //!   radius.
-//! - [`ray`]: the paper's ray distance `L(theta)` (eq. 9), its derivative,
-//!   the minimum of eq. 10-11 by safeguarded Newton, and the paper's contact
-//!   method built on it ([`ContactMethod::PaperRay`]).
-//! - [`implicit`]: the default method ([`ContactMethod::Implicit`]): j's
-//!   implicit function along i's parametric boundary, a trigonometric
-//!   polynomial of degree 2, whose sign changes are the intersection points.
-//! - [`circle_circle`]: the exact closed form for two circles.
-//! - [`ellipse_wall`]: an ellipse against a straight wall segment.
+//! - [`Wall`]: a straight wall segment.
+//! - [`contact`]: the contact queries, one file per pair of shapes (the
+//!   layout of parry's `query::contact`):
+//!   - [`contact::ellipse_ellipse_ray`]: the paper's ray distance
+//!     `L(theta)` (eq. 9), its derivative, the minimum of eq. 10-11 by
+//!     safeguarded Newton, and the paper's contact method built on it
+//!     ([`ContactMethod::PaperRay`]);
+//!   - [`contact::ellipse_ellipse_implicit`]: the default method
+//!     ([`ContactMethod::Implicit`]): j's implicit function along i's
+//!     parametric boundary, a trigonometric polynomial of degree 2, whose
+//!     sign changes are the intersection points;
+//!   - [`circle_circle()`]: the exact closed form for two circles;
+//!   - [`ellipse_wall()`]: an ellipse against a straight wall segment;
+//!   - [`ellipse_ellipse()`]: the dispatcher by method.
+//! - [`trig`]: the trigonometric polynomials and root searches the
+//!   implicit method uses.
 //!
 //! Every query returns `Option<`[`Contact`]`>` with the same conventions
 //! (see [`Contact`]): the contact point is the midpoint of the chord
@@ -30,19 +38,15 @@
 //! ([`ContactKind::Degenerate`]). No query returns NaN or panics for finite
 //! input with positive semi-axes.
 
-pub mod circle;
 pub mod contact;
 pub mod ellipse;
-pub mod implicit;
-pub mod ray;
 pub mod trig;
 pub mod wall;
 
-pub use circle::circle_circle;
-pub use contact::{Contact, ContactKind, ContactMethod, WarmStart, ellipse_ellipse};
+pub use contact::{Contact, ContactKind, ContactMethod, WarmStart, circle_circle, ellipse_ellipse, ellipse_wall};
 pub use ellipse::Ellipse;
 pub use glam::DVec2;
-pub use wall::{Wall, ellipse_wall};
+pub use wall::Wall;
 
 /// Rotates a vector by +90 degrees: `perp(r) = (-r.y, r.x)` (docs/physics.md
 /// section 3).

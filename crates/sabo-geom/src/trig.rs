@@ -3,7 +3,7 @@
 //!
 //! j's implicit function along i's parametric boundary `p(t)` is
 //! `g(t) = k0 + k1 cos t + k2 sin t + k3 cos 2t + k4 sin 2t`
-//! ([`crate::implicit`]); the wall and the circle need degree 1.
+//! ([`crate::contact::ellipse_ellipse_implicit`]); the wall and the circle need degree 1.
 //!
 //! Two root finders: [`TrigPoly2::root_on_arc`] (Newton on the chord
 //! parameter of an arc, one square root per step), and the one the implicit

@@ -159,7 +159,7 @@ fn check_clear(
     for (i, e) in ellipses.iter().enumerate() {
         let u = (e.center - seg.start).dot(along) / along.length_squared();
         let behind = seg.signed_distance(e.center) < 0.0 && (0.0..=1.0).contains(&u);
-        if behind || sabo_core::sabo_geom::wall::ellipse_wall(e, seg).is_some() {
+        if behind || sabo_core::sabo_geom::ellipse_wall(e, seg).is_some() {
             return Err(format!(
                 "wall `{}` cannot be added: particle {i} at ({:.4} m, {:.4} m) touches it or lies behind it; \
                  allowed: a wall clear of the fill when its stage starts (place it further out)",

@@ -15,9 +15,9 @@ use crate::common;
 use common::{Reference, Shape, cases, check_conventions, runner, unit};
 use proptest::prelude::*;
 use proptest::test_runner::TestCaseError;
+use sabo_geom::contact::ellipse_ellipse_implicit as implicit;
 use sabo_geom::{
     Contact, ContactKind, ContactMethod, DVec2, Ellipse, Wall, WarmStart, circle_circle, ellipse_ellipse, ellipse_wall,
-    implicit,
 };
 use std::cell::RefCell;
 use std::collections::BTreeMap;

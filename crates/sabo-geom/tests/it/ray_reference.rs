@@ -1,5 +1,5 @@
 //! The paper's ray distance `L(theta)` (eq. 9) and its minimum (eqs.
-//! 10-11) in `sabo_geom::ray`, against eq. 9 written out again in
+//! 10-11) in `sabo_geom::contact::ellipse_ellipse_ray`, against eq. 9 written out again in
 //! `common::ray_reference` (with the `+inf` rules of docs/physics.md section 2)
 //! and a dense scan of it (`common::min_ray_reference`):
 //!
@@ -18,7 +18,7 @@ use common::{
     runner,
 };
 use proptest::prelude::*;
-use sabo_geom::ray::{min_ray_distance, ray_distance, ray_distance_slope};
+use sabo_geom::contact::ellipse_ellipse_ray::{min_ray_distance, ray_distance, ray_distance_slope};
 use std::cell::Cell;
 use std::f64::consts::TAU;
 

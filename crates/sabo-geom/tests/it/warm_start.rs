@@ -1,4 +1,4 @@
-//! Warm start of the implicit method (`sabo_geom::implicit::contact` with
+//! Warm start of the implicit method (`sabo_geom::contact::ellipse_ellipse_implicit::contact` with
 //! `Some(prev.warm)`): after a small rigid motion (a DEM step) it gives the
 //! cold answer, to the roots' round-off; a wrong or stale warm start (any
 //! unit vectors, the two angles swapped, zeros, NaN, another pair's state,
@@ -9,7 +9,8 @@ use crate::common;
 use common::{Reference, Shape, Situation, cases, controlled_pair, random_pair, roundoff, runner, unit};
 use proptest::prelude::*;
 use proptest::test_runner::TestCaseError;
-use sabo_geom::{Contact, DVec2, WarmStart, implicit};
+use sabo_geom::contact::ellipse_ellipse_implicit as implicit;
+use sabo_geom::{Contact, DVec2, WarmStart};
 use std::cell::Cell;
 
 /// Compares a warm-started contact with the cold one. Both find the same

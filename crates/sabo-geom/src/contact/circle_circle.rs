@@ -1,7 +1,8 @@
 //! The exact closed form for two circles (the paper's Example 1 and the
 //! general DEM case): no iteration, no trigonometric call.
 
-use crate::{Contact, ContactKind, DVec2, Ellipse, WarmStart, perp};
+use super::{Contact, ContactKind, WarmStart};
+use crate::{DVec2, Ellipse, perp};
 
 /// Contact between the circle of radius `ri` at `ci` (body i) and the circle
 /// of radius `rj` at `cj` (body j), or `None` when they do not overlap

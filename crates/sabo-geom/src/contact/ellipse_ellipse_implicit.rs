@@ -39,7 +39,7 @@
 //! negative on the arc between them, which dividing `g` by the two known
 //! roots decides exactly (see `only_roots`); otherwise the cold path runs.
 
-use crate::contact::{self, Contact, ContactKind, WarmStart};
+use super::{self as contact, Contact, ContactKind, WarmStart};
 use crate::trig::{Quartic, RootSearch, TrigPoly2, half_tangent, halley_step, turn_by_half_tangent};
 use crate::{DVec2, Ellipse, perp};
 use std::f64::consts::FRAC_PI_4;
@@ -108,7 +108,7 @@ const MAX_ROOTS: usize = 4;
 
 /// Contact of ellipses i and j by the implicit method (see the module
 /// docs), warm-started from `warm` when given. Callers normally use
-/// [`crate::ellipse_ellipse`], which rejects far pairs first.
+/// [`crate::ellipse_ellipse()`], which rejects far pairs first.
 pub fn contact(i: &Ellipse, j: &Ellipse, warm: Option<WarmStart>) -> Option<Contact> {
     let g = implicit_along(i, j);
     if g.k.iter().all(|k| k.abs() <= COINCIDENT) {

@@ -58,11 +58,11 @@
 //! [`ContactKind::Contained`] (i inside j when `min L < 0`; j inside i when
 //! no ray of i meets j but `c_j` is inside i, which `L`, `+inf` on every
 //! ray, cannot see), more a [`ContactKind::Degenerate`]: the same answers as
-//! [`crate::implicit`].
+//! [`crate::contact::ellipse_ellipse_implicit`].
 
 use std::f64::consts::{PI, TAU};
 
-use crate::contact::{self, Contact, ContactKind};
+use super::{self as contact, Contact, ContactKind};
 use crate::{DVec2, Ellipse, cross, perp};
 
 /// Scan points across the reach window (an angle below pi), its ends
@@ -81,7 +81,7 @@ pub const FULL_SAMPLES: usize = 64;
 /// extrema, while the polar spacing is coarse in `alpha` near i's tips
 /// (`d alpha / d theta = a/b` there). With these, a sign change escapes
 /// the extremum test only if two extrema of `c` fall within 22.5 degrees of
-/// `alpha`, half the spacing of [`crate::implicit`]'s samples (and then the
+/// `alpha`, half the spacing of [`crate::contact::ellipse_ellipse_implicit`]'s samples (and then the
 /// Newton probes usually catch it).
 pub const PARAM_SAMPLES: usize = 16;
 
@@ -356,8 +356,8 @@ pub fn min_ray_distance(i: &Ellipse, j: &Ellipse, start: Option<f64>) -> (f64, f
 /// Contact of ellipses i and j by the paper's method (section 2 (2)-(3)):
 /// contact iff `min L < 0` (eq. 10), `P1`, `P2` the sign changes of `L` on
 /// either side of the minimum, with the conventions and hard-case answers
-/// of [`crate::implicit::contact`] (see [`ContactKind`] and the module
-/// docs). Callers normally use [`crate::ellipse_ellipse`] with
+/// of [`crate::contact::ellipse_ellipse_implicit::contact`] (see [`ContactKind`] and the module
+/// docs). Callers normally use [`crate::ellipse_ellipse()`] with
 /// [`crate::ContactMethod::PaperRay`], which rejects far pairs first.
 pub fn contact(i: &Ellipse, j: &Ellipse) -> Option<Contact> {
     // Exact rejection: separated along the centre line (support functions),
@@ -909,7 +909,7 @@ impl Scan {
 ///
 /// Two safeguards find it. Where the slope of `c` turns between two points
 /// (an extremum in between), the extremum is found and its side tested, as
-/// in [`crate::implicit`]. Where a Newton step on `c` from an end lands
+/// in [`crate::contact::ellipse_ellipse_implicit`]. Where a Newton step on `c` from an end lands
 /// inside the interval (`c` heads for zero and would reach it there), the
 /// interval is probed at [`PROBE_OVERSHOOT`] times that step and the test
 /// repeated on both parts: the probe lands past the hidden root, or past
@@ -975,7 +975,7 @@ fn hidden_sign_change(pair: &Pair, lo: &RayEval, hi: &RayEval) -> Option<RayEval
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::implicit;
+    use crate::contact::ellipse_ellipse_implicit as implicit;
     use proptest::prelude::*;
     use std::f64::consts::FRAC_PI_2;
 
@@ -1490,7 +1490,7 @@ mod tests {
     /// Long run against the implicit method, with statistics of the jumps
     /// of `L` at the intersection points:
     /// `N=300000 SEED=1 SHALLOW=1 MAX_ASPECT=10 cargo test --release -p
-    /// sabo-geom --lib ray::tests::stress_agreement -- --ignored --nocapture`.
+    /// sabo-geom --lib contact::ellipse_ellipse_ray::tests::stress_agreement -- --ignored --nocapture`.
     #[test]
     #[ignore = "long run; statistics for the reference method"]
     fn stress_agreement() {
