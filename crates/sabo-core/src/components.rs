@@ -128,7 +128,7 @@ pub struct Force {
 }
 
 /// One particle-particle or particle-wall contact with its history, kept
-/// compact (104 bytes of step state, 56 of report detail): the step reads
+/// compact (112 bytes of step state, 56 of report detail): the step reads
 /// only what it carries to the next step (partner, age, springs, warm
 /// start) and writes its results (forces and moments for the sums, overlap
 /// and kind for the guards); the full geometry of the pair ([`Contact`])
@@ -284,11 +284,12 @@ mod tests {
     #[test]
     fn contact_record_stays_compact() {
         // The step walks every contact record twice (the contacts pass,
-        // the force sums): 104 bytes of step state plus 56 of report
-        // detail (issue 8; the record with the whole geometry was 264).
+        // the force sums): 112 bytes of step state (104 before the rolling
+        // spring of issue 19) plus 56 of report detail (issue 8; the record
+        // with the whole geometry was 264).
         assert_eq!(std::mem::size_of::<ContactDetail>(), 56);
         assert!(
-            std::mem::size_of::<ContactState>() <= 160,
+            std::mem::size_of::<ContactState>() <= 168,
             "{}",
             std::mem::size_of::<ContactState>()
         );

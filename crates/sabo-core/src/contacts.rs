@@ -19,7 +19,7 @@ use crate::forces::LawContext;
 use crate::narrow_phase::{GeometryMethod, update_particle_contacts, update_wall_contacts};
 use crate::parallel::{OwnerQuery, ParallelThreshold, for_each_owner};
 use crate::snapshot::{BodySnapshot, WallSnapshot};
-use crate::{ContactLawParams, ContactState, Diagnostics, Materials, Thickness, TimeStep};
+use crate::{ContactLawParams, ContactState, Diagnostics, Materials, RollingResistanceParams, Thickness, TimeStep};
 
 /// The contacts system (in [`crate::SimSet::NarrowPhase`]): every
 /// particle's contact lists updated from its candidates and the force of
@@ -33,6 +33,7 @@ pub fn contacts(
     grid: Res<BroadPhaseGrid>,
     method: Res<GeometryMethod>,
     law: Res<ContactLawParams>,
+    rolling: Res<RollingResistanceParams>,
     materials: Res<Materials>,
     dt: Res<TimeStep>,
     thickness: Res<Thickness>,
@@ -45,6 +46,7 @@ pub fn contacts(
     let (long_chord, short_chord) = (AtomicU64::new(0), AtomicU64::new(0));
     let ctx = LawContext {
         law: law.0,
+        rolling: rolling.0,
         materials: &materials.0,
         dt: dt.0,
         thickness: thickness.0,

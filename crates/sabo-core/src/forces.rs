@@ -49,6 +49,8 @@ pub fn first_step_fraction(age: u32, du_n: f64, overlap: f64) -> f64 {
 pub(crate) struct LawContext<'a> {
     /// The law's parameters.
     pub law: crate::ContactLaw,
+    /// Rolling resistance, if on.
+    pub rolling: Option<crate::RollingResistance>,
     /// The materials by [`crate::MaterialId`].
     pub materials: &'a [crate::Material],
     /// The time step (s).
@@ -69,7 +71,10 @@ impl LawContext<'_> {
     /// Applies the contact law to one contact of geometry `g`: `du` from
     /// the displacements, stiffness by eq. 19, springs by eqs. 14-18, then
     /// the force on the owner `F_i = -f_n n - f_s t` and the moments
-    /// `cross(r_i, F_i)`, `cross(r_j, -F_i)` (docs/physics.md section 4).
+    /// `cross(r_i, F_i)`, `cross(r_j, -F_i)` (docs/physics.md section 4);
+    /// with rolling resistance on, its moment for the relative rotation
+    /// `dtheta` is added to both (`i_i`, `i_j`: the bodies' moments of
+    /// inertia, unused without it).
     #[allow(clippy::too_many_arguments)]
     fn apply(
         &self,
@@ -81,6 +86,9 @@ impl LawContext<'_> {
         radius_j: f64,
         m_i: f64,
         m_j: Option<f64>,
+        dtheta: f64,
+        i_i: f64,
+        i_j: f64,
     ) {
         let (k_n, clamps) = self.law.normal_stiffness(
             g.width,
@@ -112,7 +120,13 @@ impl LawContext<'_> {
             mu,
         );
         let force = -(g.normal * f.normal) - g.tangent * f.shear;
-        c.set_force(f, force, cross(g.lever_i, force), cross(g.lever_j, -force));
+        let (mut moment_i, mut moment_j) = (cross(g.lever_i, force), cross(g.lever_j, -force));
+        if let Some(rr) = self.rolling {
+            let m_r = rolling_moment(&rr, c, g, dtheta, self.dt, k_n, (m_i, i_i), m_j.map(|m| (m, i_j)));
+            moment_i += m_r;
+            moment_j -= m_r;
+        }
+        c.set_force(f, force, moment_i, moment_j);
         self.count(clamps);
     }
 
@@ -125,7 +139,24 @@ impl LawContext<'_> {
         let du = contact_displacement(di.linear, di.angular, g.lever_i, dj.linear, dj.angular, g.lever_j);
         let mat_i = &self.materials[b.material[i].0 as usize];
         let mat_j = &self.materials[b.material[j].0 as usize];
-        self.apply(c, g, du, mat_i, mat_j, g.curvature_radius_j, b.mass[i], Some(b.mass[j]));
+        let (i_i, i_j) = if self.rolling.is_some() {
+            (inertia(b, i), inertia(b, j))
+        } else {
+            (0.0, 0.0)
+        };
+        self.apply(
+            c,
+            g,
+            du,
+            mat_i,
+            mat_j,
+            g.curvature_radius_j,
+            b.mass[i],
+            Some(b.mass[j]),
+            di.angular - dj.angular,
+            i_i,
+            i_j,
+        );
     }
 
     /// The law at the contact `c` of particle `i` with wall `c.partner`, of
@@ -138,7 +169,8 @@ impl LawContext<'_> {
         let mat_i = &self.materials[b.material[i].0 as usize];
         let mat_w = &self.materials[w.material.0 as usize];
         let radius_w = w.effective_length.unwrap_or(g.curvature_radius_i);
-        self.apply(c, g, du, mat_i, mat_w, radius_w, b.mass[i], None);
+        let i_i = if self.rolling.is_some() { inertia(b, i) } else { 0.0 };
+        self.apply(c, g, du, mat_i, mat_w, radius_w, b.mass[i], None, di.angular, i_i, 0.0);
     }
 
     /// Adds one evaluation's clamps to the counts (integers: the sum does
@@ -151,6 +183,49 @@ impl LawContext<'_> {
             self.short_chord.fetch_add(clamps.short_chord, Ordering::Relaxed);
         }
     }
+}
+
+/// The moment of inertia `m (a^2 + b^2) / 4` of particle `i` from the
+/// snapshot (docs/physics.md, Conventions).
+#[inline]
+fn inertia(b: &BodySnapshot, i: usize) -> f64 {
+    let e = &b.ellipse[i];
+    b.mass[i] * (e.a * e.a + e.b * e.b) / 4.0
+}
+
+/// The rolling resistance moment on the owner of contact `c` (geometry
+/// `g`, relative rotation `dtheta`, stiffness `k_n`), advancing its rolling
+/// spring: the rolling radius `R_r = r_i r_j / (r_i + r_j)` from the lever
+/// arms `r_k = |lever_k|` (`r_i` at a wall) and the equivalent inertia
+/// `I_r` of [`crate::RollingResistance`]; `i` and `j` are `(mass, inertia)`
+/// of owner and partner (`None`: a wall).
+#[allow(clippy::too_many_arguments)]
+fn rolling_moment(
+    rr: &crate::RollingResistance,
+    c: &mut ContactState,
+    g: &Contact,
+    dtheta: f64,
+    dt: f64,
+    k_n: f64,
+    i: (f64, f64),
+    j: Option<(f64, f64)>,
+) -> f64 {
+    if c.springs.normal <= 0.0 {
+        // Separated this step (eqs. 15, 17): the springs were reset.
+        c.springs.rolling = 0.0;
+        return 0.0;
+    }
+    let r_i = g.lever_i.length();
+    let inv_i = 1.0 / (i.1 + i.0 * r_i * r_i);
+    let (r_r, inv) = match j {
+        None => (r_i, inv_i),
+        Some((m_j, i_j)) => {
+            let r_j = g.lever_j.length();
+            (r_i * r_j / (r_i + r_j), inv_i + 1.0 / (i_j + m_j * r_j * r_j))
+        }
+    };
+    let e_n = c.springs.normal;
+    rr.advance(&mut c.springs.rolling, dtheta, dt, k_n, e_n, r_r, 1.0 / inv)
 }
 
 /// Per-particle sums of contact forces and moments, indexed by particle.

@@ -10,7 +10,7 @@ use crate::forces::ForceAccumulator;
 use crate::guards::{GuardParticles, Guards, StepFacts, StepSums};
 use crate::snapshot::WallSnapshot;
 use crate::{
-    Diagnostics, LoadsUnsettled, ParticleIndex, RunControl, RunEnd, SimTime, TimeStep, WallBody, WallContacts,
+    Diagnostics, LoadsUnsettled, ParticleIndex, PrescribedMotions, RunControl, RunEnd, SimTime, TimeStep, WallBody, WallContacts,
     WallIndex, WallLoad,
 };
 
@@ -62,12 +62,24 @@ pub fn gather_energy_and_clock(
     particles: GuardParticles,
     walls: Query<&WallBody>,
     contact_sums: Res<ForceAccumulator>,
+    prescribed: Res<PrescribedMotions>,
 ) {
     let loads_unsettled = std::mem::take(&mut unsettled.bypass_change_detection().0);
     let g = gravity.0;
     let mut sums = StepSums::new();
     let (mut weight, mut load_work) = (0.0, 0.0);
+    let any_prescribed = !prescribed.0.is_empty();
     for (i, m, v, pose, shape, f, disp) in &particles {
+        if any_prescribed && prescribed.get(i.0).is_some() {
+            // A prescribed particle is held by its prescription: its
+            // reaction is no unbalanced force, its weight is not the fill's,
+            // and its energy is not the free particles' (docs/physics.md
+            // section 5, "Prescribed motion").
+            sums.lo = sums.lo.min(pose.position);
+            sums.hi = sums.hi.max(pose.position);
+            sums.count += 1;
+            continue;
+        }
         // The boundary loads: the force less the contacts' and the weight.
         let (contact_force, contact_moment) = contact_sums.0[i.0 as usize];
         load_work +=

@@ -5,8 +5,34 @@ use bevy_ecs::prelude::*;
 use glam::DVec2;
 
 use crate::{
-    Displacement, Force, Integrator, IntegratorKind, MassProperties, Pose, Shape, SimTime, TimeStep, Velocity, WallBody,
+    Displacement, Force, Integrator, IntegratorKind, LocalDamping, MassProperties, ParticleIndex, Pose,
+    PrescribedMotions, Shape, SimTime, TimeStep, Velocity, WallBody,
 };
+
+/// Cundall's local non-viscous damping (Cundall 1987; Itasca PFC's "local
+/// damping"): each degree of freedom's force reduced by `alpha |F|` against
+/// its velocity, `F_k - alpha |F_k| sign(v_k)` for `F_x`, `F_y` and the
+/// moment, with `sign(0) = 0` (no damping of a degree at rest). The
+/// velocity is the one the integrator holds at the start of the step (the
+/// mid-step `v_(n-1/2)` of symplectic Euler, PFC's choice; `v_(n-1)` of
+/// velocity Verlet). Numerical, not physics (docs/physics.md section 5).
+#[inline]
+pub fn local_damping(alpha: f64, force: &Force, velocity: &Velocity) -> Force {
+    let damp = |f: f64, v: f64| {
+        if v == 0.0 {
+            f
+        } else {
+            f - alpha * f.abs() * v.signum()
+        }
+    };
+    Force {
+        force: DVec2::new(
+            damp(force.force.x, velocity.linear.x),
+            damp(force.force.y, velocity.linear.y),
+        ),
+        moment: damp(force.moment, velocity.angular),
+    }
+}
 
 /// Advances one particle by one step of `dt` under `force`, with the scheme
 /// `scheme`; `first` marks the first step of a run (Verlet has no previous
@@ -55,13 +81,19 @@ pub fn advance(
     }
 }
 
-/// The integration system: moves every particle and every moving wall.
-#[allow(clippy::type_complexity)]
+/// The integration system: moves every particle and every moving wall. A
+/// particle with a prescribed motion ([`PrescribedMotions`]) moves at its
+/// velocity whatever the forces; the others under their force, reduced by
+/// [`local_damping`] when [`LocalDamping`] is on.
+#[allow(clippy::type_complexity, clippy::too_many_arguments)]
 pub fn integrate(
     dt: Res<TimeStep>,
     scheme: Res<IntegratorKind>,
     time: Res<SimTime>,
+    damping: Res<LocalDamping>,
+    prescribed: Res<PrescribedMotions>,
     mut particles: Query<(
+        &ParticleIndex,
         &Shape,
         &MassProperties,
         &Force,
@@ -71,17 +103,24 @@ pub fn integrate(
     )>,
     mut walls: Query<&mut WallBody>,
 ) {
-    let (dt, scheme, first) = (dt.0, scheme.0, time.step == 0);
-    for (shape, mass, force, mut velocity, mut pose, mut disp) in &mut particles {
-        let d = advance(
-            scheme,
-            first,
-            dt,
-            force,
-            mass,
-            velocity.bypass_change_detection(),
-            &disp,
-        );
+    let (dt, scheme, first, alpha) = (dt.0, scheme.0, time.step == 0, damping.0);
+    let any_prescribed = !prescribed.0.is_empty();
+    for (index, shape, mass, force, mut velocity, mut pose, mut disp) in &mut particles {
+        let velocity = velocity.bypass_change_detection();
+        let d = match any_prescribed.then(|| prescribed.get(index.0)).flatten() {
+            Some(v) => {
+                *velocity = v;
+                Displacement {
+                    linear: v.linear * dt,
+                    angular: v.angular * dt,
+                }
+            }
+            None if alpha > 0.0 => {
+                let damped = local_damping(alpha, force, velocity);
+                advance(scheme, first, dt, &damped, mass, velocity, &disp)
+            }
+            None => advance(scheme, first, dt, force, mass, velocity, &disp),
+        };
         let pose = pose.bypass_change_detection();
         pose.position += d.linear;
         if d.angular != 0.0 {

@@ -186,13 +186,76 @@ impl ContactLaw {
 }
 
 /// The spring history of one contact: the accumulated spring forces
-/// `e_n`, `e_s` (N), eqs. 14 and 16.
+/// `e_n`, `e_s` (N), eqs. 14 and 16, and the rolling spring's moment
+/// `M_r^k` (N m) of [`RollingResistance`] (zero while it is off).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct SpringState {
     /// Normal spring force `e_n` (N), compressive positive.
     pub normal: f64,
     /// Shear spring force `e_s` (N).
     pub shear: f64,
+    /// Rolling spring moment `M_r^k` on the owner (N m, counter-clockwise
+    /// positive); always zero without rolling resistance.
+    pub rolling: f64,
+}
+
+/// Rolling resistance at every contact, the elastic-plastic spring-dashpot
+/// model ("model C", EPSD) of Ai, Chen, Rotter and Ooi (2011, "Assessment
+/// of rolling resistance models in discrete element simulations", Powder
+/// Technology 206, 269-282). Optional and off by default: the paper's law
+/// has no rolling resistance (docs/physics.md section 4, "Rolling
+/// resistance").
+///
+/// Per step, with the relative rotation `dtheta_r = dphi_i - dphi_j` (the
+/// owner's less the partner's; a wall does not turn) and the rolling radius
+/// `R_r`:
+///
+/// ```text
+/// k_r   = 2.25 k_n mu_r^2 R_r^2                       (Ai et al. 2011, eq. 13)
+/// M_k  <- M_k - k_r dtheta_r                          (elastic spring)
+/// |M_k| <= mu_r R_r e_n       (else M_k = mu_r R_r e_n sign M_k, no dashpot)
+/// M_d   = -C_r dtheta_r / dt,  C_r = eta_r 2 sqrt(I_r k_r)
+/// I_r   = (1/(I_i + m_i r_i^2) + 1/(I_j + m_j r_j^2))^-1 (a wall: the first term only)
+/// ```
+///
+/// `M_k + M_d` acts on the owner and its opposite on the partner; forces
+/// are unchanged. For ellipses `r_k` is the distance from body k's centre
+/// to the contact point (its lever arm, `|r_k|`) and `R_r = r_i r_j / (r_i
+/// + r_j)` (`r_i` at a wall): for circles these are the radius less half
+/// the overlap, the model's `R_r` to within the overlap.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RollingResistance {
+    /// Coefficient of rolling resistance `mu_r` (dimensionless, > 0): the
+    /// limit moment is `mu_r R_r e_n`, and a disc is held on an incline up
+    /// to `atan(mu_r)`.
+    pub coefficient: f64,
+    /// Rolling viscous damping ratio `eta_r` (>= 0) of the critical
+    /// `2 sqrt(I_r k_r)`; the dashpot acts only while the spring is below
+    /// its limit.
+    pub damping_ratio: f64,
+}
+
+impl RollingResistance {
+    /// Advances the rolling spring `spring` (N m) by the relative rotation
+    /// `dtheta` (rad) over a step `dt` (s) and returns the moment on the
+    /// owner `M_k + M_d` (N m), for normal stiffness `k_n` (N/m), normal
+    /// spring force `e_n` (N; the limit is never negative), rolling radius
+    /// `r_r` (m) and equivalent inertia `i_r` (kg m^2) (the equations of
+    /// [`RollingResistance`]).
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
+    pub fn advance(&self, spring: &mut f64, dtheta: f64, dt: f64, k_n: f64, e_n: f64, r_r: f64, i_r: f64) -> f64 {
+        let mu_r = self.coefficient;
+        let k_r = 2.25 * k_n * mu_r * mu_r * r_r * r_r;
+        *spring -= k_r * dtheta;
+        let limit = mu_r * r_r * e_n.max(0.0);
+        if spring.abs() >= limit {
+            *spring = limit.copysign(*spring);
+            return *spring;
+        }
+        let c_r = self.damping_ratio * 2.0 * (i_r * k_r).sqrt();
+        *spring - c_r * dtheta / dt
+    }
 }
 
 /// The force at one contact after a step: total normal and shear forces
@@ -371,11 +434,35 @@ mod tests {
         for (rule, pulls) in [(TensionRule::Spring, true), (TensionRule::TotalForce, false)] {
             let mut s = SpringState {
                 normal: 100.0,
-                shear: 0.0,
+                ..SpringState::default()
             };
             // Receding fast: the spring stays compressed, the dashpot pulls.
             let f = spring(&mut s, rule, -1e-5, 0.0, 1e4);
             assert_eq!(f.normal < 0.0, pulls, "{rule:?}: {f:?}");
         }
+    }
+
+    #[test]
+    fn rolling_spring_is_elastic_then_plastic() {
+        let rr = RollingResistance {
+            coefficient: 0.1,
+            damping_ratio: 0.0,
+        };
+        // k_n = 1e6, R_r = 0.05 m: k_r = 2.25e6 * 0.01 * 0.0025 = 56.25 N m/rad;
+        // limit mu_r R_r e_n = 0.1 * 0.05 * 100 = 0.5 N m.
+        let mut m = 0.0;
+        let moment = rr.advance(&mut m, 1e-3, 1e-4, 1e6, 100.0, 0.05, 1.0);
+        assert!((m + 0.05625).abs() < 1e-15, "{m}");
+        assert_eq!(moment, m);
+        // A large turn reaches the limit, opposing the turn.
+        let moment = rr.advance(&mut m, 1.0, 1e-4, 1e6, 100.0, 0.05, 1.0);
+        assert_eq!(m, -0.5);
+        assert_eq!(moment, -0.5);
+        // Turning back unloads elastically from the limit.
+        rr.advance(&mut m, -1e-3, 1e-4, 1e6, 100.0, 0.05, 1.0);
+        assert!((m + 0.5 - 0.05625).abs() < 1e-15, "{m}");
+        // No normal force, no rolling moment.
+        let moment = rr.advance(&mut m, 1e-3, 1e-4, 1e6, 0.0, 0.05, 1.0);
+        assert_eq!(moment, 0.0);
     }
 }

@@ -34,7 +34,7 @@ pub mod units;
 pub use checkpoint::{Checkpoint, CheckpointError};
 pub use components::*;
 pub use guards::{GuardKind, GuardLimits, GuardTrip};
-pub use law::{ContactLaw, DampingMass, Stiffness, StiffnessClamp, TensionRule};
+pub use law::{ContactLaw, DampingMass, RollingResistance, Stiffness, StiffnessClamp, TensionRule};
 pub use loads::{BackPressure, LoadLabel, LoadRecord, Ramp, ServoWall, ServoWallState, Side};
 pub use material::{Material, MaterialId};
 pub use parallel::{DEFAULT_PARALLEL_THRESHOLD, ParallelThreshold};

@@ -39,6 +39,38 @@ pub struct Thickness(pub f64);
 #[derive(Resource, Clone, Copy, Debug, PartialEq, Default)]
 pub struct ContactLawParams(pub ContactLaw);
 
+/// Rolling resistance at the contacts ([`crate::RollingResistance`]);
+/// `None` (the default, the paper's law): none.
+#[derive(Resource, Clone, Copy, Debug, PartialEq, Default)]
+pub struct RollingResistanceParams(pub Option<crate::RollingResistance>);
+
+/// Cundall's local non-viscous damping coefficient `alpha` in `[0, 1)`
+/// (Cundall 1987, "Distinct element models of rock and soil structure", in
+/// Analytical and Computational Methods in Engineering Rock Mechanics,
+/// ch. 4; Itasca PFC's "local damping"): each degree of freedom's force
+/// in the integration is `F - alpha |F| sign(v)` (docs/physics.md section
+/// 5, "Local damping"). A numerical device to reach equilibrium sooner,
+/// not physics; 0 (the default): off.
+#[derive(Resource, Clone, Copy, Debug, PartialEq, Default)]
+pub struct LocalDamping(pub f64);
+
+/// Particles whose motion is prescribed, by particle index: `Some(v)` moves
+/// the particle at the constant velocity `v` whatever the forces on it
+/// (zero: a fixed particle); `None` or an index past the end: a free
+/// particle. Empty (the default): every particle is free. Set before the
+/// run from the scenario ([`crate::Simulation::prescribe_motion`]); it is
+/// a setting, not state, so a checkpoint does not carry it.
+#[derive(Resource, Clone, Debug, PartialEq, Default)]
+pub struct PrescribedMotions(pub Vec<Option<crate::Velocity>>);
+
+impl PrescribedMotions {
+    /// The prescribed velocity of particle `index`, if it has one.
+    #[inline]
+    pub fn get(&self, index: u32) -> Option<crate::Velocity> {
+        self.0.get(index as usize).copied().flatten()
+    }
+}
+
 /// The material table; particles and walls refer to it by
 /// [`crate::MaterialId`].
 #[derive(Resource, Clone, Debug, PartialEq, Default)]

@@ -49,6 +49,12 @@ pub struct SimulationConfig {
     pub parallel_threshold: usize,
     /// The numerical guards' thresholds.
     pub guards: GuardLimits,
+    /// Rolling resistance at the contacts; `None` (default): none, the
+    /// paper's law.
+    pub rolling: Option<crate::RollingResistance>,
+    /// Cundall's local damping coefficient `alpha` in `[0, 1)`
+    /// ([`crate::LocalDamping`]); 0 (default): off.
+    pub local_damping: f64,
 }
 
 impl Default for SimulationConfig {
@@ -64,6 +70,8 @@ impl Default for SimulationConfig {
             threads: None,
             parallel_threshold: crate::DEFAULT_PARALLEL_THRESHOLD,
             guards: GuardLimits::default(),
+            rolling: None,
+            local_damping: 0.0,
         }
     }
 }
@@ -204,6 +212,9 @@ impl Simulation {
         world.insert_resource(TimeStep(config.dt));
         world.insert_resource(Thickness(config.thickness));
         world.insert_resource(ContactLawParams(config.law));
+        world.insert_resource(crate::RollingResistanceParams(config.rolling));
+        world.insert_resource(crate::LocalDamping(config.local_damping));
+        world.insert_resource(crate::PrescribedMotions::default());
         world.insert_resource(Materials(materials));
         world.insert_resource(IntegratorKind(config.integrator));
         world.insert_resource(GeometryMethod(config.method));
@@ -294,6 +305,38 @@ impl Simulation {
                 (ParticleContacts::default(), WallContacts::default()),
             ))
             .id())
+    }
+
+    /// Prescribes the motion of particle `index`: from the next step on it
+    /// moves at the constant `velocity` whatever the forces on it (zero: a
+    /// fixed particle, e.g. a support of a statics setup or a rough base).
+    /// Its contacts load the other bodies as any particle's do; it is left
+    /// out of the rest criterion's and the energy guard's sums
+    /// (docs/physics.md section 5, "Prescribed motion"). A setting, like
+    /// the bodies: a checkpoint does not carry it.
+    pub fn prescribe_motion(&mut self, index: u32, velocity: Velocity) -> Result<(), BuildError> {
+        if index >= self.particles {
+            return Err(BuildError::Invalid(format!(
+                "no particle {index} to prescribe the motion of ({} particles)",
+                self.particles
+            )));
+        }
+        if !(velocity.linear.is_finite() && velocity.angular.is_finite()) {
+            return Err(BuildError::Invalid("a prescribed velocity must be finite".into()));
+        }
+        let n = self.particles as usize;
+        let mut p = self.world.resource_mut::<crate::PrescribedMotions>();
+        p.0.resize(n, None);
+        p.0[index as usize] = Some(velocity);
+        // Its velocity from the start, so that the first step's contacts and
+        // the energies see it.
+        let mut q = self.world.query::<(&ParticleIndex, &mut Velocity)>();
+        for (i, mut v) in q.iter_mut(&mut self.world) {
+            if i.0 == index {
+                *v = velocity;
+            }
+        }
+        Ok(())
     }
 
     /// Adds a wall.

@@ -135,7 +135,12 @@ pub fn simulation_config(s: &Scenario, threads: Option<usize>) -> SimulationConf
     };
     SimulationConfig {
         dt: s.time.dt.si(),
-        gravity: DVec2::new(0.0, -s.gravity.si()),
+        gravity: s.gravity.vector(),
+        rolling: c.rolling.map(|r| sabo_core::RollingResistance {
+            coefficient: r.coefficient,
+            damping_ratio: r.damping_ratio,
+        }),
+        local_damping: s.time.local_damping.unwrap_or(0.0),
         thickness: s.thickness.si(),
         law,
         integrator: match s.time.integrator {
@@ -163,6 +168,38 @@ pub fn simulation_config(s: &Scenario, threads: Option<usize>) -> SimulationConf
         },
         ..SimulationConfig::default()
     }
+}
+
+/// The prescribed motion of each of `particles` (from the packings of
+/// `origins`): an explicit particle's `motion`, or fixed below a packing's
+/// `fixed_below`; empty when there is none at all, so that a scenario
+/// without them builds the world it always did.
+pub fn motions(
+    s: &Scenario,
+    particles: &[sabo_core::ParticleSpec],
+    origins: &[crate::validate::Origin],
+) -> Vec<Option<sabo_core::Velocity>> {
+    let out: Vec<Option<sabo_core::Velocity>> = particles
+        .iter()
+        .zip(origins)
+        .map(|(p, o)| match s.fill.get(o.packing) {
+            Some(Packing::Explicit(e)) => e.particles.get(o.index).and_then(|d| d.motion).map(|m| match m {
+                Motion::Fixed => sabo_core::Velocity::default(),
+                Motion::Prescribed {
+                    velocity,
+                    angular_velocity,
+                } => sabo_core::Velocity {
+                    linear: DVec2::new(velocity.0.si(), velocity.1.si()),
+                    angular: angular_velocity.si(),
+                },
+            }),
+            Some(packing) => crate::validate::fixed_below(packing)
+                .filter(|h| p.position.y < h.si())
+                .map(|_| sabo_core::Velocity::default()),
+            None => None,
+        })
+        .collect();
+    if out.iter().all(Option::is_none) { Vec::new() } else { out }
 }
 
 /// A world for `s` with the given particles and walls.

@@ -84,6 +84,10 @@ pub struct LoadedScenario {
     pub particles: Vec<ParticleSpec>,
     /// The walls, in world order, named.
     pub walls: Vec<NamedWall>,
+    /// The prescribed motion of each particle, by index (`Some(v)`: it
+    /// moves at `v`, zero for a fixed one); empty when every particle is
+    /// free.
+    pub motions: Vec<Option<sabo_core::Velocity>>,
     /// The critical time step `2 sqrt(m_min / k_max)` (s) of the core.
     pub critical_time_step: f64,
     /// Warnings (e.g. a forced time step above the stability margin).
@@ -93,7 +97,13 @@ pub struct LoadedScenario {
 impl LoadedScenario {
     /// Builds the world; `threads` as in [`sabo_core::SimulationConfig::threads`].
     pub fn simulation(&self, threads: Option<usize>) -> Result<Simulation, BuildError> {
-        build::simulation(&self.scenario, &self.particles, &self.walls, threads)
+        let mut sim = build::simulation(&self.scenario, &self.particles, &self.walls, threads)?;
+        for (k, m) in self.motions.iter().enumerate() {
+            if let Some(v) = m {
+                sim.prescribe_motion(k as u32, *v)?;
+            }
+        }
+        Ok(sim)
     }
 
     /// Total weight of the particles `sum m |g|` (N), from their shapes.
@@ -296,11 +306,13 @@ pub fn load_str_with(src: &str, file: &str, options: &LoadOptions) -> Result<Loa
             )]));
         }
     }
+    let motions = build::motions(&scenario, &particles, &origins);
     Ok(LoadedScenario {
         file: file.to_string(),
         scenario,
         particles,
         walls,
+        motions,
         critical_time_step: critical,
         warnings,
     })

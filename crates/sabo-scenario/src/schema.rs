@@ -37,9 +37,11 @@ pub struct Scenario {
     /// Default 1 m.
     #[serde(default = "defaults::thickness")]
     pub thickness: Length,
-    /// Magnitude of gravity, acting along -y. Default 9.80665 m/s^2.
+    /// Gravity: a magnitude acting along -y (`"9.80665 m/s^2"`), or a
+    /// vector `(gx, gy)` (`("1.7 m/s^2", "-9.66 m/s^2")`: a tilted world,
+    /// e.g. an incline). Default 9.80665 m/s^2 along -y.
     #[serde(default = "defaults::gravity")]
-    pub gravity: Acceleration,
+    pub gravity: Gravity,
     /// The particle material.
     pub material: ParticleMaterial,
     /// Wall materials by name; walls name one of these or `"fill"` (the
@@ -88,6 +90,83 @@ pub struct Scenario {
     /// back to `atan(mu)` of the contacts and says so.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub reference: Option<ReferenceAngles>,
+}
+
+/// Gravity as the scenario gives it: a magnitude along -y, or a vector.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Gravity {
+    /// A magnitude (>= 0) acting along -y: the paper's, and every scenario's
+    /// before gravity could be a vector; written back as it was read.
+    Down(Acceleration),
+    /// The vector `(gx, gy)`.
+    Vector(Acceleration, Acceleration),
+}
+
+impl Gravity {
+    /// The acceleration vector (m/s^2).
+    pub fn vector(&self) -> sabo_core::DVec2 {
+        match self {
+            Self::Down(g) => sabo_core::DVec2::new(0.0, -g.si()),
+            Self::Vector(x, y) => sabo_core::DVec2::new(x.si(), y.si()),
+        }
+    }
+
+    /// Its magnitude `|g|` (m/s^2).
+    pub fn si(&self) -> f64 {
+        match self {
+            Self::Down(g) => g.si(),
+            Self::Vector(..) => self.vector().length(),
+        }
+    }
+}
+
+impl Serialize for Gravity {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        match self {
+            Self::Down(g) => g.serialize(s),
+            Self::Vector(x, y) => (x, y).serialize(s),
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for Gravity {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        use serde::de::value::{F64Deserializer, I64Deserializer, StrDeserializer, U64Deserializer};
+        use serde::de::{Error, SeqAccess, Visitor};
+        struct V;
+        impl<'de> Visitor<'de> for V {
+            type Value = Gravity;
+            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str(
+                    "an acceleration with its unit (along -y, e.g. \"9.80665 m/s^2\") or a vector of two, \
+                     e.g. (\"1.7 m/s^2\", \"-9.66 m/s^2\")",
+                )
+            }
+            fn visit_str<E: Error>(self, v: &str) -> Result<Gravity, E> {
+                Acceleration::deserialize(StrDeserializer::<E>::new(v)).map(Gravity::Down)
+            }
+            // A bare number: the quantity's own message (a unit is needed).
+            fn visit_f64<E: Error>(self, v: f64) -> Result<Gravity, E> {
+                Acceleration::deserialize(F64Deserializer::<E>::new(v)).map(Gravity::Down)
+            }
+            fn visit_i64<E: Error>(self, v: i64) -> Result<Gravity, E> {
+                Acceleration::deserialize(I64Deserializer::<E>::new(v)).map(Gravity::Down)
+            }
+            fn visit_u64<E: Error>(self, v: u64) -> Result<Gravity, E> {
+                Acceleration::deserialize(U64Deserializer::<E>::new(v)).map(Gravity::Down)
+            }
+            fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Gravity, A::Error> {
+                let two = "a vector of two accelerations (gx, gy)";
+                let x = seq.next_element::<Acceleration>()?.ok_or_else(|| A::Error::invalid_length(0, &two))?;
+                let y = seq.next_element::<Acceleration>()?.ok_or_else(|| A::Error::invalid_length(1, &two))?;
+                if seq.next_element::<serde::de::IgnoredAny>()?.is_some() {
+                    return Err(A::Error::invalid_length(3, &two));
+                }
+                Ok(Gravity::Vector(x, y))
+            }
+        }
+        d.deserialize_any(V)
+    }
 }
 
 /// The fill's friction angle and the wall friction angle, when the user
@@ -427,6 +506,12 @@ pub struct LatticePacking {
     /// packing's index in `fill`.
     #[serde(default)]
     pub seed: Option<u64>,
+    /// Fix the particles of this packing whose centre lies below this
+    /// height (a rough base, or supports of a statics setup): they do not
+    /// move, whatever the forces (docs/scenario.md, "Fixed and prescribed
+    /// particles"). Default: none, every particle free.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fixed_below: Option<Length>,
 }
 
 /// Random loose placement: `count` particles at uniformly random positions
@@ -459,6 +544,12 @@ pub struct RandomPacking {
     /// Seed; default as for [`LatticePacking::seed`].
     #[serde(default)]
     pub seed: Option<u64>,
+    /// Fix the particles of this packing whose centre lies below this
+    /// height (a rough base, or supports of a statics setup): they do not
+    /// move, whatever the forces (docs/scenario.md, "Fixed and prescribed
+    /// particles"). Default: none, every particle free.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fixed_below: Option<Length>,
 }
 
 /// A "natural pile": `count` particles with uniformly random orientations
@@ -485,6 +576,12 @@ pub struct PilePacking {
     /// Seed; default as for [`LatticePacking::seed`].
     #[serde(default)]
     pub seed: Option<u64>,
+    /// Fix the particles of this packing whose centre lies below this
+    /// height (a rough base, or supports of a statics setup): they do not
+    /// move, whatever the forces (docs/scenario.md, "Fixed and prescribed
+    /// particles"). Default: none, every particle free.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fixed_below: Option<Length>,
 }
 
 /// Particles listed one by one.
@@ -494,6 +591,14 @@ pub struct PilePacking {
 pub struct ExplicitPacking {
     /// The particles.
     pub particles: Vec<ParticleDef>,
+    /// Initial overlaps up to this depth are accepted between this
+    /// packing's particles and any particle or wall (a statics setup whose
+    /// touching particles are placed to within rounding). The springs start
+    /// at the geometric overlap: a contact present at the start holds no
+    /// force until the bodies approach further (the incremental law of
+    /// eqs. 14 and 16). Default: none, no initial contacts.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub overlap_tolerance: Option<Length>,
 }
 
 /// One particle of an [`ExplicitPacking`].
@@ -516,6 +621,29 @@ pub struct ParticleDef {
     /// Initial angular velocity (counter-clockwise). Default zero.
     #[serde(default)]
     pub angular_velocity: AngularVelocity,
+    /// `Fixed`, or `Prescribed(velocity: (vx, vy), angular_velocity: w)`:
+    /// the particle does not move, or moves at that constant velocity,
+    /// whatever the forces (its `velocity` and `angular_velocity` are then
+    /// not used). Default: none, a free particle.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub motion: Option<Motion>,
+}
+
+/// A particle whose motion is set, not computed.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum Motion {
+    /// Never moves (a support).
+    Fixed,
+    /// Moves at a constant velocity.
+    Prescribed {
+        /// Velocity of the centre `(vx, vy)`. Default zero.
+        #[serde(default)]
+        velocity: (Velocity, Velocity),
+        /// Angular velocity (counter-clockwise). Default zero.
+        #[serde(default)]
+        angular_velocity: AngularVelocity,
+    },
 }
 
 /// A boundary load (docs/scenario.md, "loads"). Once switched on (at the
@@ -692,6 +820,13 @@ pub struct TimeSettings {
     /// Default `SymplecticEuler`.
     #[serde(default)]
     pub integrator: IntegratorChoice,
+    /// Cundall's local non-viscous damping `alpha`, in `[0, 1)`: each
+    /// particle's force and moment reduced by `alpha |F|` against its
+    /// velocity in the integration (docs/physics.md section 5). Numerical,
+    /// a way to reach equilibrium sooner, not physics; 0.7 is PFC's usual
+    /// value for quasi-static problems. Default: none (off), the paper.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub local_damping: Option<f64>,
 }
 
 impl Default for TimeSettings {
@@ -700,6 +835,7 @@ impl Default for TimeSettings {
             dt: defaults::dt(),
             force_time_step: false,
             integrator: IntegratorChoice::default(),
+            local_damping: None,
         }
     }
 }
@@ -798,6 +934,27 @@ pub struct ContactSettings {
     /// Default `Implicit`.
     #[serde(default)]
     pub method: MethodChoice,
+    /// Rolling resistance at every contact (Ai et al. 2011's model C,
+    /// docs/physics.md section 4), e.g. `rolling: (coefficient: 0.1)`.
+    /// Default: none, the paper's law.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rolling: Option<RollingSettings>,
+}
+
+/// Rolling resistance (the elastic-plastic spring-dashpot model, "model C"
+/// of Ai, Chen, Rotter and Ooi 2011).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[serde(rename = "Rolling")]
+pub struct RollingSettings {
+    /// Coefficient of rolling resistance `mu_r`, in `(0, 1]`: the limit
+    /// moment `mu_r R_r e_n`; a disc is held on an incline up to
+    /// `atan(mu_r)`.
+    pub coefficient: f64,
+    /// Rolling damping ratio `eta_r` of the critical `2 sqrt(I_r k_r)`, in
+    /// `[0, 10]`. Default 0.3.
+    #[serde(default = "defaults::rolling_damping")]
+    pub damping_ratio: f64,
 }
 
 /// The defaults of every field, as when the `contact` section is left out
@@ -811,6 +968,7 @@ impl Default for ContactSettings {
             tension: TensionChoice::default(),
             clamp: ClampSettings::default(),
             method: MethodChoice::default(),
+            rolling: None,
         }
     }
 }
@@ -998,9 +1156,14 @@ pub mod defaults {
     pub fn thickness() -> Length {
         Length::from_si(1.0)
     }
+    /// The rolling damping ratio, 0.3.
+    pub fn rolling_damping() -> f64 {
+        0.3
+    }
+
     /// Standard gravity, 9.80665 m/s^2.
-    pub fn gravity() -> Acceleration {
-        Acceleration::from_si(sabo_core::units::STANDARD_GRAVITY)
+    pub fn gravity() -> Gravity {
+        Gravity::Down(Acceleration::from_si(sabo_core::units::STANDARD_GRAVITY))
     }
     /// The origin.
     pub fn origin() -> (Length, Length) {

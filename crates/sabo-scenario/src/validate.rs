@@ -124,7 +124,14 @@ pub fn check_values(s: &Scenario) -> Vec<Diagnostic> {
         );
     }
     c.positive("thickness", s.thickness);
-    c.non_negative("gravity", s.gravity);
+    match s.gravity {
+        Gravity::Down(g) => c.non_negative("gravity", g),
+        Gravity::Vector(x, y) => {
+            if !(x.si().is_finite() && y.si().is_finite()) {
+                c.push("gravity", "is not finite; allowed: a vector (gx, gy) of finite accelerations");
+            }
+        }
+    }
     if s.gravity.si() == 0.0 && s.end.rest.is_some() {
         c.push(
             "gravity",
@@ -166,6 +173,13 @@ pub fn check_values(s: &Scenario) -> Vec<Diagnostic> {
     }
     for (k, p) in s.fill.iter().enumerate() {
         check_packing(&mut c, &format!("fill[{k}]"), p);
+    }
+    for (k, p) in s.fill.iter().enumerate() {
+        if let Some(h) = fixed_below(p)
+            && !h.si().is_finite()
+        {
+            c.push(format!("fill[{k}].fixed_below"), "is not finite; allowed: a height");
+        }
     }
     check_time(&mut c, s);
     check_output(&mut c, s);
@@ -510,11 +524,25 @@ fn check_packing(c: &mut Checks, path: &str, p: &Packing) {
             if e.particles.is_empty() {
                 c.push(format!("{path}.particles"), "is empty; allowed: at least one particle");
             }
+            if let Some(t) = e.overlap_tolerance {
+                c.non_negative(&format!("{path}.overlap_tolerance"), t);
+            }
             for (k, d) in e.particles.iter().enumerate() {
                 let g = Grain::Ellipse { a: d.a, b: d.b };
                 check_grain(c, &format!("{path}.particles[{k}]"), &g);
             }
         }
+    }
+}
+
+/// The height below which a packing's particles are fixed, if it has one
+/// (`fixed_below` of a lattice, random or pile packing).
+pub fn fixed_below(p: &Packing) -> Option<crate::units::Length> {
+    match p {
+        Packing::Lattice(l) => l.fixed_below,
+        Packing::Random(r) => r.fixed_below,
+        Packing::NaturalPile(n) => n.fixed_below,
+        Packing::Explicit(_) => None,
     }
 }
 
@@ -724,6 +752,43 @@ fn check_time(c: &mut Checks, s: &Scenario) {
             format!("{} is out of range; allowed: max_x > min_x", k.clamp.max_x),
         );
     }
+    if let Some(r) = &k.rolling {
+        c.ratio(
+            "contact.rolling.coefficient",
+            r.coefficient,
+            Interval {
+                lo: 0.0,
+                hi: 1.0,
+                lo_open: true,
+                hi_open: false,
+            },
+            "a coefficient of rolling resistance mu_r",
+        );
+        c.ratio(
+            "contact.rolling.damping_ratio",
+            r.damping_ratio,
+            Interval {
+                lo: 0.0,
+                hi: 10.0,
+                lo_open: false,
+                hi_open: false,
+            },
+            "a damping ratio eta_r",
+        );
+    }
+    if let Some(a) = s.time.local_damping {
+        c.ratio(
+            "time.local_damping",
+            a,
+            Interval {
+                lo: 0.0,
+                hi: 1.0,
+                lo_open: false,
+                hi_open: true,
+            },
+            "a local damping coefficient alpha",
+        );
+    }
 }
 
 /// Where a generated particle came from, for messages.
@@ -741,6 +806,16 @@ impl Origin {
             Some(Packing::Explicit(_)) => format!("fill[{}].particles[{}]", self.packing, self.index),
             _ => format!("fill[{}]", self.packing),
         }
+    }
+}
+
+/// The initial overlap accepted for a particle from `origin`: its explicit
+/// packing's `overlap_tolerance`, else none: any contact is refused
+/// (`-1`, below every overlap depth a contact can have).
+fn overlap_tolerance(s: &Scenario, origin: &Origin) -> f64 {
+    match s.fill.get(origin.packing) {
+        Some(Packing::Explicit(e)) => e.overlap_tolerance.map_or(-1.0, |t| t.si()),
+        _ => -1.0,
     }
 }
 
@@ -809,14 +884,15 @@ pub fn check_particles(
     let added: BTreeSet<&str> = added_walls(s).collect();
     for (i, e) in ellipses.iter().enumerate() {
         for w in walls.iter().filter(|w| !added.contains(w.name.as_str())) {
-            if ellipse_wall(e, &w.segment).is_some() {
+            let tolerance = overlap_tolerance(s, &origins[i]);
+            if ellipse_wall(e, &w.segment).is_some_and(|g| g.overlap > tolerance) {
                 report(
                     &mut out,
                     Diagnostic::new(
                         origins[i].path(s),
                         format!(
                             "{} touches or crosses wall `{}`; allowed: no initial contacts (move it, or give more \
-                             clearance)",
+                             clearance; an explicit packing may accept overlaps up to its `overlap_tolerance`)",
                             describe(&particles[i]),
                             w.name
                         ),
@@ -839,7 +915,8 @@ pub fn check_particles(
             if (ei.center - ej.center).length() >= ei.a + ej.a {
                 continue;
             }
-            if ellipse_ellipse(ei, ej, ContactMethod::Implicit, None).is_some() {
+            let tolerance = overlap_tolerance(s, &origins[i]).max(overlap_tolerance(s, &origins[j]));
+            if ellipse_ellipse(ei, ej, ContactMethod::Implicit, None).is_some_and(|g| g.overlap > tolerance) {
                 // Reported at the later particle (the one placed onto the
                 // other), naming the earlier.
                 let (i, j) = (i.min(j), i.max(j));
@@ -848,7 +925,8 @@ pub fn check_particles(
                     Diagnostic::new(
                         origins[j].path(s),
                         format!(
-                            "{} overlaps the {}{}; allowed: no initial contacts (a larger spacing or gap)",
+                            "{} overlaps the {}{}; allowed: no initial contacts (a larger spacing or gap; an explicit packing \
+                             may accept overlaps up to its `overlap_tolerance`)",
                             describe(&particles[j]),
                             describe(&particles[i]),
                             if origins[j].packing != origins[i].packing {

@@ -35,19 +35,37 @@ use crate::law::{ClampCount, SpringState};
 use crate::narrow_phase::GeometryMethod;
 use crate::{
     ContactDetail, ContactLawParams, ContactState, Diagnostics, Displacement, Force, Gravity, IntegratorKind,
-    MassProperties, MaterialId, Materials, ParticleContacts, ParticleIndex, Pose, RestCriterion, RunControl, RunEnd,
+    LocalDamping, MassProperties, PrescribedMotions, RollingResistanceParams, MaterialId, Materials, ParticleContacts, ParticleIndex, Pose, RestCriterion, RunControl, RunEnd,
     Shape, SimTime, Thickness, TimeStep, Velocity, WallBody, WallContacts, WallIndex, WallLoad,
 };
 
 /// The settings compared, not restored: `(name, Debug text)`.
 fn settings(world: &World) -> Vec<(&'static str, String)> {
-    vec![
+    let mut s = vec![
         ("contact law", format!("{:?}", world.resource::<ContactLawParams>().0)),
         ("materials", format!("{:?}", world.resource::<Materials>().0)),
         ("thickness", format!("{:?}", world.resource::<Thickness>().0)),
         ("integrator", format!("{:?}", world.resource::<IntegratorKind>().0)),
         ("contact method", format!("{:?}", world.resource::<GeometryMethod>().0)),
-    ]
+    ];
+    // The options the paper has not, named only when on, so that a
+    // checkpoint without them is byte for byte what it was before them.
+    if let Some(r) = world.get_resource::<RollingResistanceParams>().and_then(|r| r.0) {
+        s.push(("rolling resistance", format!("{r:?}")));
+    }
+    if let Some(d) = world.get_resource::<LocalDamping>().filter(|d| d.0 != 0.0) {
+        s.push(("local damping", format!("{:?}", d.0)));
+    }
+    if let Some(p) = world.get_resource::<PrescribedMotions>().filter(|p| !p.0.is_empty()) {
+        s.push(("prescribed motions", format!("{:?}", p.0)));
+    }
+    s
+}
+
+/// True when the world has rolling resistance: its rolling springs are
+/// carried after the loads.
+fn rolling_on(world: &World) -> bool {
+    world.get_resource::<RollingResistanceParams>().is_some_and(|r| r.0.is_some())
 }
 
 fn put_contact(e: &mut Encoder, c: &ContactState) {
@@ -84,6 +102,8 @@ fn get_contact(d: &mut Decoder) -> Result<ContactState, CheckpointError> {
     let springs = SpringState {
         normal: d.f64()?,
         shear: d.f64()?,
+        // Carried after the loads, only with rolling resistance on.
+        rolling: 0.0,
     };
     let warm = WarmStart {
         p1: d.vec2()?,
@@ -433,6 +453,19 @@ pub fn capture(world: &mut World) -> Result<Vec<u8>, CheckpointError> {
         e.u32(load.contacts);
     }
     super::loads::capture(world, &mut e);
+    if rolling_on(world) {
+        // The rolling springs of every contact, particle by particle, in
+        // list order (particle contacts, then wall contacts).
+        let particles = by_index::<ParticleIndex>(world, |i| i.0)?;
+        for id in particles {
+            let r = world.entity(id);
+            for list in [r.get::<ParticleContacts>().map(|c| &c.0), r.get::<WallContacts>().map(|c| &c.0)] {
+                for c in list.into_iter().flatten() {
+                    e.f64(c.springs.rolling);
+                }
+            }
+        }
+    }
     Ok(e.into_bytes())
 }
 
@@ -465,6 +498,11 @@ pub fn restore(world: &mut World, bytes: &[u8]) -> Result<(), CheckpointError> {
             }
             None => return Err(CheckpointError::Mismatch(format!("unknown setting `{name}`"))),
         }
+    }
+    if let Some((name, _)) = ours.iter().find(|(n, _)| !saved.iter().any(|(s, _)| s == n)) {
+        return Err(CheckpointError::Mismatch(format!(
+            "the {name} is set in this world but not in the checkpoint"
+        )));
     }
     let n = d.len(PARTICLE_BYTES)?;
     let mut particles = Vec::with_capacity(n);
@@ -528,6 +566,13 @@ pub fn restore(world: &mut World, bytes: &[u8]) -> Result<(), CheckpointError> {
         walls.push((body, load));
     }
     let apply_loads = super::loads::decode(&mut d)?;
+    if rolling_on(world) {
+        for p in &mut particles {
+            for c in p.contacts.iter_mut().chain(p.wall_contacts.iter_mut()) {
+                c.springs.rolling = d.f64()?;
+            }
+        }
+    }
     if !d.is_done() {
         return Err(d.error("bytes after the last load"));
     }

@@ -11,4 +11,5 @@ mod guards;
 mod impact;
 mod plugin;
 mod rest_on_wall;
+mod rolling;
 mod sliding;

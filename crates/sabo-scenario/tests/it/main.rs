@@ -5,3 +5,4 @@ mod fuzz;
 mod output_settings;
 mod packings;
 mod scenarios_folder;
+mod statics;
