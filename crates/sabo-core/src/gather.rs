@@ -10,8 +10,8 @@ use crate::forces::ForceAccumulator;
 use crate::guards::{GuardParticles, Guards, StepFacts, StepSums};
 use crate::snapshot::WallSnapshot;
 use crate::{
-    Diagnostics, LoadsUnsettled, ParticleIndex, PrescribedMotions, RunControl, RunEnd, SimTime, TimeStep, WallBody, WallContacts,
-    WallIndex, WallLoad,
+    Diagnostics, LoadsUnsettled, ParticleIndex, PrescribedMotions, RunControl, RunEnd, SimTime, TimeStep, WallBody,
+    WallContacts, WallIndex, WallLoad,
 };
 
 /// Sums, per wall, the forces the particles apply to it (`-F_i` of each

@@ -19,11 +19,7 @@ use crate::{
 #[inline]
 pub fn local_damping(alpha: f64, force: &Force, velocity: &Velocity) -> Force {
     let damp = |f: f64, v: f64| {
-        if v == 0.0 {
-            f
-        } else {
-            f - alpha * f.abs() * v.signum()
-        }
+        if v == 0.0 { f } else { f - alpha * f.abs() * v.signum() }
     };
     Force {
         force: DVec2::new(

@@ -199,7 +199,11 @@ pub fn motions(
             None => None,
         })
         .collect();
-    if out.iter().all(Option::is_none) { Vec::new() } else { out }
+    if out.iter().all(Option::is_none) {
+        Vec::new()
+    } else {
+        out
+    }
 }
 
 /// A world for `s` with the given particles and walls.

@@ -157,8 +157,12 @@ impl<'de> Deserialize<'de> for Gravity {
             }
             fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Gravity, A::Error> {
                 let two = "a vector of two accelerations (gx, gy)";
-                let x = seq.next_element::<Acceleration>()?.ok_or_else(|| A::Error::invalid_length(0, &two))?;
-                let y = seq.next_element::<Acceleration>()?.ok_or_else(|| A::Error::invalid_length(1, &two))?;
+                let x = seq
+                    .next_element::<Acceleration>()?
+                    .ok_or_else(|| A::Error::invalid_length(0, &two))?;
+                let y = seq
+                    .next_element::<Acceleration>()?
+                    .ok_or_else(|| A::Error::invalid_length(1, &two))?;
                 if seq.next_element::<serde::de::IgnoredAny>()?.is_some() {
                     return Err(A::Error::invalid_length(3, &two));
                 }

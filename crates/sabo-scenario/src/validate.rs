@@ -128,7 +128,10 @@ pub fn check_values(s: &Scenario) -> Vec<Diagnostic> {
         Gravity::Down(g) => c.non_negative("gravity", g),
         Gravity::Vector(x, y) => {
             if !(x.si().is_finite() && y.si().is_finite()) {
-                c.push("gravity", "is not finite; allowed: a vector (gx, gy) of finite accelerations");
+                c.push(
+                    "gravity",
+                    "is not finite; allowed: a vector (gx, gy) of finite accelerations",
+                );
             }
         }
     }

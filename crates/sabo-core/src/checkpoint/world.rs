@@ -35,8 +35,9 @@ use crate::law::{ClampCount, SpringState};
 use crate::narrow_phase::GeometryMethod;
 use crate::{
     ContactDetail, ContactLawParams, ContactState, Diagnostics, Displacement, Force, Gravity, IntegratorKind,
-    LocalDamping, MassProperties, PrescribedMotions, RollingResistanceParams, MaterialId, Materials, ParticleContacts, ParticleIndex, Pose, RestCriterion, RunControl, RunEnd,
-    Shape, SimTime, Thickness, TimeStep, Velocity, WallBody, WallContacts, WallIndex, WallLoad,
+    LocalDamping, MassProperties, MaterialId, Materials, ParticleContacts, ParticleIndex, Pose, PrescribedMotions,
+    RestCriterion, RollingResistanceParams, RunControl, RunEnd, Shape, SimTime, Thickness, TimeStep, Velocity,
+    WallBody, WallContacts, WallIndex, WallLoad,
 };
 
 /// The settings compared, not restored: `(name, Debug text)`.
@@ -65,7 +66,9 @@ fn settings(world: &World) -> Vec<(&'static str, String)> {
 /// True when the world has rolling resistance: its rolling springs are
 /// carried after the loads.
 fn rolling_on(world: &World) -> bool {
-    world.get_resource::<RollingResistanceParams>().is_some_and(|r| r.0.is_some())
+    world
+        .get_resource::<RollingResistanceParams>()
+        .is_some_and(|r| r.0.is_some())
 }
 
 fn put_contact(e: &mut Encoder, c: &ContactState) {
@@ -459,7 +462,10 @@ pub fn capture(world: &mut World) -> Result<Vec<u8>, CheckpointError> {
         let particles = by_index::<ParticleIndex>(world, |i| i.0)?;
         for id in particles {
             let r = world.entity(id);
-            for list in [r.get::<ParticleContacts>().map(|c| &c.0), r.get::<WallContacts>().map(|c| &c.0)] {
+            for list in [
+                r.get::<ParticleContacts>().map(|c| &c.0),
+                r.get::<WallContacts>().map(|c| &c.0),
+            ] {
                 for c in list.into_iter().flatten() {
                     e.f64(c.springs.rolling);
                 }

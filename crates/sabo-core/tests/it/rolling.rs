@@ -87,6 +87,7 @@ fn a_rolling_disc_stops_within_the_analytic_distance() {
     // (6e-4 of R): 0.5% holds them all with room.
     assert!(hi - lo < 4e-4, "still rolling: {lo} .. {hi} m");
     let s = 0.5 * (lo + hi);
+    eprintln!("rolling disc, eta_r = 0: s = {s} m (rocking {lo} .. {hi}), closed form {s_analytic} m");
     assert!(
         (s - s_analytic).abs() < 0.005 * s_analytic,
         "rolled {s} m, expected {s_analytic} m"
@@ -102,6 +103,7 @@ fn a_rolling_disc_stops_within_the_analytic_distance() {
     let p = sim.particle_states()[0];
     assert!(p.velocity.linear.length() < 1e-4, "{:?}", p.velocity);
     let s = p.pose.position.x - x0;
+    eprintln!("rolling disc, eta_r = 0.3: s = {s} m");
     assert!(
         s < s_analytic && s > 0.96 * s_analytic,
         "rolled {s} m, expected a little less than {s_analytic} m"
@@ -135,7 +137,12 @@ fn rolling_resistance_holds_a_disc_on_an_incline_up_to_atan_mu_r() {
     let x0 = sim.particle_states()[0].pose.position.x;
     steps(&mut sim, 10_000);
     let p = sim.particle_states()[0];
-    assert!((p.pose.position.x - x0).abs() < 1e-3, "moved {}", p.pose.position.x - x0);
+    eprintln!("disc at 5 deg: moved {} m", p.pose.position.x - x0);
+    assert!(
+        (p.pose.position.x - x0).abs() < 1e-3,
+        "moved {}",
+        p.pose.position.x - x0
+    );
     assert!(p.velocity.linear.length() < 1e-4, "{:?}", p.velocity);
     // 6.5 deg: it rolls down with a = (2/3) g (sin(beta) - mu_r cos(beta))
     // (rolling, the limit moment against it): 0.0902 m/s^2.
@@ -150,6 +157,10 @@ fn rolling_resistance_holds_a_disc_on_an_incline_up_to_atan_mu_r() {
     steps(&mut sim, 10_000);
     let p = sim.particle_states()[0];
     let expected = v0 * 1.0 + 0.5 * a * 1.0;
+    eprintln!(
+        "disc at 6.5 deg: moved {} m in 1 s, closed form {expected} m",
+        p.pose.position.x - x0
+    );
     // 2%: the spring's wind-up at the start (1e-4 m) and the overlap's
     // change of the lever arm; the law is otherwise the closed form's.
     assert!(
@@ -190,7 +201,9 @@ fn the_rolling_springs_survive_a_checkpoint() {
     let mut p = common::lattice_of_discs(SimulationConfig::default(), 10, 18, 179, 3);
     steps(&mut p, 10);
     let plain_bytes = p.checkpoint().unwrap().to_bytes();
-    let e = make().restore(&Checkpoint::from_bytes(&plain_bytes).unwrap()).unwrap_err();
+    let e = make()
+        .restore(&Checkpoint::from_bytes(&plain_bytes).unwrap())
+        .unwrap_err();
     assert!(e.to_string().contains("rolling resistance"), "{e}");
 }
 

@@ -62,8 +62,12 @@ fn run_three_discs(src: &str) -> (Vec<(f64, f64)>, Vec<sabo_core::DVec2>) {
 fn the_three_disc_scenario_carries_the_closed_form_forces() {
     let (forces, fixed) = run_three_discs(&three_discs_src());
     let (f_n, f_t) = three_disc_closed_form(0.25);
-    assert!((f_n - 0.53294).abs() < 1e-5 && (f_t - 0.07692).abs() < 1e-5, "{f_n} {f_t}");
+    assert!(
+        (f_n - 0.53294).abs() < 1e-5 && (f_t - 0.07692).abs() < 1e-5,
+        "{f_n} {f_t}"
+    );
     assert_eq!(forces.len(), 2, "{forces:?}");
+    eprintln!("three discs: (F_n, F_t) / m g = {forces:?}, closed form ({f_n}, {f_t})");
     // 1e-3 of m g: the overlap (m g / k_n, about 1e-5 of the radius) turns
     // the contact angle by less than 1e-5 rad, and at rest the unbalanced
     // force is below 1e-7 m g (the scenario's rest criterion), so the
@@ -84,12 +88,16 @@ fn local_damping_alone_reaches_the_same_three_disc_forces() {
     // what the straight sinking loaded them with.
     let src = three_discs_src()
         .replace("time: (dt: \"1e-4 s\")", "time: (dt: \"1e-4 s\", local_damping: 0.7)")
-        .replace("output: (figures: false),", "contact: (damping_ratio: 0.0),\n    output: (figures: false),");
+        .replace(
+            "output: (figures: false),",
+            "contact: (damping_ratio: 0.0),\n    output: (figures: false),",
+        );
     assert!(src.contains("local_damping: 0.7") && src.contains("damping_ratio: 0.0"));
     let l = load_str(&src, "t.ron").unwrap();
     assert_eq!(l.scenario.time.local_damping, Some(0.7));
     let (forces, _) = run_three_discs(&src);
     let (f_n, f_t) = three_disc_closed_form(0.25);
+    eprintln!("three discs, local damping alone: (F_n, F_t) / m g = {forces:?}");
     assert_eq!(forces.len(), 2, "{forces:?}");
     // The same tolerance and reasons as the undamped case.
     for (n, t) in &forces {
@@ -97,16 +105,22 @@ fn local_damping_alone_reaches_the_same_three_disc_forces() {
         assert!((t - f_t).abs() < 1e-3, "F_t = {t} m g, expected {f_t}");
     }
     // Without any damping the disc does not come to rest in the 5 s.
-    let undamped = three_discs_src().replace("output: (figures: false),", "contact: (damping_ratio: 0.0),\n    output: (figures: false),");
+    let undamped = three_discs_src().replace(
+        "output: (figures: false),",
+        "contact: (damping_ratio: 0.0),\n    output: (figures: false),",
+    );
     let mut sim = load_str(&undamped, "t.ron").unwrap().simulation(Some(1)).unwrap();
     assert!(matches!(sim.run(), RunEnd::TimeLimit { .. }));
 }
 
 #[test]
 fn without_the_tolerance_the_touching_discs_are_refused() {
-    let src = three_discs_src().replace("overlap_tolerance: \"1 nm\",", "");
+    let src = three_discs_src().replace("overlap_tolerance: \"1e-9 m\",", "");
     let e = load_str(&src, "three-discs.ron").unwrap_err().to_string();
-    assert!(e.contains("three-discs.ron:") && e.contains("fill[0].particles[2]"), "{e}");
+    assert!(
+        e.contains("three-discs.ron:") && e.contains("fill[0].particles[2]"),
+        "{e}"
+    );
     assert!(e.contains("overlap_tolerance"), "{e}");
 }
 
@@ -164,7 +178,7 @@ fn ellipse_on_incline(beta: f64, beta_eq: f64, t: f64) -> f64 {
     gravity: ("{gx} m/s^2", "{gy} m/s^2"),
     material: (density: "2.69 gf/cm^3", youngs_modulus: "750 kgf/cm^2", poisson_ratio: 0.3, shear_ratio: 0.25, friction: 1.0),
     frame: (walls: [(name: "floor", start: ("-10 m", "0 m"), end: ("10 m", "0 m"))]),
-    fill: [Explicit(particles: [(position: ("{x} m", "{y} m"), a: "{a} m", b: "{b} m", angle: "{phi} rad")], overlap_tolerance: "1 nm")],
+    fill: [Explicit(particles: [(position: ("{x} m", "{y} m"), a: "{a} m", b: "{b} m", angle: "{phi} rad")], overlap_tolerance: "1e-9 m")],
     end: (time_limit: "{t} s", rest: None),
     output: (figures: false),
 )"#,
@@ -192,11 +206,16 @@ fn an_ellipse_on_an_incline_stays_at_36_deg_and_tips_at_38_deg() {
     // at most; 0.01 rad is 30 times that and far below the 0.05 rad by
     // which the equilibrium orientation moves between 36 and 36.87 deg.
     let turn = ellipse_on_incline(beta, beta, 1.0);
+    eprintln!("2:1 ellipse at 36 deg: turned by {turn} rad");
     assert!(turn.abs() < 0.01, "turned by {turn} rad at 36 deg");
     // At 38 deg, from the same orientation, there is no equilibrium: it
     // tips over (more than a quarter turn within 1.5 s).
     let turn = ellipse_on_incline(38f64.to_radians(), beta, 1.5);
-    assert!(turn.abs() > std::f64::consts::FRAC_PI_2, "turned by {turn} rad at 38 deg");
+    eprintln!("2:1 ellipse at 38 deg: turned by {turn} rad");
+    assert!(
+        turn.abs() > std::f64::consts::FRAC_PI_2,
+        "turned by {turn} rad at 38 deg"
+    );
 }
 
 #[test]
@@ -212,23 +231,37 @@ fn gravity_is_a_magnitude_or_a_vector() {
         )
     };
     let down = load_str(&base("\n    gravity: \"9.8 m/s^2\","), "t.ron").unwrap();
-    assert_eq!(sabo_scenario::build::simulation_config(&down.scenario, None).gravity, sabo_core::DVec2::new(0.0, -9.8));
+    assert_eq!(
+        sabo_scenario::build::simulation_config(&down.scenario, None).gravity,
+        sabo_core::DVec2::new(0.0, -9.8)
+    );
     // Written back as it was read: a magnitude stays a string.
     let text = sabo_scenario::to_ron_string(&down.scenario);
     assert!(text.contains("gravity: \"9.8 m/s^2\""), "{text}");
     let tilted = load_str(&base("\n    gravity: (\"1 m/s^2\", \"-9.75 m/s^2\"),"), "t.ron").unwrap();
-    assert_eq!(sabo_scenario::build::simulation_config(&tilted.scenario, None).gravity, sabo_core::DVec2::new(1.0, -9.75));
+    assert_eq!(
+        sabo_scenario::build::simulation_config(&tilted.scenario, None).gravity,
+        sabo_core::DVec2::new(1.0, -9.75)
+    );
     let text = sabo_scenario::to_ron_string(&tilted.scenario);
     let again = load_str(&text, "resolved.ron").unwrap();
     assert_eq!(again.scenario, tilted.scenario);
     // A bare number and a vector of three are errors at the field.
     let e = load_str(&base("\n    gravity: 9.8,"), "t.ron").unwrap_err().to_string();
-    assert!(e.contains("t.ron:2:") && e.contains("gravity"), "{e}");
-    let e = load_str(&base("\n    gravity: (\"1 m/s^2\", \"1 m/s^2\", \"1 m/s^2\"),"), "t.ron")
+    assert!(e.contains("t.ron:3:") && e.contains("gravity"), "{e}");
+    let e = load_str(
+        &base("\n    gravity: (\"1 m/s^2\", \"1 m/s^2\", \"1 m/s^2\"),"),
+        "t.ron",
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.contains("t.ron:3:") && e.contains("gravity") && e.contains("two"),
+        "{e}"
+    );
+    let e = load_str(&base("\n    gravity: (\"1 m\", \"1 m/s^2\"),"), "t.ron")
         .unwrap_err()
         .to_string();
-    assert!(e.contains("t.ron:2:") && e.contains("gravity") && e.contains("two"), "{e}");
-    let e = load_str(&base("\n    gravity: (\"1 m\", \"1 m/s^2\"),"), "t.ron").unwrap_err().to_string();
     assert!(e.contains("gravity") && e.contains("m/s^2"), "{e}");
 }
 
@@ -287,7 +320,11 @@ fn bad_values_of_the_new_options_name_the_field_and_the_range() {
     for (extra, field, allowed) in [
         ("time: (local_damping: 1.0),", "time.local_damping", "[0, 1)"),
         ("time: (local_damping: -0.1),", "time.local_damping", "[0, 1)"),
-        ("contact: (rolling: (coefficient: 0.0)),", "contact.rolling.coefficient", "(0, 1]"),
+        (
+            "contact: (rolling: (coefficient: 0.0)),",
+            "contact.rolling.coefficient",
+            "(0, 1]",
+        ),
         (
             "contact: (rolling: (coefficient: 0.1, damping_ratio: -1.0)),",
             "contact.rolling.damping_ratio",
