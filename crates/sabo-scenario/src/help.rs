@@ -46,6 +46,7 @@ pub fn field_help(name: &str) -> Option<&'static str> {
         "time" => "a duration with its unit, >= 0, e.g. \"1 s\"",
         "ensemble" => "an ensemble over seeds, e.g. `ensemble: (seeds: 5)`",
         "seeds" => "a whole number of seeds from 1 to 10000, e.g. 5",
+        "coefficient" => "the coefficient of rolling resistance mu_r, a number in (0, 1], e.g. 0.1",
         _ => return None,
     })
 }
