@@ -456,8 +456,9 @@ mod tests {
         assert_eq!(moment, m);
         // A large turn reaches the limit, opposing the turn.
         let moment = rr.advance(&mut m, 1.0, 1e-4, 1e6, 100.0, 0.05, 1.0);
-        assert_eq!(m, -0.5);
-        assert_eq!(moment, -0.5);
+        // The limit to the rounding of its product (a few ulps).
+        assert!((m + 0.5).abs() < 1e-15, "{m}");
+        assert_eq!(moment, m);
         // Turning back unloads elastically from the limit.
         rr.advance(&mut m, -1e-3, 1e-4, 1e6, 100.0, 0.05, 1.0);
         assert!((m + 0.5 - 0.05625).abs() < 1e-15, "{m}");
