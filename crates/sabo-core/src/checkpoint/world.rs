@@ -58,7 +58,11 @@ fn settings(world: &World) -> Vec<(&'static str, String)> {
         s.push(("local damping", format!("{:?}", d.0)));
     }
     if let Some(p) = world.get_resource::<PrescribedMotions>().filter(|p| !p.0.is_empty()) {
-        s.push(("prescribed motions", format!("{:?}", p.0)));
+        // Only the prescribed particles, by index: a rough base is a row,
+        // not the whole fill.
+        let listed: Vec<(usize, crate::Velocity)> =
+            p.0.iter().enumerate().filter_map(|(i, v)| v.map(|v| (i, v))).collect();
+        s.push(("prescribed motions", format!("{listed:?}")));
     }
     s
 }

@@ -279,3 +279,42 @@ fn a_prescribed_particle_ignores_its_forces_and_leaves_the_rest_sums() {
     assert_eq!(sim.diagnostics().weight, 0.0);
     assert_eq!(sim.diagnostics().unbalanced_force, 0.0);
 }
+
+#[test]
+fn a_world_with_fixed_particles_and_local_damping_resumes_bitwise() {
+    let make = || {
+        let cfg = SimulationConfig {
+            local_damping: 0.7,
+            ..SimulationConfig::default()
+        };
+        let mut sim = common::lattice_of_discs(cfg, 10, 18, 179, 3);
+        // The first row fixed where it was placed: a rough base.
+        for k in 0..10 {
+            sim.prescribe_motion(k, Velocity::default()).unwrap();
+        }
+        sim
+    };
+    let mut straight = make();
+    steps(&mut straight, 4000);
+    let mut first = make();
+    steps(&mut first, 2500);
+    let bytes = first.checkpoint().unwrap().to_bytes();
+    let mut resumed = make();
+    resumed.restore(&Checkpoint::from_bytes(&bytes).unwrap()).unwrap();
+    steps(&mut resumed, 1500);
+    assert!(straight.diagnostics().particle_contacts > 0);
+    assert!(world::capture(resumed.world_mut()).unwrap() == world::capture(straight.world_mut()).unwrap());
+    // A world whose particles are all free refuses it.
+    let mut free = common::lattice_of_discs(
+        SimulationConfig {
+            local_damping: 0.7,
+            ..SimulationConfig::default()
+        },
+        10,
+        18,
+        179,
+        3,
+    );
+    let e = free.restore(&Checkpoint::from_bytes(&bytes).unwrap()).unwrap_err();
+    assert!(e.to_string().contains("prescribed motions"), "{e}");
+}
