@@ -211,7 +211,7 @@ pub struct SpringState {
 /// `R_r`:
 ///
 /// ```text
-/// k_r   = 2.25 k_n mu_r^2 R_r^2                       (Ai et al. 2011, eq. 13)
+/// k_r   = 2.25 k_n mu_r^2 R_r^2                       (Ai et al. 2011, model C)
 /// M_k  <- M_k - k_r dtheta_r                          (elastic spring)
 /// |M_k| <= mu_r R_r e_n       (else M_k = mu_r R_r e_n sign M_k, no dashpot)
 /// M_d   = -C_r dtheta_r / dt,  C_r = eta_r 2 sqrt(I_r k_r)
