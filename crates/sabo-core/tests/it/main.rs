@@ -11,5 +11,6 @@ mod guards;
 mod impact;
 mod plugin;
 mod rest_on_wall;
+mod rolling;
 mod sliding;
 mod system_order;

@@ -6,3 +6,4 @@ mod limits;
 mod output_settings;
 mod packings;
 mod scenarios_folder;
+mod statics;
