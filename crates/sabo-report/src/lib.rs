@@ -19,7 +19,9 @@
 //! and [`csv`] (the CSV files), [`summary`] (`summary.json`),
 //! [`figures`] (SVG written by hand, text drawn as glyph outlines of a
 //! bundled font, rasterised by resvg), [`vtk`] (`.vtp`/`.pvd`),
-//! [`results_dir`] (file names, atomic writes).
+//! [`results_dir`] (file names, atomic writes), [`html`] (`results.html`,
+//! the run's page: the numbers, the figures inline and the settling's
+//! playback).
 
 pub mod analysis;
 pub mod csv;
@@ -28,6 +30,7 @@ pub mod figures;
 pub mod front_pressure;
 pub mod grading;
 pub mod history;
+pub mod html;
 pub mod record;
 pub mod reference;
 pub mod repose;
@@ -253,10 +256,23 @@ pub fn write_report_with_history(
     }
     write_files(dir, &figure_files)?;
     let mut files: Vec<String> = extra_files.to_vec();
-    files.extend(table_files.into_iter().chain(figure_files).map(|(name, _)| name));
+    files.extend(table_files.into_iter().chain(figure_files.iter().cloned()).map(|(name, _)| name));
+    files.push(html::RESULTS_HTML.to_string());
     files.push(names::SUMMARY.to_string());
     let mut s = summary::summary(meta, &analysis, files);
     s.convergence = history.and_then(history::WallHistory::convergence);
+    // The page shows the summary's numbers as summary.json writes them.
+    let value = serde_json::to_value(&s).map_err(|e| ReportError::Format(e.to_string()))?;
+    let svgs: Vec<(&str, String)> = figure_files
+        .iter()
+        .filter_map(|(name, bytes)| {
+            let stem = name.strip_suffix(".svg")?;
+            Some((stem, String::from_utf8_lossy(bytes).into_owned()))
+        })
+        .collect();
+    let playback = html::playback::playback(dir.path(), &record.state, &record.walls);
+    let page = html::run::run_page(&value, &svgs, &playback);
+    write_files(dir, &[(html::RESULTS_HTML.to_string(), page.into_bytes())])?;
     let json = serde_json::to_string_pretty(&s).map_err(|e| ReportError::Format(e.to_string()))?;
     write_files(dir, &[(names::SUMMARY.to_string(), format!("{json}\n").into_bytes())])?;
     Ok(s)

@@ -62,6 +62,7 @@ pub fn all_files() -> Vec<String> {
         FRONT_PRESSURE_TABLE,
         WALL_HISTORY,
         crate::design::WALL_DESIGN,
+        crate::html::RESULTS_HTML,
     ]
     .iter()
     .map(|s| s.to_string())

@@ -247,8 +247,8 @@ pub fn table(sweep: &Sweep, out: &Path) -> Table {
     Table { columns, rows }
 }
 
-/// Writes `sweep.csv` and the sweep's design charts (`.svg`, `.png`) in
-/// `out`, atomically (an ensemble's files instead for an ensemble:
+/// Writes `sweep.csv`, the sweep's design charts (`.svg`, `.png`) and
+/// the page `results.html` in `out`, atomically (an ensemble's files instead for an ensemble:
 /// [`crate::ensemble::write`]); returns the file names.
 pub fn write(sweep: &Sweep, out: &Path) -> Result<Vec<String>, String> {
     if sweep.kind == crate::plan::Kind::Ensemble {
@@ -262,6 +262,7 @@ pub fn write(sweep: &Sweep, out: &Path) -> Result<Vec<String>, String> {
     };
     put(SWEEP_CSV, t.to_csv().as_bytes())?;
     let mut files = vec![SWEEP_CSV.to_string()];
+    let mut svgs = Vec::new();
     for k in 0..sweep.def.figures.len() {
         let (stem, svg) = chart(sweep, &t, k).map_err(|e| format!("{}: figures[{k}]: {e}", sweep.file.display()))?;
         let png = sabo_report::figures::to_png(&svg, sabo_report::figures::PNG_SCALE)
@@ -270,7 +271,11 @@ pub fn write(sweep: &Sweep, out: &Path) -> Result<Vec<String>, String> {
         put(&format!("{stem}.png"), &png)?;
         files.push(format!("{stem}.svg"));
         files.push(format!("{stem}.png"));
+        svgs.push((stem, svg));
     }
+    let page = crate::page::sweep_page(&sweep.def.name, &sweep.file.display().to_string(), &t, &svgs);
+    put(sabo_report::html::RESULTS_HTML, page.as_bytes())?;
+    files.push(sabo_report::html::RESULTS_HTML.to_string());
     Ok(files)
 }
 

@@ -933,8 +933,8 @@ pub fn figures(
     Ok(figures)
 }
 
-/// Writes `ensemble.json`, `ensemble.csv`, `ensemble_seeds.csv` and the
-/// figures (`.svg`, `.png`) of the ensemble `sweep` in `out`, atomically;
+/// Writes `ensemble.json`, `ensemble.csv`, `ensemble_seeds.csv`, the
+/// figures (`.svg`, `.png`) and the page `results.html` of the ensemble `sweep` in `out`, atomically;
 /// returns the file names.
 pub fn write(sweep: &Sweep, out: &Path) -> Result<Vec<String>, String> {
     // Every summary read once, for the statistics and the figures.
@@ -954,6 +954,9 @@ pub fn write(sweep: &Sweep, out: &Path) -> Result<Vec<String>, String> {
     }
     files.push((ENSEMBLE_CSV.into(), stats_csv(&e).into_bytes()));
     files.push((ENSEMBLE_SEEDS_CSV.into(), seeds_csv(&e).into_bytes()));
+    let value = serde_json::to_value(&e).map_err(|err| format!("cannot write {ENSEMBLE_JSON}: {err}"))?;
+    let page = crate::page::ensemble_page(&value, summaries.first().map(|(_, s)| s), &figures);
+    files.push((sabo_report::html::RESULTS_HTML.into(), page.into_bytes()));
     let json = serde_json::to_string_pretty(&e).map_err(|err| format!("cannot write {ENSEMBLE_JSON}: {err}"))?;
     // The statistics last: a folder with them is a complete aggregate.
     files.push((ENSEMBLE_JSON.into(), json.into_bytes()));

@@ -27,6 +27,7 @@
 pub mod aggregate;
 pub mod ensemble;
 pub mod field_path;
+pub mod page;
 pub mod plan;
 pub mod schema;
 

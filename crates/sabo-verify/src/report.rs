@@ -69,12 +69,9 @@ fn md_cell(s: &str) -> String {
     s.replace('|', "\\|").replace('\n', " ")
 }
 
-/// HTML text with `&`, `<`, `>`, `"` escaped.
+/// HTML text with `&`, `<`, `>`, `"` escaped (the results pages' own).
 fn html(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
+    sabo_report::html::escape(s)
 }
 
 /// The columns of a case row.
