@@ -48,7 +48,7 @@ p.lead{font-size:1.05em}
 .scroll{overflow-x:auto}
 table{border-collapse:collapse;margin:.5em 0 1em;font-size:.9em}
 td,th{border:1px solid #bbb;padding:2px 6px;text-align:right;vertical-align:top}
-th{background:#eee;text-align:center}td.t{text-align:left}
+th{background:#eee;text-align:center}td{white-space:nowrap}td.t{text-align:left}td.d{white-space:normal;min-width:16em}
 tr.pooled td{background:#f4f4f4;font-weight:bold}
 .warn{background:#fff4d6;border:1px solid #e0c060;padding:.4em 1em}
 .ok{color:#176b17}.bad{color:#a01010;font-weight:bold}
@@ -235,6 +235,8 @@ impl Cell {
     /// The cell as HTML.
     fn html(&self) -> String {
         match self {
+            // Prose wraps; names and short words stay on one line.
+            Self::Text(t) if t.len() > 32 => format!("<td class=\"t d\">{}</td>", escape(t)),
             Self::Text(t) => format!("<td class=\"t\">{}</td>", escape(t)),
             Self::Html(h) => format!("<td class=\"t\">{h}</td>"),
             Self::Number {
@@ -243,7 +245,11 @@ impl Cell {
                 scale,
                 digits,
             } => {
-                let shown = value.as_f64().map_or_else(|| "–".to_string(), |v| sig(v * scale, *digits));
+                let shown = match (value.as_i64(), value.as_f64()) {
+                    (Some(n), _) if *scale == 1.0 => n.to_string(),
+                    (_, Some(v)) => sig(v * scale, *digits),
+                    _ => "–".to_string(),
+                };
                 format!(
                     "<td data-key=\"{}\" data-value=\"{}\" data-scale=\"{scale:?}\">{shown}</td>",
                     escape(key),

@@ -4,8 +4,9 @@
 // final state as SVG); this script swaps it for the canvas. The URL's hash
 // picks the first frame shown: #t=SECONDS (the last frame at or before) or
 // #frame=K; default the last frame (the final state). The body's
-// data-playback ("drawn"), data-frame and data-checksum (of the canvas'
-// pixels) say what was drawn, for the page's tests.
+// data-playback ("drawn"), data-frame, data-checksum (of the canvas'
+// pixels) and data-canvas (its rectangle in the page, CSS px) say what was
+// drawn and where, for the page's tests.
 (function () {
   'use strict';
   var data = JSON.parse(document.getElementById('playback-data').textContent);
@@ -83,6 +84,9 @@
     slider.value = String(k);
     label.textContent = 't = ' + f.t.toFixed(3) + ' s (frame ' + (k + 1) + ' of ' + frames.length +
       (f.fmax > 0 ? '; largest contact force ' + f.fmax.toPrecision(3) + ' N' : '') + ')';
+    var rc = canvas.getBoundingClientRect();
+    document.body.setAttribute('data-canvas', [rc.left + window.scrollX, rc.top + window.scrollY, rc.width,
+      rc.height].map(Math.round).join(','));
     document.body.setAttribute('data-frame', String(k));
     document.body.setAttribute('data-checksum', String(checksum()));
     document.body.setAttribute('data-playback', 'drawn');

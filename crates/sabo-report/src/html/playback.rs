@@ -313,7 +313,7 @@ impl Playback {
     }
 
     /// The final state as an inline SVG: the walls, the particles as
-    /// ellipses to scale and the force chains (the contacts of at least a
+    /// ellipses (circles where `a = b`) to scale and the force chains (the contacts of at least a
     /// tenth of the largest force), y up; what the page shows without
     /// scripts.
     pub fn final_svg(&self) -> String {
@@ -332,18 +332,27 @@ impl Playback {
             b[0],
             -b[3]
         );
-        s.push_str("<g fill=\"#d9cdb0\" stroke=\"#6b5a3a\" stroke-width=\"1\" vector-effect=\"non-scaling-stroke\">");
+        // One screen pixel of the drawing 900 px tall, in page units.
+        let unit = (w.max(h) as f64 / 900.0).max(1.0);
+        let _ = write!(
+            s,
+            "<g fill=\"#d9cdb0\" stroke=\"#6b5a3a\" stroke-width=\"{:.0}\">",
+            unit.max(1.0)
+        );
         if let Some(f) = self.frames.last() {
             for (p, a) in f.poses.iter().zip(&self.axes) {
+                if a[0] == a[1] {
+                    let _ = write!(s, "<circle cx=\"{}\" cy=\"{}\" r=\"{}\"/>", p[0], p[1], a[0]);
+                    continue;
+                }
                 let deg = p[2] as f64 * ANGLE_UNIT_RAD.to_degrees();
                 let _ = write!(
                     s,
-                    "<ellipse cx=\"{}\" cy=\"{}\" rx=\"{}\" ry=\"{}\" transform=\"rotate({deg:.1} {} {})\" vector-effect=\"non-scaling-stroke\"/>",
+                    "<ellipse cx=\"{}\" cy=\"{}\" rx=\"{}\" ry=\"{}\" transform=\"rotate({deg:.1} {} {})\"/>",
                     p[0], p[1], a[0], a[1], p[0], p[1]
                 );
             }
             s.push_str("</g><g stroke=\"#c0392b\" stroke-linecap=\"round\">");
-            let unit = (w.max(h) as f64 / 900.0).max(1.0);
             for (i, j, pct) in f.chains.iter().filter(|c| c.2 >= 10) {
                 if let (Some(a), Some(c)) = (f.poses.get(*i as usize), f.poses.get(*j as usize)) {
                     let _ = write!(
@@ -358,12 +367,20 @@ impl Playback {
                 }
             }
         }
-        s.push_str("</g><g stroke=\"#222\" stroke-width=\"3\" stroke-linecap=\"round\">");
+        let _ = write!(
+            s,
+            "</g><g stroke=\"#222\" stroke-width=\"{:.0}\" stroke-linecap=\"round\">",
+            3.0 * unit
+        );
         for (wall, removed) in &self.walls {
-            let dash = if *removed { " stroke-dasharray=\"6 6\" opacity=\"0.5\"" } else { "" };
+            let dash = if *removed {
+                format!(" stroke-dasharray=\"{0:.0} {0:.0}\" opacity=\"0.5\"", 6.0 * unit)
+            } else {
+                String::new()
+            };
             let _ = write!(
                 s,
-                "<line x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" vector-effect=\"non-scaling-stroke\"{dash}/>",
+                "<line x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\"{dash}/>",
                 wall[0], wall[1], wall[2], wall[3]
             );
         }

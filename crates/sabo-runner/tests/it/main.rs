@@ -5,6 +5,7 @@ mod common;
 
 mod bad_input;
 mod end_to_end;
+mod html;
 mod reliability;
 mod report;
 mod stages;
