@@ -214,19 +214,24 @@ pub fn sweep_page(name: &str, file: &str, t: &Table, figures: &[(String, String)
     });
     page.raw(&format!(
         "<p class=\"lead\">{} variants of the sweep <code>{}</code>, {finished} finished. Each row is a variant's \
-         key results from its summary.json (sweep.csv, shown rounded); its own page is linked.</p>\n",
+         key results from its summary.json (sweep.csv, shown rounded, without its wall_time_s); its own page is linked.</p>\n",
         t.rows.len(),
         escape(file)
     ));
     page.section("variants", "Variants");
     let folder = t.column("folder");
-    let header: Vec<&str> = t.columns.iter().map(String::as_str).collect();
+    // Not the clock's column: the page is the same however fast it ran.
+    let shown: Vec<usize> = (0..t.columns.len())
+        .filter(|&k| t.columns[k] != "wall_time_s")
+        .collect();
+    let header: Vec<&str> = shown.iter().map(|&k| t.columns[k].as_str()).collect();
     let rows: Vec<Vec<Cell>> = t
         .rows
         .iter()
         .map(|r| {
-            r.iter()
-                .enumerate()
+            shown
+                .iter()
+                .map(|&k| (k, &r[k]))
                 .map(|(k, v)| {
                     let done = status.is_some_and(|c| r[c] == crate::aggregate::FINISHED);
                     if Some(k) == folder && done {

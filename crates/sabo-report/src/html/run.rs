@@ -33,7 +33,10 @@ const FIGURES: [(&str, &str); 5] = [
     ),
 ];
 
-/// The scenario in a sentence, from its summary.
+/// The scenario in a sentence, from its summary. The page shows nothing
+/// of the clock (wall time, steps per second: they are in summary.json),
+/// so the same scenario gives the same page whatever the machine and the
+/// thread count.
 pub fn sentence(s: &Value) -> String {
     let walls: Vec<&str> = s["walls"]
         .as_array()
@@ -93,11 +96,10 @@ pub fn sentence(s: &Value) -> String {
     };
     let _ = write!(
         out,
-        "The run ended {reason} at t = {} s simulated ({} steps of {} s, {} s wall time).",
+        "The run ended {reason} at t = {} s simulated ({} steps of {} s).",
         sig(num_at(s, "simulated_time_s"), 4),
         s["steps"].as_u64().unwrap_or(0),
         sig(num_at(s, "dt_s"), 3),
-        sig(num_at(s, "wall_time_s"), 3),
     );
     out
 }

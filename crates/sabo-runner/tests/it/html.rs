@@ -386,26 +386,34 @@ fn a_headless_browser_plays_the_page_and_shows_the_final_state_without_scripts()
     assert_ne!(states[0].1, states[1].1, "the canvas' checksum changes with the slider");
     let differ = states[0].2.iter().zip(&states[1].2).filter(|(a, b)| a != b).count();
     assert!(differ * 50 >= states[0].2.len(), "{differ} pixels differ between the two frames");
-    // Scripts off: the final state shows, the player stays hidden.
-    let off = "--blink-settings=scriptEnabled=false";
-    let (dom, _) = chromium(&browser, &profile, &[off, "--dump-dom"], &url);
+    // Scripts off. Headless Chromium's --dump-dom and --screenshot need
+    // scripts themselves, so the page's scripts are switched off by a
+    // content security policy put in a copy of the page: the browser runs
+    // none of them, as with scripts off. The final state shows and the
+    // player stays hidden.
+    let text = std::fs::read_to_string(&page).unwrap();
+    let off = |body: &str| body.replacen("<head>", "<head><meta http-equiv=\"Content-Security-Policy\" content=\"script-src 'none'\"/>", 1);
+    let no_scripts = work.join("no-scripts.html");
+    std::fs::write(&no_scripts, off(&text)).unwrap();
+    let url = format!("file://{}", no_scripts.display());
+    let (dom, _) = chromium(&browser, &profile, &["--dump-dom"], &url);
     assert!(dom.contains("<div id=\"final\">"), "the final state is shown");
     assert!(dom.contains("<div id=\"player\" hidden"), "no player without scripts");
-    assert_eq!(attribute(&dom, "body", "data-playback"), None);
-    let shot = work.join("noscript.png");
-    chromium(&browser, &profile, &[off, &format!("--screenshot={}", shot.display())], &url);
-    // The final SVG shows: the particles' fill colour, which nothing else
-    // on the page uses (the page without that SVG has none of it).
+    assert_eq!(attribute(&dom, "body", "data-playback"), None, "a script ran");
+    assert_eq!(attribute(&dom, "html", "data-errors"), None, "a script ran");
+    let shot = work.join("no-scripts.png");
+    chromium(&browser, &profile, &[&format!("--screenshot={}", shot.display())], &url);
+    // The final SVG is drawn: the particles' fill colour, which nothing
+    // else on the page uses (the page without that SVG has none of it).
     let img = pixels(&shot);
     let all = [0, 0, img.0, img.1];
     assert!(particle_pixels(&region(&img, all)) >= 5000, "no particles drawn without scripts");
-    let text = std::fs::read_to_string(&page).unwrap();
     let (a, b) = (text.find("<div id=\"final\">").unwrap(), text.find("<div id=\"player\"").unwrap());
     let stripped = work.join("stripped.html");
-    std::fs::write(&stripped, format!("{}{}", &text[..a], &text[b..])).unwrap();
+    std::fs::write(&stripped, off(&format!("{}{}", &text[..a], &text[b..]))).unwrap();
     let shot = work.join("stripped.png");
     let url = format!("file://{}", stripped.display());
-    chromium(&browser, &profile, &[off, &format!("--screenshot={}", shot.display())], &url);
+    chromium(&browser, &profile, &[&format!("--screenshot={}", shot.display())], &url);
     let img = pixels(&shot);
     assert!(particle_pixels(&region(&img, all)) < 100, "the particles' colour elsewhere");
 }

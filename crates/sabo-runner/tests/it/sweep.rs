@@ -93,6 +93,15 @@ fn small_sweep_writes_every_variant_and_an_aggregate_equal_to_the_summaries() {
     // The fill touches the side walls in most variants (otherwise the
     // comparison above compared empty cells only).
     assert!(with_k >= 4, "{with_k} of 8 variants with K");
+    // The sweep's page links every variant's own page and holds the chart.
+    let page = std::fs::read_to_string(out.join("results.html")).unwrap();
+    for row in &rows {
+        let link = format!("href=\"{}/results.html\"", row[1]);
+        assert!(page.contains(&link), "{link}");
+        assert!(out.join(&row[1]).join("results.html").is_file());
+    }
+    assert!(page.contains("id=\"fig-k_depth_mean_side_vs_friction_by_orientation\""));
+    assert!(!page.contains("http"), "the page names no address");
 }
 
 #[test]
