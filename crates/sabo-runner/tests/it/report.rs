@@ -92,6 +92,7 @@ fn a_run_writes_every_output_and_sabo_report_rebuilds_them_from_the_folder() {
         "k_vs_omega.png",
         "particles.pvd",
         "contacts.pvd",
+        "results.html",
         "summary.json",
     ] {
         assert!(before.contains_key(f), "{f} missing: {:?}", before.keys());
