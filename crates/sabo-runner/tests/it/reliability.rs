@@ -80,6 +80,17 @@ fn summary_without_timing(bytes: &[u8]) -> serde_json::Value {
     v
 }
 
+/// `results.html` without its playback section (the frames drawn from
+/// the folder's snapshots).
+fn page_without_playback(bytes: &[u8]) -> String {
+    let text = String::from_utf8_lossy(bytes);
+    let (a, b) = (
+        text.find("<h2 id=\"playback\"").expect("a playback section"),
+        text.find("<h2 id=\"balance\"").expect("a balance section"),
+    );
+    format!("{}{}", &text[..a], &text[b..])
+}
+
 /// Asserts that every file of `b` is the same as in `a` (the summary but
 /// for its timing), and, with `all`, that they have the same files.
 fn assert_same_results(a: &BTreeMap<String, Vec<u8>>, b: &BTreeMap<String, Vec<u8>>, all: bool) {
@@ -95,6 +106,11 @@ fn assert_same_results(a: &BTreeMap<String, Vec<u8>>, b: &BTreeMap<String, Vec<u
                 summary_without_timing(reference),
                 "{name}"
             );
+        } else if name.ends_with("results.html") && !all {
+            // A folder without some of the run's snapshots (not all its
+            // files) plays only those it holds: the rest of the page is
+            // the uninterrupted run's.
+            assert_eq!(page_without_playback(bytes), page_without_playback(reference), "{name}");
         } else {
             assert!(bytes == reference, "{name} differs from the uninterrupted run's");
         }
@@ -145,6 +161,7 @@ fn assert_no_half_written_file(dir: &Path) {
             "csv" => assert!(text().ends_with('\n'), "{name} is cut short"),
             "svg" => assert!(text().trim_end().ends_with("</svg>"), "{name} is cut short"),
             "png" => assert!(bytes.ends_with(&[0xae, 0x42, 0x60, 0x82]), "{name} has no IEND"),
+            "html" => assert!(text().ends_with("</html>\n"), "{name} is cut short"),
             _ => panic!("unexpected file {name}"),
         }
     }
