@@ -65,6 +65,9 @@ pub struct Playback {
     pub frames: Vec<Frame>,
     /// Snapshots the folder held (the frames are chosen among them).
     pub snapshots: usize,
+    /// Frames read from snapshots (the others: the final state, when no
+    /// snapshot was taken at its time).
+    pub from_snapshots: usize,
 }
 
 fn q(v: f64, unit: f64) -> i64 {
@@ -214,9 +217,11 @@ pub fn playback(dir: &Path, state: &RunState, walls: &[WallGeometry]) -> Playbac
         .into_iter()
         .filter_map(|k| frame_of_files(dir, entries[k].0, &entries[k].1, n))
         .collect();
+    let mut from_snapshots = frames.len();
     if frames.last().is_none_or(|f| f.time_s < state.time_s) {
         if frames.len() >= cap {
             frames.pop();
+            from_snapshots -= 1;
         }
         frames.push(frame_of_state(state));
     }
@@ -243,6 +248,7 @@ pub fn playback(dir: &Path, state: &RunState, walls: &[WallGeometry]) -> Playbac
             .collect(),
         frames,
         snapshots: entries.len(),
+        from_snapshots,
     }
 }
 

@@ -281,8 +281,21 @@ pub fn warnings(s: &Value) -> Vec<String> {
 /// frames and the script.
 fn playback_html(p: &Playback) -> String {
     let last = p.frames.last().map_or(0.0, |f| f.time_s);
+    let source = if p.snapshots == 0 {
+        "No ParaView snapshots in this folder (the scenario's output.vtk_interval is off, or this is a stage's \
+         folder: the run's own page plays the whole run), so the playback is the final state alone"
+            .to_string()
+    } else {
+        format!(
+            "The settling, from {} of the run's {} ParaView snapshots{}{}",
+            p.from_snapshots,
+            p.snapshots,
+            if p.from_snapshots < p.snapshots { ", evenly spaced" } else { "" },
+            if p.from_snapshots < p.frames.len() { ", and the final state" } else { "" }
+        )
+    };
     format!(
-        "<p>The settling, from {} of the run's {} ParaView snapshots{}: particles to scale, the force chains in red \
+        "<p>{}: particles to scale, the force chains in red \
          (width proportional to the contact force). Play, or drag the slider.</p>\n\
          <div id=\"final\"><p class=\"small\">The final state, t = {} s (scripts are off: the playback needs them).</p>{}</div>\n\
          <div id=\"player\" hidden=\"hidden\"><div id=\"controls\"><button id=\"playback-play\" type=\"button\">Play</button>\
@@ -291,15 +304,7 @@ fn playback_html(p: &Playback) -> String {
          <span id=\"playback-time\"></span></div><canvas id=\"playback-canvas\" width=\"900\" height=\"600\"></canvas></div>\n\
          <script type=\"application/json\" id=\"playback-data\">{}</script>\n\
          <script>//<![CDATA[\n{SCRIPT}//]]></script>\n",
-        p.frames.len(),
-        p.snapshots,
-        if p.snapshots == 0 {
-            " (none were kept: the final state alone)"
-        } else if p.frames.len() < p.snapshots {
-            ", evenly spaced"
-        } else {
-            ""
-        },
+        escape(&source),
         sig(last, 4),
         p.final_svg(),
         p.frames.len().saturating_sub(1),
