@@ -256,7 +256,12 @@ pub fn write_report_with_history(
     }
     write_files(dir, &figure_files)?;
     let mut files: Vec<String> = extra_files.to_vec();
-    files.extend(table_files.into_iter().chain(figure_files.iter().cloned()).map(|(name, _)| name));
+    files.extend(
+        table_files
+            .into_iter()
+            .chain(figure_files.iter().cloned())
+            .map(|(name, _)| name),
+    );
     files.push(html::RESULTS_HTML.to_string());
     files.push(names::SUMMARY.to_string());
     let mut s = summary::summary(meta, &analysis, files);

@@ -36,9 +36,11 @@ fn seed_columns(e: &Value) -> Vec<(usize, String)> {
     want("k_depth_mean", &sides, &|_| "K depth, mean".into());
     want("k_depth_median", &sides, &|_| "K depth, median".into());
     want("k_aggregate", &sides, &|_| "K aggregate".into());
-    want("thrust_n_per_m", &|w| !w.is_empty() && w != crate::ensemble::SIDES, &|w| {
-        format!("thrust {w} (kN/m)")
-    });
+    want(
+        "thrust_n_per_m",
+        &|w| !w.is_empty() && w != crate::ensemble::SIDES,
+        &|w| format!("thrust {w} (kN/m)"),
+    );
     want("fill_height_m", &|w| w.is_empty(), &|_| "H (m)".into());
     cols
 }
@@ -124,17 +126,7 @@ pub fn ensemble_page(e: &Value, first: Option<&Value>, figures: &[(String, Strin
     page.table(
         "statistics-table",
         &[
-            "quantity",
-            "wall",
-            "n",
-            "mean",
-            "sd",
-            "median",
-            "p05",
-            "p95",
-            "min",
-            "max",
-            "what",
+            "quantity", "wall", "n", "mean", "sd", "median", "p05", "p95", "min", "max", "what",
         ],
         &stats,
     );
@@ -189,7 +181,8 @@ pub fn ensemble_page(e: &Value, first: Option<&Value>, figures: &[(String, Strin
 fn figure_caption(stem: &str) -> String {
     match stem {
         s if s == crate::ensemble::BAND_FIGURE => {
-            "Side-wall pressure over the seeds: the mean per bin (line) and one sample standard deviation (band).".into()
+            "Side-wall pressure over the seeds: the mean per bin (line) and one sample standard deviation (band)."
+                .into()
         }
         s if s == crate::ensemble::FRONT_BAND_FIGURE => {
             "Front-wall pressure per back pressure over the seeds: mean and one standard deviation.".into()
@@ -207,10 +200,7 @@ pub fn sweep_page(name: &str, file: &str, t: &Table, figures: &[(String, String)
     let mut page = Page::new(&format!("{name}: sweep of {} variants", t.rows.len()));
     let status = t.column("status");
     let finished = status.map_or(0, |c| {
-        t.rows
-            .iter()
-            .filter(|r| r[c] == crate::aggregate::FINISHED)
-            .count()
+        t.rows.iter().filter(|r| r[c] == crate::aggregate::FINISHED).count()
     });
     page.raw(&format!(
         "<p class=\"lead\">{} variants of the sweep <code>{}</code>, {finished} finished. Each row is a variant's \

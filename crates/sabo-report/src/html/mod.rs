@@ -130,7 +130,8 @@ impl Page {
         self.body.push_str("</tr>\n");
         for r in rows {
             let pooled = matches!(r.first(), Some(Cell::Text(t)) if t.starts_with('*'));
-            self.body.push_str(if pooled { "<tr class=\"pooled\">" } else { "<tr>" });
+            self.body
+                .push_str(if pooled { "<tr class=\"pooled\">" } else { "<tr>" });
             for (k, c) in r.iter().enumerate() {
                 match c {
                     Cell::Text(t) if k == 0 && pooled => {
@@ -332,6 +333,9 @@ mod tests {
     fn an_inline_figure_names_no_address_and_keeps_its_ids_apart() {
         let svg = "<?xml version=\"1.0\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"2\"><clipPath id=\"c\"/><g clip-path=\"url(#c)\"/></svg>\n";
         let s = inline_svg(svg, "f1");
-        assert_eq!(s, "<svg width=\"2\"><clipPath id=\"f1-c\"/><g clip-path=\"url(#f1-c)\"/></svg>");
+        assert_eq!(
+            s,
+            "<svg width=\"2\"><clipPath id=\"f1-c\"/><g clip-path=\"url(#f1-c)\"/></svg>"
+        );
     }
 }

@@ -424,10 +424,16 @@ mod tests {
 
     #[test]
     fn a_pvd_index_and_a_vtp_array_read_back() {
-        let pvd = crate::vtk::pvd(&[(0.0, "vtk/particles_000000.vtp".into()), (0.25, "vtk/particles_000001.vtp".into())]);
+        let pvd = crate::vtk::pvd(&[
+            (0.0, "vtk/particles_000000.vtp".into()),
+            (0.25, "vtk/particles_000001.vtp".into()),
+        ]);
         assert_eq!(
             pvd_entries(&pvd),
-            [(0.0, "vtk/particles_000000.vtp".to_string()), (0.25, "vtk/particles_000001.vtp".to_string())]
+            [
+                (0.0, "vtk/particles_000000.vtp".to_string()),
+                (0.25, "vtk/particles_000001.vtp".to_string())
+            ]
         );
         let doc = "<DataArray type=\"Float64\" Name=\"angle\" format=\"ascii\">\n0.5\n-1e-3\nnan\n</DataArray>";
         let v = data_array(doc, "angle").unwrap();

@@ -46,7 +46,10 @@ pub fn sentence(s: &Value) -> String {
         .as_array()
         .map(|ws| ws.iter().filter_map(Value::as_str).collect())
         .unwrap_or_default();
-    let (ar_min, ar_max) = (num_at(s, "grading.aspect_ratio_min"), num_at(s, "grading.aspect_ratio_max"));
+    let (ar_min, ar_max) = (
+        num_at(s, "grading.aspect_ratio_min"),
+        num_at(s, "grading.aspect_ratio_max"),
+    );
     let aspect = if (ar_max - ar_min).abs() < 1e-9 {
         format!("aspect ratio {}", sig(ar_min, 3))
     } else {
@@ -127,7 +130,11 @@ fn balance_rows(s: &Value) -> Vec<Vec<Cell>> {
         "balance.x_over_weight",
         "(sum F_wx - L_x) / W, every applied load counted",
     );
-    row("vertical, with loads", "balance.y_over_weight", "(-sum F_wy - W + L_y) / W");
+    row(
+        "vertical, with loads",
+        "balance.y_over_weight",
+        "(-sum F_wy - W + L_y) / W",
+    );
     row("loads", "balance.over_applied", "|residual| / |L|");
     row(
         "unbalanced force",
@@ -290,8 +297,16 @@ fn playback_html(p: &Playback) -> String {
             "The settling, from {} of the run's {} ParaView snapshots{}{}",
             p.from_snapshots,
             p.snapshots,
-            if p.from_snapshots < p.snapshots { ", evenly spaced" } else { "" },
-            if p.from_snapshots < p.frames.len() { ", and the final state" } else { "" }
+            if p.from_snapshots < p.snapshots {
+                ", evenly spaced"
+            } else {
+                ""
+            },
+            if p.from_snapshots < p.frames.len() {
+                ", and the final state"
+            } else {
+                ""
+            }
         )
     };
     format!(
@@ -334,7 +349,11 @@ pub fn run_page(summary: &Value, figures: &[(&str, String)], playback: &Playback
     page.section("playback", "Playback of the settling");
     page.raw(&playback_html(playback));
     page.section("balance", "Balance checks (relative errors)");
-    page.table("balance-table", &["check", "value", "definition"], &balance_rows(summary));
+    page.table(
+        "balance-table",
+        &["check", "value", "definition"],
+        &balance_rows(summary),
+    );
     page.section("design", "Design quantities per wall");
     page.para(
         "Thrust P = sum of the wall contacts' normal forces, per metre of slab; its height of application above the \
@@ -441,7 +460,12 @@ pub fn run_page(summary: &Value, figures: &[(&str, String)], playback: &Playback
     }
     page.section("files", "Files of this folder");
     let mut files = String::from("<ul class=\"small\">");
-    for f in summary["files"].as_array().into_iter().flatten().filter_map(Value::as_str) {
+    for f in summary["files"]
+        .as_array()
+        .into_iter()
+        .flatten()
+        .filter_map(Value::as_str)
+    {
         let _ = write!(files, "<li><a href=\"{}\">{}</a></li>", escape(f), escape(f));
     }
     files.push_str("</ul>\n");

@@ -49,7 +49,11 @@ fn at<'a>(json: &'a Value, path: &str) -> Option<&'a Value> {
 fn assert_self_contained(text: &str) {
     assert!(!text.contains("http"), "an address in the page");
     for (k, _) in text.match_indices("src=") {
-        assert!(text[k..].starts_with("src=\"data:"), "{}", &text[k..k + 60.min(text.len() - k)]);
+        assert!(
+            text[k..].starts_with("src=\"data:"),
+            "{}",
+            &text[k..k + 60.min(text.len() - k)]
+        );
     }
     for bad in ["<link", "@import", "@font-face", "<iframe", "<object", "<embed"] {
         assert!(!text.contains(bad), "{bad} in the page");
@@ -117,7 +121,12 @@ fn example1s_page_parses_names_nothing_outside_and_shows_the_summarys_numbers() 
         assert!(text.contains(&format!("data-key=\"{key}\"")), "{key} missing");
     }
     // The page is listed in the summary's files, before the summary.
-    let files: Vec<&str> = summary["files"].as_array().unwrap().iter().map(|f| f.as_str().unwrap()).collect();
+    let files: Vec<&str> = summary["files"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| f.as_str().unwrap())
+        .collect();
     assert_eq!(&files[files.len() - 2..], ["results.html", "summary.json"]);
     // The figures are inline SVG, the final state too: no image files.
     let svgs = doc.descendants().filter(|e| e.has_tag_name("svg")).count();
@@ -132,15 +141,28 @@ fn example1s_page_parses_names_nothing_outside_and_shows_the_summarys_numbers() 
         .filter(|e| e.has_tag_name("ellipse") || e.has_tag_name("circle"))
         .count();
     assert_eq!(ellipses, summary["particles"].as_u64().unwrap() as usize);
-    let data = doc.descendants().find(|e| e.attribute("id") == Some("playback-data")).unwrap();
+    let data = doc
+        .descendants()
+        .find(|e| e.attribute("id") == Some("playback-data"))
+        .unwrap();
     let frames: Value = serde_json::from_str(data.text().unwrap()).unwrap();
     let snapshots = std::fs::read_dir(dir.join("vtk"))
         .unwrap()
-        .filter(|e| e.as_ref().unwrap().file_name().to_string_lossy().starts_with("particles_"))
+        .filter(|e| {
+            e.as_ref()
+                .unwrap()
+                .file_name()
+                .to_string_lossy()
+                .starts_with("particles_")
+        })
         .count();
     assert_eq!(frames["snapshots"].as_u64().unwrap() as usize, snapshots);
     let list = frames["frames"].as_array().unwrap();
-    assert!(list.len() >= 2 && list.len() <= snapshots.max(2), "{} frames", list.len());
+    assert!(
+        list.len() >= 2 && list.len() <= snapshots.max(2),
+        "{} frames",
+        list.len()
+    );
     let last = list.last().unwrap();
     assert_eq!(last["p"].as_array().unwrap().len(), 3 * ellipses);
     assert!((last["t"].as_f64().unwrap() - summary["simulated_time_s"].as_f64().unwrap()).abs() < 1e-6);
@@ -161,7 +183,10 @@ fn sabo_report_rebuilds_the_page_byte_for_byte() {
     std::fs::remove_file(copy.join("results.html")).unwrap();
     let out = sabo(&[os("report"), copy.as_os_str()], copy.parent().unwrap());
     assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
-    assert!(std::fs::read(copy.join("results.html")).unwrap() == before, "another page");
+    assert!(
+        std::fs::read(copy.join("results.html")).unwrap() == before,
+        "another page"
+    );
 }
 
 fn copy_dir(from: &Path, to: &Path) {
@@ -198,13 +223,23 @@ fn the_pages_of_example1_and_of_a_2000_particle_run_stay_small() {
     assert!(size < 3_000_000, "Example 1's page is {size} bytes");
     let dir = common::workdir("html", "two-thousand");
     std::fs::write(dir.join("big.ron"), TWO_THOUSAND).unwrap();
-    let out = sabo(&[os("run"), os("big.ron"), os("--out"), os("big"), os("--no-progress")], &dir);
+    let out = sabo(
+        &[os("run"), os("big.ron"), os("--out"), os("big"), os("--no-progress")],
+        &dir,
+    );
     assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
     let text = std::fs::read_to_string(dir.join("big/results.html")).unwrap();
     eprintln!("2,000 particles: results.html {} bytes", text.len());
-    assert!(text.len() < 4_000_000, "the 2,000-particle page is {} bytes", text.len());
+    assert!(
+        text.len() < 4_000_000,
+        "the 2,000-particle page is {} bytes",
+        text.len()
+    );
     let doc = parse(&text);
-    let data = doc.descendants().find(|e| e.attribute("id") == Some("playback-data")).unwrap();
+    let data = doc
+        .descendants()
+        .find(|e| e.attribute("id") == Some("playback-data"))
+        .unwrap();
     let frames: Value = serde_json::from_str(data.text().unwrap()).unwrap();
     let n = frames["frames"].as_array().unwrap().len();
     assert_eq!(frames["snapshots"], 21, "0 to 0.2 s every 0.01 s");
@@ -218,7 +253,15 @@ fn an_ensembles_page_links_every_members_page_and_shows_ensemble_json() {
     let base = common::sweep::BASE.replace(r#"time_limit: "1 s""#, r#"time_limit: "0.2 s""#);
     std::fs::write(dir.join("base.ron"), base).unwrap();
     let out = sabo(
-        &[os("run"), os("base.ron"), os("--seeds"), os("2"), os("--out"), os("out"), os("--no-progress")],
+        &[
+            os("run"),
+            os("base.ron"),
+            os("--seeds"),
+            os("2"),
+            os("--out"),
+            os("out"),
+            os("--no-progress"),
+        ],
         &dir,
     );
     assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
@@ -350,7 +393,9 @@ fn particle_pixels(px: &[[u8; 4]]) -> usize {
 #[test]
 fn a_headless_browser_plays_the_page_and_shows_the_final_state_without_scripts() {
     let Some(browser) = browser() else {
-        eprintln!("skipped: no browser (set SABO_CHROMIUM, or install chromium; SABO_REQUIRE_BROWSER=1 makes this a failure)");
+        eprintln!(
+            "skipped: no browser (set SABO_CHROMIUM, or install chromium; SABO_REQUIRE_BROWSER=1 makes this a failure)"
+        );
         return;
     };
     let page = std::fs::canonicalize(example1().join("results.html")).unwrap();
@@ -361,8 +406,18 @@ fn a_headless_browser_plays_the_page_and_shows_the_final_state_without_scripts()
     let mut states = Vec::new();
     for (name, hash) in [("end", ""), ("start", "#t=0")] {
         let (dom, log) = chromium(&browser, &profile, &["--dump-dom"], &format!("{url}{hash}"));
-        assert_eq!(attribute(&dom, "html", "data-errors"), Some("0"), "script errors ({name})\n{log}");
-        for bad in ["Uncaught", "SyntaxError", "TypeError", "ReferenceError", "Not allowed to load"] {
+        assert_eq!(
+            attribute(&dom, "html", "data-errors"),
+            Some("0"),
+            "script errors ({name})\n{log}"
+        );
+        for bad in [
+            "Uncaught",
+            "SyntaxError",
+            "TypeError",
+            "ReferenceError",
+            "Not allowed to load",
+        ] {
             assert!(!log.contains(bad), "{bad} in the console ({name}):\n{log}");
         }
         assert_eq!(attribute(&dom, "body", "data-playback"), Some("drawn"), "{name}");
@@ -373,9 +428,17 @@ fn a_headless_browser_plays_the_page_and_shows_the_final_state_without_scripts()
             .split(',')
             .map(|v| v.parse::<f64>().unwrap().round() as usize)
             .collect();
-        assert!(dom.contains("<div id=\"final\" hidden"), "the final SVG gives way to the canvas ({name})");
+        assert!(
+            dom.contains("<div id=\"final\" hidden"),
+            "the final SVG gives way to the canvas ({name})"
+        );
         let shot = work.join(format!("{name}.png"));
-        chromium(&browser, &profile, &[&format!("--screenshot={}", shot.display())], &format!("{url}{hash}"));
+        chromium(
+            &browser,
+            &profile,
+            &[&format!("--screenshot={}", shot.display())],
+            &format!("{url}{hash}"),
+        );
         let canvas = region(&pixels(&shot), [rect[0], rect[1], rect[2], rect[3]]);
         assert_drawn(&canvas, 0.1, name);
         assert!(particle_pixels(&canvas) >= 5000, "no particles on the canvas ({name})");
@@ -385,14 +448,23 @@ fn a_headless_browser_plays_the_page_and_shows_the_final_state_without_scripts()
     assert!(states[0].0 > 0, "the default is the last frame");
     assert_ne!(states[0].1, states[1].1, "the canvas' checksum changes with the slider");
     let differ = states[0].2.iter().zip(&states[1].2).filter(|(a, b)| a != b).count();
-    assert!(differ * 50 >= states[0].2.len(), "{differ} pixels differ between the two frames");
+    assert!(
+        differ * 50 >= states[0].2.len(),
+        "{differ} pixels differ between the two frames"
+    );
     // Scripts off. Headless Chromium's --dump-dom and --screenshot need
     // scripts themselves, so the page's scripts are switched off by a
     // content security policy put in a copy of the page: the browser runs
     // none of them, as with scripts off. The final state shows and the
     // player stays hidden.
     let text = std::fs::read_to_string(&page).unwrap();
-    let off = |body: &str| body.replacen("<head>", "<head><meta http-equiv=\"Content-Security-Policy\" content=\"script-src 'none'\"/>", 1);
+    let off = |body: &str| {
+        body.replacen(
+            "<head>",
+            "<head><meta http-equiv=\"Content-Security-Policy\" content=\"script-src 'none'\"/>",
+            1,
+        )
+    };
     let no_scripts = work.join("no-scripts.html");
     std::fs::write(&no_scripts, off(&text)).unwrap();
     let url = format!("file://{}", no_scripts.display());
@@ -407,13 +479,22 @@ fn a_headless_browser_plays_the_page_and_shows_the_final_state_without_scripts()
     // else on the page uses (the page without that SVG has none of it).
     let img = pixels(&shot);
     let all = [0, 0, img.0, img.1];
-    assert!(particle_pixels(&region(&img, all)) >= 5000, "no particles drawn without scripts");
-    let (a, b) = (text.find("<div id=\"final\">").unwrap(), text.find("<div id=\"player\"").unwrap());
+    assert!(
+        particle_pixels(&region(&img, all)) >= 5000,
+        "no particles drawn without scripts"
+    );
+    let (a, b) = (
+        text.find("<div id=\"final\">").unwrap(),
+        text.find("<div id=\"player\"").unwrap(),
+    );
     let stripped = work.join("stripped.html");
     std::fs::write(&stripped, off(&format!("{}{}", &text[..a], &text[b..]))).unwrap();
     let shot = work.join("stripped.png");
     let url = format!("file://{}", stripped.display());
     chromium(&browser, &profile, &[&format!("--screenshot={}", shot.display())], &url);
     let img = pixels(&shot);
-    assert!(particle_pixels(&region(&img, all)) < 100, "the particles' colour elsewhere");
+    assert!(
+        particle_pixels(&region(&img, all)) < 100,
+        "the particles' colour elsewhere"
+    );
 }
