@@ -48,7 +48,7 @@ p.lead{font-size:1.05em}
 .scroll{overflow-x:auto}
 table{border-collapse:collapse;margin:.5em 0 1em;font-size:.9em}
 td,th{border:1px solid #bbb;padding:2px 6px;text-align:right;vertical-align:top}
-th{background:#eee;text-align:center}td{white-space:nowrap}td.t{text-align:left}td.d{white-space:normal;min-width:16em}
+th{background:#eee;text-align:center}td{white-space:nowrap}td.t{text-align:left}td.d{white-space:normal;min-width:11em}
 tr.pooled td{background:#f4f4f4;font-weight:bold}
 .warn{background:#fff4d6;border:1px solid #e0c060;padding:.4em 1em}
 .ok{color:#176b17}.bad{color:#a01010;font-weight:bold}
@@ -61,7 +61,7 @@ figcaption{font-size:.9em;color:#444}
 #controls input[type=range]{flex:1;min-width:200px}
 nav a{margin-right:.8em}
 .small{font-size:.85em;color:#555}
-@media print{body{max-width:none;margin:0;font-size:10pt}nav,#controls,#player{display:none!important}#final{display:block!important}
+@media print{body{max-width:none;margin:0;font-size:10pt}.scroll{overflow:visible}nav,#controls,#player{display:none!important}#final{display:block!important}
 a{color:inherit;text-decoration:none}h2{break-after:avoid}table{font-size:8pt}}
 ";
 
@@ -162,7 +162,7 @@ impl Page {
     /// The page's text.
     pub fn finish(self) -> String {
         format!(
-            "{}{}<p class=\"small\">Written by sabo {}. One file: the figures, the playback and its script are in the page.</p>\n</body></html>\n",
+            "{}{}<p class=\"small\">Written by sabo {}. One file: everything it shows is in the page.</p>\n</body></html>\n",
             self.head,
             self.body,
             env!("CARGO_PKG_VERSION")

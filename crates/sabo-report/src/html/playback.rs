@@ -254,22 +254,33 @@ pub fn playback(dir: &Path, state: &RunState, walls: &[WallGeometry]) -> Playbac
 
 impl Playback {
     /// The drawing's bounds `[x_min, y_min, x_max, y_max]` (page units):
-    /// the walls and every particle of every frame, with a margin.
+    /// every particle of every frame, the floors and roofs (walls more
+    /// horizontal than vertical) whole, the other walls across but only as
+    /// high as the particles reach (a frame's tall side walls above the
+    /// fill would only shrink the drawing), with a margin.
     pub fn bounds(&self) -> [i64; 4] {
         let mut b = [i64::MAX, i64::MAX, i64::MIN, i64::MIN];
-        let mut add = |x: i64, y: i64, r: i64| {
+        let add = |b: &mut [i64; 4], x: i64, y: i64, r: i64| {
             b[0] = b[0].min(x - r);
             b[1] = b[1].min(y - r);
             b[2] = b[2].max(x + r);
             b[3] = b[3].max(y + r);
         };
-        for (w, _) in &self.walls {
-            add(w[0], w[1], 0);
-            add(w[2], w[3], 0);
-        }
         for f in &self.frames {
             for (p, a) in f.poses.iter().zip(&self.axes) {
-                add(p[0], p[1], a[0]);
+                add(&mut b, p[0], p[1], a[0]);
+            }
+        }
+        let particles = b;
+        for (w, _) in &self.walls {
+            let flat = (w[3] - w[1]).abs() <= (w[2] - w[0]).abs();
+            for (x, y) in [(w[0], w[1]), (w[2], w[3])] {
+                let y = if flat || particles[1] > particles[3] {
+                    y
+                } else {
+                    y.clamp(particles[1], particles[3])
+                };
+                add(&mut b, x, y, 0);
             }
         }
         if b[0] > b[2] {

@@ -361,7 +361,7 @@ pub fn run_page(summary: &Value, figures: &[(&str, String)], playback: &Playback
          (a ratio of stresses, comparable with K0), and the aggregate K (the wall's thrust over that of sigma_vmax z / H).",
     );
     page.table("design-table", &DESIGN_HEADER, &design_rows(summary));
-    page.para("Reference theories (from the friction angles below):");
+    page.para("Reference theories, from the friction angles φ of the fill and δ of the wall:");
     page.table(
         "reference-table",
         &[
