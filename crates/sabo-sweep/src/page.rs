@@ -132,28 +132,7 @@ pub fn ensemble_page(e: &Value, first: Option<&Value>, figures: &[(String, Strin
     );
     if let Some(s) = first {
         page.para("Reference theories (the first member's; the same material in every member):");
-        let n = |p: &str| Cell::text(sig(num_at(s, p), 3));
-        page.table(
-            "reference-table",
-            &[
-                "φ (deg)",
-                "φ from",
-                "δ wall (deg)",
-                "K0 Jaky",
-                "Ka Rankine",
-                "Ka Coulomb",
-                "Kp Rankine",
-            ],
-            &[vec![
-                n("reference.friction_angle_deg"),
-                Cell::text(str_at(s, "reference.friction_angle_source")),
-                n("reference.wall_friction_angle_deg"),
-                n("reference.k0_jaky"),
-                n("reference.ka_rankine"),
-                n("reference.ka_coulomb"),
-                n("reference.kp_rankine"),
-            ]],
-        );
+        sabo_report::html::run::reference_table(&mut page, s, |s, p| Cell::text(sig(num_at(s, p), 3)));
     }
     page.section("warnings", "Warnings");
     let warnings: Vec<String> = e["warnings"]

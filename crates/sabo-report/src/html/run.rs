@@ -223,19 +223,6 @@ pub const DESIGN_HEADER: [&str; 13] = [
     "K aggregate",
 ];
 
-/// The reference theories' coefficients.
-fn reference_rows(s: &Value) -> Vec<Vec<Cell>> {
-    vec![vec![
-        Cell::number(s, "reference.friction_angle_deg", 1.0, 3),
-        Cell::text(str_at(s, "reference.friction_angle_source")),
-        Cell::number(s, "reference.wall_friction_angle_deg", 1.0, 3),
-        Cell::number(s, "reference.k0_jaky", 1.0, 3),
-        Cell::number(s, "reference.ka_rankine", 1.0, 3),
-        Cell::number(s, "reference.ka_coulomb", 1.0, 3),
-        Cell::number(s, "reference.kp_rankine", 1.0, 3),
-    ]]
-}
-
 /// The fill's numbers.
 fn fill_rows(s: &Value) -> Vec<Vec<Cell>> {
     vec![vec![
@@ -362,19 +349,7 @@ pub fn run_page(summary: &Value, figures: &[(&str, String)], playback: &Playback
     );
     page.table("design-table", &DESIGN_HEADER, &design_rows(summary));
     page.para("Reference theories, from the friction angles φ of the fill and δ of the wall:");
-    page.table(
-        "reference-table",
-        &[
-            "φ (deg)",
-            "φ from",
-            "δ wall (deg)",
-            "K0 Jaky",
-            "Ka Rankine",
-            "Ka Coulomb",
-            "Kp Rankine",
-        ],
-        &reference_rows(summary),
-    );
+    reference_table(&mut page, summary, |s, key| Cell::number(s, key, 1.0, 3));
     page.para("The fill:");
     page.table(
         "fill-table",
@@ -471,4 +446,32 @@ pub fn run_page(summary: &Value, figures: &[(&str, String)], playback: &Playback
     files.push_str("</ul>\n");
     page.raw(&files);
     page.finish()
+}
+
+/// The table of the reference theories of `summary` (a run's summary.json:
+/// its `reference` block), the numbers as `number` makes their cells (a
+/// run's page links each to its key; an ensemble's shows its first
+/// member's).
+pub fn reference_table(page: &mut Page, summary: &Value, number: impl Fn(&Value, &str) -> Cell) {
+    page.table(
+        "reference-table",
+        &[
+            "φ (deg)",
+            "φ from",
+            "δ wall (deg)",
+            "K0 Jaky",
+            "Ka Rankine",
+            "Ka Coulomb",
+            "Kp Rankine",
+        ],
+        &[vec![
+            number(summary, "reference.friction_angle_deg"),
+            Cell::text(str_at(summary, "reference.friction_angle_source")),
+            number(summary, "reference.wall_friction_angle_deg"),
+            number(summary, "reference.k0_jaky"),
+            number(summary, "reference.ka_rankine"),
+            number(summary, "reference.ka_coulomb"),
+            number(summary, "reference.kp_rankine"),
+        ]],
+    );
 }

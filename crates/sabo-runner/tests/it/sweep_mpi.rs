@@ -49,10 +49,19 @@ fn launcher() -> Option<String> {
 /// (Open MPI refuses root unless told) and on a machine with fewer than 2
 /// cores (oversubscribed); returns the exit code and the output.
 fn mpirun_sweep(mpirun: &str, dir: &Path) -> (i32, String) {
-    let out = Command::new(mpirun)
+    mpirun_sweep_with(mpirun, dir, None)
+}
+
+/// [`mpirun_sweep`] with `env` (a variable and its value) set and passed
+/// on to the ranks (`-x`).
+fn mpirun_sweep_with(mpirun: &str, dir: &Path, env: Option<(&str, &str)>) -> (i32, String) {
+    let mut cmd = Command::new(mpirun);
+    cmd.args(["-np", "2"]);
+    if let Some((name, value)) = env {
+        cmd.args(["-x", name]).env(name, value);
+    }
+    let out = cmd
         .args([
-            "-np",
-            "2",
             env!("CARGO_BIN_EXE_sabo"),
             "sweep",
             "sweep.ron",
@@ -150,33 +159,8 @@ fn a_panic_in_a_variant_fails_it_alone_under_mpi() {
         return;
     };
     let dir = setup("mpi-panic", SWEEP);
-    let out = Command::new(&mpirun)
-        .args([
-            "-np",
-            "2",
-            "-x",
-            sabo_runner::run::TEST_PANIC_VAR,
-            env!("CARGO_BIN_EXE_sabo"),
-            "sweep",
-            "sweep.ron",
-            "--out",
-            "out",
-            "--no-progress",
-        ])
-        .current_dir(&dir)
-        .env_remove("RUST_LOG")
-        .env(sabo_runner::run::TEST_PANIC_VAR, "small-v003")
-        .env("OMPI_ALLOW_RUN_AS_ROOT", "1")
-        .env("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
-        .env("OMPI_MCA_rmaps_base_oversubscribe", "1")
-        .output()
-        .unwrap();
-    let text = format!(
-        "{}\n{}",
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    assert_eq!(out.status.code(), Some(1), "{text}");
+    let (code, text) = mpirun_sweep_with(&mpirun, &dir, Some((sabo_runner::run::TEST_PANIC_VAR, "small-v003")));
+    assert_eq!(code, 1, "{text}");
     let report = json(&dir.join("out/sweep_report.json"));
     let outcomes = report["outcomes"].as_array().unwrap();
     for (k, o) in outcomes.iter().enumerate() {
