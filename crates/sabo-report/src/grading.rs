@@ -14,7 +14,8 @@
 //!   centres lie in it over its area (the centre-count estimate, unbiased
 //!   for a homogeneous packing: the parts of boundary particles outside
 //!   balance the parts of outside particles inside, on average). NaN where
-//!   the fill is too small for a window.
+//!   the fill is too small for a window of [`MIN_WINDOW_D`] diameters a
+//!   side.
 //!
 //! Porosity is `1 - ` solid fraction (2D: area voids over total area).
 //!
@@ -33,6 +34,14 @@ use crate::record::ParticleRow;
 /// surface, in mean particle diameters: the wall's ordered layer reaches
 /// about one diameter into the fill, the rough surface about one.
 pub const WINDOW_MARGIN_D: f64 = 2.0;
+
+/// Smallest window side, in mean diameters, for which the centre-count
+/// estimate is given: its error comes from the particles cut by the
+/// window's edges, of the order of `d / L` per side, so a window a few
+/// diameters across no longer measures anything (a 0.04 m window in a
+/// 0.6 m box of 0.14 m discs read 1.99). Below it the window reading is
+/// NaN (`null`).
+pub const MIN_WINDOW_D: f64 = 3.0;
 
 /// Most distinct aspect ratios counted one by one.
 pub const MAX_DISTINCT_ASPECTS: usize = 8;
@@ -162,7 +171,8 @@ impl SolidFraction {
         let whole = particles.iter().map(area).sum::<f64>() / ((x_hi - x_lo) * height);
         let m = WINDOW_MARGIN_D * mean_diameter;
         let w = [x_lo + m, x_hi - m, base + m, base + height - m];
-        let (window, window_m, n) = if w[1] > w[0] && w[3] > w[2] {
+        let min_side = MIN_WINDOW_D * mean_diameter;
+        let (window, window_m, n) = if w[1] - w[0] >= min_side && w[3] - w[2] >= min_side {
             let inside: Vec<&ParticleRow> = particles
                 .iter()
                 .filter(|p| (w[0]..w[1]).contains(&p.position.x) && (w[2]..w[3]).contains(&p.position.y))
@@ -198,5 +208,33 @@ mod tests {
         assert_eq!(percentile(&s, 0.9), 4.0);
         // 60%: between the midpoints 37.5% (2) and 62.5% (3).
         assert!((percentile(&s, 0.6) - 2.9).abs() < 1e-12);
+    }
+
+    /// A square lattice of unit discs (diameter 2) touching in a box:
+    /// the window reading is pi / 4 where the window spans many diameters,
+    /// and NaN where it would be narrower than MIN_WINDOW_D diameters (the
+    /// 0.6 m box of 0.14 m discs whose 0.04 m window read 1.99).
+    #[test]
+    fn a_window_narrower_than_a_few_diameters_is_not_read() {
+        let lattice = |cols: usize, rows: usize| -> Vec<ParticleRow> {
+            (0..cols * rows)
+                .map(|k| ParticleRow {
+                    index: k as u32,
+                    position: glam::DVec2::new(1.0 + 2.0 * (k % cols) as f64, 1.0 + 2.0 * (k / cols) as f64),
+                    a_m: 1.0,
+                    b_m: 1.0,
+                    ..ParticleRow::default()
+                })
+                .collect()
+        };
+        // 20 x 20 discs: the window is 12 diameters a side, its edges on
+        // the lattice's cell boundaries, so exactly pi / 4.
+        let big = SolidFraction::of(&lattice(20, 20), 0.0, 40.0, 0.0, 40.0, 2.0);
+        assert!((big.window - std::f64::consts::FRAC_PI_4).abs() < 1e-12, "{big:?}");
+        assert!((big.whole_fill - std::f64::consts::FRAC_PI_4).abs() < 1e-12, "{big:?}");
+        // 6 x 20: 6 diameters wide less 2 x 2 of margin leaves 2 < 3.
+        let narrow = SolidFraction::of(&lattice(6, 20), 0.0, 12.0, 0.0, 40.0, 2.0);
+        assert!(narrow.window.is_nan() && narrow.window_particles == 0, "{narrow:?}");
+        assert!((narrow.whole_fill - std::f64::consts::FRAC_PI_4).abs() < 1e-12);
     }
 }

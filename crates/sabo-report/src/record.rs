@@ -53,7 +53,7 @@ pub struct WallGeometry {
 }
 
 /// One particle's state: a row of `particles.csv`.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct ParticleRow {
     /// Dense index `0..N`.
     pub index: u32,
