@@ -96,7 +96,7 @@ impl BroadPhaseGrid {
 
     /// True when the list no longer covers every pair whose bounding
     /// circles overlap: the particle count changed, a particle grew, or one
-    /// has moved more than [`MOVE_FRACTION`] of the skin (a little under
+    /// has moved more than `MOVE_FRACTION` of the skin (a little under
     /// half) since the list was built.
     pub fn is_stale(&self, snapshot: &BodySnapshot) -> bool {
         if snapshot.len() != self.built_at.len() {

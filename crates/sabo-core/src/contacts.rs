@@ -1,7 +1,7 @@
 //! The fused contacts pass (ARCHITECTURE.md "The step", 2-3): for each owner, the
 //! narrow phase finds the exact geometry of every candidate pair
-//! ([`crate::narrow_phase`]) and the contact law computes the pair's force
-//! from it at once ([`crate::forces`]), in one walk over the contact lists.
+//! ([`crate::contact_lists`]) and the contact law computes the pair's force
+//! from it at once ([`crate::contact_force`]), in one walk over the contact lists.
 //!
 //! The geometry of a pair (about 170 bytes) is used while it is in
 //! registers and cache and only what the next step and the report need is
@@ -15,8 +15,8 @@ use std::sync::atomic::AtomicU64;
 use bevy_ecs::prelude::*;
 
 use crate::broad_phase::BroadPhaseGrid;
-use crate::forces::LawContext;
-use crate::narrow_phase::{GeometryMethod, update_particle_contacts, update_wall_contacts};
+use crate::contact_force::LawContext;
+use crate::contact_lists::{GeometryMethod, update_particle_contacts, update_wall_contacts};
 use crate::parallel::{OwnerQuery, ParallelThreshold, for_each_owner};
 use crate::snapshot::{BodySnapshot, WallSnapshot};
 use crate::{ContactLawParams, ContactState, Diagnostics, Materials, RollingResistanceParams, Thickness, TimeStep};

@@ -6,7 +6,7 @@ use bevy_ecs::prelude::*;
 use glam::DVec2;
 
 use crate::Gravity;
-use crate::forces::ForceAccumulator;
+use crate::force_sums::ForceAccumulator;
 use crate::guards::{GuardParticles, Guards, StepFacts, StepSums};
 use crate::snapshot::WallSnapshot;
 use crate::{

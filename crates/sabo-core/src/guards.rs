@@ -35,6 +35,12 @@ use glam::DVec2;
 
 use crate::{Displacement, Force, MassProperties, ParticleIndex, Pose, Shape, Velocity};
 
+/// Fraction of the critical time step `2 sqrt(m_min / k_max)` above which a
+/// warning is raised. With the paper's over-critical damping (`zeta =
+/// sqrt 2` between equal particles) the explicit scheme's stability limit
+/// drops to about 0.32 of the undamped one; 0.2 leaves a margin below it.
+pub const DT_WARN_FRACTION: f64 = 0.2;
+
 /// Default [`GuardLimits::max_overlap_ratio`]: half the semi-minor axis. A
 /// resolved run stays at a few percent of it (Example 1: 4%); at half
 /// of it the overlap is no longer the small-deformation contact of eq. 19
@@ -230,11 +236,11 @@ fn dt_cause(dt: f64, critical: f64) -> String {
     } else {
         format!("{ratio:.1e}")
     };
-    if ratio > crate::simulation::DT_WARN_FRACTION {
+    if ratio > DT_WARN_FRACTION {
         format!(
             "dt = {dt:.3e} s is {r} of the critical step {critical:.3e} s (stable up to about {}): \
              dt is too large for the stiffness, reduce `time.dt`",
-            crate::simulation::DT_WARN_FRACTION
+            DT_WARN_FRACTION
         )
     } else {
         format!(

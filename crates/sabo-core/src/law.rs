@@ -275,7 +275,7 @@ pub struct ContactForce {
 /// stiffnesses `k_n`, `k_s` and dashpots `eta_n`, `eta_s`, friction `mu`
 /// (paper eqs. 14-18); `f` is the fraction of the step's displacement that
 /// loads the springs (1 but on a contact's first step, see
-/// [`crate::forces::first_step_fraction`]):
+/// [`crate::contact_force::first_step_fraction`]):
 ///
 /// ```text
 /// e_n <- e_n + k_n f du_n ;  d_n = eta_n du_n / dt          (14)

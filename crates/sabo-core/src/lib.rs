@@ -14,15 +14,16 @@
 pub mod broad_phase;
 pub mod checkpoint;
 pub mod components;
+pub mod contact_force;
+pub mod contact_lists;
 pub mod contacts;
-pub mod forces;
+pub mod force_sums;
 pub mod gather;
 pub mod guards;
 pub mod integrate;
 pub mod law;
 pub mod loads;
 pub mod material;
-pub mod narrow_phase;
 pub mod parallel;
 pub mod resources;
 pub mod schedule;
@@ -33,7 +34,7 @@ pub mod units;
 
 pub use checkpoint::{Checkpoint, CheckpointError};
 pub use components::*;
-pub use guards::{GuardKind, GuardLimits, GuardTrip};
+pub use guards::{DT_WARN_FRACTION, GuardKind, GuardLimits, GuardTrip};
 pub use law::{ContactLaw, DampingMass, RollingResistance, Stiffness, StiffnessClamp, TensionRule};
 pub use loads::{BackPressure, LoadLabel, LoadRecord, Ramp, ServoWall, ServoWallState, Side, Surcharge};
 pub use material::{Material, MaterialId};

@@ -16,7 +16,7 @@
 use bevy_ecs::prelude::*;
 use bevy_ecs::schedule::{ScheduleLabel, SingleThreadedExecutor};
 
-use crate::{broad_phase, contacts, forces, gather, integrate, loads, snapshot};
+use crate::{broad_phase, contacts, force_sums, gather, integrate, loads, snapshot};
 
 /// The five stages of a step, run in this order.
 #[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -88,7 +88,7 @@ pub fn step_schedule() -> Schedule {
     );
     schedule.add_systems(contacts::contacts.in_set(SimSet::NarrowPhase));
     schedule.add_systems(
-        (forces::accumulate_contact_forces, forces::apply_gravity)
+        (force_sums::accumulate_contact_forces, force_sums::apply_gravity)
             .chain()
             .in_set(SimSet::Forces)
             .before(BoundaryLoads),

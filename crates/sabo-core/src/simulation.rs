@@ -8,9 +8,9 @@ use sabo_geom::ContactMethod;
 
 use crate::broad_phase::BroadPhaseGrid;
 use crate::checkpoint::{CORE_SECTION, Checkpoint, CheckpointError};
-use crate::forces::ForceAccumulator;
+use crate::contact_lists::GeometryMethod;
+use crate::force_sums::ForceAccumulator;
 use crate::guards::{GuardLimits, Guards};
-use crate::narrow_phase::GeometryMethod;
 use crate::parallel::ParallelThreshold;
 use crate::snapshot::{BodySnapshot, WallSnapshot};
 use crate::timing::SetTiming;
@@ -20,11 +20,7 @@ use crate::{
     SimTime, Stiffness, Thickness, TimeStep, Velocity, WallBody, WallContacts, WallIndex, WallLoad,
 };
 
-/// Fraction of the critical time step `2 sqrt(m_min / k_max)` above which a
-/// warning is raised. With the paper's over-critical damping (`zeta =
-/// sqrt 2` between equal particles) the explicit scheme's stability limit
-/// drops to about 0.32 of the undamped one; 0.2 leaves a margin below it.
-pub const DT_WARN_FRACTION: f64 = 0.2;
+use crate::guards::DT_WARN_FRACTION;
 
 /// Settings of a simulation that are not bodies.
 #[derive(Clone, Debug, PartialEq)]

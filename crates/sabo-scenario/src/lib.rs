@@ -284,12 +284,12 @@ pub fn load_str_with(src: &str, file: &str, options: &LoadOptions) -> Result<Loa
     let critical =
         critical_time_step(&scenario, &particles).map_err(|e| fail(vec![Diagnostic::new("", e.to_string())]))?;
     let dt = scenario.time.dt.si();
-    let limit = sabo_core::simulation::DT_WARN_FRACTION * critical;
+    let limit = sabo_core::DT_WARN_FRACTION * critical;
     if dt > limit {
         let what = format!(
             "dt = {} s is above {} of the critical step 2 sqrt(m_min / k_max) = {} s",
             short(dt),
-            sabo_core::simulation::DT_WARN_FRACTION,
+            sabo_core::DT_WARN_FRACTION,
             short(critical)
         );
         if scenario.time.force_time_step {

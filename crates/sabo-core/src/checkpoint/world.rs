@@ -30,9 +30,9 @@ use bevy_ecs::prelude::*;
 use sabo_geom::{ContactKind, WarmStart};
 
 use super::{CheckpointError, Decoder, Encoder};
+use crate::contact_lists::GeometryMethod;
 use crate::guards::{GuardKind, GuardLimits, GuardTrip, Guards, OverlapContact};
 use crate::law::{ClampCount, SpringState};
-use crate::narrow_phase::GeometryMethod;
 use crate::{
     ContactDetail, ContactLawParams, ContactState, Diagnostics, Displacement, Force, Gravity, IntegratorKind,
     LocalDamping, MassProperties, MaterialId, Materials, ParticleContacts, ParticleIndex, Pose, PrescribedMotions,

@@ -16,7 +16,7 @@
 //!
 //! Discretisation. The springs are incremental (eq. 14); on a contact's
 //! first step only the overlap reached since touching loads them
-//! (`sabo_core::forces::first_step_fraction`), so no spurious pre-load is
+//! (`sabo_core::contact_force::first_step_fraction`), so no spurious pre-load is
 //! left, and the dashpot reads the half-step-old velocity `du / dt`. That
 //! shifts the measured quantities by `O(omega dt)` relative, `omega =
 //! sqrt(k/m*)`. With `N = 1000` steps per contact time, `omega dt = pi / N =

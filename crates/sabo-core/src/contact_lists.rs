@@ -1,6 +1,6 @@
-//! Narrow phase: exact contact geometry for the broad phase's candidates
-//! (sabo-geom), creating, updating and ending contacts (ARCHITECTURE.md "The
-//! step", 2). A contact keeps its spring history while the pair overlaps
+//! The contact lists of the narrow phase: for the broad phase's candidates,
+//! the exact contact geometry (sabo-geom) creates, updates and ends the
+//! contacts in each owner's sorted list (ARCHITECTURE.md "The step", 2). A contact keeps its spring history while the pair overlaps
 //! and is dropped when it separates. The geometry of a pair is handed to a
 //! visitor (the contact law, in [`crate::contacts`]) while it is at hand,
 //! not stored.
