@@ -21,6 +21,13 @@ const EXAMPLE1: &str = include_str!("../../../../scenarios/example1-179-circles.
 /// The most one `sabo check` of bad input may take (see the module).
 const BOUND: Duration = Duration::from_secs(1);
 
+/// What a check of *good* input may take on top of [`BOUND`], per particle
+/// it generates: a valid fill is generated and checked in linear time
+/// (about 5 us a particle in the dev profile on the shared machine, 5.5 s
+/// for a million ellipses), so 20 us leaves room for the machine's load
+/// while a quadratic check (1e12 pairs for a million) would still fail.
+const PER_PARTICLE: Duration = Duration::from_micros(20);
+
 /// Loads `src` as `sabo check` does (the default options: a million
 /// particles at most), returning the error and how long it took.
 fn timed_check(src: &str) -> (Result<(), ScenarioError>, Duration) {
@@ -244,12 +251,22 @@ const NUMBERS: &[&str] = &[
 ];
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 300, ..ProptestConfig::default() })]
+    // A fixed seed: the same 300 cases every run (a timed property must not
+    // pick new cases each time), and no shrinking of a time-out into
+    // hundreds more slow cases.
+    #![proptest_config(ProptestConfig {
+        cases: 300,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(20_261_218),
+        max_shrink_iters: 0,
+        ..ProptestConfig::default()
+    })]
 
     /// Up to four numbers of a shipped scenario changed to extreme values
-    /// (pitches, counts, frame sizes, radii): every check, with the
-    /// default million-particle limit of `sabo check`, answers within the
-    /// bound, and what it refuses names the file.
+    /// (pitches, counts, frame sizes, radii): with the default
+    /// million-particle limit of `sabo check`, a refused scenario is
+    /// refused within the bound, naming the file; an accepted one (a valid
+    /// fill of up to a million particles) within the bound plus a linear
+    /// time per particle.
     #[test]
     fn mutated_shipped_scenarios_are_checked_within_a_second(
         which in any::<usize>(),
@@ -261,10 +278,18 @@ proptest! {
         for &(k, v) in &edits {
             src = set_number(&src, k, NUMBERS[v]);
         }
-        let (r, took) = timed_check(&src);
-        prop_assert!(took < BOUND, "{name} with {edits:?}: {took:?}");
-        if let Err(e) = r {
-            prop_assert!(e.to_string().starts_with("case.ron"), "{e}");
+        let t0 = Instant::now();
+        let r = load_str_with(&src, "case.ron", &LoadOptions::default());
+        let took = t0.elapsed();
+        match r {
+            Err(e) => {
+                prop_assert!(took < BOUND, "{name} with {edits:?}: refused in {took:?}");
+                prop_assert!(e.to_string().starts_with("case.ron"), "{e}");
+            }
+            Ok(l) => {
+                let n = l.particles.len() as u32;
+                prop_assert!(took < BOUND + PER_PARTICLE * n, "{name} with {edits:?}: {n} particles in {took:?}");
+            }
         }
     }
 }
