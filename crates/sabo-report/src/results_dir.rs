@@ -9,6 +9,8 @@ use std::path::{Path, PathBuf};
 pub const RESOLVED: &str = "scenario.resolved.ron";
 /// The summary, written last: a folder with it is a complete run.
 pub const SUMMARY: &str = "summary.json";
+/// The run's page ([`crate::html`]).
+pub const RESULTS_HTML: &str = "results.html";
 /// The failure report of a diverged run.
 pub const FAILURE: &str = "failure.json";
 /// Every particle's final state.
@@ -62,7 +64,7 @@ pub fn all_files() -> Vec<String> {
         FRONT_PRESSURE_TABLE,
         WALL_HISTORY,
         crate::design::WALL_DESIGN,
-        crate::html::RESULTS_HTML,
+        RESULTS_HTML,
     ]
     .iter()
     .map(|s| s.to_string())

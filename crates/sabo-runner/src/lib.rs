@@ -20,6 +20,7 @@ pub mod progress;
 pub mod repose;
 pub mod resume;
 pub mod run;
+pub mod runner_state;
 pub mod signals;
 pub mod snapshot_writer;
 pub mod stages;

@@ -18,7 +18,7 @@ use crate::cli::{CheckArgs, ReportArgs, RunArgs};
 use crate::exit;
 use crate::output::{self, ResultsDir, Timing};
 use crate::progress::Progress;
-use crate::resume::{HISTORY_SECTION, RUNNER_SECTION, RunnerState};
+use crate::runner_state::{HISTORY_SECTION, RUNNER_SECTION, RunnerState};
 use crate::signals::StopRequest;
 use crate::snapshot_writer::SnapshotWriter;
 use crate::stages;

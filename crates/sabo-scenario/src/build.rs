@@ -177,7 +177,7 @@ pub fn simulation_config(s: &Scenario, threads: Option<usize>) -> SimulationConf
 pub fn motions(
     s: &Scenario,
     particles: &[sabo_core::ParticleSpec],
-    origins: &[crate::validate::Origin],
+    origins: &[crate::packing::Origin],
 ) -> Vec<Option<sabo_core::Velocity>> {
     let out: Vec<Option<sabo_core::Velocity>> = particles
         .iter()
@@ -193,7 +193,8 @@ pub fn motions(
                     angular: angular_velocity.si(),
                 },
             }),
-            Some(packing) => crate::validate::fixed_below(packing)
+            Some(packing) => packing
+                .fixed_below()
                 .filter(|h| p.position.y < h.si())
                 .map(|_| sabo_core::Velocity::default()),
             None => None,
@@ -219,7 +220,7 @@ pub fn simulation(
         sim.add_wall(w.spec)?;
     }
     // A wall a stage adds is absent until then.
-    let added: Vec<&str> = crate::validate::added_walls(s).collect();
+    let added: Vec<&str> = s.added_walls().collect();
     for (k, w) in walls.iter().enumerate() {
         if added.contains(&w.name.as_str()) {
             sim.remove_wall(k as u32);

@@ -267,7 +267,7 @@ pub fn load_str_with(src: &str, file: &str, options: &LoadOptions) -> Result<Loa
         let budget = options.max_particles.saturating_sub(particles.len());
         match packing::generate(k, p, &segments, budget) {
             Ok(ps) => {
-                origins.extend((0..ps.len()).map(|index| validate::Origin { packing: k, index }));
+                origins.extend((0..ps.len()).map(|index| packing::Origin { packing: k, index }));
                 particles.extend(ps);
             }
             Err(d) => problems.push(d),

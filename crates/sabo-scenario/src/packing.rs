@@ -658,3 +658,23 @@ mod tests {
         assert!((hx - 2.0).abs() < 1e-15, "the range contains 0, where hx is largest");
     }
 }
+
+/// Where a generated particle came from, for messages.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Origin {
+    /// Index of the packing in `fill`.
+    pub packing: usize,
+    /// Index of the particle within its packing.
+    pub index: usize,
+}
+
+impl Origin {
+    /// The particle's place in the scenario for messages: the explicit
+    /// particle, or its packing.
+    pub fn path(&self, s: &crate::schema::Scenario) -> String {
+        match s.fill.get(self.packing) {
+            Some(crate::schema::Packing::Explicit(_)) => format!("fill[{}].particles[{}]", self.packing, self.index),
+            _ => format!("fill[{}]", self.packing),
+        }
+    }
+}

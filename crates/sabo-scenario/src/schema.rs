@@ -1302,3 +1302,26 @@ pub mod defaults {
         sabo_core::StiffnessClamp::default().max_x
     }
 }
+
+impl Packing {
+    /// The height below which a packing's particles are fixed, if it has one
+    /// (`fixed_below` of a lattice, random or pile packing).
+    pub fn fixed_below(&self) -> Option<Length> {
+        match self {
+            Packing::Lattice(l) => l.fixed_below,
+            Packing::Random(r) => r.fixed_below,
+            Packing::NaturalPile(n) => n.fixed_below,
+            Packing::Explicit(_) => None,
+        }
+    }
+}
+
+impl Scenario {
+    /// The walls some stage adds (`add_walls`): absent from the run's start
+    /// until that stage.
+    pub fn added_walls(&self) -> impl Iterator<Item = &str> {
+        self.stages
+            .iter()
+            .flat_map(|st| st.add_walls.iter().map(String::as_str))
+    }
+}

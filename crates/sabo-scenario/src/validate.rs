@@ -15,6 +15,7 @@ use sabo_geom::{ContactMethod, Ellipse, ellipse_ellipse, ellipse_wall};
 
 use crate::build::NamedWall;
 use crate::error::Diagnostic;
+use crate::packing::Origin;
 use crate::packing::half_extents;
 use crate::schema::*;
 use crate::units::{Dim, Quantity, short};
@@ -225,7 +226,7 @@ pub fn check_values(s: &Scenario) -> Vec<Diagnostic> {
         check_packing(&mut c, &format!("fill[{k}]"), p);
     }
     for (k, p) in s.fill.iter().enumerate() {
-        if let Some(h) = fixed_below(p)
+        if let Some(h) = p.fixed_below()
             && !h.si().is_finite()
         {
             c.push(format!("fill[{k}].fixed_below"), "is not finite; allowed: a height");
@@ -585,17 +586,6 @@ fn check_packing(c: &mut Checks, path: &str, p: &Packing) {
     }
 }
 
-/// The height below which a packing's particles are fixed, if it has one
-/// (`fixed_below` of a lattice, random or pile packing).
-pub fn fixed_below(p: &Packing) -> Option<crate::units::Length> {
-    match p {
-        Packing::Lattice(l) => l.fixed_below,
-        Packing::Random(r) => r.fixed_below,
-        Packing::NaturalPile(n) => n.fixed_below,
-        Packing::Explicit(_) => None,
-    }
-}
-
 fn check_end(c: &mut Checks, path: &str, end: &EndCondition, dt: f64) {
     c.positive(&format!("{path}.time_limit"), end.time_limit);
     if end.time_limit.si() < dt {
@@ -610,12 +600,6 @@ fn check_end(c: &mut Checks, path: &str, end: &EndCondition, dt: f64) {
         c.non_negative(&format!("{path}.rest.hold_time"), r.hold_time);
         c.non_negative(&format!("{path}.rest.min_time"), r.min_time);
     }
-}
-
-/// The walls some stage adds (`add_walls`): absent from the run's start
-/// until that stage.
-pub fn added_walls(s: &Scenario) -> impl Iterator<Item = &str> {
-    s.stages.iter().flat_map(|st| st.add_walls.iter().map(String::as_str))
 }
 
 /// The names of the scenario's walls, in world order.
@@ -633,7 +617,7 @@ pub fn check_loads_and_stages(s: &Scenario, custom: &crate::loads::LoadRegistry)
     // Walls not in place: removed by a stage so far, or added by a stage
     // still to come.
     let mut removed: BTreeSet<String> = BTreeSet::new();
-    let mut absent: BTreeSet<String> = added_walls(s).map(str::to_string).collect();
+    let mut absent: BTreeSet<String> = s.added_walls().map(str::to_string).collect();
     let not_in_place = |removed: &BTreeSet<String>, absent: &BTreeSet<String>| -> BTreeSet<String> {
         removed.union(absent).cloned().collect()
     };
@@ -860,24 +844,6 @@ fn check_time(c: &mut Checks, s: &Scenario) {
     }
 }
 
-/// Where a generated particle came from, for messages.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Origin {
-    /// Index of the packing in `fill`.
-    pub packing: usize,
-    /// Index of the particle within its packing.
-    pub index: usize,
-}
-
-impl Origin {
-    fn path(&self, s: &Scenario) -> String {
-        match s.fill.get(self.packing) {
-            Some(Packing::Explicit(_)) => format!("fill[{}].particles[{}]", self.packing, self.index),
-            _ => format!("fill[{}]", self.packing),
-        }
-    }
-}
-
 /// The initial overlap accepted for a particle from `origin`: its explicit
 /// packing's `overlap_tolerance`, else none: any contact is refused
 /// (`-1`, below every overlap depth a contact can have).
@@ -943,7 +909,7 @@ pub fn check_particles(
     // centre lies behind a wall (on its right going from `start` to `end`,
     // the side that holds nothing) is not listed one by one: the wall gets
     // one problem, most likely a wall whose `start` and `end` are swapped.
-    let added: BTreeSet<&str> = added_walls(s).collect();
+    let added: BTreeSet<&str> = s.added_walls().collect();
     let in_place: Vec<&NamedWall> = walls.iter().filter(|w| !added.contains(w.name.as_str())).collect();
     let mut behind = vec![0usize; in_place.len()];
     for (i, e) in ellipses.iter().enumerate() {

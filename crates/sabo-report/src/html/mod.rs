@@ -28,8 +28,9 @@ use std::fmt::Write as _;
 
 use serde_json::Value;
 
-/// The page's file name, in every results folder.
-pub const RESULTS_HTML: &str = "results.html";
+/// The page's file name, in every results folder (named with the
+/// folder's other files in [`crate::results_dir`]).
+pub use crate::results_dir::RESULTS_HTML;
 
 /// Escapes text for an HTML element or attribute (`&`, `<`, `>`, `"`): the
 /// figures' own escaping ([`crate::figures::svg::escape`]), one piece of
