@@ -17,6 +17,8 @@ use std::process::{Command, ExitCode};
 mod bench;
 mod bench_case;
 mod bench_example1;
+#[cfg(test)]
+mod module_cycles;
 mod verify;
 
 fn main() -> ExitCode {
