@@ -257,6 +257,12 @@ fn ramp(
     })
 }
 
+/// A force `f` (N) as a pressure on a length `l` of slab thickness `t`
+/// (Pa): `f / (l t)`, zero on no length.
+fn as_pressure(f: f64, l: f64, t: f64) -> f64 {
+    if l > 0.0 { f / (l * t) } else { 0.0 }
+}
+
 /// Switches `load` on in `sim` now, labelled `label`; `at_rest` is every
 /// wall's load in the last step before this stage removed any.
 pub fn switch_on(
@@ -280,14 +286,8 @@ pub fn switch_on(
             sabo_core::loads::back_pressure::expose(&core, &ellipses, &mut scratch);
             let height: f64 = scratch.exposed.iter().map(|e| e.height_m).sum();
             // The wall's at-rest force as a pressure on the exposed height.
-            let start_pressure = |k: usize| {
-                if height > 0.0 {
-                    rest_force(k) / (height * thickness)
-                } else {
-                    0.0
-                }
-            };
-            core.pressure_pa = ramp(&b.ramp, b.pressure.si(), time_s, walls, start_pressure)?;
+            let start = |k: usize| as_pressure(rest_force(k), height, thickness);
+            core.pressure_pa = ramp(&b.ramp, b.pressure.si(), time_s, walls, start)?;
             sim.world_mut()
                 .spawn((core, LoadRecord::default(), LoadLabel(label.to_string())));
         }
@@ -296,14 +296,8 @@ pub fn switch_on(
             // A ramp from a wall's load at rest: that force as a pressure
             // on the loaded width.
             let width = core.loaded_width_m();
-            let start_pressure = |k: usize| {
-                if width > 0.0 {
-                    rest_force(k) / (width * thickness)
-                } else {
-                    0.0
-                }
-            };
-            core.pressure_pa = ramp(&q.ramp, q.pressure.si(), time_s, walls, start_pressure)?;
+            let start = |k: usize| as_pressure(rest_force(k), width, thickness);
+            core.pressure_pa = ramp(&q.ramp, q.pressure.si(), time_s, walls, start)?;
             sim.world_mut()
                 .spawn((core, LoadRecord::default(), LoadLabel(label.to_string())));
         }
