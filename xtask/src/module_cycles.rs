@@ -10,7 +10,7 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
 
 /// Crates with a module cycle still to cut.
-pub const KNOWN_CYCLIC: &[&str] = &["sabo-report", "sabo-runner", "sabo-sweep"];
+pub const KNOWN_CYCLIC: &[&str] = &["sabo-report", "sabo-sweep"];
 
 /// The top-level module graph of the crate whose `src` folder is `src`.
 pub fn module_graph(src: &Path) -> BTreeMap<String, BTreeSet<String>> {

@@ -12,6 +12,7 @@ pub mod checkpoint_files;
 pub mod cli;
 pub mod design_console;
 pub mod ensemble;
+pub mod ensemble_console;
 pub mod lock;
 pub mod logging;
 pub mod mpi_launch;
@@ -25,6 +26,7 @@ pub mod signals;
 pub mod snapshot_writer;
 pub mod stages;
 pub mod sweep;
+pub mod sweep_command;
 #[cfg(feature = "mpi")]
 pub mod sweep_mpi;
 
@@ -107,7 +109,7 @@ impl Runner {
             },
             Some(cli::Command::Resume(args)) => self.finish(resume::resume_with(&args, &self.loads)),
             Some(cli::Command::Report(args)) => run::report(&args),
-            Some(cli::Command::Sweep(args)) => sweep::sweep(&args, &self.loads),
+            Some(cli::Command::Sweep(args)) => sweep_command::sweep(&args, &self.loads),
             Some(cli::Command::Repose(args)) => repose::repose(&args),
             None => self.finish(run::run_with(&cli::RunArgs::default(), &self.loads)),
         }

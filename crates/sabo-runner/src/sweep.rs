@@ -168,33 +168,6 @@ fn out_dir(args: &SweepArgs, name: &str) -> PathBuf {
     args.out.clone().unwrap_or_else(|| PathBuf::from("results").join(name))
 }
 
-/// `sabo sweep`: plans, runs and aggregates; returns the exit code (0 all
-/// finished, 2 a bad sweep file or a variant with a bad value, 1 a
-/// variant failed at run time, 130 interrupted). Under an MPI launcher
-/// the variants spread over its ranks (feature `mpi`), or, without the
-/// feature, the sweep refuses to run K times over.
-pub fn sweep(args: &SweepArgs, registry: &LoadRegistry) -> u8 {
-    #[cfg(feature = "mpi")]
-    let result = crate::sweep_mpi::sweep(args, registry);
-    #[cfg(not(feature = "mpi"))]
-    let result = match crate::mpi_launch::launched_ranks() {
-        Some(launch) => Err((exit::BAD_INPUT, launch.refusal())),
-        None => sweep_local(args, registry),
-    };
-    report_error(result)
-}
-
-/// The exit code of a sweep's result, its error printed.
-fn report_error(result: Result<u8, (u8, String)>) -> u8 {
-    match result {
-        Ok(code) => code,
-        Err((code, e)) => {
-            eprintln!("{e}");
-            code
-        }
-    }
-}
-
 /// A sweep planned and its folders prepared, before any variant runs.
 pub(crate) struct Planned {
     /// The sweep's variants.
@@ -525,7 +498,7 @@ pub(crate) fn finish(
     let json = serde_json::to_string_pretty(&report).unwrap_or_default();
     let report_file = match sweep.kind {
         Kind::Sweep => SWEEP_REPORT,
-        Kind::Ensemble => crate::ensemble::ENSEMBLE_REPORT,
+        Kind::Ensemble => sabo_sweep::ensemble::ENSEMBLE_REPORT,
     };
     ResultsDir::open(&out)
         .write_atomic(report_file, json.as_bytes())
@@ -561,7 +534,7 @@ pub(crate) fn finish(
     }
     println!("  report: {}", out.join(report_file).display());
     if sweep.kind == Kind::Ensemble {
-        crate::ensemble::print_statistics(&sweep, &out);
+        crate::ensemble_console::print_statistics(&sweep, &out);
     }
     Ok(if interrupted {
         exit::INTERRUPTED

@@ -43,6 +43,10 @@ use crate::schema::{Combine, Replicates, SweepFile};
 pub const ENSEMBLE_JSON: &str = "ensemble.json";
 /// The statistics as a table: one row per quantity and wall.
 pub const ENSEMBLE_CSV: &str = "ensemble.csv";
+
+/// What happened to each member in this run of the ensemble (as a
+/// sweep's `sweep_report.json`).
+pub const ENSEMBLE_REPORT: &str = "ensemble_report.json";
 /// Each member's values: one row per seed, one column per quantity.
 pub const ENSEMBLE_SEEDS_CSV: &str = "ensemble_seeds.csv";
 /// The side walls' pressure against height as bands over the seeds.
