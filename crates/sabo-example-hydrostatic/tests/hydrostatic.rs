@@ -21,6 +21,25 @@ fn scenario() -> String {
     )
 }
 
+/// `sabo run SCENARIO --out OUT` by `runner` (with its loads), on one
+/// thread, without the progress bar: the run's summary.
+fn run(
+    runner: &sabo_runner::Runner,
+    scenario: std::path::PathBuf,
+    out: std::path::PathBuf,
+) -> sabo_runner::output::Summary {
+    let args = RunArgs {
+        scenario: Some(scenario),
+        out: Some(out),
+        threads: Some(1),
+        no_progress: true,
+        ..RunArgs::default()
+    };
+    sabo_runner::run::run_with(&args, runner.loads())
+        .unwrap_or_else(|e| panic!("{e}"))
+        .summary
+}
+
 /// An empty folder `name` in the test's temporary folder, with the
 /// scenario `text` in it as `hydrostatic.ron`: the folder and the file.
 fn fresh_dir_with(name: &str, text: &str) -> (std::path::PathBuf, std::path::PathBuf) {
@@ -36,17 +55,7 @@ fn fresh_dir_with(name: &str, text: &str) -> (std::path::PathBuf, std::path::Pat
 fn hydrostatic_load_pushes_the_fill_against_the_front_wall() {
     let (dir, path) = fresh_dir_with("hydrostatic", &scenario());
     let runner = sabo_runner::Runner::new().with_load(NAME, Arc::new(Hydrostatic));
-    let args = RunArgs {
-        scenario: Some(path),
-        out: Some(dir.join("out")),
-        threads: Some(1),
-        no_progress: true,
-        seeds: None,
-        jobs: None,
-    };
-    let s = sabo_runner::run::run_with(&args, runner.loads())
-        .unwrap_or_else(|e| panic!("{e}"))
-        .summary;
+    let s = run(&runner, path, dir.join("out"));
     let load = &s.loads[0];
     assert_eq!(load.kind, NAME);
     // The fill is below the surface, so every band is loaded: the force is
@@ -144,15 +153,7 @@ fn a_run_resumed_in_stage_two_keeps_the_load() {
     let (dir, path) = fresh_dir_with("hydrostatic-resume", &text);
     let runner = sabo_runner::Runner::new().with_load(NAME, Arc::new(Hydrostatic));
     let (straight, resumed) = (dir.join("straight"), dir.join("resumed"));
-    let args = RunArgs {
-        scenario: Some(path),
-        out: Some(straight.clone()),
-        threads: Some(1),
-        no_progress: true,
-        seeds: None,
-        jobs: None,
-    };
-    sabo_runner::run::run_with(&args, runner.loads()).unwrap_or_else(|e| panic!("{e}"));
+    run(&runner, path, straight.clone());
     // The newest checkpoint at or before the middle of stage 2 (and after
     // its start, when the load is switched on): as if the run had been
     // killed there.
@@ -296,17 +297,7 @@ fn a_user_surcharge_closes_the_balance_with_the_loads() {
     );
     let (dir, path) = fresh_dir_with("surcharge", &text);
     let runner = sabo_runner::Runner::new().with_load("surcharge", Arc::new(surcharge::SurchargeLoad));
-    let args = RunArgs {
-        scenario: Some(path),
-        out: Some(dir.join("out")),
-        threads: Some(1),
-        no_progress: true,
-        seeds: None,
-        jobs: None,
-    };
-    let s = sabo_runner::run::run_with(&args, runner.loads())
-        .unwrap_or_else(|e| panic!("{e}"))
-        .summary;
+    let s = run(&runner, path, dir.join("out"));
     let load = &s.loads[0];
     assert_eq!(load.kind, "surcharge");
     // q B t with B = 0.6 m, t = 1 m, to the round-off of the shares' sum.

@@ -525,14 +525,7 @@ pub fn analyse_loaded(record: &RunRecord, surcharge_force_n: f64) -> Analysis {
             .fold(f64::INFINITY, f64::min)
     };
     let bottom_width = if floors.is_empty() {
-        let lo = particles
-            .iter()
-            .map(|p| p.position.x - p.a_m)
-            .fold(f64::INFINITY, f64::min);
-        let hi = particles
-            .iter()
-            .map(|p| p.position.x + p.a_m)
-            .fold(f64::NEG_INFINITY, f64::max);
+        let (lo, hi) = crate::record::x_extent(particles);
         if hi > lo { hi - lo } else { 0.0 }
     } else {
         floors.iter().map(|&k| record.walls[k].segment.length()).sum()

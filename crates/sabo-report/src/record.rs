@@ -52,6 +52,17 @@ pub struct WallGeometry {
     pub removed: bool,
 }
 
+/// The horizontal extent `(lo, hi)` of `particles` (m), each taken as far
+/// as its semi-major axis `a` from its centre (a bound for any angle);
+/// `(inf, -inf)` without particles.
+pub fn x_extent(particles: &[ParticleRow]) -> (f64, f64) {
+    particles
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+            (lo.min(p.position.x - p.a_m), hi.max(p.position.x + p.a_m))
+        })
+}
+
 /// One particle's state: a row of `particles.csv`.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct ParticleRow {

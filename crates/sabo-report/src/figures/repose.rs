@@ -15,14 +15,7 @@ const WIDTH: f64 = 760.0;
 /// The figure: `particles` at rest, the surface points `surface` (column
 /// centre, top) and the fitted `slope` (none: no line).
 pub fn heap(title: &str, particles: &[ParticleRow], surface: &[(f64, f64)], slope: Option<&Slope>) -> String {
-    let lo = particles
-        .iter()
-        .map(|p| p.position.x - p.a_m)
-        .fold(f64::INFINITY, f64::min);
-    let hi = particles
-        .iter()
-        .map(|p| p.position.x + p.a_m)
-        .fold(f64::NEG_INFINITY, f64::max);
+    let (lo, hi) = crate::record::x_extent(particles);
     let top = particles
         .iter()
         .map(|p| p.position.y + p.half_height())

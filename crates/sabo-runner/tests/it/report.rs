@@ -225,8 +225,7 @@ fn summary_json_of_a_small_deterministic_run_matches_its_snapshot() {
         out: Some(out_dir.clone()),
         threads: Some(1),
         no_progress: true,
-        seeds: None,
-        jobs: None,
+        ..RunArgs::default()
     })
     .unwrap_or_else(|e| panic!("{e}"));
     // The engine's own wall loads agree with the totals from the table.

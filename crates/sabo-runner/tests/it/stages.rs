@@ -26,8 +26,7 @@ fn run(name: &str, stage2: &str) -> (PathBuf, Summary) {
         out: Some(out.clone()),
         threads: Some(1),
         no_progress: true,
-        seeds: None,
-        jobs: None,
+        ..RunArgs::default()
     })
     .unwrap_or_else(|e| panic!("{e}"));
     (out, report.summary)
@@ -258,8 +257,7 @@ fn with_lid(name: &str, lid: &str) -> (PathBuf, Result<sabo_runner::run::Report,
         out: Some(out.clone()),
         threads: Some(1),
         no_progress: true,
-        seeds: None,
-        jobs: None,
+        ..RunArgs::default()
     })
     .map_err(|e| e.to_string());
     (out, report)
