@@ -36,12 +36,17 @@ pub use checkpoint::{Checkpoint, CheckpointError};
 pub use components::*;
 pub use guards::{DT_WARN_FRACTION, GuardKind, GuardLimits, GuardTrip};
 pub use law::{ContactLaw, DampingMass, RollingResistance, Stiffness, StiffnessClamp, TensionRule};
-pub use loads::{BackPressure, LoadLabel, LoadRecord, Ramp, ServoWall, ServoWallState, Side, Surcharge};
+pub use loads::{
+    BackPressure, BackPressurePlugin, LoadKind, LoadLabel, LoadRecord, Ramp, ServoWall, ServoWallPlugin,
+    ServoWallState, Side, Surcharge, SurchargePlugin,
+};
 pub use material::{Material, MaterialId};
 pub use parallel::{DEFAULT_PARALLEL_THRESHOLD, ParallelThreshold};
 pub use resources::*;
-pub use schedule::{BoundaryLoads, CoreLoads, SimSet, Step};
-pub use simulation::{BuildError, ParticleSpec, ParticleState, SaboPlugin, Simulation, SimulationConfig, WallSpec};
+pub use schedule::{BoundaryLoads, CoreLoad, CoreLoads, SimSet, Step};
+pub use simulation::{
+    BuildError, LoadPart, ParticleSpec, ParticleState, SaboPlugin, SavePart, Simulation, SimulationConfig, WallSpec,
+};
 
 pub use bevy_ecs;
 pub use glam::DVec2;

@@ -16,7 +16,7 @@
 use bevy_ecs::prelude::*;
 use bevy_ecs::schedule::{ScheduleLabel, SingleThreadedExecutor};
 
-use crate::{broad_phase, contacts, force_sums, gather, integrate, loads, snapshot};
+use crate::{broad_phase, contacts, force_sums, gather, integrate, snapshot};
 
 /// The five stages of a step, run in this order.
 #[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -52,10 +52,23 @@ pub enum SimSet {
 pub struct BoundaryLoads;
 
 /// The core's own loads, inside [`BoundaryLoads`], in a fixed order: the
-/// back pressure, the surcharge, the servo walls. A plugin's load goes
-/// `.after(CoreLoads)`.
+/// slots of [`CoreLoad`]. A plugin's load goes `.after(CoreLoads)`.
 #[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub struct CoreLoads;
+
+/// The slot of each of the core's loads inside [`CoreLoads`], chained in
+/// this order; each load's plugin ([`crate::loads`]) puts its system in
+/// its slot, so the sums into `Force` do not depend on which plugins a
+/// world has or in which order they were added.
+#[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum CoreLoad {
+    /// [`crate::loads::apply_back_pressure`].
+    BackPressure,
+    /// [`crate::loads::apply_surcharge`].
+    Surcharge,
+    /// [`crate::loads::control_servo_walls`].
+    ServoWall,
+}
 
 /// The label of the step schedule.
 #[derive(ScheduleLabel, Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -93,15 +106,12 @@ pub fn step_schedule() -> Schedule {
             .in_set(SimSet::Forces)
             .before(BoundaryLoads),
     );
-    // The core's own loads, in a fixed order (each does nothing without a
-    // load entity), so the sums into `Force` do not depend on the executor.
+    // The slots of the core's own loads, in a fixed order, so the sums into
+    // `Force` do not depend on the executor; each load's plugin fills its
+    // slot ([`crate::loads`]).
     schedule.configure_sets(CoreLoads.in_set(BoundaryLoads));
-    schedule.add_systems(
-        (
-            loads::apply_back_pressure,
-            loads::apply_surcharge,
-            loads::control_servo_walls,
-        )
+    schedule.configure_sets(
+        (CoreLoad::BackPressure, CoreLoad::Surcharge, CoreLoad::ServoWall)
             .chain()
             .in_set(CoreLoads),
     );

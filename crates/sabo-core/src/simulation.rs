@@ -151,11 +151,30 @@ impl std::fmt::Display for BuildError {
 
 impl std::error::Error for BuildError {}
 
-/// A plugin: adds systems and resources to a [`Simulation`], nothing else
-/// (bevy's plugin pattern).
+/// A plugin: adds systems, resources and checkpoint sections to a
+/// [`Simulation`] (bevy's plugin pattern). The core's loads are plugins
+/// ([`crate::loads`]); a load of a user's own is one too, with the
+/// scenario's side of it in `sabo_scenario::loads::LoadPlugin`
+/// (docs/writing-a-system.md).
 pub trait SaboPlugin {
-    /// Adds the plugin's systems and resources.
+    /// Adds the plugin's systems, resources and checkpoint sections.
     fn build(&self, sim: &mut Simulation);
+
+    /// The plugin's name: a world adds a plugin of one name once
+    /// ([`Simulation::add_plugin`]). Default: the type's name.
+    fn name(&self) -> &str {
+        std::any::type_name::<Self>()
+    }
+}
+
+impl<P: SaboPlugin + ?Sized> SaboPlugin for &P {
+    fn build(&self, sim: &mut Simulation) {
+        (**self).build(sim);
+    }
+
+    fn name(&self) -> &str {
+        (**self).name()
+    }
 }
 
 /// The state of one particle, for reading results.
@@ -197,6 +216,7 @@ pub struct Simulation {
     walls: u32,
     checked: bool,
     parts: Vec<CheckpointPart>,
+    plugins: std::collections::BTreeSet<String>,
 }
 
 impl Simulation {
@@ -250,6 +270,7 @@ impl Simulation {
             walls: 0,
             checked: false,
             parts: Vec::new(),
+            plugins: std::collections::BTreeSet::new(),
         }
     }
 
@@ -458,10 +479,43 @@ impl Simulation {
         self.world.get_resource::<SetTiming>()
     }
 
-    /// Adds a plugin.
+    /// Adds a plugin, once: a plugin whose [`SaboPlugin::name`] was added
+    /// before is not built again (its systems would act twice).
     pub fn add_plugin(&mut self, plugin: impl SaboPlugin) -> &mut Self {
-        plugin.build(self);
+        if self.plugins.insert(plugin.name().to_string()) {
+            plugin.build(self);
+        }
         self
+    }
+
+    /// Whether a plugin named `name` was added ([`SaboPlugin::name`]).
+    pub fn has_plugin(&self, name: &str) -> bool {
+        self.plugins.contains(name)
+    }
+
+    /// Spawns a load entity: the load's component (or bundle) `load` with
+    /// its [`crate::LoadKind`] `kind`, its [`crate::LoadLabel`] `label` and
+    /// a zero [`crate::LoadRecord`] for its system to fill each step. The
+    /// load's plugin must be added for it to act.
+    pub fn spawn_load(&mut self, kind: &str, label: &str, load: impl Bundle) -> Entity {
+        self.world
+            .spawn((
+                load,
+                crate::LoadKind(kind.to_string()),
+                crate::LoadLabel(label.to_string()),
+                crate::LoadRecord::default(),
+            ))
+            .id()
+    }
+
+    /// Registers the load component `C`'s entities for checkpoints in the
+    /// section `name`, through serde ([`crate::loads::saved`]): what a load
+    /// plugin calls in its [`SaboPlugin::build`].
+    pub fn add_load_checkpoint<C>(&mut self, name: &'static str) -> &mut Self
+    where
+        C: bevy_ecs::component::Component + Clone + serde::Serialize + serde::de::DeserializeOwned,
+    {
+        self.add_checkpoint_part(name, crate::loads::saved::save::<C>, crate::loads::saved::restore::<C>)
     }
 
     /// The ECS world (read).
@@ -587,6 +641,12 @@ impl Simulation {
         self.parts.retain(|p| p.name != name);
         self.parts.push(CheckpointPart { name, save, load });
         self
+    }
+
+    /// Whether a checkpoint section `name` is registered
+    /// ([`Simulation::add_checkpoint_part`]).
+    pub fn has_checkpoint_part(&self, name: &str) -> bool {
+        self.parts.iter().any(|p| p.name == name)
     }
 
     /// A checkpoint of everything that decides the world's future: the

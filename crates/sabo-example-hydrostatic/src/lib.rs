@@ -11,29 +11,36 @@
 //! the band. A scenario names it as
 //!
 //! ```ron
-//! Custom(name: "hydrostatic", params: (side: "left", pressure_at_bottom: "8 kPa", surface: "1 m", band_height: "2 cm"))
+//! Custom(name: "hydrostatic", params: (side: Left, pressure_at_bottom: "8 kPa", surface: "1 m", band_height: "2 cm"))
 //! ```
+//!
+//! It is the one load model's example ([`sabo_scenario::loads::LoadPlugin`]):
+//! a [`SaboPlugin`] (the system and the checkpoint section) and a
+//! [`LoadPlugin`] (typed parameters, their check, switching one on), like
+//! the core's back pressure, surcharge and servo wall.
 
 use bevy_ecs::prelude::*;
 use sabo_core::loads::back_pressure::{ExposureScratch, expose};
 use sabo_core::loads::{BackPressure, Ramp, Side};
 use sabo_core::snapshot::BodySnapshot;
-use sabo_core::{BoundaryLoads, CoreLoads, DVec2, Force, LoadLabel, LoadRecord, ParticleIndex, Simulation, Thickness};
-use sabo_scenario::loads::{CustomLoad, LoadContext};
+use sabo_core::{BoundaryLoads, CoreLoads, DVec2, Force, LoadRecord, ParticleIndex, SaboPlugin, Simulation, Thickness};
+use sabo_scenario::checks::Checks;
+use sabo_scenario::loads::{CheckContext, LoadContext, LoadPlugin};
 use sabo_scenario::units::{Length, Pressure};
 use serde::{Deserialize, Serialize};
 
 /// The name the load is registered under and scenarios use.
 pub const NAME: &str = "hydrostatic";
 
-/// The parameters in the scenario file (`params: (..)`), with units.
+/// The parameters in the scenario file (`params: (..)`), read by the
+/// scenario loader into this type like any other part of the scenario:
+/// units, enum variants (`Left`), an unknown field or a wrong value
+/// refused at its line and column.
 #[derive(Clone, Debug, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Params {
-    /// The open side loaded: `"left"` or `"right"` (a string: parameters
-    /// reach the load as a `ron::Value`, which keeps numbers, strings,
-    /// lists and maps but not enum variant names).
-    pub side: String,
+    /// The open side loaded: `Left` or `Right`.
+    pub side: Side,
     /// The pressure at the frame's bottom (>= 0).
     pub pressure_at_bottom: Pressure,
     /// Height of the free surface, where the pressure is zero (above the
@@ -41,6 +48,10 @@ pub struct Params {
     pub surface: Length,
     /// Height of the bands (> 0).
     pub band_height: Length,
+    /// Lower end of the loaded range. Default: the frame rectangle's
+    /// bottom (written as a plain value: `bottom: "0.1 m"`).
+    #[serde(default)]
+    pub bottom: Option<Length>,
 }
 
 /// The load's settings in the world: a component of its own entity
@@ -115,89 +126,63 @@ pub fn apply_hydrostatic(
     }
 }
 
-/// What the checkpoint part holds: every hydrostatic load entity
-/// (settings, last record, label), in query order.
-type SavedLoads = Vec<(HydrostaticPressure, LoadRecord, LoadLabel)>;
-
-/// The checkpoint part's writer ([`Simulation::add_checkpoint_part`]): the
-/// load entities as RON (its floats round-trip exactly: Rust's shortest
-/// representation). Plain data cannot fail to serialise; were it to, the
-/// empty section is refused on restore with a message.
-fn save_loads(world: &mut World) -> Vec<u8> {
-    let mut query = world.query::<(&HydrostaticPressure, &LoadRecord, &LoadLabel)>();
-    let saved: SavedLoads = query.iter(world).map(|(h, r, l)| (*h, *r, l.clone())).collect();
-    ron::to_string(&saved).map(String::into_bytes).unwrap_or_default()
-}
-
-/// The checkpoint part's reader: replaces the world's hydrostatic load
-/// entities by the saved ones, spawned in the saved order so the system
-/// visits them, and adds their forces, in the same order as before.
-fn load_loads(world: &mut World, bytes: &[u8]) -> Result<(), String> {
-    let text = std::str::from_utf8(bytes).map_err(|e| format!("{NAME} loads: {e}"))?;
-    let saved: SavedLoads = ron::from_str(text).map_err(|e| format!("{NAME} loads: {e}"))?;
-    let old: Vec<Entity> = world
-        .query_filtered::<Entity, With<HydrostaticPressure>>()
-        .iter(world)
-        .collect();
-    for e in old {
-        world.despawn(e);
-    }
-    for entity in saved {
-        world.spawn(entity);
-    }
-    Ok(())
-}
-
-/// The registration: reads the parameters, adds the system and its
-/// checkpoint part, spawns the load.
+/// The load kind: registered with the runner
+/// (`Runner::new().with_load(Hydrostatic)`).
+#[derive(Clone, Copy, Debug, Default)]
 pub struct Hydrostatic;
 
-fn params(value: &ron::Value) -> Result<Params, String> {
-    let p: Params = value.clone().into_rust().map_err(|e| {
-        format!(
-            "{e}; allowed: (side: \"left\"|\"right\", pressure_at_bottom: \"..\", surface: \"..\", band_height: \"..\")"
-        )
-    })?;
-    if p.pressure_at_bottom.si().is_nan() || p.pressure_at_bottom.si() < 0.0 {
-        return Err(format!(
-            "pressure_at_bottom {} is negative; allowed: >= 0",
-            p.pressure_at_bottom
-        ));
+impl SaboPlugin for Hydrostatic {
+    /// The system, after the core's loads, and the load's entities in
+    /// checkpoints (a resumed run rebuilds the world from the scenario,
+    /// where a load switched on in a stage before the checkpoint does not
+    /// exist yet: the entities travel in the checkpoint instead).
+    fn build(&self, sim: &mut Simulation) {
+        sim.add_systems(apply_hydrostatic.in_set(BoundaryLoads).after(CoreLoads));
+        sim.add_load_checkpoint::<HydrostaticPressure>(NAME);
     }
-    if p.side != "left" && p.side != "right" {
-        return Err(format!(
-            "side `{}` is not a side; allowed: \"left\" or \"right\"",
-            p.side
-        ));
-    }
-    if p.band_height.si().is_nan() || p.band_height.si() <= 0.0 {
-        return Err(format!("band_height {} is not positive; allowed: > 0", p.band_height));
-    }
-    Ok(p)
 }
 
-impl CustomLoad for Hydrostatic {
-    fn check(&self, params_value: &ron::Value) -> Result<(), String> {
-        params(params_value).map(|_| ())
+impl Hydrostatic {
+    /// The bottom of the loaded range (m): `bottom`, or the frame
+    /// rectangle's bottom.
+    fn bottom(p: &Params, scenario: &sabo_scenario::Scenario) -> Option<f64> {
+        p.bottom
+            .map(|b| b.si())
+            .or_else(|| scenario.frame.rectangle.as_ref().map(|r| r.origin.1.si()))
+    }
+}
+
+impl LoadPlugin for Hydrostatic {
+    type Params = Params;
+
+    fn kind(&self) -> &'static str {
+        NAME
     }
 
-    fn add_systems(&self, sim: &mut Simulation) {
-        sim.add_systems(apply_hydrostatic.in_set(BoundaryLoads).after(CoreLoads));
-        // A resumed run rebuilds the world from the scenario, where a load
-        // switched on in a stage before the checkpoint does not exist yet:
-        // the load entities travel in the checkpoint instead.
-        sim.add_checkpoint_part(NAME, save_loads, load_loads);
-    }
-
-    fn switch_on(&self, params_value: &ron::Value, ctx: &LoadContext, sim: &mut Simulation) -> Result<(), String> {
-        let p = params(params_value)?;
-        let bottom = ctx.scenario.frame.rectangle.as_ref().map_or(0.0, |r| r.origin.1.si());
-        if p.surface.si().is_nan() || p.surface.si() <= bottom {
-            return Err(format!("surface {} is not above the bottom {bottom} m", p.surface));
+    fn check(&self, p: &Params, ctx: &CheckContext, c: &mut Checks) {
+        c.non_negative("pressure_at_bottom", p.pressure_at_bottom);
+        c.positive("band_height", p.band_height);
+        match Self::bottom(p, ctx.scenario) {
+            None => c.push(
+                "bottom",
+                "is missing and the frame has no rectangle to take it from; allowed: a height, e.g. `bottom: \"0 m\"`",
+            ),
+            Some(bottom) if !(p.surface.si() > bottom) => c.push(
+                "surface",
+                format!(
+                    "{} is not above the bottom {bottom} m; allowed: a height above it",
+                    p.surface
+                ),
+            ),
+            Some(_) => {}
         }
+    }
+
+    fn switch_on(&self, p: &Params, ctx: &LoadContext, sim: &mut Simulation) -> Result<(), String> {
+        let bottom = Self::bottom(p, ctx.scenario).ok_or("no bottom (the check refuses this)")?;
         let load = HydrostaticPressure {
             exposure: BackPressure {
-                side: if p.side == "left" { Side::Left } else { Side::Right },
+                side: p.side,
                 pressure_pa: Ramp::constant(0.0),
                 band_height_m: p.band_height.si(),
                 bottom_m: bottom,
@@ -206,8 +191,7 @@ impl CustomLoad for Hydrostatic {
             pressure_at_bottom_pa: p.pressure_at_bottom.si(),
             surface_m: p.surface.si(),
         };
-        sim.world_mut()
-            .spawn((load, LoadRecord::default(), LoadLabel(ctx.label.to_string())));
+        sim.spawn_load(NAME, ctx.label, load);
         Ok(())
     }
 }

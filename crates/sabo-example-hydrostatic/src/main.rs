@@ -3,12 +3,9 @@
 //! `cargo run -p sabo-example-hydrostatic -- run my-scenario.ron`.
 
 use std::process::ExitCode;
-use std::sync::Arc;
 
 use sabo_example_hydrostatic::Hydrostatic;
 
 fn main() -> ExitCode {
-    sabo_runner::Runner::new()
-        .with_load(sabo_example_hydrostatic::NAME, Arc::new(Hydrostatic))
-        .main()
+    sabo_runner::Runner::new().with_load(Hydrostatic).main()
 }

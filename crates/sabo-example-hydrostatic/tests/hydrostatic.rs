@@ -4,8 +4,6 @@
 //! takes it up. Fails if the system is not scheduled (the record stays
 //! zero, the front wall keeps its at-rest force).
 
-use std::sync::Arc;
-
 use sabo_example_hydrostatic::{Hydrostatic, NAME};
 use sabo_runner::cli::RunArgs;
 
@@ -16,7 +14,7 @@ fn scenario() -> String {
     include_str!("../../sabo-runner/tests/it/data/staged-box.ron").replace(
         "STAGE2",
         r#"(name: "water", remove_walls: ["left"], loads: [
-            Custom(name: "hydrostatic", params: (side: "left", pressure_at_bottom: "8 kPa", surface: "1 m", band_height: "2 cm")),
+            Custom(name: "hydrostatic", params: (side: Left, pressure_at_bottom: "8 kPa", surface: "1 m", band_height: "2 cm")),
         ])"#,
     )
 }
@@ -54,7 +52,7 @@ fn fresh_dir_with(name: &str, text: &str) -> (std::path::PathBuf, std::path::Pat
 #[test]
 fn hydrostatic_load_pushes_the_fill_against_the_front_wall() {
     let (dir, path) = fresh_dir_with("hydrostatic", &scenario());
-    let runner = sabo_runner::Runner::new().with_load(NAME, Arc::new(Hydrostatic));
+    let runner = sabo_runner::Runner::new().with_load(Hydrostatic);
     let s = run(&runner, path, dir.join("out"));
     let load = &s.loads[0];
     assert_eq!(load.kind, NAME);
@@ -102,10 +100,7 @@ fn hydrostatic_load_pushes_the_fill_against_the_front_wall() {
 fn bad_parameters_are_a_scenario_error_naming_the_place() {
     let bad = scenario().replace("band_height: \"2 cm\"))", "band_height: \"0 cm\"))");
     let options = sabo_scenario::LoadOptions {
-        custom_loads: sabo_runner::Runner::new()
-            .with_load(NAME, Arc::new(Hydrostatic))
-            .loads()
-            .clone(),
+        custom_loads: sabo_runner::Runner::new().with_load(Hydrostatic).loads().clone(),
         ..Default::default()
     };
     let e = sabo_scenario::load_str_with(&bad, "bad.ron", &options).unwrap_err();
@@ -120,6 +115,54 @@ fn bad_parameters_are_a_scenario_error_naming_the_place() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("no load `hydrostatic` is registered"), "{e}");
+}
+
+/// The loader reads the parameters into the load's own type: a value of
+/// the wrong kind is refused at its line and column in the file, with
+/// the field's path, like any error of the scenario's own fields.
+#[test]
+fn a_parameter_error_points_at_its_line_and_column() {
+    let options = sabo_scenario::LoadOptions {
+        custom_loads: sabo_runner::Runner::new().with_load(Hydrostatic).loads().clone(),
+        ..Default::default()
+    };
+    for (bad, field) in [("side: Left", "side: Up"), ("surface: \"1 m\"", "surface: \"1 kPa\"")] {
+        let text = scenario().replace(bad, field);
+        assert_ne!(text, scenario(), "the test scenario changed");
+        let e = sabo_scenario::load_str_with(&text, "bad.ron", &options).unwrap_err();
+        let d = &e.diagnostics[0];
+        let name = field.split(':').next().unwrap();
+        assert_eq!(d.path, format!("stages[1].loads[0].params.{name}"), "{e}");
+        // The position is the field's in the file: its line holds the
+        // field, at or before the column.
+        let at = d.position.unwrap_or_else(|| panic!("no position: {e}"));
+        let line = text.lines().nth(at.line - 1).unwrap();
+        let col = line.find(field).unwrap() + 1;
+        assert!(
+            (col..=col + field.len()).contains(&at.col),
+            "{e}: line {} `{line}`, column {} for `{field}` at {col}",
+            at.line,
+            at.col
+        );
+    }
+}
+
+/// An `Option` parameter is written like any other field (no `Some(..)`),
+/// and the resolved scenario, as the results folder keeps it, writes the
+/// parameters back so that they read again to the same scenario.
+#[test]
+fn option_parameters_are_plain_and_the_resolved_scenario_round_trips() {
+    let options = sabo_scenario::LoadOptions {
+        custom_loads: sabo_runner::Runner::new().with_load(Hydrostatic).loads().clone(),
+        ..Default::default()
+    };
+    let text = scenario().replace("band_height: \"2 cm\"))", "band_height: \"2 cm\", bottom: \"0 m\"))");
+    assert_ne!(text, scenario(), "the test scenario changed");
+    let loaded = sabo_scenario::load_str_with(&text, "plain-option.ron", &options).unwrap_or_else(|e| panic!("{e}"));
+    let written = sabo_scenario::to_ron_string(&loaded.scenario);
+    assert!(written.contains("bottom: \"0 m\""), "{written}");
+    let again = sabo_scenario::load_str_with(&written, "resolved.ron", &options).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(again.scenario, loaded.scenario);
 }
 
 /// Copies the results folder `from` to `to` (files and subfolders).
@@ -151,7 +194,7 @@ fn a_run_resumed_in_stage_two_keeps_the_load() {
     );
     assert!(text.contains("checkpoint:"), "the test scenario changed");
     let (dir, path) = fresh_dir_with("hydrostatic-resume", &text);
-    let runner = sabo_runner::Runner::new().with_load(NAME, Arc::new(Hydrostatic));
+    let runner = sabo_runner::Runner::new().with_load(Hydrostatic);
     let (straight, resumed) = (dir.join("straight"), dir.join("resumed"));
     run(&runner, path, straight.clone());
     // The newest checkpoint at or before the middle of stage 2 (and after
@@ -191,24 +234,27 @@ fn a_run_resumed_in_stage_two_keeps_the_load() {
     }
 }
 
-/// A user's surcharge as docs/writing-a-system.md writes it: a uniform
-/// pressure `q` on the fill top, its total `q B t` shared equally by the
-/// particles of the top layer at the switch-on (their centres within one
-/// radius of the highest centre), each pushed down at its centre. Its
-/// entity has a `LoadLabel` and a `LoadRecord` whose `force_n` it writes
-/// each step: that is how the analysis learns of it.
+/// A user's surcharge as docs/writing-a-system.md writes it (kind
+/// `top_layer`): a uniform pressure `q` on the fill top, its total `q B t`
+/// shared equally by the particles of the top layer at the switch-on
+/// (their centres within one radius of the highest centre), each pushed
+/// down at its centre. Its entity is spawned with `spawn_load`, and its
+/// `LoadRecord.force_n` is written each step: that is how the analysis
+/// learns of it. (The core's own `Surcharge(..)` loads the exposed
+/// particles column by column instead.)
 mod surcharge {
     use bevy_ecs::prelude::*;
     use sabo_core::{
-        BoundaryLoads, CoreLoads, DVec2, Force, LoadLabel, LoadRecord, ParticleIndex, Pose, Shape, Simulation,
+        BoundaryLoads, CoreLoads, DVec2, Force, LoadRecord, ParticleIndex, Pose, SaboPlugin, Shape, Simulation,
     };
-    use sabo_scenario::loads::{CustomLoad, LoadContext};
+    use sabo_scenario::checks::Checks;
+    use sabo_scenario::loads::{CheckContext, LoadContext, LoadPlugin};
     use sabo_scenario::units::Pressure;
 
     /// The surcharge's settings: the loaded particles (sorted) and each
     /// one's force.
-    #[derive(Component, Clone, Debug)]
-    pub struct Surcharge {
+    #[derive(Component, Clone, Debug, serde::Serialize, serde::Deserialize)]
+    pub struct TopLayer {
         pub particles: Vec<u32>,
         pub force_each: DVec2,
         pub pressure_pa: f64,
@@ -216,7 +262,7 @@ mod surcharge {
 
     /// Adds each loaded particle's force and records the total.
     pub fn apply_surcharge(
-        mut loads: Query<(&Surcharge, &mut LoadRecord)>,
+        mut loads: Query<(&TopLayer, &mut LoadRecord)>,
         mut particles: Query<(&ParticleIndex, &mut Force)>,
     ) {
         for (load, mut record) in &mut loads {
@@ -235,30 +281,43 @@ mod surcharge {
         }
     }
 
-    #[derive(serde::Deserialize)]
-    struct Params {
+    /// The parameters: `params: (pressure: "3.5 kPa")`.
+    #[derive(Clone, serde::Deserialize)]
+    #[serde(deny_unknown_fields)]
+    pub struct Params {
         pressure: Pressure,
     }
 
-    pub struct SurchargeLoad;
+    /// The load kind.
+    pub struct TopLayerLoad;
 
-    impl CustomLoad for SurchargeLoad {
-        fn check(&self, params: &ron::Value) -> Result<(), String> {
-            params
-                .clone()
-                .into_rust::<Params>()
-                .map(|_| ())
-                .map_err(|e| e.to_string())
-        }
-
-        fn add_systems(&self, sim: &mut Simulation) {
+    impl SaboPlugin for TopLayerLoad {
+        fn build(&self, sim: &mut Simulation) {
             sim.add_systems(apply_surcharge.in_set(BoundaryLoads).after(CoreLoads));
+            sim.add_load_checkpoint::<TopLayer>("top_layer");
+        }
+    }
+
+    impl LoadPlugin for TopLayerLoad {
+        type Params = Params;
+
+        fn kind(&self) -> &'static str {
+            "top_layer"
         }
 
-        fn switch_on(&self, params: &ron::Value, ctx: &LoadContext, sim: &mut Simulation) -> Result<(), String> {
-            let p: Params = params.clone().into_rust().map_err(|e| e.to_string())?;
+        fn check(&self, p: &Params, ctx: &CheckContext, c: &mut Checks) {
+            c.non_negative("pressure", p.pressure);
+            if ctx.scenario.frame.rectangle.is_none() {
+                c.push(
+                    "",
+                    "needs a rectangle frame; allowed: a scenario with `frame: (rectangle: ..)`",
+                );
+            }
+        }
+
+        fn switch_on(&self, p: &Params, ctx: &LoadContext, sim: &mut Simulation) -> Result<(), String> {
             let rect = ctx.scenario.frame.rectangle.as_ref().ok_or("a rectangle frame")?;
-            let (width, t) = (rect.width.si(), ctx.scenario.thickness.si());
+            let (width, t) = (rect.width.si(), ctx.thickness());
             let world = sim.world_mut();
             let bodies: Vec<(u32, f64, f64)> = world
                 .query::<(&ParticleIndex, &Pose, &Shape)>()
@@ -269,15 +328,12 @@ mod surcharge {
             let mut particles: Vec<u32> = bodies.iter().filter(|b| b.1 > top - b.2).map(|b| b.0).collect();
             particles.sort_unstable();
             let force_each = DVec2::new(0.0, -p.pressure.si() * width * t / particles.len() as f64);
-            world.spawn((
-                Surcharge {
-                    particles,
-                    force_each,
-                    pressure_pa: p.pressure.si(),
-                },
-                LoadRecord::default(),
-                LoadLabel(ctx.label.to_string()),
-            ));
+            let load = TopLayer {
+                particles,
+                force_each,
+                pressure_pa: p.pressure.si(),
+            };
+            sim.spawn_load("top_layer", ctx.label, load);
             Ok(())
         }
     }
@@ -293,13 +349,13 @@ mod surcharge {
 fn a_user_surcharge_closes_the_balance_with_the_loads() {
     let text = include_str!("../../sabo-runner/tests/it/data/staged-box.ron").replace(
         "STAGE2",
-        r#"(name: "surcharge", loads: [Custom(name: "surcharge", params: (pressure: "3.5 kPa"))])"#,
+        r#"(name: "surcharge", loads: [Custom(name: "top_layer", params: (pressure: "3.5 kPa"))])"#,
     );
     let (dir, path) = fresh_dir_with("surcharge", &text);
-    let runner = sabo_runner::Runner::new().with_load("surcharge", Arc::new(surcharge::SurchargeLoad));
+    let runner = sabo_runner::Runner::new().with_load(surcharge::TopLayerLoad);
     let s = run(&runner, path, dir.join("out"));
     let load = &s.loads[0];
-    assert_eq!(load.kind, "surcharge");
+    assert_eq!(load.kind, "top_layer");
     // q B t with B = 0.6 m, t = 1 m, to the round-off of the shares' sum.
     let applied = 3500.0 * 0.6;
     assert!((load.force_y_n + applied).abs() <= 1e-9 * applied, "{load:?}");
@@ -333,11 +389,10 @@ fn a_user_surcharge_closes_the_balance_with_the_loads() {
 /// order rule of `sabo_core::BoundaryLoads`).
 #[test]
 fn the_example_load_is_ordered_after_the_core_loads() {
-    use sabo_runner::CustomLoad;
     let mut sim = sabo_core::Simulation::new(
         sabo_core::SimulationConfig::default(),
         vec![sabo_core::Material::paper_fill()],
     );
-    Hydrostatic.add_systems(&mut sim);
+    sim.add_plugin(Hydrostatic);
     sim.check_system_order().unwrap_or_else(|e| panic!("{e}"));
 }

@@ -47,16 +47,16 @@ pub mod exit {
     pub const INTERRUPTED: u8 = 130;
 }
 
-pub use sabo_scenario::loads::{CustomLoad, LoadContext, LoadRegistry};
+pub use sabo_scenario::loads::{CheckContext, LoadContext, LoadPlugin, LoadRegistry};
 
 /// The `sabo` program with the loads of a program's own: build a binary
 /// of your own that registers them and hands over to the runner,
 ///
 /// ```no_run
 /// # use sabo_runner::Runner;
-/// # fn my_load() -> std::sync::Arc<dyn sabo_runner::CustomLoad> { unimplemented!() }
+/// # fn my_load() -> impl sabo_runner::LoadPlugin { sabo_core::BackPressurePlugin }
 /// fn main() -> std::process::ExitCode {
-///     Runner::new().with_load("hydrostatic", my_load()).main()
+///     Runner::new().with_load(my_load()).main()
 /// }
 /// ```
 ///
@@ -68,18 +68,18 @@ pub struct Runner {
 }
 
 impl Runner {
-    /// The runner with no loads of its own (the `sabo` binary).
+    /// The runner with the core's loads only (the `sabo` binary).
     pub fn new() -> Self {
         Self::default()
     }
 
-    /// Registers `load` under `name`.
-    pub fn with_load(mut self, name: impl Into<String>, load: std::sync::Arc<dyn CustomLoad>) -> Self {
-        self.loads.register(name, load);
+    /// Registers the load kind `load` under its [`LoadPlugin::kind`].
+    pub fn with_load(mut self, load: impl LoadPlugin) -> Self {
+        self.loads.register(load);
         self
     }
 
-    /// The loads registered.
+    /// The load kinds known: the core's and those registered.
     pub fn loads(&self) -> &LoadRegistry {
         &self.loads
     }

@@ -99,24 +99,27 @@ pub struct Timing {
     pub scenario_file: String,
 }
 
-/// Every load acting now: the back pressures, surcharges and user loads
-/// (their [`sabo_core::LoadRecord`]; a surcharge's exposed height is its
-/// exposed width) and the servo walls, in label order.
+/// Every load acting now, in label order: each entity with a label and a
+/// [`sabo_core::LoadRecord`] (a surcharge's exposed height is its exposed
+/// width), its kind read from its [`sabo_core::LoadKind`] (`custom` for an
+/// entity without one), a servo wall's state from its component.
 pub fn load_summaries(loaded: &LoadedScenario, sim: &mut Simulation) -> Vec<LoadSummary> {
-    use sabo_core::{BackPressure, LoadLabel, LoadRecord, ServoWall, ServoWallState, Surcharge};
+    use sabo_core::{BackPressure, LoadKind, LoadLabel, LoadRecord, ServoWall};
+    let t = loaded.scenario.thickness.si();
     let world = sim.world_mut();
-    let mut out = Vec::new();
-    {
-        let mut q = world.query::<(&LoadLabel, &LoadRecord, Option<&BackPressure>, Option<&Surcharge>)>();
-        for (label, r, back, surcharge) in q.iter(world) {
-            let kind = match (back, surcharge) {
-                (Some(_), _) => "back_pressure".to_string(),
-                (None, Some(_)) => "surcharge".to_string(),
-                (None, None) => custom_kind(&loaded.scenario, &label.0),
-            };
-            out.push(LoadSummary {
+    let mut q = world.query::<(
+        &LoadLabel,
+        Option<&LoadKind>,
+        &LoadRecord,
+        Option<&BackPressure>,
+        Option<&ServoWall>,
+    )>();
+    let mut out: Vec<LoadSummary> = q
+        .iter(world)
+        .map(|(label, kind, r, back, servo)| {
+            let mut summary = LoadSummary {
                 label: label.0.clone(),
-                kind,
+                kind: kind.map_or_else(|| "custom".to_string(), |k| k.0.clone()),
                 pressure_pa: r.pressure_pa,
                 force_x_n: r.force_n.x,
                 force_y_n: r.force_n.y,
@@ -126,64 +129,27 @@ pub fn load_summaries(loaded: &LoadedScenario, sim: &mut Simulation) -> Vec<Load
                 loaded_height_m: back.map(|b| b.loaded_height_m()).filter(|h| h.is_finite()),
                 pressure_over_gamma_h: None,
                 servo: None,
-            });
-        }
-    }
-    {
-        let mut q = world.query::<(&LoadLabel, &ServoWall, &ServoWallState)>();
-        for (label, servo, state) in q.iter(world) {
-            let wall = loaded
-                .walls
-                .get(servo.wall as usize)
-                .map_or_else(String::new, |w| w.name.clone());
-            let target = servo.target_n.to;
-            let t = loaded.scenario.thickness.si();
-            let pressure = servo_pressure(&loaded.scenario, &label.0);
-            out.push(LoadSummary {
-                label: label.0.clone(),
-                kind: "servo_wall".to_string(),
-                pressure_pa: pressure,
-                force_x_n: 0.0,
-                force_y_n: 0.0,
-                exposed_height_m: if pressure > 0.0 { target / (pressure * t) } else { 0.0 },
-                bands: 0,
-                particles: 0,
-                loaded_height_m: None,
-                pressure_over_gamma_h: None,
-                servo: Some(ServoSummary {
-                    wall,
-                    target_n: state.target_n,
-                    measured_n: state.measured_n,
-                    relative_error: (state.measured_n - state.target_n) / state.target_n,
-                }),
-            });
-        }
-    }
+            };
+            if let Some(servo) = servo {
+                // The height the target pressure acts on: the target over
+                // the pressure and the thickness.
+                let (target, pressure) = (servo.target_n.to, r.pressure_pa);
+                summary.exposed_height_m = if pressure > 0.0 { target / (pressure * t) } else { 0.0 };
+                summary.servo = Some(ServoSummary {
+                    wall: loaded
+                        .walls
+                        .get(servo.wall as usize)
+                        .map_or_else(String::new, |w| w.name.clone()),
+                    target_n: servo.state.target_n,
+                    measured_n: servo.state.measured_n,
+                    relative_error: (servo.state.measured_n - servo.state.target_n) / servo.state.target_n,
+                });
+            }
+            summary
+        })
+        .collect();
     out.sort_by(|a, b| a.label.cmp(&b.label));
     out
-}
-
-/// The scenario's load labelled `label`.
-fn load_labelled<'a>(s: &'a Scenario, label: &str) -> Option<&'a sabo_scenario::schema::Load> {
-    sabo_scenario::loads::labelled(s)
-        .into_iter()
-        .find_map(|(l, load)| (l == label).then_some(load))
-}
-
-/// The registered name of the user load labelled `label`, or `custom`.
-fn custom_kind(s: &Scenario, label: &str) -> String {
-    match load_labelled(s, label) {
-        Some(sabo_scenario::schema::Load::Custom(c)) => c.name.clone(),
-        _ => "custom".to_string(),
-    }
-}
-
-/// The target pressure of the servo wall labelled `label` (Pa).
-fn servo_pressure(s: &Scenario, label: &str) -> f64 {
-    match load_labelled(s, label) {
-        Some(sabo_scenario::schema::Load::ServoWall(w)) => w.pressure.si(),
-        _ => 0.0,
-    }
 }
 
 /// The walls as they are now in `sim` (moved by a servo, removed by a

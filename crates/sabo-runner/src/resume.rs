@@ -50,15 +50,6 @@ pub fn resume_with(args: &ResumeArgs, registry: &LoadRegistry) -> Result<Report,
         ..LoadOptions::default()
     };
     let loaded = sabo_scenario::load_file_with(&resolved, &options).map_err(Failure::Scenario)?;
-    for (label, load) in sabo_scenario::loads::labelled(&loaded.scenario) {
-        if let sabo_scenario::schema::Load::Custom(c) = load {
-            tracing::warn!(
-                "{label} is the program's own load `{}`: it resumes exactly only if it saves its state in a \
-                 checkpoint part (Simulation::add_checkpoint_part)",
-                c.name
-            );
-        }
-    }
     let io = |e: std::io::Error| Failure::Io(format!("cannot tidy the results folder {}: {e}", path.display()));
     for d in [path.clone(), path.join(VTK_DIR), path.join(CHECKPOINT_DIR)] {
         remove_temporaries(&d).map_err(io)?;
@@ -98,6 +89,17 @@ pub fn resume_with(args: &ResumeArgs, registry: &LoadRegistry) -> Result<Report,
         None => WallHistory::new(names),
     };
     let mut sim = run::build(&loaded, registry, args.threads)?;
+    // A load kind without a checkpoint section loses the loads switched on
+    // before the checkpoint (the rebuilt world has only the scenario's).
+    for (label, load) in sabo_scenario::loads::labelled(&loaded.scenario) {
+        if !sim.has_checkpoint_part(load.kind()) {
+            tracing::warn!(
+                "{label} is a load of kind `{}`, which saves no checkpoint section of that name \
+                 (Simulation::add_load_checkpoint): it resumes exactly only if it keeps its state elsewhere",
+                load.kind()
+            );
+        }
+    }
     sim.restore(&checkpoint)
         .map_err(|e| Failure::Io(format!("{}: {e}", file.display())))?;
     let t = sim.time();

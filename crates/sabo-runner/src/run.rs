@@ -162,13 +162,13 @@ pub fn run_with(args: &RunArgs, registry: &LoadRegistry) -> Result<Report, Failu
     drive(&session, sim, RunnerState::start(loaded.file.clone(), vtk))
 }
 
-/// The world of `loaded` with the program's own load systems, on
+/// The world of `loaded` with the plugins of the load kinds it uses, on
 /// `threads` threads.
 pub fn build(loaded: &LoadedScenario, registry: &LoadRegistry, threads: Option<u32>) -> Result<Simulation, Failure> {
     let mut sim = loaded
         .simulation(threads.map(|n| n as usize))
         .map_err(|e| Failure::Io(format!("cannot build the world: {e}")))?;
-    sabo_scenario::loads::add_custom_systems(&loaded.scenario, registry, &mut sim);
+    sabo_scenario::loads::add_load_plugins(&loaded.scenario, registry, &mut sim);
     // A program's load left unordered against another (both adding to
     // `Force`) would make the results depend on the executor's order: a
     // program error, refused before the first step.

@@ -23,10 +23,12 @@
 //! [`sabo_core::Simulation`].
 
 pub mod build;
+pub mod checks;
 pub mod error;
 pub mod help;
 pub mod loads;
 pub mod packing;
+pub mod parse;
 pub mod resolve;
 pub mod rng;
 pub mod schema;
@@ -56,7 +58,8 @@ pub fn ron_extensions() -> ron::extensions::Extensions {
 pub struct LoadOptions {
     /// Most particles a scenario may generate.
     pub max_particles: usize,
-    /// The loads of the program's own that `Custom(name: ..)` may name.
+    /// The load kinds the scenario may name: the core's and the
+    /// program's own (`Custom(name: ..)`).
     pub custom_loads: loads::LoadRegistry,
 }
 
@@ -123,115 +126,13 @@ impl LoadedScenario {
     }
 }
 
-/// Formats a serde path in the schema's convention: fields `.name`,
-/// elements `[i]`, variant names skipped.
-fn format_path(path: &serde_path_to_error::Path) -> String {
-    use serde_path_to_error::Segment;
-    let mut s = String::new();
-    for seg in path.iter() {
-        match seg {
-            Segment::Seq { index } => s.push_str(&format!("[{index}]")),
-            Segment::Map { key } => {
-                if !s.is_empty() {
-                    s.push('.');
-                }
-                s.push_str(key);
-            }
-            Segment::Enum { .. } | Segment::Unknown => {}
-        }
-    }
-    s
-}
-
-fn join(path: &str, field: &str) -> String {
-    if path.is_empty() {
-        field.to_string()
-    } else {
-        format!("{path}.{field}")
-    }
-}
-
-fn position(p: ron::error::Position) -> Option<Position> {
-    (p.line > 0).then_some(Position {
-        line: p.line,
-        col: p.col,
-    })
-}
-
 /// Parses `src` into a [`Scenario`] (serde defaults applied, nothing else
 /// checked), with the index of its field positions.
 pub fn parse_str(src: &str, file: &str) -> Result<(Scenario, SpanIndex), ScenarioError> {
     let spans = SpanIndex::new(src);
-    let options = ron::Options::default().with_default_extension(ron_extensions());
-    let syntax = |e: ron::error::SpannedError| {
-        let (message, _) = error::describe_ron_error(&e.code);
-        ScenarioError::invalid(
-            file,
-            vec![Diagnostic {
-                path: String::new(),
-                position: position(e.span.start),
-                message,
-            }],
-        )
-    };
-    let mut de = ron::Deserializer::from_str_with_options(src, &options).map_err(syntax)?;
-    match serde_path_to_error::deserialize::<_, Scenario>(&mut de) {
-        Ok(s) => {
-            de.end().map_err(|e| syntax(de.span_error(e)))?;
-            Ok((s, spans))
-        }
-        Err(e) => {
-            let mut path = format_path(e.path());
-            let inner = e.into_inner();
-            let spanned = de.span_error(inner.clone());
-            let (message, field) = error::describe_ron_error(&inner);
-            // serde_path_to_error ends the path at the unknown field but at
-            // the struct for a missing one.
-            let already = path.rsplit(['.', ']']).next() == field.as_deref();
-            let parent = if already {
-                path.rsplit_once('.').map_or(String::new(), |(p, _)| p.to_string())
-            } else {
-                path.clone()
-            };
-            if let Some(f) = field.as_deref().filter(|_| !already) {
-                path = join(&path, f);
-            }
-            // Point at the key of the failing field (the parser stands past
-            // its value); a duplicate at the parser, which is at the second.
-            use ron::Error as E;
-            let at_key = match inner {
-                E::MissingStructField { .. } => spans.exact(&parent),
-                E::Message(_)
-                | E::InvalidValueForType { .. }
-                | E::NoSuchEnumVariant { .. }
-                | E::NoSuchStructField { .. }
-                | E::ExpectedDifferentLength { .. } => spans.exact(&path),
-                _ => None,
-            };
-            // A value of the wrong kind: say what the field takes.
-            let mut message = message;
-            if matches!(
-                inner,
-                E::ExpectedInteger
-                    | E::ExpectedFloat
-                    | E::ExpectedBoolean
-                    | E::ExpectedString
-                    | E::ExpectedStringEnd
-                    | E::IntegerOutOfBounds
-                    | E::InvalidValueForType { .. }
-            ) && !message.contains("allowed")
-            {
-                let last = path.rsplit(['.', ']']).next().unwrap_or("");
-                let help = help::field_help(last).unwrap_or("see docs/scenario.md for the field's type");
-                message = format!("{message}; allowed: {help}");
-            }
-            let diagnostic = Diagnostic {
-                path,
-                position: at_key.or_else(|| position(spanned.span.start)),
-                message,
-            };
-            Err(ScenarioError::invalid(file, vec![diagnostic]))
-        }
+    match parse::deserialize_at::<Scenario>(src, "", Some(Position { line: 1, col: 1 }), &spans) {
+        Ok(s) => Ok((s, spans)),
+        Err(d) => Err(ScenarioError::invalid(file, vec![d])),
     }
 }
 
@@ -253,7 +154,12 @@ pub fn load_str_with(src: &str, file: &str, options: &LoadOptions) -> Result<Loa
         ScenarioError::invalid(file, ds)
     };
     let mut problems = validate::check_values(&raw);
-    problems.extend(validate::check_loads_and_stages(&raw, &options.custom_loads));
+    problems.extend(validate::check_loads_and_stages(
+        &raw,
+        &options.custom_loads,
+        src,
+        &spans,
+    ));
     if !problems.is_empty() {
         return Err(fail(problems));
     }

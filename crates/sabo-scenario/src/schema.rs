@@ -760,17 +760,21 @@ pub struct ServoWallDef {
     pub ramp: Option<RampDef>,
 }
 
-/// A load of the user's own: `name` is the name it was registered with
-/// (`sabo_runner::Runner::with_load`), `params` whatever it reads.
+/// A load of any registered kind by name (a user's own, registered with
+/// `sabo_runner::Runner::with_load`, or one of the core's): `params` are
+/// its parameters, read into the kind's own type
+/// ([`crate::loads::LoadPlugin::Params`]) when the scenario is checked.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 #[serde(rename = "Custom")]
 pub struct CustomLoadDef {
     /// The registered name.
     pub name: String,
-    /// The load's parameters, as the load defines them. Default `()`.
-    #[serde(default = "defaults::unit_value")]
-    pub params: ron::Value,
+    /// The load's parameters, as the load defines them, kept as their RON
+    /// text (so a resolved scenario writes them back as written). Default
+    /// `()`.
+    #[serde(default = "defaults::unit_params")]
+    pub params: Box<ron::value::RawValue>,
 }
 
 /// A linear ramp from a start value to the load's value over `time`
@@ -1258,8 +1262,8 @@ pub mod defaults {
         0.01
     }
     /// `()`.
-    pub fn unit_value() -> ron::Value {
-        ron::Value::Unit
+    pub fn unit_params() -> Box<ron::value::RawValue> {
+        ron::value::RawValue::from_boxed_ron("()".into()).expect("`()` is RON")
     }
     /// 1e-6 (sabo-core's default).
     pub fn energy_ratio() -> f64 {

@@ -14,11 +14,12 @@ use sabo_core::ParticleSpec;
 use sabo_geom::{ContactMethod, Ellipse, ellipse_ellipse, ellipse_wall};
 
 use crate::build::NamedWall;
+use crate::checks::{Checks, Interval};
 use crate::error::Diagnostic;
 use crate::packing::Origin;
 use crate::packing::half_extents;
 use crate::schema::*;
-use crate::units::{Dim, Quantity, short};
+use crate::units::short;
 
 /// Largest aspect ratio `a / b` accepted: the contact kernel is tested up
 /// to 10 (docs/physics.md section 2).
@@ -72,83 +73,6 @@ impl Problems {
             ));
         }
         self.out
-    }
-}
-
-/// An interval of allowed values, each end open or closed.
-#[derive(Clone, Copy)]
-struct Interval {
-    lo: f64,
-    hi: f64,
-    lo_open: bool,
-    hi_open: bool,
-}
-
-#[derive(Default)]
-struct Checks {
-    out: Vec<Diagnostic>,
-}
-
-impl Checks {
-    fn push(&mut self, path: impl Into<String>, msg: impl Into<String>) {
-        self.out.push(Diagnostic::new(path, msg));
-    }
-
-    fn positive<D: Dim>(&mut self, path: &str, q: Quantity<D>) {
-        if !(q.si() > 0.0) {
-            self.push(path, format!("{q} is not positive; allowed: a value > 0"));
-        }
-    }
-
-    fn non_negative<D: Dim>(&mut self, path: &str, q: Quantity<D>) {
-        if !(q.si() >= 0.0) {
-            self.push(path, format!("{q} is negative; allowed: a value >= 0"));
-        }
-    }
-
-    fn ratio(&mut self, path: &str, v: f64, range: Interval, what: &str) {
-        let ok_lo = if range.lo_open { v > range.lo } else { v >= range.lo };
-        let ok_hi = if range.hi_open { v < range.hi } else { v <= range.hi };
-        if !(v.is_finite() && ok_lo && ok_hi) {
-            let l = if range.lo_open { '(' } else { '[' };
-            let h = if range.hi_open { ')' } else { ']' };
-            self.push(
-                path,
-                format!(
-                    "{v} is out of range; allowed: {what} in {l}{}, {}{h}",
-                    range.lo, range.hi
-                ),
-            );
-        }
-    }
-
-    fn positive_ratio(&mut self, path: &str, v: f64) {
-        if !(v > 0.0 && v.is_finite()) {
-            self.push(path, format!("{v} is out of range; allowed: a ratio > 0"));
-        }
-    }
-
-    fn poisson(&mut self, path: &str, v: f64) {
-        self.ratio(
-            path,
-            v,
-            Interval {
-                lo: 0.0,
-                hi: 0.5,
-                lo_open: false,
-                hi_open: true,
-            },
-            "Poisson's ratio",
-        );
-    }
-
-    fn friction(&mut self, path: &str, v: f64) {
-        if !(v.is_finite() && v >= 0.0) {
-            self.push(
-                path,
-                format!("{v} is out of range; allowed: a coefficient of friction >= 0 (finite)"),
-            );
-        }
     }
 }
 
@@ -266,7 +190,7 @@ pub fn check_values(s: &Scenario) -> Vec<Diagnostic> {
             }
         }
     }
-    c.out
+    c.into_diagnostics()
 }
 
 fn check_checkpoint_and_guards(c: &mut Checks, s: &Scenario) {
@@ -607,11 +531,17 @@ fn wall_names(s: &Scenario) -> Vec<String> {
     crate::build::walls(s).into_iter().map(|w| w.name).collect()
 }
 
-/// Checks the scenario's loads and stages: values in range, walls and
-/// custom loads that exist, stage names fit for folders, walls removed
-/// once. Custom load names are checked against `custom` (the registered
-/// loads), their parameters by the loads themselves.
-pub fn check_loads_and_stages(s: &Scenario, custom: &crate::loads::LoadRegistry) -> Vec<Diagnostic> {
+/// Checks the scenario's loads and stages: stage names fit for folders,
+/// walls removed and added once, and every load: its kind registered in
+/// `registry`, its parameters read and checked by the kind itself
+/// ([`crate::loads::check`]; `src` and `spans` are the scenario's text and
+/// index, for the positions of a parameter's errors).
+pub fn check_loads_and_stages(
+    s: &Scenario,
+    registry: &crate::loads::LoadRegistry,
+    src: &str,
+    spans: &crate::spans::SpanIndex,
+) -> Vec<Diagnostic> {
     let mut c = Checks::default();
     let walls = wall_names(s);
     // Walls not in place: removed by a stage so far, or added by a stage
@@ -621,9 +551,17 @@ pub fn check_loads_and_stages(s: &Scenario, custom: &crate::loads::LoadRegistry)
     let not_in_place = |removed: &BTreeSet<String>, absent: &BTreeSet<String>| -> BTreeSet<String> {
         removed.union(absent).cloned().collect()
     };
+    let check_load = |c: &mut Checks, path: String, load: &Load, not_in_place: &BTreeSet<String>| {
+        let ctx = crate::loads::CheckContext {
+            scenario: s,
+            walls: &walls,
+            not_in_place,
+        };
+        c.extend(crate::loads::check(load, &path, &ctx, registry, src, spans));
+    };
     for (k, l) in s.loads.iter().enumerate() {
         let out = not_in_place(&removed, &absent);
-        check_load(&mut c, s, &format!("loads[{k}]"), l, &walls, &out, custom);
+        check_load(&mut c, format!("loads[{k}]"), l, &out);
     }
     let mut names = BTreeSet::new();
     for (k, st) in s.stages.iter().enumerate() {
@@ -676,108 +614,10 @@ pub fn check_loads_and_stages(s: &Scenario, custom: &crate::loads::LoadRegistry)
         }
         for (j, l) in st.loads.iter().enumerate() {
             let out = not_in_place(&removed, &absent);
-            check_load(&mut c, s, &format!("{p}.loads[{j}]"), l, &walls, &out, custom);
+            check_load(&mut c, format!("{p}.loads[{j}]"), l, &out);
         }
     }
-    c.out
-}
-
-fn check_ramp(c: &mut Checks, path: &str, ramp: &Option<RampDef>, walls: &[String]) {
-    let Some(r) = ramp else { return };
-    c.non_negative(&format!("{path}.ramp.time"), r.time);
-    if let RampFrom::WallAtRest(w) = &r.from
-        && !walls.contains(w)
-    {
-        c.push(
-            format!("{path}.ramp.from"),
-            format!("wall `{w}` does not exist; allowed: {}", walls.join(", ")),
-        );
-    }
-}
-
-fn check_load(
-    c: &mut Checks,
-    s: &Scenario,
-    path: &str,
-    load: &Load,
-    walls: &[String],
-    removed: &BTreeSet<String>,
-    custom: &crate::loads::LoadRegistry,
-) {
-    match load {
-        Load::BackPressure(b) => {
-            c.non_negative(&format!("{path}.pressure"), b.pressure);
-            c.positive(&format!("{path}.band_height"), b.band_height);
-            if b.bottom.is_none() && s.frame.rectangle.is_none() {
-                c.push(
-                    format!("{path}.bottom"),
-                    "is missing and the frame has no rectangle to take it from; allowed: a height, e.g. `bottom: \
-                     \"0 m\"`",
-                );
-            }
-            if let Some(h) = b.height {
-                c.positive(&format!("{path}.height"), h);
-            }
-            check_ramp(c, path, &b.ramp, walls);
-        }
-        Load::Surcharge(q) => {
-            c.non_negative(&format!("{path}.pressure"), q.pressure);
-            c.positive(&format!("{path}.band_width"), q.band_width);
-            for (field, given) in [("left", q.left.is_some()), ("width", q.width.is_some())] {
-                if !given && s.frame.rectangle.is_none() {
-                    c.push(
-                        format!("{path}.{field}"),
-                        format!(
-                            "is missing and the frame has no rectangle to take it from; allowed: a length, e.g. \
-                             `{field}: \"2 m\"`"
-                        ),
-                    );
-                }
-            }
-            if let Some(w) = q.width {
-                c.positive(&format!("{path}.width"), w);
-            }
-            check_ramp(c, path, &q.ramp, walls);
-        }
-        Load::ServoWall(w) => {
-            if !walls.contains(&w.wall) {
-                c.push(
-                    format!("{path}.wall"),
-                    format!("wall `{}` does not exist; allowed: {}", w.wall, walls.join(", ")),
-                );
-            } else if removed.contains(&w.wall) {
-                c.push(
-                    format!("{path}.wall"),
-                    format!(
-                        "wall `{}` is not in place (removed by this or an earlier stage, or added by a later \
-                         one); allowed: a wall in place",
-                        w.wall
-                    ),
-                );
-            }
-            c.non_negative(&format!("{path}.pressure"), w.pressure);
-            c.positive(&format!("{path}.max_speed"), w.max_speed);
-            c.positive_ratio(&format!("{path}.full_speed_error"), w.full_speed_error);
-            c.positive_ratio(&format!("{path}.tolerance"), w.tolerance);
-            check_ramp(c, path, &w.ramp, walls);
-        }
-        Load::Custom(u) => match custom.get(&u.name) {
-            None => c.push(
-                format!("{path}.name"),
-                format!(
-                    "no load `{}` is registered with this program; allowed: {} (a program registers its own \
-                     loads with `sabo_runner::Runner::with_load`, docs/writing-a-system.md)",
-                    u.name,
-                    custom.describe_names()
-                ),
-            ),
-            Some(l) => {
-                if let Err(e) = l.check(&u.params) {
-                    c.push(format!("{path}.params"), format!("load `{}`: {e}", u.name));
-                }
-            }
-        },
-    }
+    c.into_diagnostics()
 }
 
 fn check_time(c: &mut Checks, s: &Scenario) {

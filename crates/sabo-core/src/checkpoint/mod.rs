@@ -4,9 +4,10 @@
 //! A [`Checkpoint`] is a list of named sections. The core writes one,
 //! `core` ([`world`]): every particle's components with its contact lists
 //! in their order (spring history, warm starts, ages), every wall with its
-//! motion, the core's boundary loads, the clock, the run control, the diagnostics and the guards'
+//! motion, the clock, the run control, the diagnostics and the guards'
 //! state. Plugins add their own sections through
-//! [`crate::Simulation::add_checkpoint_part`]; the runner adds its own (output
+//! [`crate::Simulation::add_checkpoint_part`] (each load kind its entities,
+//! through serde: [`crate::loads::saved`]); the runner adds its own (output
 //! schedules) with [`Checkpoint::insert`]. Restoring a checkpoint into a
 //! world built from the same scenario makes it step bit for bit as the
 //! world it was taken from.
@@ -25,7 +26,6 @@
 //! [`Checkpoint::from_bytes`] says which.
 
 pub mod codec;
-pub mod loads;
 pub mod world;
 
 pub use codec::{Decoder, Encoder};
@@ -35,9 +35,11 @@ pub use codec::{Decoder, Encoder};
 /// history, warm start, forces, report detail) instead of its whole
 /// geometry; version 3 (issue 15) stores a back pressure's fixed top of
 /// the loaded range (the storage sand's height) where version 2 had an
-/// optional one (none: the fill's top, each step). Files of versions 1 and
-/// 2 are refused.
-pub const FORMAT_VERSION: u32 = 3;
+/// optional one (none: the fill's top, each step); version 4 (issue 17)
+/// moves the boundary loads out of the core's section into one section
+/// per load kind, written through serde ([`crate::loads::saved`]). Files
+/// of other versions are refused.
+pub const FORMAT_VERSION: u32 = 4;
 
 /// The first bytes of every checkpoint.
 pub const MAGIC: &[u8; 8] = b"SABOCKPT";
@@ -255,16 +257,18 @@ mod tests {
         );
         assert_eq!(Checkpoint::from_bytes(b"hello"), Err(CheckpointError::NotACheckpoint));
         // Version 1 (contacts with their whole geometry, before issue 8's
-        // compact record) and version 2 (a back pressure's top optional,
-        // before issue 15 fixed it) are refused with both versions named.
-        for v in [1u32, 2] {
+        // compact record), version 2 (a back pressure's top optional,
+        // before issue 15 fixed it) and version 3 (the loads in the core's
+        // section, before issue 17's section per load kind) are refused
+        // with both versions named.
+        for v in [1u32, 2, 3] {
             let mut old = bytes.clone();
             old[8..12].copy_from_slice(&v.to_le_bytes());
             let err = Checkpoint::from_bytes(&old).unwrap_err();
             assert_eq!(err, CheckpointError::Version { found: v });
             let text = err.to_string();
             assert!(
-                text.contains(&format!("version {v};")) && text.contains("reads version 3"),
+                text.contains(&format!("version {v};")) && text.contains("reads version 4"),
                 "{text}"
             );
         }

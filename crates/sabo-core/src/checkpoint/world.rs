@@ -12,7 +12,6 @@
 //! - every wall by index: segment, material, effective length, velocity,
 //!   last displacement, whether it is still there (stages remove walls),
 //!   load;
-//! - the core's boundary loads ([`super::loads`]);
 //! - the clock, gravity, the time step, the run control, the diagnostics
 //!   (energies, counters, rest timer, warnings, end) and the guards'
 //!   state.
@@ -68,7 +67,7 @@ fn settings(world: &World) -> Vec<(&'static str, String)> {
 }
 
 /// True when the world has rolling resistance: its rolling springs are
-/// carried after the loads.
+/// carried after the walls.
 fn rolling_on(world: &World) -> bool {
     world
         .get_resource::<RollingResistanceParams>()
@@ -109,7 +108,7 @@ fn get_contact(d: &mut Decoder) -> Result<ContactState, CheckpointError> {
     let springs = SpringState {
         normal: d.f64()?,
         shear: d.f64()?,
-        // Carried after the loads, only with rolling resistance on.
+        // Carried after the walls, only with rolling resistance on.
         rolling: 0.0,
     };
     let warm = WarmStart {
@@ -459,7 +458,6 @@ pub fn capture(world: &mut World) -> Result<Vec<u8>, CheckpointError> {
         e.vec2(load.force);
         e.u32(load.contacts);
     }
-    super::loads::capture(world, &mut e);
     if rolling_on(world) {
         // The rolling springs of every contact, particle by particle, in
         // list order (particle contacts, then wall contacts).
@@ -575,7 +573,6 @@ pub fn restore(world: &mut World, bytes: &[u8]) -> Result<(), CheckpointError> {
         };
         walls.push((body, load));
     }
-    let apply_loads = super::loads::decode(&mut d)?;
     if rolling_on(world) {
         for p in &mut particles {
             for c in p.contacts.iter_mut().chain(p.wall_contacts.iter_mut()) {
@@ -584,7 +581,7 @@ pub fn restore(world: &mut World, bytes: &[u8]) -> Result<(), CheckpointError> {
         }
     }
     if !d.is_done() {
-        return Err(d.error("bytes after the last load"));
+        return Err(d.error("bytes after the last wall"));
     }
     // Everything decoded: only now touch the world.
     let particle_ids = by_index::<ParticleIndex>(world, |i| i.0)?;
@@ -606,7 +603,6 @@ pub fn restore(world: &mut World, bytes: &[u8]) -> Result<(), CheckpointError> {
     for (id, (body, load)) in wall_ids.into_iter().zip(walls) {
         world.entity_mut(id).insert((body, load));
     }
-    apply_loads(world);
     world.insert_resource(time);
     world.insert_resource(gravity);
     world.insert_resource(dt);

@@ -77,6 +77,9 @@ pub struct BackPressure {
 }
 
 impl BackPressure {
+    /// The kind's name ([`super::LoadKind`], the checkpoint section).
+    pub const KIND: &'static str = "back_pressure";
+
     /// The storage sand's height `H_s = top_m - bottom_m` (m): the loaded
     /// range's height.
     pub fn loaded_height_m(&self) -> f64 {
@@ -262,6 +265,18 @@ pub fn apply_back_pressure(
             (b.point, DVec2::new(push * p * b.height_m * thickness.0, 0.0))
         });
         *record.bypass_change_detection() = total;
+    }
+}
+
+/// The back pressure's plugin: [`apply_back_pressure`] in its slot
+/// ([`crate::CoreLoad::BackPressure`]) and its entities in checkpoints.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct BackPressurePlugin;
+
+impl crate::SaboPlugin for BackPressurePlugin {
+    fn build(&self, sim: &mut crate::Simulation) {
+        sim.add_systems(apply_back_pressure.in_set(crate::CoreLoad::BackPressure));
+        sim.add_load_checkpoint::<BackPressure>(BackPressure::KIND);
     }
 }
 

@@ -4,24 +4,32 @@
 //! ([`servo_wall`]), and the ramp they use to switch on gradually
 //! ([`ramp`]).
 //!
-//! A load is an entity with the load's component (its settings, which
-//! never change while it acts), a [`LoadLabel`] and a [`LoadRecord`] (what
-//! it applied in the last step, which reports read); every one derives
-//! `serde` so a checkpoint can store it. The systems run every step and do
-//! nothing without a load entity. A user's own load (docs/writing-a-system.md)
-//! spawns the same label and record and writes the force it applied into
-//! [`LoadRecord::force_n`] each step, so reports, the equilibrium check and
-//! the balance of the fill (wall forces = loads + weight) include it.
+//! **One load model.** The core's loads are built like a user's own
+//! (docs/writing-a-system.md): each is a [`crate::SaboPlugin`]
+//! ([`BackPressurePlugin`], [`SurchargePlugin`], [`ServoWallPlugin`]) that
+//! adds its system to the step schedule (in its slot of
+//! [`crate::CoreLoads`]) and its entities to checkpoints ([`saved`],
+//! through serde). A world without the plugin has neither the system nor
+//! the checkpoint section.
+//!
+//! A load acting is an entity spawned with [`crate::Simulation::spawn_load`]:
+//! the load's component (its settings; a controller's state too), its
+//! [`LoadKind`] (which plugin's it is, read by reports), a [`LoadLabel`]
+//! and a [`LoadRecord`] (what it applied in the last step: every load
+//! reports its applied force there, which reports, the equilibrium check
+//! and the balance of the fill, wall forces = loads + weight, read). The
+//! systems run every step and do nothing without a load entity.
 
 pub mod back_pressure;
 pub mod ramp;
+pub mod saved;
 pub mod servo_wall;
 pub mod surcharge;
 
-pub use back_pressure::{BackPressure, Side, apply_back_pressure};
+pub use back_pressure::{BackPressure, BackPressurePlugin, Side, apply_back_pressure};
 pub use ramp::Ramp;
-pub use servo_wall::{ServoWall, ServoWallState, control_servo_walls};
-pub use surcharge::{Surcharge, apply_surcharge};
+pub use servo_wall::{ServoWall, ServoWallPlugin, ServoWallState, control_servo_walls};
+pub use surcharge::{Surcharge, SurchargePlugin, apply_surcharge};
 
 use bevy_ecs::component::Component;
 use glam::DVec2;
@@ -31,6 +39,13 @@ use serde::{Deserialize, Serialize};
 /// `stages[1].loads[0]`, or a user's own label).
 #[derive(Component, Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct LoadLabel(pub String);
+
+/// Which kind of load an entity is: the name its plugin registers it
+/// under (`back_pressure`, `surcharge`, `servo_wall`, or a user's load's
+/// name, e.g. `hydrostatic`); `summary.json` reports it as the load's
+/// `kind`.
+#[derive(Component, Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct LoadKind(pub String);
 
 /// What a load applied to the particles in the last step.
 #[derive(Component, Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]

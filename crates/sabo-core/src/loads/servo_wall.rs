@@ -26,7 +26,8 @@ use serde::{Deserialize, Serialize};
 use super::Ramp;
 use crate::{LoadsUnsettled, SimTime, WallBody, WallIndex, WallLoad};
 
-/// A servo-controlled wall: a component of a load entity naming the wall.
+/// A servo-controlled wall: a component of a load entity naming the wall,
+/// with the controller's settings and its state of the last step.
 #[derive(Component, Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ServoWall {
     /// The wall's [`WallIndex`].
@@ -41,10 +42,18 @@ pub struct ServoWall {
     /// The run is not at rest while `|F_n - F_target| > tolerance
     /// F_target` (or the target still ramps).
     pub tolerance: f64,
+    /// What the controller did in the last step (zero before the first).
+    #[serde(default)]
+    pub state: ServoWallState,
+}
+
+impl ServoWall {
+    /// The kind's name ([`super::LoadKind`], the checkpoint section).
+    pub const KIND: &'static str = "servo_wall";
 }
 
 /// What a [`ServoWall`] did in the last step.
-#[derive(Component, Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct ServoWallState {
     /// The target force (N).
     pub target_n: f64,
@@ -66,10 +75,11 @@ pub fn servo_speed(servo: &ServoWall, target: f64, measured: f64) -> f64 {
 pub fn control_servo_walls(
     time: Res<SimTime>,
     mut unsettled: ResMut<LoadsUnsettled>,
-    mut servos: Query<(&ServoWall, &mut ServoWallState)>,
+    mut servos: Query<&mut ServoWall>,
     mut walls: Query<(&WallIndex, &WallLoad, &mut WallBody)>,
 ) {
-    for (servo, mut state) in &mut servos {
+    for mut servo in &mut servos {
+        let servo = servo.bypass_change_detection();
         for (index, load, mut body) in &mut walls {
             if index.0 != servo.wall {
                 continue;
@@ -82,12 +92,24 @@ pub fn control_servo_walls(
             if !servo.target_n.done(time.time) || (measured - target).abs() > servo.tolerance * target.abs() {
                 unsettled.bypass_change_detection().0 = true;
             }
-            *state.bypass_change_detection() = ServoWallState {
+            servo.state = ServoWallState {
                 target_n: target,
                 measured_n: measured,
                 speed_m_per_s: speed,
             };
         }
+    }
+}
+
+/// The servo wall's plugin: [`control_servo_walls`] in its slot
+/// ([`crate::CoreLoad::ServoWall`]) and its entities in checkpoints.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct ServoWallPlugin;
+
+impl crate::SaboPlugin for ServoWallPlugin {
+    fn build(&self, sim: &mut crate::Simulation) {
+        sim.add_systems(control_servo_walls.in_set(crate::CoreLoad::ServoWall));
+        sim.add_load_checkpoint::<ServoWall>(ServoWall::KIND);
     }
 }
 
@@ -103,6 +125,7 @@ mod tests {
             max_speed_m_per_s: 0.01,
             full_speed_error: 0.1,
             tolerance: 0.01,
+            state: ServoWallState::default(),
         };
         assert_eq!(servo_speed(&s, 100.0, 100.0), 0.0);
         assert!((servo_speed(&s, 100.0, 95.0) - 0.005).abs() < 1e-15);

@@ -54,6 +54,9 @@ pub struct Surcharge {
 }
 
 impl Surcharge {
+    /// The kind's name ([`super::LoadKind`], the checkpoint section).
+    pub const KIND: &'static str = "surcharge";
+
     /// The loaded range's width (m).
     pub fn loaded_width_m(&self) -> f64 {
         self.right_m - self.left_m
@@ -120,6 +123,18 @@ pub fn apply_surcharge(
             (mirror(b.point), DVec2::new(0.0, -(q * b.height_m * thickness.0)))
         });
         *record.bypass_change_detection() = total;
+    }
+}
+
+/// The surcharge's plugin: [`apply_surcharge`] in its slot
+/// ([`crate::CoreLoad::Surcharge`]) and its entities in checkpoints.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct SurchargePlugin;
+
+impl crate::SaboPlugin for SurchargePlugin {
+    fn build(&self, sim: &mut crate::Simulation) {
+        sim.add_systems(apply_surcharge.in_set(crate::CoreLoad::Surcharge));
+        sim.add_load_checkpoint::<Surcharge>(Surcharge::KIND);
     }
 }
 

@@ -32,7 +32,10 @@ fn columns(n: usize, r: f64, p: f64, band: f64, thickness: f64) -> Simulation {
             .unwrap();
         }
     }
-    sim.world_mut().spawn((
+    sim.add_plugin(BackPressurePlugin);
+    sim.spawn_load(
+        BackPressure::KIND,
+        "test",
         BackPressure {
             side: Side::Left,
             pressure_pa: Ramp::constant(p),
@@ -40,9 +43,7 @@ fn columns(n: usize, r: f64, p: f64, band: f64, thickness: f64) -> Simulation {
             bottom_m: 0.0,
             top_m: 2.0 * r * n as f64,
         },
-        LoadRecord::default(),
-        LoadLabel("test".into()),
-    ));
+    );
     sim
 }
 

@@ -201,8 +201,13 @@ fn a_plugin_part_is_saved_and_restored() {
 /// (they are switched on at a stage start).
 fn with_loads(loads: bool) -> Simulation {
     let mut sim = common::lattice_of_discs(SimulationConfig::default(), 10, 18, 179, 3);
+    // The plugins are part of the world (as the runner adds them for every
+    // load kind its scenario uses); the load entities are not.
+    sim.add_plugin(BackPressurePlugin).add_plugin(ServoWallPlugin);
     if loads {
-        sim.world_mut().spawn((
+        sim.spawn_load(
+            BackPressure::KIND,
+            "back",
             BackPressure {
                 side: Side::Left,
                 pressure_pa: Ramp {
@@ -215,10 +220,10 @@ fn with_loads(loads: bool) -> Simulation {
                 bottom_m: 0.0,
                 top_m: 1.0,
             },
-            LoadRecord::default(),
-            LoadLabel("back".into()),
-        ));
-        sim.world_mut().spawn((
+        );
+        sim.spawn_load(
+            ServoWall::KIND,
+            "servo",
             ServoWall {
                 wall: 2,
                 target_n: Ramp {
@@ -230,10 +235,9 @@ fn with_loads(loads: bool) -> Simulation {
                 max_speed_m_per_s: 0.05,
                 full_speed_error: 0.5,
                 tolerance: 0.01,
+                state: ServoWallState::default(),
             },
-            ServoWallState::default(),
-            LoadLabel("servo".into()),
-        ));
+        );
     }
     sim
 }

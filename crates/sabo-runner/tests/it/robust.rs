@@ -7,11 +7,10 @@
 
 use std::path::Path;
 use std::process::{Child, Command, Stdio};
-use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use sabo_runner::lock::{FolderLock, LOCK_FILE};
-use sabo_runner::{CustomLoad, LoadContext, LoadRegistry};
+use sabo_runner::{LoadContext, LoadPlugin, LoadRegistry};
 
 use crate::common::sweep::{BASE, json};
 use crate::common::{os, sabo, workdir};
@@ -184,14 +183,18 @@ fn a_stale_lock_is_taken_over_and_a_live_one_held_in_process_refuses() {
 /// friction above 0.5: one variant of the sweep below.
 struct Boom;
 
-impl CustomLoad for Boom {
-    fn check(&self, _: &ron::Value) -> Result<(), String> {
-        Ok(())
+impl sabo_core::SaboPlugin for Boom {
+    fn build(&self, _: &mut sabo_core::Simulation) {}
+}
+
+impl LoadPlugin for Boom {
+    type Params = ();
+
+    fn kind(&self) -> &'static str {
+        "boom"
     }
 
-    fn add_systems(&self, _: &mut sabo_core::Simulation) {}
-
-    fn switch_on(&self, _: &ron::Value, ctx: &LoadContext, _: &mut sabo_core::Simulation) -> Result<(), String> {
+    fn switch_on(&self, _: &(), ctx: &LoadContext, _: &mut sabo_core::Simulation) -> Result<(), String> {
         assert!(
             ctx.scenario.material.friction <= 0.5,
             "boom: friction {}",
@@ -219,7 +222,7 @@ fn a_panic_in_one_variant_fails_that_variant_alone_with_its_message() {
     std::fs::write(dir.join("base.ron"), base).unwrap();
     std::fs::write(dir.join("sweep.ron"), FRICTION_SWEEP).unwrap();
     let mut registry = LoadRegistry::new();
-    registry.register("boom", Arc::new(Boom));
+    registry.register(Boom);
     let args = sabo_runner::cli::SweepArgs {
         sweep: dir.join("sweep.ron"),
         out: Some(dir.join("out")),

@@ -9,10 +9,12 @@ use sabo_scenario::{LoadOptions, load_str_with, to_ron_string};
 
 /// A particle budget small enough that a mutation into a huge fill fails
 /// fast in the debug profile.
-const OPTIONS: LoadOptions = LoadOptions {
-    max_particles: 5_000,
-    custom_loads: sabo_scenario::loads::LoadRegistry::new(),
-};
+fn options() -> LoadOptions {
+    LoadOptions {
+        max_particles: 5_000,
+        ..LoadOptions::default()
+    }
+}
 
 const EXAMPLE1: &str = include_str!("../../../../scenarios/example1-179-circles.ron");
 const PATTERN_B: &str = include_str!("../../../../scenarios/example2-pattern-b.ron");
@@ -20,10 +22,10 @@ const PILE: &str = include_str!("../../../../scenarios/example2-natural-pile.ron
 const EVERY: &str = include_str!("data/every-variant.ron");
 
 fn check(src: &str) {
-    match load_str_with(src, "fuzz.ron", &OPTIONS) {
+    match load_str_with(src, "fuzz.ron", &options()) {
         Ok(l) => {
             let text = to_ron_string(&l.scenario);
-            let again = load_str_with(&text, "resolved", &OPTIONS).expect("a loaded scenario's resolved form loads");
+            let again = load_str_with(&text, "resolved", &options()).expect("a loaded scenario's resolved form loads");
             assert_eq!(again.scenario, l.scenario);
         }
         Err(e) => {
