@@ -35,7 +35,7 @@ fn run(
         no_progress: true,
         ..RunArgs::default()
     };
-    sabo_runner::run::run_with(&args, runner.loads())
+    sabo_runner::run_command::run_with(&args, runner.loads())
         .unwrap_or_else(|e| panic!("{e}"))
         .summary
 }

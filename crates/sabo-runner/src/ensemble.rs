@@ -16,7 +16,7 @@ use sabo_sweep::Sweep;
 use crate::cli::RunArgs;
 use crate::exit;
 use crate::output::ResultsDir;
-use crate::run::{EXAMPLE1, EXAMPLE1_NAME};
+use crate::run_command::{EXAMPLE1, EXAMPLE1_NAME};
 use crate::sweep::{Board, prepare_all, run_local, run_pool};
 
 pub use sabo_sweep::ensemble::ENSEMBLE_REPORT;

@@ -1,26 +1,45 @@
-//! The headless `sabo` binary: command line ([`cli`]), logging
-//! ([`logging`]), progress ([`progress`]), the run ([`run`]), ParaView
-//! snapshots written beside the stepping ([`snapshot_writer`]), the
-//! results folder ([`output`]) and its lock ([`lock`]), the fill's angle of repose ([`repose`]), ensembles over seeds ([`ensemble`]) and
-//! parameter sweeps ([`sweep`]; over MPI ranks with the `mpi` feature:
-//! `sweep_mpi`, [`mpi_launch`]).
+//! The headless `sabo` binary and its library.
 //!
-//! Exit codes ([`exit`]): 0 success, 2 bad input (scenario errors, bad
-//! command-line usage), 1 failure at run time (divergence, I/O).
+//! The commands, one module each, dispatched by
+//! [`Runner::main_with_args`]: `sabo run` ([`run_command`]: load, build,
+//! run; with `--seeds` an ensemble, [`ensemble`]), `sabo check`
+//! ([`check_command`]), `sabo report` ([`report_command`]), `sabo resume`
+//! ([`resume`]), `sabo sweep` ([`sweep_command`]: local, [`sweep`], or
+//! over MPI ranks with the `mpi` feature, `sweep_mpi`, [`mpi_launch`]) and
+//! `sabo repose` ([`repose`]). A run, started or resumed, is stepped by
+//! the one driver ([`driver`]: its stages ([`stages`]), ParaView snapshots
+//! written beside the stepping ([`snapshot_writer`]), checkpoints
+//! ([`checkpoint_files`], with the runner's own state [`runner_state`]),
+//! Ctrl-C ([`signals`]), progress ([`progress`])) into its results folder
+//! ([`output`]), which it holds locked ([`lock`]). What the console
+//! prints: a run's report ([`run_console`]), its design and balance lines
+//! ([`design_console`]), an ensemble's ([`ensemble_console`]); the command
+//! line is [`cli`], logging [`logging`].
+//!
+//! Why a command failed is a [`failure::Failure`]; exit codes ([`exit`],
+//! [`failure::Failure::code`]): 0 success, 2 bad input (scenario errors,
+//! bad command-line usage, a results folder in use), 1 failure at run time
+//! (divergence, I/O, a bad checkpoint, a world that cannot be built), 130
+//! interrupted.
 
+pub mod check_command;
 pub mod checkpoint_files;
 pub mod cli;
 pub mod design_console;
+pub mod driver;
 pub mod ensemble;
 pub mod ensemble_console;
+pub mod failure;
 pub mod lock;
 pub mod logging;
 pub mod mpi_launch;
 pub mod output;
 pub mod progress;
+pub mod report_command;
 pub mod repose;
 pub mod resume;
-pub mod run;
+pub mod run_command;
+pub mod run_console;
 pub mod runner_state;
 pub mod signals;
 pub mod snapshot_writer;
@@ -38,9 +57,11 @@ use clap::Parser;
 pub mod exit {
     /// Success.
     pub const OK: u8 = 0;
-    /// Failure at run time: divergence, I/O.
+    /// Failure at run time: divergence, I/O, a bad checkpoint, a world
+    /// that cannot be built.
     pub const RUNTIME: u8 = 1;
-    /// Bad input: an invalid scenario, bad command-line usage.
+    /// Bad input: an invalid scenario, bad command-line usage, a results
+    /// folder in use by another run.
     pub const BAD_INPUT: u8 = 2;
     /// Interrupted by Ctrl-C or SIGTERM (128 + SIGINT, the shell's
     /// convention): a checkpoint was written, `sabo resume` continues.
@@ -102,23 +123,23 @@ impl Runner {
         };
         logging::init(cli.verbose, cli.quiet);
         match cli.command {
-            Some(cli::Command::Check(args)) => run::check(&args, &self.loads),
+            Some(cli::Command::Check(args)) => check_command::check(&args, &self.loads),
             Some(cli::Command::Run(args)) => match ensemble::members(&args) {
                 Some(n) => ensemble::run(&args, n, &self.loads),
-                None => self.finish(run::run_with(&args, &self.loads)),
+                None => self.finish(run_command::run_with(&args, &self.loads)),
             },
             Some(cli::Command::Resume(args)) => self.finish(resume::resume_with(&args, &self.loads)),
-            Some(cli::Command::Report(args)) => run::report(&args),
+            Some(cli::Command::Report(args)) => report_command::report(&args),
             Some(cli::Command::Sweep(args)) => sweep_command::sweep(&args, &self.loads),
             Some(cli::Command::Repose(args)) => repose::repose(&args),
-            None => self.finish(run::run_with(&cli::RunArgs::default(), &self.loads)),
+            None => self.finish(run_command::run_with(&cli::RunArgs::default(), &self.loads)),
         }
     }
 
-    fn finish(&self, result: Result<run::Report, run::Failure>) -> u8 {
+    fn finish(&self, result: Result<driver::Report, failure::Failure>) -> u8 {
         match result {
             Ok(report) => {
-                run::print_report(&report);
+                run_console::print_report(&report);
                 exit::OK
             }
             Err(e) => {

@@ -32,7 +32,8 @@ use serde::Serialize;
 
 use crate::cli::{ReposeArgs, RunArgs};
 use crate::exit;
-use crate::run::{self, Failure};
+use crate::failure::Failure;
+use crate::run_command;
 
 /// The collapse scene, the verification's.
 pub const TEMPLATE: &str = include_str!("../../../scenarios/verify/repose-collapse.ron");
@@ -174,8 +175,7 @@ fn run_seed(heap: &Scenario, seed: u64, out: &Path, bin: f64) -> Result<(SeedAng
     s.seed = seed;
     let folder = format!("seed-{seed}");
     let file = out.join(format!("{folder}.ron"));
-    std::fs::write(&file, sabo_scenario::to_ron_string(&s))
-        .map_err(|e| Failure::Io(format!("cannot write {}: {e}", file.display())))?;
+    std::fs::write(&file, sabo_scenario::to_ron_string(&s)).map_err(|e| Failure::io("cannot write", &file, e))?;
     let dir = out.join(&folder);
     let args = RunArgs {
         scenario: Some(file),
@@ -185,17 +185,17 @@ fn run_seed(heap: &Scenario, seed: u64, out: &Path, bin: f64) -> Result<(SeedAng
         seeds: None,
         jobs: None,
     };
-    let report = run::run(&args)?;
-    let (_, _, record) = crate::output::read_run(&dir).map_err(Failure::Io)?;
+    let report = run_command::run(&args)?;
+    let (_, _, record) = crate::output::read_run(&dir).map_err(Failure::ReadBack)?;
     let top = surface(&record.state.particles, bin);
     let slope = fit_slope(&top, BAND);
     let title = format!("Angle of repose: {} (seed {seed})", heap.name);
     let svg = sabo_report::figures::repose::heap(&title, &record.state.particles, &top, slope.as_ref());
     let figure = dir.join(HEAP_SVG);
-    let png = sabo_report::figures::to_png(&svg, sabo_report::figures::PNG_SCALE).map_err(Failure::Io)?;
-    std::fs::write(&figure, svg).map_err(|e| Failure::Io(format!("cannot write {}: {e}", figure.display())))?;
+    let png = sabo_report::figures::to_png(&svg, sabo_report::figures::PNG_SCALE).map_err(Failure::Figure)?;
+    std::fs::write(&figure, svg).map_err(|e| Failure::io("cannot write", &figure, e))?;
     let figure = figure.with_extension("png");
-    std::fs::write(&figure, png).map_err(|e| Failure::Io(format!("cannot write {}: {e}", figure.display())))?;
+    std::fs::write(&figure, png).map_err(|e| Failure::io("cannot write", &figure, e))?;
     let end_reason = serde_json::to_value(report.summary.run.end_reason)
         .ok()
         .and_then(|v| v.as_str().map(String::from))
@@ -227,7 +227,7 @@ pub fn measure(loaded: &LoadedScenario, seeds: u32, jobs: usize, out: &Path) -> 
     let (heap, scale) = heap_scenario(user).map_err(bad)?;
     let (grain, _) = grain_of(user).map_err(bad)?;
     let d = mean_diameter(&grain);
-    std::fs::create_dir_all(out).map_err(|e| Failure::Io(format!("cannot create {}: {e}", out.display())))?;
+    std::fs::create_dir_all(out).map_err(|e| Failure::io("cannot create", out, e))?;
     // One measurement in the folder at a time (each heap's run locks its
     // own); released when this returns.
     let _lock = crate::lock::FolderLock::acquire(out)?;
@@ -255,7 +255,7 @@ pub fn measure(loaded: &LoadedScenario, seeds: u32, jobs: usize, out: &Path) -> 
             .into_inner()
             .ok()
             .flatten()
-            .ok_or_else(|| Failure::Io("a heap's run was lost".into()))?;
+            .ok_or_else(|| Failure::Internal("a heap's run was lost".into()))?;
         angles.push(r?);
     }
     let fitted: Vec<f64> = angles.iter().map(|a| a.angle_deg).filter(|a| a.is_finite()).collect();
@@ -288,7 +288,7 @@ pub fn measure(loaded: &LoadedScenario, seeds: u32, jobs: usize, out: &Path) -> 
 
 /// `sabo repose`: measures, prints and writes `repose.json`; the exit code.
 pub fn repose(args: &ReposeArgs) -> u8 {
-    let loaded = match run::load(Some(&args.scenario), &Default::default()) {
+    let loaded = match run_command::load(Some(&args.scenario), &Default::default()) {
         Ok(l) => l,
         Err(e) => {
             eprintln!("{e}");

@@ -9,7 +9,7 @@
 //! message naming them and why; without any valid one the run starts again
 //! from t = 0.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use sabo_report::ResultsDir;
 use sabo_report::history::WallHistory;
@@ -19,8 +19,10 @@ use sabo_scenario::loads::LoadRegistry;
 
 use crate::checkpoint_files::{self, CHECKPOINT_DIR};
 use crate::cli::{ResumeArgs, RunArgs};
-use crate::output::{self, RESOLVED, RunStatus};
-use crate::run::{self, Failure, Report, Session};
+use crate::driver::{self, Report, Session};
+use crate::failure::Failure;
+use crate::output::{RESOLVED, RunStatus};
+use crate::run_command;
 use crate::runner_state::{HISTORY_SECTION, RUNNER_SECTION, RunnerState};
 
 /// `sabo resume DIR` with the program's own loads `registry`.
@@ -28,10 +30,7 @@ pub fn resume_with(args: &ResumeArgs, registry: &LoadRegistry) -> Result<Report,
     let path = &args.dir;
     let resolved = path.join(RESOLVED);
     if !resolved.is_file() {
-        return Err(Failure::Io(format!(
-            "{}: not a sabo results folder (no {RESOLVED}); allowed: the folder a `sabo run` wrote",
-            path.display()
-        )));
+        return Err(Failure::NotAResultsFolder(path.clone()));
     }
     // Locked before anything in it is touched; released when this returns.
     let _lock = crate::lock::FolderLock::acquire(path)?;
@@ -39,11 +38,7 @@ pub fn resume_with(args: &ResumeArgs, registry: &LoadRegistry) -> Result<Report,
     if let Ok(meta) = sabo_report::read_meta(&dir)
         && meta.info.status == RunStatus::Finished
     {
-        return Err(Failure::Io(format!(
-            "{}: the run finished already ({} says so); nothing to resume",
-            path.display(),
-            output::SUMMARY
-        )));
+        return Err(Failure::AlreadyFinished(path.clone()));
     }
     let options = LoadOptions {
         custom_loads: registry.clone(),
@@ -59,14 +54,14 @@ pub fn resume_with(args: &ResumeArgs, registry: &LoadRegistry) -> Result<Report,
             );
         }
     }
-    let io = |e: std::io::Error| Failure::Io(format!("cannot tidy the results folder {}: {e}", path.display()));
+    let io = |e: std::io::Error| Failure::io("cannot tidy the results folder", path, e);
     for d in [path.clone(), path.join(VTK_DIR), path.join(CHECKPOINT_DIR)] {
         remove_temporaries(&d).map_err(io)?;
     }
     let found = checkpoint_files::newest_valid(path, |file, why| {
         tracing::warn!("skipping checkpoint {}: {why}", file.display());
     })
-    .map_err(|e| Failure::Io(format!("cannot list the checkpoints in {}: {e}", path.display())))?;
+    .map_err(|e| Failure::io("cannot list the checkpoints in", path, e))?;
     let Some((file, checkpoint)) = found else {
         tracing::warn!(
             "no valid checkpoint in {}: running {} again from t = 0",
@@ -81,25 +76,23 @@ pub fn resume_with(args: &ResumeArgs, registry: &LoadRegistry) -> Result<Report,
             seeds: None,
             jobs: None,
         };
-        return run::run_with(&again, registry);
+        return run_command::run_with(&again, registry);
     };
     let mut state = checkpoint
         .get(RUNNER_SECTION)
         .ok_or_else(|| format!("no `{RUNNER_SECTION}` section"))
         .and_then(RunnerState::from_bytes)
-        .map_err(|e| Failure::Io(format!("{}: {e}", file.display())))?;
+        .map_err(|why| bad_checkpoint(&file, why))?;
     // The history up to the checkpoint (a checkpoint without the section,
     // of an older sabo, resumes with the history from here on).
     let names: Vec<String> = loaded.walls.iter().map(|w| w.name.clone()).collect();
     state.history = match checkpoint.get(HISTORY_SECTION) {
-        Some(bytes) => {
-            WallHistory::from_bytes(bytes, names).map_err(|e| Failure::Io(format!("{}: {e}", file.display())))?
-        }
+        Some(bytes) => WallHistory::from_bytes(bytes, names).map_err(|why| bad_checkpoint(&file, why))?,
         None => WallHistory::new(names),
     };
-    let mut sim = run::build(&loaded, registry, args.threads)?;
+    let mut sim = run_command::build(&loaded, registry, args.threads)?;
     sim.restore(&checkpoint)
-        .map_err(|e| Failure::Io(format!("{}: {e}", file.display())))?;
+        .map_err(|e| bad_checkpoint(&file, e.to_string()))?;
     let t = sim.time();
     tracing::info!(
         "resuming {} from {} (t = {} s, step {})",
@@ -116,5 +109,13 @@ pub fn resume_with(args: &ResumeArgs, registry: &LoadRegistry) -> Result<Report,
         no_progress: args.no_progress,
         threads: args.threads,
     };
-    run::drive(&session, sim, state)
+    driver::drive(&session, sim, state)
+}
+
+/// The checkpoint `file` read does not restore, as `why` says.
+fn bad_checkpoint(file: &Path, why: String) -> Failure {
+    Failure::BadCheckpoint {
+        file: file.to_path_buf(),
+        why,
+    }
 }

@@ -1,6 +1,6 @@
 //! The runner's own sections of a checkpoint: where the stage driver and
 //! the output schedules stand ([`RunnerState`], JSON) and the wall history
-//! so far. Written by the run loop ([`crate::run`]), read back by `sabo
+//! so far. Written by the run loop ([`crate::driver`]), read back by `sabo
 //! resume` ([`crate::resume`]).
 
 use sabo_report::StageSummary;

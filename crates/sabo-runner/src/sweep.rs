@@ -1,6 +1,6 @@
 //! `sabo sweep SWEEP.ron [--out DIR] [--jobs N]`: every variant of a
 //! parameter sweep ([`sabo_sweep`]) run by the runner's own
-//! [`run::run_with`], each in its own folder `DIR/vNNN/` with its scenario
+//! [`run_command::run_with`], each in its own folder `DIR/vNNN/` with its scenario
 //! file, `N` at once (a pool of `N` worker threads, each running one
 //! variant at a time on one thread of its own), one progress bar for the
 //! whole sweep; then the aggregate `DIR/sweep.csv`, the design charts and
@@ -30,8 +30,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::cli::{RunArgs, SweepArgs};
 use crate::exit;
+use crate::failure::Failure;
 use crate::output::ResultsDir;
-use crate::run::{self, Failure};
+use crate::run_command;
 
 /// Redraws of the sweep's progress bar a second.
 const DRAW_HZ: u8 = 10;
@@ -142,7 +143,7 @@ pub(crate) fn run_variant(dir: &Path, registry: &LoadRegistry) -> Outcome {
     // variant alone: the other variants run on, and under MPI the rank
     // reports it to rank 0 like any failure instead of ending the job. The
     // run's folder lock is released as the panic unwinds.
-    let run = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| run::run_with(&args, registry)));
+    let run = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| run_command::run_with(&args, registry)));
     match run {
         Ok(Ok(_)) => Outcome::Finished,
         Ok(Err(Failure::Interrupted(_))) => Outcome::Interrupted,

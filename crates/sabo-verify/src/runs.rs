@@ -69,7 +69,7 @@ pub fn run_scenario(file: &str, out: &Path) -> Result<FinishedRun, String> {
     // here (no progress bar, no log subscriber): a line before and after.
     eprintln!("verify:   running {file} ...");
     let t0 = std::time::Instant::now();
-    let report = sabo_runner::run::run(&args).map_err(|e| format!("{file}: {e}"))?;
+    let report = sabo_runner::run_command::run(&args).map_err(|e| format!("{file}: {e}"))?;
     eprintln!(
         "verify:   {file}: {:?} at t = {:.3} s, {:.1} s",
         report.summary.run.end_reason,

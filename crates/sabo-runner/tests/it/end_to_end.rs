@@ -255,8 +255,11 @@ fn sabo_check_accepts_every_scenario_in_the_folder() {
 #[test]
 fn the_built_in_example_is_the_scenarios_file() {
     let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/example1-179-circles.ron");
-    assert_eq!(sabo_runner::run::EXAMPLE1, std::fs::read_to_string(file).unwrap());
-    let l = sabo_runner::run::load(None, &Default::default()).unwrap();
+    assert_eq!(
+        sabo_runner::run_command::EXAMPLE1,
+        std::fs::read_to_string(file).unwrap()
+    );
+    let l = sabo_runner::run_command::load(None, &Default::default()).unwrap();
     assert_eq!(l.scenario.name, "example1-179-circles");
     assert_eq!(l.particles.len(), 179);
 }

@@ -220,7 +220,7 @@ fn summary_json_of_a_small_deterministic_run_matches_its_snapshot() {
     let path = dir.join("small.ron");
     std::fs::write(&path, SMALL).unwrap();
     let out_dir = dir.join("out");
-    let report = sabo_runner::run::run(&RunArgs {
+    let report = sabo_runner::run_command::run(&RunArgs {
         scenario: Some(path.clone()),
         out: Some(out_dir.clone()),
         threads: Some(1),

@@ -174,10 +174,10 @@ fn a_stale_lock_is_taken_over_and_a_live_one_held_in_process_refuses() {
         no_progress: true,
         ..Default::default()
     };
-    let refused = sabo_runner::run::run(&args).unwrap_err();
+    let refused = sabo_runner::run_command::run(&args).unwrap_err();
     assert_eq!(refused.code(), 2, "{refused}");
     drop(held);
-    assert!(sabo_runner::run::run(&args).is_ok());
+    assert!(sabo_runner::run_command::run(&args).is_ok());
 }
 
 /// A program's own load that panics when it is switched on in a fill of

@@ -21,7 +21,7 @@ fn run(name: &str, stage2: &str) -> (PathBuf, Summary) {
     let path = dir.join("staged.ron");
     std::fs::write(&path, STAGED.replace("STAGE2", stage2)).unwrap();
     let out = dir.join("out");
-    let report = sabo_runner::run::run(&RunArgs {
+    let report = sabo_runner::run_command::run(&RunArgs {
         scenario: Some(path),
         out: Some(out.clone()),
         threads: Some(1),
@@ -233,7 +233,7 @@ fn servo_wall_holds_its_target_at_rest() {
 
 /// STAGED with a lid (`frame.walls`) at `lid` m that stage 2 adds, after
 /// the back wall is replaced by a back pressure of 30 kPa.
-fn with_lid(name: &str, lid: &str) -> (PathBuf, Result<sabo_runner::run::Report, String>) {
+fn with_lid(name: &str, lid: &str) -> (PathBuf, Result<sabo_runner::driver::Report, String>) {
     let dir = common::workdir("stages", name);
     let path = dir.join("staged.ron");
     let src = STAGED
@@ -252,7 +252,7 @@ fn with_lid(name: &str, lid: &str) -> (PathBuf, Result<sabo_runner::run::Report,
     assert!(src.contains("\"lid\""), "the stages scene changed");
     std::fs::write(&path, src).unwrap();
     let out = dir.join("out");
-    let report = sabo_runner::run::run(&RunArgs {
+    let report = sabo_runner::run_command::run(&RunArgs {
         scenario: Some(path),
         out: Some(out.clone()),
         threads: Some(1),

@@ -159,7 +159,11 @@ fn a_panic_in_a_variant_fails_it_alone_under_mpi() {
         return;
     };
     let dir = setup("mpi-panic", SWEEP);
-    let (code, text) = mpirun_sweep_with(&mpirun, &dir, Some((sabo_runner::run::TEST_PANIC_VAR, "small-v003")));
+    let (code, text) = mpirun_sweep_with(
+        &mpirun,
+        &dir,
+        Some((sabo_runner::run_command::TEST_PANIC_VAR, "small-v003")),
+    );
     assert_eq!(code, 1, "{text}");
     let report = json(&dir.join("out/sweep_report.json"));
     let outcomes = report["outcomes"].as_array().unwrap();
