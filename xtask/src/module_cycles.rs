@@ -9,8 +9,10 @@
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
 
-/// Crates with a module cycle still to cut.
-pub const KNOWN_CYCLIC: &[&str] = &["sabo-report", "sabo-sweep"];
+/// Crates with a module cycle still to cut: none now. A crate that gains
+/// one fails the test below; listing it here is for a cycle that cannot
+/// be cut at once.
+pub const KNOWN_CYCLIC: &[&str] = &[];
 
 /// The top-level module graph of the crate whose `src` folder is `src`.
 pub fn module_graph(src: &Path) -> BTreeMap<String, BTreeSet<String>> {

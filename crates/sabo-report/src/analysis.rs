@@ -62,6 +62,7 @@
 //!   a reference line, not the fill's own K0.
 
 use glam::DVec2;
+use serde::Serialize;
 
 use crate::record::{RunRecord, WallGeometry};
 use crate::stress::{self, StressSlice};
@@ -375,7 +376,7 @@ pub struct Analysis {
     pub grading: crate::grading::Grading,
     /// Each wall's design quantities (thrust, its height, the moment about
     /// the foot, the shear; [`crate::design`]), in world order.
-    pub design: Vec<crate::design::WallDesign>,
+    pub design: Vec<WallDesign>,
 }
 
 /// Angles within this much of 180 degrees are 0 (round-off of a
@@ -747,7 +748,7 @@ pub fn analyse_loaded(record: &RunRecord, surcharge_force_n: f64) -> Analysis {
         grading: crate::grading::Grading::of(particles),
         design: Vec::new(),
     };
-    analysis.design = crate::design::design(record, &analysis);
+    analysis.design = design(record, &analysis);
     analysis
 }
 
@@ -816,4 +817,89 @@ fn pressure_profile(
         b.pressure_pa = b.normal_force_n / (bin * per_axis_length * t);
     }
     bins
+}
+
+/// A wall's design quantities (`summary.json`'s `walls[].design`; the
+/// definitions are [`crate::design`]'s).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct WallDesign {
+    /// The foot `(x, y)` (m): a side wall's lower end, a floor's or roof's
+    /// left end.
+    pub foot_m: [f64; 2],
+    /// Thrust `P = sum P_h` (N, per slab thickness `t`).
+    pub thrust_n: f64,
+    /// `P / t` (N per m of thickness).
+    pub thrust_n_per_m: f64,
+    /// Side walls: the resultant's height above the foot (m); NaN on floors
+    /// and roofs and without thrust.
+    pub height_of_application_m: f64,
+    /// The resultant's position along the wall from the foot (m; NaN
+    /// without thrust).
+    pub position_m: f64,
+    /// Overturning moment of the normal forces about the foot, `sum P_h
+    /// s_c` (N m, per `t`).
+    pub moment_about_foot_n_m: f64,
+    /// `M / t` (N m per m of thickness).
+    pub moment_about_foot_n_m_per_m: f64,
+    /// Shear resultant along the wall, positive towards the foot (N, per
+    /// `t`).
+    pub shear_n: f64,
+    /// `S / t` (N per m of thickness).
+    pub shear_n_per_m: f64,
+}
+
+/// The foot of `w` with the role `role`, and the unit vector from it
+/// along the wall.
+pub fn foot(w: &WallGeometry, role: WallRole) -> (DVec2, DVec2) {
+    let (s, e) = (w.segment.start, w.segment.end);
+    let start_is_foot = match role {
+        WallRole::Side => s.y <= e.y,
+        WallRole::Floor | WallRole::Roof => s.x <= e.x,
+    };
+    let (a, b) = if start_is_foot { (s, e) } else { (e, s) };
+    (a, (b - a).normalize_or_zero())
+}
+
+/// The design quantities of wall `k` of `analysis` (`record`'s geometry).
+pub fn wall_design(record: &RunRecord, analysis: &Analysis, k: usize) -> WallDesign {
+    let t = analysis.fill.thickness_m;
+    let w = &analysis.walls[k];
+    let geometry = &record.walls[k];
+    let (foot, up) = foot(geometry, w.role);
+    // The tangential force is along start -> end: towards the foot is
+    // minus that when the foot is the start.
+    let towards_foot = -(geometry.segment.end - geometry.segment.start)
+        .normalize_or_zero()
+        .dot(up);
+    let (mut thrust, mut moment, mut lever_y, mut shear) = (0.0, 0.0, 0.0, 0.0);
+    for c in analysis.wall_contacts.iter().filter(|c| c.wall == k) {
+        let r = c.point - foot;
+        thrust += c.normal_force_n;
+        moment += c.normal_force_n * r.dot(up);
+        lever_y += c.normal_force_n * r.y;
+        shear += c.tangential_force_n * towards_foot;
+    }
+    let defined = thrust != 0.0;
+    WallDesign {
+        foot_m: foot.to_array(),
+        thrust_n: thrust,
+        thrust_n_per_m: thrust / t,
+        height_of_application_m: if defined && w.role == WallRole::Side {
+            lever_y / thrust
+        } else {
+            f64::NAN
+        },
+        position_m: if defined { moment / thrust } else { f64::NAN },
+        moment_about_foot_n_m: moment,
+        moment_about_foot_n_m_per_m: moment / t,
+        shear_n: shear,
+        shear_n_per_m: shear / t,
+    }
+}
+
+/// Every wall's design quantities, in world order.
+pub fn design(record: &RunRecord, analysis: &Analysis) -> Vec<WallDesign> {
+    (0..analysis.walls.len())
+        .map(|k| wall_design(record, analysis, k))
+        .collect()
 }

@@ -43,105 +43,29 @@
 //!   ([`surcharge_force_n`], [`crate::analysis::analyse_loaded`]).
 //! - **Warnings**: a side wall's K from fewer than [`FEW_CONTACTS`]
 //!   contacts; a stage that ended on its time limit before the next began.
+//!
+//! Each wall's quantities ([`WallDesign`]) are computed with the analysis,
+//! which keeps them in [`Analysis::design`] ([`crate::analysis::design`]);
+//! this module writes them as a table and reads the balance and the
+//! warnings from the analysis.
 
 use glam::DVec2;
 use serde::Serialize;
 
 use crate::analysis::{Analysis, WallRole};
 use crate::csv;
-use crate::record::{RunRecord, WallGeometry};
-use crate::summary::{LoadSummary, StageSummary};
+use crate::meta::{EndReason, LoadSummary, StageSummary};
 
-/// File name of the per-wall design table.
-pub const WALL_DESIGN: &str = "wall_design.csv";
+/// File name of the per-wall design table (named in [`crate::results_dir`]).
+pub use crate::results_dir::WALL_DESIGN;
 
 /// Fewer contacts than this on a side wall: its K is flagged as resting
 /// on too few points.
 pub const FEW_CONTACTS: usize = 5;
 
-/// A wall's design quantities (`summary.json`'s `walls[].design`).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct WallDesign {
-    /// The foot `(x, y)` (m): a side wall's lower end, a floor's or roof's
-    /// left end.
-    pub foot_m: [f64; 2],
-    /// Thrust `P = sum P_h` (N, per slab thickness `t`).
-    pub thrust_n: f64,
-    /// `P / t` (N per m of thickness).
-    pub thrust_n_per_m: f64,
-    /// Side walls: the resultant's height above the foot (m); NaN on floors
-    /// and roofs and without thrust.
-    pub height_of_application_m: f64,
-    /// The resultant's position along the wall from the foot (m; NaN
-    /// without thrust).
-    pub position_m: f64,
-    /// Overturning moment of the normal forces about the foot, `sum P_h
-    /// s_c` (N m, per `t`).
-    pub moment_about_foot_n_m: f64,
-    /// `M / t` (N m per m of thickness).
-    pub moment_about_foot_n_m_per_m: f64,
-    /// Shear resultant along the wall, positive towards the foot (N, per
-    /// `t`).
-    pub shear_n: f64,
-    /// `S / t` (N per m of thickness).
-    pub shear_n_per_m: f64,
-}
-
-/// The foot of `w` with the role `role`, and the unit vector from it
-/// along the wall.
-pub fn foot(w: &WallGeometry, role: WallRole) -> (DVec2, DVec2) {
-    let (s, e) = (w.segment.start, w.segment.end);
-    let start_is_foot = match role {
-        WallRole::Side => s.y <= e.y,
-        WallRole::Floor | WallRole::Roof => s.x <= e.x,
-    };
-    let (a, b) = if start_is_foot { (s, e) } else { (e, s) };
-    (a, (b - a).normalize_or_zero())
-}
-
-/// The design quantities of wall `k` of `analysis` (`record`'s geometry).
-pub fn wall_design(record: &RunRecord, analysis: &Analysis, k: usize) -> WallDesign {
-    let t = analysis.fill.thickness_m;
-    let w = &analysis.walls[k];
-    let geometry = &record.walls[k];
-    let (foot, up) = foot(geometry, w.role);
-    // The tangential force is along start -> end: towards the foot is
-    // minus that when the foot is the start.
-    let towards_foot = -(geometry.segment.end - geometry.segment.start)
-        .normalize_or_zero()
-        .dot(up);
-    let (mut thrust, mut moment, mut lever_y, mut shear) = (0.0, 0.0, 0.0, 0.0);
-    for c in analysis.wall_contacts.iter().filter(|c| c.wall == k) {
-        let r = c.point - foot;
-        thrust += c.normal_force_n;
-        moment += c.normal_force_n * r.dot(up);
-        lever_y += c.normal_force_n * r.y;
-        shear += c.tangential_force_n * towards_foot;
-    }
-    let defined = thrust != 0.0;
-    WallDesign {
-        foot_m: foot.to_array(),
-        thrust_n: thrust,
-        thrust_n_per_m: thrust / t,
-        height_of_application_m: if defined && w.role == WallRole::Side {
-            lever_y / thrust
-        } else {
-            f64::NAN
-        },
-        position_m: if defined { moment / thrust } else { f64::NAN },
-        moment_about_foot_n_m: moment,
-        moment_about_foot_n_m_per_m: moment / t,
-        shear_n: shear,
-        shear_n_per_m: shear / t,
-    }
-}
-
-/// Every wall's design quantities, in world order.
-pub fn design(record: &RunRecord, analysis: &Analysis) -> Vec<WallDesign> {
-    (0..analysis.walls.len())
-        .map(|k| wall_design(record, analysis, k))
-        .collect()
-}
+// Computed by the analysis (it fills [`Analysis::design`]), named here as
+// before.
+pub use crate::analysis::{WallDesign, design, foot, wall_design};
 
 /// `wall_design.csv`: one row per wall (a removed wall with its status and
 /// empty numbers).
@@ -270,7 +194,7 @@ pub fn warnings(analysis: &Analysis, stages: &[StageSummary]) -> Vec<String> {
     }
     let n = stages.len();
     for (k, s) in stages.iter().enumerate() {
-        if s.end_reason == crate::summary::EndReason::TimeLimit && k + 1 < n {
+        if s.end_reason == EndReason::TimeLimit && k + 1 < n {
             out.push(format!(
                 "stage {} `{}` ended on its time limit at t = {} s before stage {} began: it never settled, the \
                  next stage started from a moving fill",
@@ -282,79 +206,4 @@ pub fn warnings(analysis: &Analysis, stages: &[StageSummary]) -> Vec<String> {
         }
     }
     out
-}
-
-/// Marks each side wall's resultant on the wall-pressure figure: a
-/// diamond at the thrust's height of application, on the pressure axis at
-/// the wall's mean pressure `P / (H t)`, an arrow towards the wall (the
-/// height axis), and the label `P = .. kN/m at h = .. m`.
-pub fn mark_resultants(svg: &mut crate::figures::svg::Svg, chart: &crate::figures::chart::Chart, analysis: &Analysis) {
-    use crate::figures::chart::PALETTE;
-    use crate::figures::font::Anchor;
-    let h = analysis.fill.height_m;
-    let t = analysis.fill.thickness_m;
-    // Coloured as the pressure figure colours its walls: the k-th side
-    // wall still in place.
-    let sides = analysis.walls.iter().filter(|w| w.role == WallRole::Side && !w.removed);
-    // Labels: (text, x, baseline y, colour), placed after the markers so
-    // that two resultants at nearly the same height do not overwrite
-    // each other's label.
-    let mut labels: Vec<(String, f64, f64, &str)> = Vec::new();
-    for (k, w) in sides.enumerate() {
-        let Some(d) = analysis.design.get(w.index) else {
-            continue;
-        };
-        // Heights on the figure are above the base; the foot of a side
-        // wall on the floor is at the base.
-        let y = d.height_of_application_m + d.foot_m[1] - analysis.fill.base_elevation_m;
-        if !y.is_finite() || h.is_nan() || h <= 0.0 {
-            continue;
-        }
-        let color = PALETTE[k % PALETTE.len()];
-        let mean_kpa = d.thrust_n / (h * t) / 1e3;
-        let (x, py) = (chart.px(mean_kpa), chart.py(y));
-        let r = 6.0;
-        svg.polygon(&[(x, py - r), (x + r, py), (x, py + r), (x - r, py)], color);
-        svg.line(chart.px(0.0), py, x - r, py, color, 1.2, "");
-        svg.polygon(
-            &[
-                (chart.px(0.0), py),
-                (chart.px(0.0) + 8.0, py - 4.0),
-                (chart.px(0.0) + 8.0, py + 4.0),
-            ],
-            color,
-        );
-        labels.push((
-            format!(
-                "P = {:.3} kN/m at h = {:.3} m",
-                d.thrust_n_per_m / 1e3,
-                d.height_of_application_m
-            ),
-            x + r + 4.0,
-            py - 6.0,
-            color,
-        ));
-    }
-    const SIZE: f64 = 11.0;
-    let gap = SIZE * 1.35;
-    labels.sort_by(|a, b| a.2.total_cmp(&b.2));
-    for i in 1..labels.len() {
-        let floor = labels[i - 1].2 + gap;
-        if labels[i].2 < floor {
-            labels[i].2 = floor;
-        }
-    }
-    for (text, x, y, color) in &labels {
-        let w = crate::figures::font::width(text, SIZE);
-        // A translucent backing: the label stays readable over the
-        // profiles without hiding them.
-        svg.raw(&format!(
-            r##"<rect x="{:.2}" y="{:.2}" width="{:.2}" height="{:.2}" fill="#ffffff" fill-opacity="0.7"/>"##,
-            x - 2.0,
-            y - SIZE,
-            w + 4.0,
-            SIZE * 1.3
-        ));
-        svg.text(text, *x, *y, SIZE, Anchor::Start, color);
-    }
 }

@@ -18,7 +18,7 @@
 use serde::Serialize;
 
 use crate::analysis::{Analysis, WallRole};
-use crate::summary::LoadSummary;
+use crate::meta::LoadSummary;
 
 /// One front wall under one load.
 #[derive(Clone, Debug, PartialEq, Serialize)]

@@ -23,8 +23,8 @@ use crate::ReportError;
 use crate::analysis::WallResult;
 use crate::csv::{Table, Writer, num};
 
-/// The file name of the history table.
-pub const WALL_HISTORY: &str = "wall_history.csv";
+/// The file name of the history table (named in [`crate::results_dir`]).
+pub use crate::results_dir::WALL_HISTORY;
 
 /// One wall's load in one row.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]

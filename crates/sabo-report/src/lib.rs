@@ -31,6 +31,7 @@ pub mod front_pressure;
 pub mod grading;
 pub mod history;
 pub mod html;
+pub mod meta;
 pub mod record;
 pub mod reference;
 pub mod repose;
@@ -146,7 +147,7 @@ fn table_files(
         tables::earth_pressure_coefficient_csv(analysis),
     );
     table(names::STRESS_PROFILE, tables::stress_profile_csv(analysis));
-    table(design::WALL_DESIGN, design::wall_design_csv(analysis));
+    table(names::WALL_DESIGN, design::wall_design_csv(analysis));
     if !fronts.is_empty() {
         table(
             names::FRONT_PRESSURE_TABLE,

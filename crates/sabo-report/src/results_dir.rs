@@ -35,8 +35,11 @@ pub const K_VS_OMEGA: &str = "k_vs_omega";
 pub const FRONT_PRESSURE_TABLE: &str = "front_pressure.csv";
 /// Its figure (`.svg`, `.png`).
 pub const FRONT_PRESSURE_FIGURE: &str = "front_pressure";
-/// The time history of the walls' loads and the rest measures.
-pub const WALL_HISTORY: &str = crate::history::WALL_HISTORY;
+/// The time history of the walls' loads and the rest measures
+/// ([`crate::history`]).
+pub const WALL_HISTORY: &str = "wall_history.csv";
+/// The per-wall design table ([`crate::design`]).
+pub const WALL_DESIGN: &str = "wall_design.csv";
 /// The convergence figure (stem).
 pub const CONVERGENCE_FIGURE: &str = "convergence";
 /// The ParaView folder.
@@ -63,7 +66,7 @@ pub fn all_files() -> Vec<String> {
         RESOLVED,
         FRONT_PRESSURE_TABLE,
         WALL_HISTORY,
-        crate::design::WALL_DESIGN,
+        WALL_DESIGN,
         RESULTS_HTML,
     ]
     .iter()

@@ -31,72 +31,15 @@ use std::path::Path;
 use sabo_report::analysis::Stats;
 use sabo_report::csv;
 use sabo_report::figures::design_chart::{DesignChart, Line, Point, Reference, design_chart};
-use sabo_report::results_dir::{ResultsDir, SUMMARY};
+use sabo_report::results_dir::ResultsDir;
 use serde_json::Value;
 
 use crate::plan::{Sweep, Variant};
 
-/// The aggregate table's file name.
-pub const SWEEP_CSV: &str = "sweep.csv";
-
-/// The status of a variant with a bad value.
-pub const INVALID: &str = "invalid";
-/// The status of a variant without a summary.
-pub const NOT_RUN: &str = "not_run";
-/// The status of a finished run (as in `summary.json`).
-pub const FINISHED: &str = "finished";
-
-/// The aggregate: column names and rows of cells.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Table {
-    /// The column names.
-    pub columns: Vec<String>,
-    /// The rows, one per variant, a cell per column.
-    pub rows: Vec<Vec<String>>,
-}
-
-impl Table {
-    /// The column's index.
-    pub fn column(&self, name: &str) -> Option<usize> {
-        self.columns.iter().position(|c| c == name)
-    }
-
-    /// The CSV text.
-    pub fn to_csv(&self) -> String {
-        let header: Vec<&str> = self.columns.iter().map(String::as_str).collect();
-        let mut w = csv::Writer::new(&header);
-        for r in &self.rows {
-            w.row(r);
-        }
-        w.finish()
-    }
-}
-
-/// A variant's finished summary in `dir`, if it has one that parses.
-pub fn read_summary(dir: &Path) -> Option<Value> {
-    let text = std::fs::read_to_string(dir.join(SUMMARY)).ok()?;
-    serde_json::from_str(&text).ok()
-}
-
-/// The warnings of a run's `summary`: the run's own
-/// (`diagnostics.warnings`: a time limit, clamps, the load) and the
-/// analysis's (`warnings`: K from too few contacts, a stage that never
-/// settled), in that order.
-pub fn summary_warnings(summary: &Value) -> Vec<String> {
-    let list = |v: Option<&Value>| -> Vec<String> {
-        v.and_then(Value::as_array)
-            .map(|a| a.iter().filter_map(Value::as_str).map(String::from).collect())
-            .unwrap_or_default()
-    };
-    let mut out = list(summary.get("diagnostics").and_then(|d| d.get("warnings")));
-    out.extend(list(summary.get("warnings")));
-    out
-}
-
-/// Whether `summary` is that of a finished run.
-pub fn is_finished(summary: &Value) -> bool {
-    summary.get("status").and_then(Value::as_str) == Some(FINISHED)
-}
+// Named where they are defined and, as before, here.
+pub use crate::names::SWEEP_CSV;
+pub use crate::summary::{FINISHED, INVALID, NOT_RUN, is_finished, read_summary, summary_warnings};
+pub use crate::table::{Table, possible_columns};
 
 /// A JSON number as a cell (`null`: empty).
 fn num(v: Option<&Value>) -> String {
@@ -212,70 +155,6 @@ fn row(sweep: &Sweep, v: &Variant, summary: Option<&Value>) -> Vec<(String, Stri
         }
     }
     cells
-}
-
-/// Every column `sweep.csv` can have for `sweep` whose variants have the
-/// walls `walls` (the columns [`row`] makes, per wall for each wall: which
-/// of them a run fills depends on its results, e.g. K only for side
-/// walls, `front_` only under a back pressure). Keep in step with [`row`].
-pub fn possible_columns(sweep: &Sweep, walls: &[String]) -> Vec<String> {
-    let mut c: Vec<String> = ["variant", "folder"].map(String::from).to_vec();
-    c.extend(sweep.axis_names());
-    if sweep.def.replicates.is_some() {
-        c.push("seed".into());
-    }
-    for k in [
-        "status",
-        "end_reason",
-        "wall_time_s",
-        "simulated_time_s",
-        "steps",
-        "particles",
-        "k_height_mean_side",
-        "k_height_median_side",
-        "k_depth_mean_side",
-        "k_depth_median_side",
-        "k_aggregate_side",
-        "ref_k0_jaky",
-        "ref_ka_rankine",
-        "ref_ka_coulomb",
-        "solid_fraction",
-        "balance_x",
-        "balance_y",
-    ] {
-        c.push(k.into());
-    }
-    for w in walls {
-        for k in [
-            "k_height_mean",
-            "k_height_median",
-            "k_depth_mean",
-            "k_depth_median",
-            "k_depth_sd",
-            "k_aggregate",
-            "k_count",
-            "thrust_n_per_m",
-            "height_of_application_m",
-            "moment_n_m_per_m",
-            "shear_n_per_m",
-        ] {
-            c.push(format!("{k}_{w}"));
-        }
-        for k in [
-            "back_pressure_pa",
-            "mean_over_p",
-            "lower_over_p",
-            "middle_over_p",
-            "upper_over_p",
-            "thrust_over_p_m",
-            "height_of_application_m",
-            "moment_over_p_m2",
-            "thrust_over_applied",
-        ] {
-            c.push(format!("front_{w}_{k}"));
-        }
-    }
-    c
 }
 
 /// The aggregate of `sweep` from the variants' folders under `out`.

@@ -35,27 +35,14 @@ use sabo_scenario::LoadOptions;
 use serde::Serialize;
 use serde_json::Value;
 
-use crate::aggregate::{FINISHED, read_summary};
 use crate::plan::{Kind, Sweep, Variant, check_variant, scenario_text};
 use crate::schema::{Combine, Replicates, SweepFile};
+use crate::summary::{FINISHED, INVALID, NOT_RUN, read_summary, summary_warnings};
 
-/// The statistics of every quantity, with each member's value.
-pub const ENSEMBLE_JSON: &str = "ensemble.json";
-/// The statistics as a table: one row per quantity and wall.
-pub const ENSEMBLE_CSV: &str = "ensemble.csv";
-
-/// What happened to each member in this run of the ensemble (as a
-/// sweep's `sweep_report.json`).
-pub const ENSEMBLE_REPORT: &str = "ensemble_report.json";
-/// Each member's values: one row per seed, one column per quantity.
-pub const ENSEMBLE_SEEDS_CSV: &str = "ensemble_seeds.csv";
-/// The side walls' pressure against height as bands over the seeds.
-pub const BAND_FIGURE: &str = "ensemble_wall_pressure";
-/// The front wall's pressure per back pressure as a band (staged runs
-/// with a back pressure).
-pub const FRONT_BAND_FIGURE: &str = "ensemble_front_pressure";
-/// K of every member, both readings and the aggregate.
-pub const K_BY_SEED_FIGURE: &str = "ensemble_k_by_seed";
+pub use crate::names::{
+    BAND_FIGURE, ENSEMBLE_CSV, ENSEMBLE_JSON, ENSEMBLE_REPORT, ENSEMBLE_SEEDS_CSV, FRONT_BAND_FIGURE, K_BY_SEED_FIGURE,
+    SIDES,
+};
 
 /// The folder of the member that ran with scenario seed `seed`.
 pub fn member_folder(seed: u64) -> String {
@@ -233,9 +220,6 @@ enum Source {
     /// its `wall`).
     Front(&'static str),
 }
-
-/// The "wall" name of the quantities pooled over the side walls.
-pub const SIDES: &str = "sides";
 
 /// The quantities of an ensemble: name, where each member's value is
 /// read, what it is (docs/ensembles.md has the same list).
@@ -527,13 +511,9 @@ fn members(sweep: &Sweep, out: &Path) -> Vec<(Member, Option<Value>)> {
                 read_summary(&out.join(&v.folder))
             };
             let status = match (&v.error, &summary) {
-                (Some(_), _) => crate::aggregate::INVALID.to_string(),
-                (None, None) => crate::aggregate::NOT_RUN.to_string(),
-                (None, Some(s)) => s
-                    .get("status")
-                    .and_then(Value::as_str)
-                    .unwrap_or(crate::aggregate::NOT_RUN)
-                    .to_string(),
+                (Some(_), _) => INVALID.to_string(),
+                (None, None) => NOT_RUN.to_string(),
+                (None, Some(s)) => s.get("status").and_then(Value::as_str).unwrap_or(NOT_RUN).to_string(),
             };
             let end_reason = summary
                 .as_ref()
@@ -674,7 +654,7 @@ fn summarise_found(sweep: &Sweep, found: Vec<(Member, Option<Value>)>) -> Ensemb
     // few contacts, ...), named by its folder.
     for (m, s) in &found {
         if let Some(s) = s {
-            for w in crate::aggregate::summary_warnings(s) {
+            for w in summary_warnings(s) {
                 warnings.push(format!("{}: {w}", m.folder));
             }
         }

@@ -27,13 +27,17 @@
 pub mod aggregate;
 pub mod ensemble;
 pub mod field_path;
+pub mod names;
 pub mod page;
 pub mod plan;
 pub mod schema;
+pub mod summary;
+pub mod table;
 
-pub use aggregate::{SWEEP_CSV, Table};
+pub use names::SWEEP_CSV;
 pub use plan::{Kind, Sweep, Variant, plan_file};
 pub use schema::SweepFile;
+pub use table::Table;
 
 /// The name of a variant's scenario file in its folder (the input that
 /// `sabo run` reads; the run writes its resolved form beside it).

@@ -8,7 +8,11 @@
 use sabo_report::html::{Cell, Page, RESULTS_HTML, escape, num_at, sig, str_at};
 use serde_json::Value;
 
-use crate::aggregate::Table;
+use crate::names::{
+    BAND_FIGURE, ENSEMBLE_CSV, ENSEMBLE_JSON, ENSEMBLE_SEEDS_CSV, FRONT_BAND_FIGURE, K_BY_SEED_FIGURE, SIDES, SWEEP_CSV,
+};
+use crate::summary::FINISHED;
+use crate::table::Table;
 
 /// A link to a member's page, `folder/results.html`.
 fn member_link(folder: &str, text: &str) -> Cell {
@@ -30,17 +34,15 @@ fn seed_columns(e: &Value) -> Vec<(usize, String)> {
             }
         }
     };
-    let sides = |w: &str| w == crate::ensemble::SIDES;
+    let sides = |w: &str| w == SIDES;
     want("k_height_mean", &sides, &|_| "K height, mean".into());
     want("k_height_median", &sides, &|_| "K height, median".into());
     want("k_depth_mean", &sides, &|_| "K depth, mean".into());
     want("k_depth_median", &sides, &|_| "K depth, median".into());
     want("k_aggregate", &sides, &|_| "K aggregate".into());
-    want(
-        "thrust_n_per_m",
-        &|w| !w.is_empty() && w != crate::ensemble::SIDES,
-        &|w| format!("thrust {w} (kN/m)"),
-    );
+    want("thrust_n_per_m", &|w| !w.is_empty() && w != SIDES, &|w| {
+        format!("thrust {w} (kN/m)")
+    });
     want("fill_height_m", &|w| w.is_empty(), &|_| "H (m)".into());
     cols
 }
@@ -150,25 +152,23 @@ pub fn ensemble_page(e: &Value, first: Option<&Value>, figures: &[(String, Strin
     }
     page.raw(&format!(
         "<p class=\"small\">Files: <a href=\"{j}\">{j}</a>, <a href=\"{c}\">{c}</a>, <a href=\"{s}\">{s}</a>.</p>\n",
-        j = crate::ensemble::ENSEMBLE_JSON,
-        c = crate::ensemble::ENSEMBLE_CSV,
-        s = crate::ensemble::ENSEMBLE_SEEDS_CSV
+        j = ENSEMBLE_JSON,
+        c = ENSEMBLE_CSV,
+        s = ENSEMBLE_SEEDS_CSV
     ));
     page.finish()
 }
 
 fn figure_caption(stem: &str) -> String {
     match stem {
-        s if s == crate::ensemble::BAND_FIGURE => {
+        s if s == BAND_FIGURE => {
             "Side-wall pressure over the seeds: the mean per bin (line) and one sample standard deviation (band)."
                 .into()
         }
-        s if s == crate::ensemble::FRONT_BAND_FIGURE => {
+        s if s == FRONT_BAND_FIGURE => {
             "Front-wall pressure per back pressure over the seeds: mean and one standard deviation.".into()
         }
-        s if s == crate::ensemble::K_BY_SEED_FIGURE => {
-            "K of the side walls, each seed; dashed: the mean over the seeds.".into()
-        }
+        s if s == K_BY_SEED_FIGURE => "K of the side walls, each seed; dashed: the mean over the seeds.".into(),
         s => format!("{s} (design chart)"),
     }
 }
@@ -178,9 +178,7 @@ fn figure_caption(stem: &str) -> String {
 pub fn sweep_page(name: &str, file: &str, t: &Table, figures: &[(String, String)]) -> String {
     let mut page = Page::new(&format!("{name}: sweep of {} variants", t.rows.len()));
     let status = t.column("status");
-    let finished = status.map_or(0, |c| {
-        t.rows.iter().filter(|r| r[c] == crate::aggregate::FINISHED).count()
-    });
+    let finished = status.map_or(0, |c| t.rows.iter().filter(|r| r[c] == FINISHED).count());
     page.raw(&format!(
         "<p class=\"lead\">{} variants of the sweep <code>{}</code>, {finished} finished. Each row is a variant's \
          key results from its summary.json (sweep.csv, shown rounded, without its wall_time_s); its own page is linked.</p>\n",
@@ -202,7 +200,7 @@ pub fn sweep_page(name: &str, file: &str, t: &Table, figures: &[(String, String)
                 .iter()
                 .map(|&k| (k, &r[k]))
                 .map(|(k, v)| {
-                    let done = status.is_some_and(|c| r[c] == crate::aggregate::FINISHED);
+                    let done = status.is_some_and(|c| r[c] == FINISHED);
                     if Some(k) == folder && done {
                         member_link(v, v)
                     } else {
@@ -225,7 +223,7 @@ pub fn sweep_page(name: &str, file: &str, t: &Table, figures: &[(String, String)
     }
     page.raw(&format!(
         "<p class=\"small\">File: <a href=\"{c}\">{c}</a>.</p>\n",
-        c = crate::aggregate::SWEEP_CSV
+        c = SWEEP_CSV
     ));
     page.finish()
 }

@@ -266,7 +266,7 @@ fn check(def: &SweepFile) -> Result<(), (String, String)> {
 }
 
 /// Checks the planned sweep's figures against the columns its variants'
-/// results can have ([`crate::aggregate::possible_columns`], from the
+/// results can have ([`crate::table::possible_columns`], from the
 /// variants' walls), so that a bad `figures[k].y` is refused before any
 /// variant runs, not after all of them. An error names the file, line and
 /// column.
@@ -285,7 +285,7 @@ pub fn check_figures(sweep: &Sweep) -> Result<(), String> {
             }
         }
     }
-    let columns = crate::aggregate::possible_columns(sweep, &walls);
+    let columns = crate::table::possible_columns(&sweep.def, &walls);
     let file = sweep.file.display().to_string();
     let src = std::fs::read_to_string(&sweep.file).unwrap_or_default();
     for (k, f) in sweep.def.figures.iter().enumerate() {

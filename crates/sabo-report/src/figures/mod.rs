@@ -398,9 +398,82 @@ pub fn wall_pressure(record: &RunRecord, analysis: &Analysis) -> String {
     svg.end_group();
     // Each side wall's resultant thrust at its height of application,
     // outside the clip so its label may pass the plot's edge.
-    crate::design::mark_resultants(&mut svg, &chart, analysis);
+    mark_resultants(&mut svg, &chart, analysis);
     legend(&mut svg, chart.left + chart.width, chart.top, &keys);
     svg.finish(&format!("Wall pressure: {}", record.facts.scenario))
+}
+
+/// Marks each side wall's resultant on the wall-pressure figure: a
+/// diamond at the thrust's height of application, on the pressure axis at
+/// the wall's mean pressure `P / (H t)`, an arrow towards the wall (the
+/// height axis), and the label `P = .. kN/m at h = .. m`.
+pub fn mark_resultants(svg: &mut Svg, chart: &Chart, analysis: &Analysis) {
+    let h = analysis.fill.height_m;
+    let t = analysis.fill.thickness_m;
+    // Coloured as the pressure figure colours its walls: the k-th side
+    // wall still in place.
+    let sides = analysis.walls.iter().filter(|w| w.role == WallRole::Side && !w.removed);
+    // Labels: (text, x, baseline y, colour), placed after the markers so
+    // that two resultants at nearly the same height do not overwrite
+    // each other's label.
+    let mut labels: Vec<(String, f64, f64, &str)> = Vec::new();
+    for (k, w) in sides.enumerate() {
+        let Some(d) = analysis.design.get(w.index) else {
+            continue;
+        };
+        // Heights on the figure are above the base; the foot of a side
+        // wall on the floor is at the base.
+        let y = d.height_of_application_m + d.foot_m[1] - analysis.fill.base_elevation_m;
+        if !y.is_finite() || h.is_nan() || h <= 0.0 {
+            continue;
+        }
+        let color = PALETTE[k % PALETTE.len()];
+        let mean_kpa = d.thrust_n / (h * t) / 1e3;
+        let (x, py) = (chart.px(mean_kpa), chart.py(y));
+        let r = 6.0;
+        svg.polygon(&[(x, py - r), (x + r, py), (x, py + r), (x - r, py)], color);
+        svg.line(chart.px(0.0), py, x - r, py, color, 1.2, "");
+        svg.polygon(
+            &[
+                (chart.px(0.0), py),
+                (chart.px(0.0) + 8.0, py - 4.0),
+                (chart.px(0.0) + 8.0, py + 4.0),
+            ],
+            color,
+        );
+        labels.push((
+            format!(
+                "P = {:.3} kN/m at h = {:.3} m",
+                d.thrust_n_per_m / 1e3,
+                d.height_of_application_m
+            ),
+            x + r + 4.0,
+            py - 6.0,
+            color,
+        ));
+    }
+    const SIZE: f64 = 11.0;
+    let gap = SIZE * 1.35;
+    labels.sort_by(|a, b| a.2.total_cmp(&b.2));
+    for i in 1..labels.len() {
+        let floor = labels[i - 1].2 + gap;
+        if labels[i].2 < floor {
+            labels[i].2 = floor;
+        }
+    }
+    for (text, x, y, color) in &labels {
+        let w = font::width(text, SIZE);
+        // A translucent backing: the label stays readable over the
+        // profiles without hiding them.
+        svg.raw(&format!(
+            r##"<rect x="{:.2}" y="{:.2}" width="{:.2}" height="{:.2}" fill="#ffffff" fill-opacity="0.7"/>"##,
+            x - 2.0,
+            y - SIZE,
+            w + 4.0,
+            SIZE * 1.3
+        ));
+        svg.text(text, *x, *y, SIZE, Anchor::Start, color);
+    }
 }
 
 /// The chart of the wall-pressure figure, its axes drawn and the plot's
