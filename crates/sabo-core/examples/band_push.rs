@@ -65,7 +65,10 @@ pub fn demo() -> (f64, f64, f64) {
     (states[0].pose.position.x, states[1].pose.position.x, expected)
 }
 
-#[allow(dead_code)]
+#[allow(
+    dead_code,
+    reason = "the example's entry point; tests/it/plugin.rs includes this file as a module, where `main` is unused"
+)]
 fn main() {
     let (moved, still, expected) = demo();
     println!("disc in the band moved {moved:.6} m (F t^2 / 2m = {expected:.6} m); disc outside moved {still:.6} m");

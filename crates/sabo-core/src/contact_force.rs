@@ -73,7 +73,10 @@ impl LawContext<'_> {
     /// with rolling resistance on, its moment for the relative rotation
     /// `dtheta` is added to both (`i_i`, `i_j`: the bodies' moments of
     /// inertia, unused without it).
-    #[allow(clippy::too_many_arguments)]
+    #[expect(
+        clippy::too_many_arguments,
+        reason = "the contact, both bodies' materials, masses and inertias, and the step's displacements: each a separate number of the hot loop, not worth a struct"
+    )]
     fn apply(
         &self,
         c: &mut ContactState,
@@ -197,7 +200,10 @@ fn inertia(b: &BodySnapshot, i: usize) -> f64 {
 /// arms `r_k = |lever_k|` (`r_i` at a wall) and the equivalent inertia
 /// `I_r` of [`crate::RollingResistance`]; `i` and `j` are `(mass, inertia)`
 /// of owner and partner (`None`: a wall).
-#[allow(clippy::too_many_arguments)]
+#[expect(
+    clippy::too_many_arguments,
+    reason = "the rolling law's inputs at one contact, as the equations name them"
+)]
 fn rolling_moment(
     rr: &crate::RollingResistance,
     c: &mut ContactState,

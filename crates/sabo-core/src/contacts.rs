@@ -26,7 +26,10 @@ use crate::{ContactLawParams, ContactState, Diagnostics, Materials, RollingResis
 /// every contact, in parallel over owners above the [`ParallelThreshold`].
 /// Clamp counts of eq. 19 are integers, so their sum does not depend on
 /// the order.
-#[allow(clippy::too_many_arguments)]
+#[expect(
+    clippy::too_many_arguments,
+    reason = "a Bevy system: each argument is a resource or query it reads, which Bevy passes by type"
+)]
 pub fn contacts(
     bodies: Res<BodySnapshot>,
     walls: Res<WallSnapshot>,

@@ -166,7 +166,6 @@ fn add_owner(out: &mut [Sum], base: usize, i: usize, pc: &[ContactState], wc: &[
 /// paths add the same terms in the same order: the sums are bitwise the
 /// same for any thread count. (The parallel path needs the owners in index
 /// order, as spawned; a world whose query order differs sums serially.)
-#[allow(clippy::too_many_arguments)]
 pub fn accumulate_contact_forces(
     bodies: Res<BodySnapshot>,
     threshold: Res<ParallelThreshold>,

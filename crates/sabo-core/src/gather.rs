@@ -50,7 +50,10 @@ pub fn gather_wall_loads(
 /// ([`crate::guards`]), the rest criterion (not while a load says it is
 /// unsettled, [`LoadsUnsettled`]) and the time limit; advances the clock by
 /// one step.
-#[allow(clippy::too_many_arguments)]
+#[expect(
+    clippy::too_many_arguments,
+    reason = "a Bevy system: each argument is a resource or query it reads, which Bevy passes by type"
+)]
 pub fn gather_energy_and_clock(
     gravity: Res<Gravity>,
     dt: Res<TimeStep>,

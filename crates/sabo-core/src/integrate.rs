@@ -39,7 +39,6 @@ pub fn local_damping(alpha: f64, force: &Force, velocity: &Velocity) -> Force {
 /// the last step with the new forces; `v_(n-1/2)` is the last displacement
 /// over `dt`), then `v_(n+1/2) = v_n + a_n dt/2`, `x += v_(n+1/2) dt`; the
 /// velocity kept is `v_n`. Returns the displacement over the step.
-#[allow(clippy::too_many_arguments)]
 #[inline]
 pub fn advance(
     scheme: Integrator,
@@ -81,7 +80,6 @@ pub fn advance(
 /// particle with a prescribed motion ([`PrescribedMotions`]) moves at its
 /// velocity whatever the forces; the others under their force, reduced by
 /// [`local_damping`] when [`LocalDamping`] is on.
-#[allow(clippy::type_complexity, clippy::too_many_arguments)]
 pub fn integrate(
     dt: Res<TimeStep>,
     scheme: Res<IntegratorKind>,

@@ -242,7 +242,10 @@ impl RollingResistance {
     /// spring force `e_n` (N; the limit is never negative), rolling radius
     /// `r_r` (m) and equivalent inertia `i_r` (kg m^2) (the equations of
     /// [`RollingResistance`]).
-    #[allow(clippy::too_many_arguments)]
+    #[expect(
+        clippy::too_many_arguments,
+        reason = "the rolling spring's inputs, one argument per symbol of the equations"
+    )]
     #[inline]
     pub fn advance(&self, spring: &mut f64, dtheta: f64, dt: f64, k_n: f64, e_n: f64, r_r: f64, i_r: f64) -> f64 {
         let mu_r = self.coefficient;
@@ -286,7 +289,10 @@ pub struct ContactForce {
 ///
 /// With [`TensionRule::TotalForce`], eq. 15 is replaced by clipping the
 /// total normal force at zero.
-#[allow(clippy::too_many_arguments)]
+#[expect(
+    clippy::too_many_arguments,
+    reason = "the contact law's inputs, one argument per symbol of eqs. 12-17"
+)]
 pub fn advance_springs(
     state: &mut SpringState,
     rule: TensionRule,

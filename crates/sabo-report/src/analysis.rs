@@ -755,7 +755,10 @@ pub fn analyse_loaded(record: &RunRecord, surcharge_force_n: f64) -> Analysis {
 /// The pressure profile of one wall: bins of height (sides) or x (floors,
 /// roofs), every bin from the wall's lower end to the fill height (sides)
 /// or the wall's far end.
-#[allow(clippy::too_many_arguments)]
+#[expect(
+    clippy::too_many_arguments,
+    reason = "the wall, its contacts and the fill's numbers the bins need, each named as in the definitions"
+)]
 fn pressure_profile(
     w: &WallGeometry,
     role: WallRole,

@@ -6,7 +6,10 @@
 //!
 //! The range tests are written `!(v > lo)` on purpose: they also reject NaN
 //! (which the unit parser never makes, but a future field might).
-#![allow(clippy::neg_cmp_op_on_partial_ord)]
+#![expect(
+    clippy::neg_cmp_op_on_partial_ord,
+    reason = "`!(v > lo)` rejects NaN too, which `v <= lo` would let through"
+)]
 
 use std::collections::BTreeSet;
 

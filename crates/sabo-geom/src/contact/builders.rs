@@ -153,7 +153,10 @@ pub(crate) fn contained(i: &Ellipse, j: &Ellipse, inner_is_i: bool, kind: Contac
     finish(kind, i, j, p1, p2, inner.center, 2.0 * r, normal, WarmStart::default())
 }
 
-#[allow(clippy::too_many_arguments)]
+#[expect(
+    clippy::too_many_arguments,
+    reason = "the fields of the `Contact` it builds, one argument each"
+)]
 fn finish(
     kind: ContactKind,
     i: &Ellipse,

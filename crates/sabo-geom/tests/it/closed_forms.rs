@@ -28,7 +28,10 @@ fn perp(v: DVec2) -> DVec2 {
 }
 
 /// A contact from its defining parts, the rest by the shared conventions.
-#[allow(clippy::too_many_arguments)]
+#[expect(
+    clippy::too_many_arguments,
+    reason = "a test's contact from its defining parts, one argument each"
+)]
 fn contact(
     kind: ContactKind,
     p1: DVec2,

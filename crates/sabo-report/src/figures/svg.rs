@@ -51,7 +51,10 @@ impl Svg {
     }
 
     /// A rectangle.
-    #[allow(clippy::too_many_arguments)]
+    #[expect(
+        clippy::too_many_arguments,
+        reason = "an SVG element's attributes, one argument each"
+    )]
     pub fn rect(&mut self, x: f64, y: f64, w: f64, h: f64, fill: &str, stroke: &str, stroke_width: f64) {
         let _ = writeln!(
             self.body,
@@ -62,7 +65,10 @@ impl Svg {
     /// A line segment; `extra` holds further attributes (e.g. a dash).
     /// A segment of zero length at the file's resolution (0.01 px) is
     /// left out: it draws nothing, and rasterizers warn on it.
-    #[allow(clippy::too_many_arguments)]
+    #[expect(
+        clippy::too_many_arguments,
+        reason = "an SVG element's attributes, one argument each"
+    )]
     pub fn line(&mut self, x1: f64, y1: f64, x2: f64, y2: f64, stroke: &str, width: f64, extra: &str) {
         if same_point((x1, y1), (x2, y2)) {
             return;
@@ -109,7 +115,10 @@ impl Svg {
 
     /// An ellipse of semi-axes `rx`, `ry`, its `rx` axis turned by `deg`
     /// degrees (clockwise on screen, SVG's sense), with a class.
-    #[allow(clippy::too_many_arguments)]
+    #[expect(
+        clippy::too_many_arguments,
+        reason = "an SVG element's attributes, one argument each"
+    )]
     pub fn ellipse(
         &mut self,
         class: &str,

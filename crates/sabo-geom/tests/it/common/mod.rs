@@ -11,9 +11,6 @@
 //! and samples it at eight angles held as unit vectors). Only the input type
 //! [`sabo_geom::Ellipse`] is shared, through [`Shape::ellipse`].
 
-// Each test binary uses a different part of this module.
-#![allow(dead_code)]
-
 use proptest::prelude::*;
 use proptest::test_runner::{Config, TestRng, TestRunner};
 use sabo_geom::{Contact, ContactKind, DVec2, Ellipse};
@@ -81,6 +78,10 @@ impl Shape {
     }
 
     /// `x^2/a^2 + y^2/b^2 - 1` of a local vector.
+    #[expect(
+        dead_code,
+        reason = "no test calls it at present; kept as the reference's statement of the boundary's equation"
+    )]
     pub fn implicit_local(&self, q: DVec2) -> f64 {
         (q.x / self.a).powi(2) + (q.y / self.b).powi(2) - 1.0
     }
@@ -227,6 +228,10 @@ pub struct Root {
     /// The point.
     pub p: DVec2,
     /// `g'(t)`: the conditioning of the root.
+    #[expect(
+        dead_code,
+        reason = "no test reads it; it is in a root's `Debug` output, next to the `error` it gives"
+    )]
     pub slope: f64,
     /// Bound on the position error of this root (of the reference's and,
     /// equally, of any method that finds it as a root of `g` to round-off):

@@ -9,7 +9,10 @@
 //! P_k and the two discs of the row push each other apart by P_k. Every
 //! disc is in equilibrium. Particle index `2 k + c` for column c, row k.
 
-#![allow(dead_code, clippy::needless_range_loop)]
+#![expect(
+    clippy::needless_range_loop,
+    reason = "rows `k` and columns `c` are indexed as the worked numbers above name them (particle `2 k + c`)"
+)]
 
 use glam::DVec2;
 use sabo_core::sabo_geom::Wall;

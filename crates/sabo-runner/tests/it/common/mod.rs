@@ -1,8 +1,6 @@
 //! Helpers of the runner's end-to-end tests: run the `sabo` binary, make
 //! a fresh folder.
 
-#![allow(dead_code)]
-
 pub mod sweep;
 
 use std::path::{Path, PathBuf};
