@@ -31,16 +31,46 @@ pub fn module_graph(src: &Path) -> BTreeMap<String, BTreeSet<String>> {
             .collect::<Vec<_>>()
             .join("\n");
         for (at, _) in code.match_indices("crate::") {
-            let name: String = code[at + 7..]
-                .chars()
-                .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
-                .collect();
-            if &name != module && modules.contains(&name) {
-                graph.entry(module.clone()).or_default().insert(name);
+            for name in named_modules(&code[at + 7..]) {
+                if &name != module && modules.contains(&name) {
+                    graph.entry(module.clone()).or_default().insert(name);
+                }
             }
         }
     }
     graph
+}
+
+/// The first path segments named by the text after a `crate::`: one name
+/// (`a::X`), or every name of a group (`{a::X, b, c::{Y, Z}}`).
+fn named_modules(after: &str) -> Vec<String> {
+    let ident = |t: &str| -> String {
+        t.trim_start()
+            .chars()
+            .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
+            .collect()
+    };
+    let Some(group) = after.strip_prefix('{') else {
+        return vec![ident(after)];
+    };
+    // The group's items at depth 0, up to its closing brace.
+    let (mut depth, mut items, mut start) = (0usize, Vec::new(), 0);
+    for (i, c) in group.char_indices() {
+        match c {
+            '{' => depth += 1,
+            '}' if depth == 0 => {
+                items.push(&group[start..i]);
+                break;
+            }
+            '}' => depth -= 1,
+            ',' if depth == 0 => {
+                items.push(&group[start..i]);
+                start = i + 1;
+            }
+            _ => {}
+        }
+    }
+    items.into_iter().map(ident).filter(|n| !n.is_empty()).collect()
 }
 
 /// `(top-level module, text)` of every `.rs` file below `dir`.
@@ -109,6 +139,16 @@ mod tests {
 
     /// The search finds a cycle it is given and none in a chain (the check
     /// below can fail).
+    /// A grouped import names every module of the group.
+    #[test]
+    fn grouped_imports_name_each_module() {
+        assert_eq!(named_modules("a::X;"), ["a"]);
+        assert_eq!(
+            named_modules("{a::X, b,\n c::{Y, Z}, self_} rest, d"),
+            ["a", "b", "c", "self_"]
+        );
+    }
+
     #[test]
     fn a_cycle_is_found_and_a_chain_is_not() {
         let g = |edges: &[(&str, &str)]| {

@@ -167,7 +167,7 @@ impl LoadPlugin for Hydrostatic {
                 "bottom",
                 "is missing and the frame has no rectangle to take it from; allowed: a height, e.g. `bottom: \"0 m\"`",
             ),
-            Some(bottom) if !(p.surface.si() > bottom) => c.push(
+            Some(bottom) if p.surface.si().is_nan() || p.surface.si() <= bottom => c.push(
                 "surface",
                 format!(
                     "{} is not above the bottom {bottom} m; allowed: a height above it",

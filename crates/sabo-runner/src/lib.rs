@@ -33,12 +33,6 @@ pub mod failure;
 pub mod lock;
 pub mod logging;
 pub mod mpi_launch;
-// output.rs is left to the change under way there: its one
-// `#[allow(clippy::too_many_arguments)]` is to get its reason with it.
-#[allow(
-    clippy::allow_attributes_without_reason,
-    reason = "output.rs is being changed elsewhere; remove this once its allow has a reason"
-)]
 pub mod output;
 pub mod progress;
 pub mod report_command;

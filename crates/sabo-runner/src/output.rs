@@ -239,7 +239,10 @@ fn report_err(e: sabo_report::ReportError) -> io::Error {
 /// ParaView snapshot if a series runs, the tables, the figures, then the
 /// summary last; returns the summary. `parallel`: draw the figures side
 /// by side ([`ReportOptions::parallel`]).
-#[allow(clippy::too_many_arguments)]
+#[expect(
+    clippy::too_many_arguments,
+    reason = "the results of a run are these nine parts, each owned by a different caller (the driver, the stages, the resume)"
+)]
 pub fn write_results(
     dir: &ResultsDir,
     loaded: &LoadedScenario,

@@ -3,6 +3,11 @@
 //! The validation ([`crate::validate`]) and every load's own check
 //! ([`crate::loads::LoadPlugin::check`]) fill one.
 
+#![expect(
+    clippy::neg_cmp_op_on_partial_ord,
+    reason = "`!(x > 0.0)` is meant: it refuses NaN too, which `x <= 0.0` would let through"
+)]
+
 use crate::error::Diagnostic;
 use crate::units::{Dim, Quantity};
 
