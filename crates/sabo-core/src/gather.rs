@@ -54,7 +54,7 @@ pub fn gather_wall_loads(
     clippy::too_many_arguments,
     reason = "a Bevy system: each argument is a resource or query it reads, which Bevy passes by type"
 )]
-pub fn gather_energy_and_clock(
+pub(crate) fn gather_energy_and_clock(
     gravity: Res<Gravity>,
     dt: Res<TimeStep>,
     control: Res<RunControl>,

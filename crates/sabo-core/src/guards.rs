@@ -45,17 +45,17 @@ pub const DT_WARN_FRACTION: f64 = 0.2;
 /// resolved run stays at a few percent of it (Example 1: 4%); at half
 /// of it the overlap is no longer the small-deformation contact of eq. 19
 /// and ellipses start to reach the containment and crossing cases.
-pub const DEFAULT_MAX_OVERLAP_RATIO: f64 = 0.5;
+pub(crate) const DEFAULT_MAX_OVERLAP_RATIO: f64 = 0.5;
 
 /// Default [`GuardLimits::frame_margin`]: half the frame's larger side
 /// beyond the walls' bounding box (an open top lets particles bounce up).
-pub const DEFAULT_FRAME_MARGIN: f64 = 0.5;
+pub(crate) const DEFAULT_FRAME_MARGIN: f64 = 0.5;
 
 /// Default [`GuardLimits::energy_growth`]: ten times the energy balance.
-pub const DEFAULT_ENERGY_GROWTH: f64 = 10.0;
+pub(crate) const DEFAULT_ENERGY_GROWTH: f64 = 10.0;
 
 /// Particles listed by name in a diagnostic (the count is given in full).
-pub const LISTED_PARTICLES: usize = 10;
+pub(crate) const LISTED_PARTICLES: usize = 10;
 
 /// The guards' thresholds; `None` turns a guard off (the non-finite guard
 /// is always on).
@@ -198,7 +198,7 @@ impl Default for StepSums {
 }
 
 /// The particle data the guards read (the Gather pass's query).
-pub type GuardParticles<'w, 's> = Query<
+pub(crate) type GuardParticles<'w, 's> = Query<
     'w,
     's,
     (

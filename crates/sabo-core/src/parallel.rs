@@ -35,7 +35,7 @@ impl Default for ParallelThreshold {
 /// below `threshold`. Chunk `k` always covers the same range for a given
 /// `n`, so concatenating `outs` in order gives the same result for any
 /// thread count.
-pub fn for_each_chunk<T, F>(n: usize, threshold: usize, outs: &mut Vec<Vec<T>>, f: F)
+pub(crate) fn for_each_chunk<T, F>(n: usize, threshold: usize, outs: &mut Vec<Vec<T>>, f: F)
 where
     T: Send,
     F: Fn(Range<usize>, &mut Vec<T>) + Sync,
@@ -54,22 +54,9 @@ where
 }
 
 /// Applies `f` to every item, in parallel when there are at least
-/// `threshold` items.
-pub fn for_each_mut<T, F>(items: &mut [T], threshold: usize, f: F)
-where
-    T: Send,
-    F: Fn(&mut T) + Sync + Send,
-{
-    if items.len() < threshold {
-        items.iter_mut().for_each(f);
-    } else {
-        items.par_iter_mut().with_min_len(CHUNK / 4).for_each(f);
-    }
-}
-
-/// Like [`for_each_mut`], with per-thread state made by `init` (one for
-/// the serial path) and passed to every call on that thread.
-pub fn for_each_mut_init<T, S, I, F>(items: &mut [T], threshold: usize, init: I, f: F)
+/// `threshold` items, with per-thread state made by `init` (one for the
+/// serial path) and passed to every call on that thread.
+pub(crate) fn for_each_mut_init<T, S, I, F>(items: &mut [T], threshold: usize, init: I, f: F)
 where
     T: Send,
     I: Fn() -> S + Sync + Send,
@@ -84,7 +71,7 @@ where
 }
 
 /// The contact owners as the narrow phase and the contact law visit them.
-pub type OwnerQuery<'w, 's> = Query<
+pub(crate) type OwnerQuery<'w, 's> = Query<
     'w,
     's,
     (
@@ -99,7 +86,7 @@ pub type OwnerQuery<'w, 's> = Query<
 /// with `serial` as the state (no buffer, so no allocation per step);
 /// above, it gathers the owners and splits them over threads, each with a
 /// state from `init`. Each owner is computed on its own either way.
-pub fn for_each_owner<S, I, F>(owners: &mut OwnerQuery, threshold: usize, serial: &mut S, init: I, f: F)
+pub(crate) fn for_each_owner<S, I, F>(owners: &mut OwnerQuery, threshold: usize, serial: &mut S, init: I, f: F)
 where
     S: Send,
     I: Fn() -> S + Sync + Send,

@@ -80,7 +80,7 @@ pub struct Step;
 /// there is little to run side by side, and the multi-threaded executor
 /// costs 10-55 us per run (ARCHITECTURE.md, "Parallelism and its cost"), more than a whole step of the
 /// paper's 179-particle world. Parallelism is inside the heavy systems.
-pub fn step_schedule() -> Schedule {
+pub(crate) fn step_schedule() -> Schedule {
     let mut schedule = Schedule::new(Step);
     schedule.set_executor(SingleThreadedExecutor::new());
     schedule.configure_sets(

@@ -5,7 +5,4 @@
 pub const STANDARD_GRAVITY: f64 = 9.80665;
 
 /// One kgf/cm^2 in Pa: 9.80665 N / 1e-4 m^2.
-pub const KGF_PER_CM2_IN_PA: f64 = STANDARD_GRAVITY / 1e-4;
-
-/// One gf/cm^3 in kg/m^3.
-pub const GF_PER_CM3_IN_KG_PER_M3: f64 = 1000.0;
+pub(crate) const KGF_PER_CM2_IN_PA: f64 = STANDARD_GRAVITY / 1e-4;

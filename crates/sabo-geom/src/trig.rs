@@ -5,39 +5,21 @@
 //! `g(t) = k0 + k1 cos t + k2 sin t + k3 cos 2t + k4 sin 2t`
 //! ([`crate::contact::ellipse_ellipse_implicit`]); the wall and the circle need degree 1.
 //!
-//! Two root finders: [`TrigPoly2::root_on_arc`] (Newton on the chord
-//! parameter of an arc, one square root per step), and the one the implicit
-//! method uses, Halley's method on [`TrigPoly2::half_tangent_quartic`], `g`
-//! as a quartic in the half-angle tangent of the angle from one end of the
-//! arc ([`RootSearch`]), which needs no square root at all.
+//! The root finder the implicit method uses: Halley's method on
+//! [`TrigPoly2::half_tangent_quartic`], `g` as a quartic in the half-angle
+//! tangent of the angle from one end of the arc ([`RootSearch`]), which
+//! needs no square root at all.
 
 use crate::{DVec2, cross};
 
 /// `g(t) = k[0] + k[1] cos t + k[2] sin t + k[3] cos 2t + k[4] sin 2t`.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct TrigPoly2 {
+pub(crate) struct TrigPoly2 {
     /// The coefficients `k0 .. k4`.
     pub k: [f64; 5],
 }
 
-/// Which function of a [`TrigPoly2`] a root is sought of.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Order {
-    /// `g` itself (intersection points).
-    Value,
-    /// `g'` (extrema of `g`).
-    Slope,
-}
-
 impl TrigPoly2 {
-    /// `g` at the angle `u = (cos t, sin t)`.
-    #[inline]
-    pub fn value(&self, u: DVec2) -> f64 {
-        let [k0, k1, k2, k3, k4] = self.k;
-        let (c2, s2) = (u.x * u.x - u.y * u.y, 2.0 * u.x * u.y);
-        k0 + k1 * u.x + k2 * u.y + k3 * c2 + k4 * s2
-    }
-
     /// `(g, g')` at `u`.
     #[inline]
     pub fn value_slope(&self, u: DVec2) -> (f64, f64) {
@@ -46,17 +28,6 @@ impl TrigPoly2 {
         (
             k0 + k1 * u.x + k2 * u.y + k3 * c2 + k4 * s2,
             -k1 * u.y + k2 * u.x - 2.0 * k3 * s2 + 2.0 * k4 * c2,
-        )
-    }
-
-    /// `(g', g'')` at `u`.
-    #[inline]
-    pub fn slope_curvature(&self, u: DVec2) -> (f64, f64) {
-        let [_, k1, k2, k3, k4] = self.k;
-        let (c2, s2) = (u.x * u.x - u.y * u.y, 2.0 * u.x * u.y);
-        (
-            -k1 * u.y + k2 * u.x - 2.0 * k3 * s2 + 2.0 * k4 * c2,
-            -k1 * u.x - k2 * u.y - 4.0 * k3 * c2 - 4.0 * k4 * s2,
         )
     }
 
@@ -86,75 +57,11 @@ impl TrigPoly2 {
         };
         (norm(k1, k2), norm(k3, k4))
     }
-
-    /// The function of `order` and its derivative at `u`.
-    #[inline]
-    pub fn eval(&self, u: DVec2, order: Order) -> (f64, f64) {
-        match order {
-            Order::Value => self.value_slope(u),
-            Order::Slope => self.slope_curvature(u),
-        }
-    }
-
-    /// A root of the function of `order` on the arc from `lo` to `hi`
-    /// (unit vectors, counter-clockwise, less than pi apart), where it has
-    /// the value `f_lo` at `lo` and the opposite sign (or zero) at `hi`.
-    ///
-    /// The arc is parametrised by `tau` in `[0, 1]` as `normalize(lo + tau
-    /// (hi - lo))`, monotone in angle; Newton on `tau` (with `dt/dtau =
-    /// cross(v, hi - lo)/|v|^2`) is kept inside the shrinking bracket and
-    /// replaced by bisection when it leaves it (Numerical Recipes' `rtsafe`).
-    /// Returns the root as a unit vector.
-    pub fn root_on_arc(&self, lo: DVec2, hi: DVec2, f_lo: f64, f_hi: f64, order: Order) -> DVec2 {
-        let w = hi - lo;
-        let neg_lo = f_lo < 0.0;
-        let (mut a, mut b) = (0.0f64, 1.0f64);
-        // Regula falsi start: good when the function is near linear.
-        let mut tau = if f_lo != f_hi {
-            (f_lo / (f_lo - f_hi)).clamp(0.0, 1.0)
-        } else {
-            0.5
-        };
-        let mut u = lo;
-        for _ in 0..MAX_ROOT_ITERATIONS {
-            let v = lo + w * tau;
-            let r2 = v.length_squared();
-            u = v / r2.sqrt();
-            let (f, df) = self.eval(u, order);
-            if f == 0.0 {
-                return u;
-            }
-            if (f < 0.0) == neg_lo {
-                a = tau;
-            } else {
-                b = tau;
-            }
-            let dfdtau = df * cross(v, w) / r2;
-            let newton = tau - f / dfdtau;
-            let next = if newton > a && newton < b {
-                newton
-            } else {
-                0.5 * (a + b)
-            };
-            let step = (next - tau).abs();
-            tau = next;
-            if step <= TAU_TOLERANCE || b - a <= TAU_TOLERANCE {
-                break;
-            }
-        }
-        let v = lo + w * tau;
-        if v.length_squared() > 0.0 { v.normalize() } else { u }
-    }
 }
 
-/// Iteration cap of [`TrigPoly2::root_on_arc`]: bisection alone halves the
-/// bracket each step, so 80 steps reach round-off from any start.
-pub const MAX_ROOT_ITERATIONS: usize = 80;
-
-/// Convergence tolerance in the arc parameter `tau` of
-/// [`TrigPoly2::root_on_arc`]: a few ulps of 1, so roots are found to
-/// round-off.
-pub const TAU_TOLERANCE: f64 = 4.0 * f64::EPSILON;
+/// Iteration cap of [`RootSearch`]: bisection alone halves the bracket
+/// each step, so 80 steps reach round-off from any start.
+pub(crate) const MAX_ROOT_ITERATIONS: usize = 80;
 
 impl TrigPoly2 {
     /// The same function with angles measured from `u`: `g(t_u + t)` as a
@@ -205,13 +112,13 @@ impl TrigPoly2 {
 /// Half-angle tangent `tan(D/2)` of the counter-clockwise angle `D` (less
 /// than pi) from the unit vector `lo` to the unit vector `hi`.
 #[inline]
-pub fn half_tangent(lo: DVec2, hi: DVec2) -> f64 {
+pub(crate) fn half_tangent(lo: DVec2, hi: DVec2) -> f64 {
     cross(lo, hi) / (1.0 + lo.dot(hi))
 }
 
 /// The unit vector `u` turned counter-clockwise by `2 atan(s)`.
 #[inline]
-pub fn turn_by_half_tangent(u: DVec2, s: f64) -> DVec2 {
+pub(crate) fn turn_by_half_tangent(u: DVec2, s: f64) -> DVec2 {
     let r = 1.0 / (1.0 + s * s);
     let (c, sn) = ((1.0 - s * s) * r, 2.0 * s * r);
     DVec2::new(u.x * c - u.y * sn, u.y * c + u.x * sn)
@@ -219,7 +126,7 @@ pub fn turn_by_half_tangent(u: DVec2, s: f64) -> DVec2 {
 
 /// `P(s) = c[0] + c[1] s + c[2] s^2 + c[3] s^3 + c[4] s^4`.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Quartic {
+pub(crate) struct Quartic {
     /// The coefficients `c0 .. c4`.
     pub c: [f64; 5],
 }
@@ -256,13 +163,7 @@ impl Quartic {
 
     /// A root of `P` in `[a, b]`, where `P(a)` is negative iff `neg_a` and
     /// `P(b)` has the other sign (or is zero), searched from `start` (see
-    /// [`RootSearch`]).
-    #[inline]
-    pub fn root(&self, a: f64, b: f64, neg_a: bool, start: f64) -> f64 {
-        self.root_until(a, b, neg_a, start, |_| false)
-    }
-
-    /// [`Quartic::root`], stopping early at the first iterate `s` where
+    /// [`RootSearch`]), stopping early at the first iterate `s` where
     /// `stop(s)` holds.
     #[inline]
     pub fn root_until(&self, a: f64, b: f64, neg_a: bool, start: f64, stop: impl Fn(f64) -> bool) -> f64 {
@@ -282,7 +183,7 @@ impl Quartic {
 /// `1e-17`: another step would not move the root. A non-finite step (`P' =
 /// 0`) is returned as it is, for the caller to reject.
 #[inline]
-pub fn halley_step(p: f64, dp: f64, ddp: f64, dddp: f64) -> (f64, bool) {
+pub(crate) fn halley_step(p: f64, dp: f64, ddp: f64, dddp: f64) -> (f64, bool) {
     let dp2 = dp * dp;
     let den = 2.0 * dp2 - p * ddp;
     let step = if den >= dp2 { -2.0 * p * dp / den } else { -p / dp };
@@ -302,7 +203,7 @@ pub fn halley_step(p: f64, dp: f64, ddp: f64, dddp: f64) -> (f64, bool) {
 /// the bracket has shrunk to round-off, `P` is exactly zero, or after
 /// [`MAX_ROOT_ITERATIONS`] steps.
 #[derive(Clone, Copy, Debug)]
-pub struct RootSearch {
+pub(crate) struct RootSearch {
     /// Lower end of the bracket: `P(a)` is negative iff
     /// [`RootSearch::neg_a`].
     pub a: f64,
@@ -413,7 +314,7 @@ mod tests {
             c: [-0.1, 0.3, 0.9, 0.3, 1.0],
         };
         for start in [0.0, 0.01, 0.2, 0.5, 0.99, 1.0, 7.0, f64::NAN] {
-            let s = p.root(0.0, 1.0, true, start);
+            let s = p.root_until(0.0, 1.0, true, start, |_| false);
             assert!((s - 0.2).abs() < 1e-15, "from {start}: {s}");
         }
         // Stopping early: at the first iterate where P > 0.

@@ -68,7 +68,7 @@ use crate::record::{RunRecord, WallGeometry};
 use crate::stress::{self, StressSlice};
 
 /// Cosine of the 45 degrees that separate floors, sides and roofs.
-pub const ROLE_COS: f64 = std::f64::consts::FRAC_1_SQRT_2;
+pub(crate) const ROLE_COS: f64 = std::f64::consts::FRAC_1_SQRT_2;
 
 /// What a wall is to the fill, from its inward normal.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
@@ -381,7 +381,7 @@ pub struct Analysis {
 
 /// Angles within this much of 180 degrees are 0 (round-off of a
 /// horizontal chord).
-pub const AXIAL_WRAP_DEG: f64 = 1e-9;
+pub(crate) const AXIAL_WRAP_DEG: f64 = 1e-9;
 
 /// The force-weighted axial mean of chord angles (degrees, `[0, 180)`):
 /// `1/2 atan2(sum w sin 2a, sum w cos 2a)`; NaN when the weights sum to
@@ -441,7 +441,7 @@ fn bin_size(record: &RunRecord, mean_diameter: f64) -> f64 {
 /// row of contacts holds at least one of them, and the margin covers the
 /// rounding of `d` (a bin of exactly the pitch puts a contact on a bin's
 /// edge by chance of rounding) and a mildly irregular row.
-pub const PROFILE_BIN_OVER_SPACING: f64 = 1.25;
+pub(crate) const PROFILE_BIN_OVER_SPACING: f64 = 1.25;
 
 /// The bin of each wall's pressure profile: the larger of `bin`
 /// (`output.pressure_bin`, by default the mean particle diameter) and

@@ -61,7 +61,7 @@ pub use crate::results_dir::WALL_DESIGN;
 
 /// Fewer contacts than this on a side wall: its K is flagged as resting
 /// on too few points.
-pub const FEW_CONTACTS: usize = 5;
+pub(crate) const FEW_CONTACTS: usize = 5;
 
 // Computed by the analysis (it fills [`Analysis::design`]), named here as
 // before.

@@ -33,7 +33,7 @@ use crate::record::ParticleRow;
 /// The window's margin from the bottom's ends, the base and the fill
 /// surface, in mean particle diameters: the wall's ordered layer reaches
 /// about one diameter into the fill, the rough surface about one.
-pub const WINDOW_MARGIN_D: f64 = 2.0;
+pub(crate) const WINDOW_MARGIN_D: f64 = 2.0;
 
 /// Smallest window side, in mean diameters, for which the centre-count
 /// estimate is given: its error comes from the particles cut by the
@@ -41,10 +41,10 @@ pub const WINDOW_MARGIN_D: f64 = 2.0;
 /// diameters across no longer measures anything (a 0.04 m window in a
 /// 0.6 m box of 0.14 m discs read 1.99). Below it the window reading is
 /// NaN (`null`).
-pub const MIN_WINDOW_D: f64 = 3.0;
+pub(crate) const MIN_WINDOW_D: f64 = 3.0;
 
 /// Most distinct aspect ratios counted one by one.
-pub const MAX_DISTINCT_ASPECTS: usize = 8;
+pub(crate) const MAX_DISTINCT_ASPECTS: usize = 8;
 
 /// The solid fraction of the fill at rest.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]

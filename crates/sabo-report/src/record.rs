@@ -55,7 +55,7 @@ pub struct WallGeometry {
 /// The horizontal extent `(lo, hi)` of `particles` (m), each taken as far
 /// as its semi-major axis `a` from its centre (a bound for any angle);
 /// `(inf, -inf)` without particles.
-pub fn x_extent(particles: &[ParticleRow]) -> (f64, f64) {
+pub(crate) fn x_extent(particles: &[ParticleRow]) -> (f64, f64) {
     particles
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {

@@ -51,7 +51,7 @@ pub const CONTACTS_PVD: &str = "contacts.pvd";
 
 /// Every file name of a run in the folder itself (figures with both
 /// extensions), for clearing it.
-pub fn all_files() -> Vec<String> {
+pub(crate) fn all_files() -> Vec<String> {
     let mut v: Vec<String> = [
         SUMMARY,
         FAILURE,

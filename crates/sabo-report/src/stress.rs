@@ -97,12 +97,12 @@ impl StressSlice {
 /// Shares of a particle's area below which its part in a slice is left
 /// out: the round-off of a particle that ends on a slice boundary (a
 /// part of at most 1e-12 of its stress, lost).
-pub const MIN_SHARE: f64 = 1e-12;
+pub(crate) const MIN_SHARE: f64 = 1e-12;
 
 /// The share of the area of an ellipse below the height `u h` above its
 /// centre, `h` its half height: `F(u)` of the module's documentation
 /// (`u` clamped to `[-1, 1]`).
-pub fn area_share_below(u: f64) -> f64 {
+pub(crate) fn area_share_below(u: f64) -> f64 {
     let u = u.clamp(-1.0, 1.0);
     ((u * (1.0 - u * u).sqrt() + u.asin()) / std::f64::consts::PI + 0.5).clamp(0.0, 1.0)
 }
@@ -191,7 +191,7 @@ pub fn profile(record: &RunRecord, base: f64, height: f64, bin: f64, width: f64)
 
 /// The vertical stress of the lowest slice that particles overlap (NaN
 /// if none does).
-pub fn lowest_sigma_v(slices: &[StressSlice]) -> f64 {
+pub(crate) fn lowest_sigma_v(slices: &[StressSlice]) -> f64 {
     slices
         .iter()
         .map(|s| s.sigma_v_pa)

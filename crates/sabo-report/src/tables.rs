@@ -21,7 +21,7 @@ use crate::csv::{Table, Writer, num, text};
 use crate::record::{ContactRow, ParticleRow, RunState, WallContactRow, WallGeometry};
 
 /// The header of `particles.csv`.
-pub const PARTICLES_HEADER: [&str; 13] = [
+pub(crate) const PARTICLES_HEADER: [&str; 13] = [
     "index",
     "x_m",
     "y_m",
@@ -61,7 +61,7 @@ pub fn particles_csv(state: &RunState) -> String {
 }
 
 /// The header of `contacts.csv`.
-pub const CONTACTS_HEADER: [&str; 13] = [
+pub(crate) const CONTACTS_HEADER: [&str; 13] = [
     "i",
     "j",
     "x_m",
@@ -102,7 +102,7 @@ pub fn contacts_csv(state: &RunState) -> String {
 }
 
 /// The header of `wall_contacts.csv`.
-pub const WALL_CONTACTS_HEADER: [&str; 15] = [
+pub(crate) const WALL_CONTACTS_HEADER: [&str; 15] = [
     "wall",
     "particle",
     "x_m",
@@ -200,7 +200,7 @@ pub fn wall_pressure_csv(analysis: &Analysis) -> String {
 }
 
 /// The name of a role in tables.
-pub fn role_name(r: WallRole) -> &'static str {
+pub(crate) fn role_name(r: WallRole) -> &'static str {
     match r {
         WallRole::Floor => "floor",
         WallRole::Side => "side",

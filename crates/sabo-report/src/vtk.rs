@@ -64,7 +64,7 @@ fn cells(out: &mut String, tag: &str, count: usize, size: usize) {
 }
 
 /// The particle snapshot of `state` as a `.vtp` document.
-pub fn particles_vtp(state: &RunState) -> String {
+pub(crate) fn particles_vtp(state: &RunState) -> String {
     let ps = &state.particles;
     let mut out = header(ps.len(), ps.len(), 0);
     out.push_str("<PointData Scalars=\"a\" Vectors=\"velocity\">\n");
@@ -107,7 +107,7 @@ pub fn particles_vtp(state: &RunState) -> String {
 }
 
 /// The contact snapshot of `state` as a `.vtp` document.
-pub fn contacts_vtp(state: &RunState) -> String {
+pub(crate) fn contacts_vtp(state: &RunState) -> String {
     struct Line {
         a: glam::DVec2,
         b: glam::DVec2,
@@ -167,7 +167,7 @@ pub fn contacts_vtp(state: &RunState) -> String {
 }
 
 /// The walls as a `.vtp` document of lines.
-pub fn frame_vtp(walls: &[WallGeometry]) -> String {
+pub(crate) fn frame_vtp(walls: &[WallGeometry]) -> String {
     let mut out = header(2 * walls.len(), 0, walls.len());
     out.push_str("<CellData Scalars=\"wall\">\n");
     array1(&mut out, "Int32", "wall", (0..walls.len()).map(|k| k.to_string()));

@@ -15,9 +15,9 @@ use sabo_report::ResultsDir;
 use sabo_scenario::schema::CheckpointSettings;
 
 /// The folder of the checkpoints inside a results folder.
-pub const CHECKPOINT_DIR: &str = "checkpoints";
+pub(crate) const CHECKPOINT_DIR: &str = "checkpoints";
 /// The extension of a checkpoint file.
-pub const EXTENSION: &str = "sabockpt";
+pub(crate) const EXTENSION: &str = "sabockpt";
 /// Steps between looks at the clock for the wall-time interval (a look
 /// costs about as much as a step of a tiny world).
 const CLOCK_EVERY: u64 = 32;
@@ -77,7 +77,10 @@ pub fn write(dir: &ResultsDir, step: u64, checkpoint: &Checkpoint, keep: usize) 
 /// The newest checkpoint of the results folder `path` that reads back
 /// whole (length and checksum), with its file; each one skipped on the
 /// way is reported to `skipped` with the reason.
-pub fn newest_valid(path: &Path, mut skipped: impl FnMut(&Path, String)) -> io::Result<Option<(PathBuf, Checkpoint)>> {
+pub(crate) fn newest_valid(
+    path: &Path,
+    mut skipped: impl FnMut(&Path, String),
+) -> io::Result<Option<(PathBuf, Checkpoint)>> {
     for (_, file) in list(path)? {
         let bytes = match std::fs::read(&file) {
             Ok(b) => b,
@@ -97,7 +100,7 @@ pub fn newest_valid(path: &Path, mut skipped: impl FnMut(&Path, String)) -> io::
 /// When the next checkpoint is due: every `interval` of simulated time
 /// and every `wall_interval` of wall-clock time, whichever comes first.
 #[derive(Clone, Debug)]
-pub struct CheckpointClock {
+pub(crate) struct CheckpointClock {
     interval: Option<f64>,
     wall_interval: Option<Duration>,
     /// The next simulated-time checkpoint is due at `next * interval`.

@@ -15,7 +15,7 @@ pub fn pushed(s: &Summary, name: &str) -> bool {
 
 /// The balance line: walls + loads + weight, in x and y, over the weight
 /// (and over the applied load, with loads).
-pub fn print_balance(s: &Summary) {
+pub(crate) fn print_balance(s: &Summary) {
     let b = &s.balance;
     if b.over_applied.is_finite() {
         println!(
@@ -33,7 +33,7 @@ pub fn print_balance(s: &Summary) {
 
 /// One line on a stage's results: its balance with the loads and its
 /// analysis's warnings, for the log.
-pub fn stage_line(s: &Summary) -> String {
+pub(crate) fn stage_line(s: &Summary) -> String {
     let b = &s.balance;
     let mut line = format!(
         "balance with the loads x {:+.3e} W, y {:+.3e} W",
@@ -47,7 +47,7 @@ pub fn stage_line(s: &Summary) -> String {
 }
 
 /// Each wall's design quantities, per metre of thickness.
-pub fn print_design(s: &Summary) {
+pub(crate) fn print_design(s: &Summary) {
     let h = s.fill.height_m;
     for w in &s.walls {
         let Some(d) = &w.design else { continue };
@@ -72,7 +72,7 @@ pub fn print_design(s: &Summary) {
 
 /// Under a pressure load: each front wall's pressure and thrust per back
 /// pressure, and the horizontal equilibrium.
-pub fn print_loaded(s: &Summary) {
+pub(crate) fn print_loaded(s: &Summary) {
     for f in &s.front_pressure {
         println!(
             "  front wall {} under {} (p = {:.4e} Pa): mean pressure / p = {:.3}, thirds lower/middle/upper / p = \

@@ -10,7 +10,7 @@ use sabo_sweep::ensemble::{EnsembleSummary, SIDES, summarise};
 /// error over the seeds), each wall's thrust, its height and the moment
 /// about its foot, the balance with the loads, the front wall's pressure
 /// and thrust per back pressure, and the warnings.
-pub fn print_statistics(sweep: &Sweep, out: &std::path::Path) {
+pub(crate) fn print_statistics(sweep: &Sweep, out: &std::path::Path) {
     let e = summarise(sweep, out);
     println!(
         "ensemble {}: {} members, {} finished ({} at rest); statistics over the seeds, mean +- standard error",

@@ -224,7 +224,7 @@ impl std::fmt::Display for Failure {
 impl std::error::Error for Failure {}
 
 /// What to do about an I/O error, where there is something to say.
-pub fn io_hint(e: &std::io::Error) -> &'static str {
+pub(crate) fn io_hint(e: &std::io::Error) -> &'static str {
     use std::io::ErrorKind as K;
     match e.kind() {
         K::StorageFull | K::FileTooLarge | K::QuotaExceeded => {

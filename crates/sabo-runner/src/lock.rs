@@ -141,7 +141,7 @@ fn is_stale(h: &Holder, dir: &Path) -> bool {
 /// (a run killed between its last file and its exit); a live one stays.
 /// For folders no run will take over: a sweep's finished variant, which it
 /// skips.
-pub fn clear_stale(dir: &Path) {
+pub(crate) fn clear_stale(dir: &Path) {
     let path = dir.join(LOCK_FILE);
     let Ok(text) = std::fs::read_to_string(&path) else {
         return;

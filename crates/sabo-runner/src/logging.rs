@@ -14,7 +14,7 @@ use tracing_subscriber::fmt::MakeWriter;
 static ACTIVE_BAR: Mutex<Option<ProgressBar>> = Mutex::new(None);
 
 /// Makes `bar` the one log lines step around (`None` when it is gone).
-pub fn set_active_bar(bar: Option<ProgressBar>) {
+pub(crate) fn set_active_bar(bar: Option<ProgressBar>) {
     if let Ok(mut b) = ACTIVE_BAR.lock() {
         *b = bar;
     }
@@ -30,7 +30,7 @@ pub fn suspended<R>(f: impl FnOnce() -> R) -> R {
 }
 
 /// A writer of one log event to stderr, around the progress bar.
-pub struct BarAwareStderr;
+pub(crate) struct BarAwareStderr;
 
 impl Write for BarAwareStderr {
     fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
@@ -44,7 +44,7 @@ impl Write for BarAwareStderr {
 }
 
 /// The [`MakeWriter`] of [`BarAwareStderr`].
-pub struct BarAwareMakeWriter;
+pub(crate) struct BarAwareMakeWriter;
 
 impl<'a> MakeWriter<'a> for BarAwareMakeWriter {
     type Writer = BarAwareStderr;
@@ -56,7 +56,7 @@ impl<'a> MakeWriter<'a> for BarAwareMakeWriter {
 
 /// The filter for a verbosity: `quiet` errors only; 0 info from sabo's
 /// crates and warnings from others; 1 debug; 2 and more trace.
-pub fn default_filter(verbose: u8, quiet: bool) -> String {
+pub(crate) fn default_filter(verbose: u8, quiet: bool) -> String {
     let level = match (quiet, verbose) {
         (true, _) => return "error".to_string(),
         (false, 0) => "info",

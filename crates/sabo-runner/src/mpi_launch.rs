@@ -7,11 +7,11 @@
 /// Variables that give the number of ranks a launcher started: Open MPI's,
 /// the PMI's (MPICH's Hydra, Intel MPI, Slurm with PMI-2), and Slurm's
 /// `srun` step's.
-pub const RANK_COUNT_VARIABLES: [&str; 3] = ["OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "SLURM_STEP_NUM_TASKS"];
+pub(crate) const RANK_COUNT_VARIABLES: [&str; 3] = ["OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "SLURM_STEP_NUM_TASKS"];
 
 /// A launch of several ranks.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Launch {
+pub(crate) struct Launch {
     /// The variable that tells it.
     pub variable: &'static str,
     /// The number of ranks.
@@ -21,6 +21,13 @@ pub struct Launch {
 impl Launch {
     /// Why `sabo sweep` without the `mpi` feature does not run here, and
     /// what to do instead.
+    #[cfg_attr(
+        feature = "mpi",
+        allow(
+            dead_code,
+            reason = "only a build without MPI refuses (and the unit test checks the text)"
+        )
+    )]
     pub fn refusal(&self) -> String {
         format!(
             "sabo sweep: this process is one of {} ranks of an MPI launch ({}={}), but this sabo was \
@@ -34,7 +41,7 @@ impl Launch {
 
 /// The launch of several ranks this process is part of, if any, as told
 /// by `var` (the environment: `std::env::var`).
-pub fn launched_ranks_in(var: impl Fn(&str) -> Option<String>) -> Option<Launch> {
+pub(crate) fn launched_ranks_in(var: impl Fn(&str) -> Option<String>) -> Option<Launch> {
     RANK_COUNT_VARIABLES.iter().find_map(|&variable| {
         let ranks = var(variable)?.trim().parse::<usize>().ok()?;
         (ranks > 1).then_some(Launch { variable, ranks })
@@ -42,7 +49,7 @@ pub fn launched_ranks_in(var: impl Fn(&str) -> Option<String>) -> Option<Launch>
 }
 
 /// The launch of several ranks this process is part of, if any.
-pub fn launched_ranks() -> Option<Launch> {
+pub(crate) fn launched_ranks() -> Option<Launch> {
     launched_ranks_in(|k| std::env::var(k).ok())
 }
 

@@ -154,7 +154,7 @@ pub fn load_summaries(loaded: &LoadedScenario, sim: &mut Simulation) -> Vec<Load
 
 /// The walls as they are now in `sim` (moved by a servo, removed by a
 /// stage), named, for the report.
-pub fn walls_now(named: &[NamedWall], sim: &mut Simulation) -> Vec<WallGeometry> {
+pub(crate) fn walls_now(named: &[NamedWall], sim: &mut Simulation) -> Vec<WallGeometry> {
     named
         .iter()
         .zip(sim.wall_bodies())
@@ -243,7 +243,7 @@ fn report_err(e: sabo_report::ReportError) -> io::Error {
     clippy::too_many_arguments,
     reason = "the results of a run are these nine parts, each owned by a different caller (the driver, the stages, the resume)"
 )]
-pub fn write_results(
+pub(crate) fn write_results(
     dir: &ResultsDir,
     loaded: &LoadedScenario,
     sim: &mut Simulation,
@@ -387,13 +387,13 @@ pub struct Failure {
 /// Writes the `summary.json` of a run that did not finish (interrupted or
 /// stopped by a guard), last, as a finished run's: its facts so far with
 /// `status` set, what stopped it and the checkpoint it left.
-pub fn write_partial_summary(dir: &ResultsDir, summary: &PartialSummary) -> io::Result<()> {
+pub(crate) fn write_partial_summary(dir: &ResultsDir, summary: &PartialSummary) -> io::Result<()> {
     let json = serde_json::to_string_pretty(summary).map_err(io::Error::other)?;
     dir.write_atomic(SUMMARY, format!("{json}\n").as_bytes())
 }
 
 /// Writes `failure.json` for a diverged run.
-pub fn write_failure(dir: &ResultsDir, f: &Failure) -> io::Result<()> {
+pub(crate) fn write_failure(dir: &ResultsDir, f: &Failure) -> io::Result<()> {
     let json = serde_json::to_string_pretty(f).map_err(io::Error::other)?;
     dir.write_atomic(FAILURE, format!("{json}\n").as_bytes())
 }

@@ -30,12 +30,12 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use sabo_core::Simulation;
 
 /// How often the bar is redrawn.
-pub const DRAW_INTERVAL: Duration = Duration::from_millis(100);
+pub(crate) const DRAW_INTERVAL: Duration = Duration::from_millis(100);
 /// How often progress is logged when no bar is shown.
-pub const LOG_INTERVAL: Duration = Duration::from_secs(10);
+pub(crate) const LOG_INTERVAL: Duration = Duration::from_secs(10);
 /// Steps between looks at the clock (a look costs about as much as a step
 /// of a tiny world).
-pub const CHECK_EVERY: u64 = 32;
+pub(crate) const CHECK_EVERY: u64 = 32;
 /// The widest line drawn (columns), the ETA included: a terminal of 80
 /// columns shows it without wrapping.
 pub const WIDTH: usize = 80;
@@ -171,7 +171,7 @@ fn number(x: f64) -> String {
 /// The approach to rest of one stage: the module's `r` and its peak, with
 /// the wall-clock second and `r` at the latest peak.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct RestMeter {
+pub(crate) struct RestMeter {
     peak: Option<(f64, f64)>,
 }
 
@@ -212,7 +212,7 @@ impl RestMeter {
 }
 
 /// The progress of one run (one stage of it).
-pub struct Progress {
+pub(crate) struct Progress {
     bar: Option<ProgressBar>,
     dt: f64,
     time_limit: f64,
@@ -330,7 +330,7 @@ impl Drop for Progress {
 }
 
 /// `s` seconds as `1h 02m`, `3m 04s` or `5.0s`.
-pub fn human(s: f64) -> String {
+pub(crate) fn human(s: f64) -> String {
     if !s.is_finite() || s < 0.0 {
         return "?".into();
     }

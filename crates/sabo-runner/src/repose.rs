@@ -36,14 +36,14 @@ use crate::failure::Failure;
 use crate::run_command;
 
 /// The collapse scene, the verification's.
-pub const TEMPLATE: &str = include_str!("../../../scenarios/verify/repose-collapse.ron");
+pub(crate) const TEMPLATE: &str = include_str!("../../../scenarios/verify/repose-collapse.ron");
 /// The name the template has in messages.
-pub const TEMPLATE_NAME: &str = "<built-in scenarios/verify/repose-collapse.ron>";
+pub(crate) const TEMPLATE_NAME: &str = "<built-in scenarios/verify/repose-collapse.ron>";
 /// The file of the results.
-pub const REPOSE_JSON: &str = "repose.json";
+pub(crate) const REPOSE_JSON: &str = "repose.json";
 /// Each seed's figure of its heap with the fitted slope, in its folder
 /// (and its PNG, `repose_heap.png`).
-pub const HEAP_SVG: &str = "repose_heap.svg";
+pub(crate) const HEAP_SVG: &str = "repose_heap.svg";
 
 /// The mean equal-area diameter `2 sqrt(a b)` of a grain (m): of a
 /// distribution, twice its mean radius (a truncated normal's mean taken as

@@ -23,7 +23,7 @@ use crate::stages;
 /// The paper's Example 1, built into the binary.
 pub const EXAMPLE1: &str = include_str!("../../../scenarios/example1-179-circles.ron");
 /// The name the built-in Example 1 has in messages.
-pub const EXAMPLE1_NAME: &str = "<built-in scenarios/example1-179-circles.ron>";
+pub(crate) const EXAMPLE1_NAME: &str = "<built-in scenarios/example1-179-circles.ron>";
 
 /// Fault injection for the tests of panic isolation (a sweep's variant
 /// that panics fails alone, locally and under MPI): a run whose scenario

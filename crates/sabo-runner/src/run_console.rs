@@ -7,7 +7,7 @@ use crate::output;
 
 /// `n` and `word`, `word` in the plural unless `n` is 1: `1 particle`,
 /// `2 particles`.
-pub fn plural(n: usize, word: &str) -> String {
+pub(crate) fn plural(n: usize, word: &str) -> String {
     if n == 1 {
         format!("1 {word}")
     } else {

@@ -11,9 +11,9 @@ use serde::{Deserialize, Serialize};
 use crate::stages::StageState;
 
 /// The name of the runner's section in a checkpoint.
-pub const RUNNER_SECTION: &str = "runner";
+pub(crate) const RUNNER_SECTION: &str = "runner";
 /// The name of the checkpoint section holding the wall history so far.
-pub const HISTORY_SECTION: &str = "wall_history";
+pub(crate) const HISTORY_SECTION: &str = "wall_history";
 
 /// What the run loop carries besides the world: the runner's section of
 /// every checkpoint (JSON; `f64` values round-trip exactly).

@@ -18,7 +18,7 @@ static FLAG: OnceLock<Arc<AtomicBool>> = OnceLock::new();
 
 /// Whether a stop has been asked for.
 #[derive(Clone, Debug)]
-pub struct StopRequest {
+pub(crate) struct StopRequest {
     flag: Arc<AtomicBool>,
 }
 
@@ -52,7 +52,8 @@ impl StopRequest {
         Self { flag }
     }
 
-    /// A request that is never set (runs driven from code).
+    /// A request that is never set.
+    #[cfg(test)]
     pub fn never() -> Self {
         Self {
             flag: Arc::new(AtomicBool::new(false)),
@@ -65,7 +66,8 @@ impl StopRequest {
         self.flag.load(Ordering::Relaxed)
     }
 
-    /// Asks for a stop, as a signal does (for tests and embedding programs).
+    /// Asks for a stop, as a signal does.
+    #[cfg(test)]
     pub fn request(&self) {
         self.flag.store(true, Ordering::Relaxed);
     }

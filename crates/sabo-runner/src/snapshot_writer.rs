@@ -29,7 +29,7 @@ struct Worker {
 
 /// Writes snapshots into a results folder, on a thread of its own or, when
 /// not `background`, at once on the calling thread.
-pub struct SnapshotWriter {
+pub(crate) struct SnapshotWriter {
     dir: ResultsDir,
     background: bool,
     worker: Option<Worker>,

@@ -90,7 +90,7 @@ pub struct StageState {
 
 /// The core's run control for a stage's end condition, its times counted
 /// from `start_s`.
-pub fn run_control(end: &EndCondition, start_s: f64) -> RunControl {
+pub(crate) fn run_control(end: &EndCondition, start_s: f64) -> RunControl {
     RunControl {
         rest: end.rest.map(|r| RestCriterion {
             energy_ratio: r.energy_ratio,
@@ -105,7 +105,7 @@ pub fn run_control(end: &EndCondition, start_s: f64) -> RunControl {
 /// Starts stage `index` of `stages` on `sim` now: measures the walls'
 /// loads, removes the stage's walls, switches its loads on, clears the
 /// last stage's end and sets the stage's end condition.
-pub fn begin(
+pub(crate) fn begin(
     sim: &mut Simulation,
     loaded: &LoadedScenario,
     registry: &LoadRegistry,

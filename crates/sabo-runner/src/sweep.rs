@@ -38,12 +38,12 @@ use crate::run_command;
 const DRAW_HZ: u8 = 10;
 
 /// The sweep report's file name.
-pub const SWEEP_REPORT: &str = "sweep_report.json";
+pub(crate) const SWEEP_REPORT: &str = "sweep_report.json";
 
 /// How a variant went in this sweep.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
-pub enum Outcome {
+pub(crate) enum Outcome {
     /// Run now, to its end.
     Finished,
     /// Finished in an earlier sweep of the same file: not run again.
@@ -58,7 +58,7 @@ pub enum Outcome {
 
 /// One variant in the sweep report.
 #[derive(Clone, Debug, Serialize)]
-pub struct VariantReport {
+pub(crate) struct VariantReport {
     /// The variant's folder.
     pub folder: String,
     /// Its axis values.
@@ -76,7 +76,7 @@ pub struct VariantReport {
 
 /// `sweep_report.json`: what happened to every variant.
 #[derive(Clone, Debug, Serialize)]
-pub struct SweepReport {
+pub(crate) struct SweepReport {
     /// The sweep's name.
     pub sweep: String,
     /// The sweep file.
@@ -156,7 +156,7 @@ pub(crate) fn run_variant(dir: &Path, registry: &LoadRegistry) -> Outcome {
 }
 
 /// The message of a panic's payload.
-pub fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
+pub(crate) fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
     payload
         .downcast_ref::<String>()
         .cloned()
@@ -423,7 +423,7 @@ pub(crate) fn run_pool(
 /// The sweep's one-line account: `NAME: N variants: ... finished now, ...
 /// failed[, K interrupted], in T s on ON`; an interrupted sweep says so
 /// first.
-pub fn summary_line(report: &SweepReport, what: &str, on: &str) -> String {
+pub(crate) fn summary_line(report: &SweepReport, what: &str, on: &str) -> String {
     let stopped = if report.interrupted > 0 {
         format!(", {} interrupted", report.interrupted)
     } else {

@@ -27,7 +27,7 @@ pub fn sweep(args: &SweepArgs, registry: &LoadRegistry) -> u8 {
 }
 
 /// The exit code of a sweep's result, its error printed.
-pub fn report_error(result: Result<u8, (u8, String)>) -> u8 {
+pub(crate) fn report_error(result: Result<u8, (u8, String)>) -> u8 {
     match result {
         Ok(code) => code,
         Err((code, e)) => {

@@ -35,7 +35,7 @@ pub fn half_extents(a: f64, b: f64, phi: f64) -> (f64, f64) {
 
 /// The largest semi-axes `(a, b)` a grain can have (each maximised on its
 /// own, so a bound, not necessarily one grain).
-pub fn max_semi_axes(grain: &Grain) -> (f64, f64) {
+pub(crate) fn max_semi_axes(grain: &Grain) -> (f64, f64) {
     match *grain {
         Grain::Circle { radius } => (radius.si(), radius.si()),
         Grain::Ellipse { a, b } => (a.si(), b.si()),
@@ -53,7 +53,7 @@ pub fn max_semi_axes(grain: &Grain) -> (f64, f64) {
 
 /// The smallest semi-minor axis a grain can have: every particle of the
 /// grain holds a disc of this radius about its centre.
-pub fn min_semi_minor(grain: &Grain) -> f64 {
+pub(crate) fn min_semi_minor(grain: &Grain) -> f64 {
     match *grain {
         Grain::Circle { radius } => radius.si(),
         Grain::Ellipse { b, .. } => b.si(),
@@ -65,7 +65,7 @@ pub fn min_semi_minor(grain: &Grain) -> f64 {
 }
 
 /// The smallest area (m²) a particle of the grain can have.
-pub fn min_area(grain: &Grain) -> f64 {
+pub(crate) fn min_area(grain: &Grain) -> f64 {
     use std::f64::consts::PI;
     match *grain {
         Grain::Circle { radius } | Grain::EqualArea { radius, .. } => PI * radius.si() * radius.si(),
@@ -139,7 +139,7 @@ pub fn sample(d: &Distribution<f64>, rng: &mut Rng) -> f64 {
 }
 
 /// Draws one grain's semi-axes `(a, b)`.
-pub fn sample_grain(grain: &Grain, rng: &mut Rng) -> (f64, f64) {
+pub(crate) fn sample_grain(grain: &Grain, rng: &mut Rng) -> (f64, f64) {
     match *grain {
         Grain::Circle { radius } => (radius.si(), radius.si()),
         Grain::Ellipse { a, b } => (a.si(), b.si()),
@@ -157,7 +157,7 @@ pub fn sample_grain(grain: &Grain, rng: &mut Rng) -> (f64, f64) {
 
 /// Half-extents of the box that holds a grain of semi-axes up to `(a, b)`
 /// at every orientation `o` can give.
-pub fn orientation_extents(a: f64, b: f64, o: &Orientation) -> (f64, f64) {
+pub(crate) fn orientation_extents(a: f64, b: f64, o: &Orientation) -> (f64, f64) {
     use std::f64::consts::{FRAC_PI_2, PI};
     match o {
         Orientation::Fixed(phi) => half_extents(a, b, phi.si()),
@@ -226,7 +226,7 @@ const FIT_EPS: f64 = 1e-9;
 
 /// The pitch `(px, py)` and vertical gap of a lattice with cell
 /// half-extents `(hx, hy)`.
-pub fn lattice_pitch(spacing: &Spacing, hx: f64, hy: f64) -> (f64, f64, f64) {
+pub(crate) fn lattice_pitch(spacing: &Spacing, hx: f64, hy: f64) -> (f64, f64, f64) {
     match *spacing {
         Spacing::Gap { x, y } => (2.0 * hx + x.si(), 2.0 * hy + y.si(), y.si()),
         Spacing::Pitch { x, y } => (x.si(), y.si(), (y.si() - 2.0 * hy).max(0.0)),
@@ -234,7 +234,7 @@ pub fn lattice_pitch(spacing: &Spacing, hx: f64, hy: f64) -> (f64, f64, f64) {
 }
 
 /// The cell half-extents of a lattice's grains at its orientations.
-pub fn lattice_cell(p: &LatticePacking) -> (f64, f64) {
+pub(crate) fn lattice_cell(p: &LatticePacking) -> (f64, f64) {
     let (a, b) = max_semi_axes(&p.grain);
     orientation_extents(a, b, &p.angle)
 }

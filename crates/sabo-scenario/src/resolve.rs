@@ -18,7 +18,7 @@ use crate::packing::{lattice_cell, lattice_pitch};
 use crate::schema::*;
 
 /// The inside of the frame's rectangle, if there is one.
-pub fn frame_region(s: &Scenario) -> Option<Region> {
+pub(crate) fn frame_region(s: &Scenario) -> Option<Region> {
     let r = s.frame.rectangle.as_ref()?;
     let (x0, y0) = (r.origin.0.si(), r.origin.1.si());
     use crate::units::Length as L;

@@ -17,7 +17,7 @@ use serde::{Deserialize, Serialize};
 use crate::units::{Acceleration, Angle, AngularVelocity, Density, Length, Pressure, Stiffness, Time, Velocity};
 
 /// The name by which walls refer to the particle material.
-pub const FILL_MATERIAL: &str = "fill";
+pub(crate) const FILL_MATERIAL: &str = "fill";
 
 /// A complete scenario: material, frame, fill, loads, time stepping,
 /// contact law, end condition and outputs.
@@ -203,7 +203,7 @@ pub struct EnsembleSettings {
 }
 
 /// The most members an ensemble may have.
-pub const MAX_ENSEMBLE_SEEDS: u32 = 10_000;
+pub(crate) const MAX_ENSEMBLE_SEEDS: u32 = 10_000;
 
 /// The particle material (docs/physics.md section 4, section 7). All fields are
 /// required: a scenario states its material.

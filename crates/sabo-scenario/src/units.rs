@@ -178,7 +178,7 @@ fn split_number(s: &str) -> (&str, &str) {
 /// Accepted: a decimal number (sign, digits, point, exponent), optional
 /// spaces, then one of the dimension's units ([`Dimension::units`]),
 /// e.g. `"750 kgf/cm^2"`. The value must be finite.
-pub fn parse_quantity(text: &str, dim: Dimension) -> Result<f64, UnitError> {
+pub(crate) fn parse_quantity(text: &str, dim: Dimension) -> Result<f64, UnitError> {
     let allowed = || {
         format!(
             "allowed: a number and one of the {} units {}",
@@ -223,7 +223,7 @@ pub fn parse_quantity(text: &str, dim: Dimension) -> Result<f64, UnitError> {
 /// Formats an SI value so that parsing it back gives the same `f64`
 /// (Rust's shortest round-trip formatting), in plain notation for ordinary
 /// magnitudes and in exponent notation for very small or large ones.
-pub fn format_number(v: f64) -> String {
+pub(crate) fn format_number(v: f64) -> String {
     let a = v.abs();
     if a != 0.0 && !(1e-4..1e9).contains(&a) {
         format!("{v:e}")

@@ -36,7 +36,7 @@ pub const MAX_LISTED: usize = 20;
 /// stops looking (`... and at least N more`): a fill that is wrong
 /// everywhere (a million particles on top of each other) is refused at
 /// once instead of after every pair has been tested.
-pub const MAX_COUNTED: usize = 10_000;
+pub(crate) const MAX_COUNTED: usize = 10_000;
 
 /// The problems of the particle check: the first [`MAX_LISTED`] listed,
 /// the next ones counted up to [`MAX_COUNTED`].

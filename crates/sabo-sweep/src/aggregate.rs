@@ -357,11 +357,11 @@ type Entry = (f64, f64, bool);
 /// unsettled on a design chart of that K: a K of one or two contacts is
 /// one particle's, not the wall's (the friction sweep's high-friction
 /// variants stood on one contact).
-pub const MIN_WALL_CONTACTS: usize = 5;
+pub(crate) const MIN_WALL_CONTACTS: usize = 5;
 
 /// The reference columns a K chart draws where `sweep.csv` has them, with
 /// their legend labels.
-pub const REFERENCE_COLUMNS: [(&str, &str); 3] = [
+pub(crate) const REFERENCE_COLUMNS: [(&str, &str); 3] = [
     ("ref_k0_jaky", "K0 (Jaky)"),
     ("ref_ka_rankine", "Ka (Rankine)"),
     ("ref_ka_coulomb", "Ka (Coulomb)"),
@@ -409,7 +409,7 @@ fn means_by_x(values: &[(f64, f64)]) -> Vec<(f64, f64)> {
 
 /// The x axis's label: the axis's name in words where it is a known
 /// field, with the field's path.
-pub fn axis_label(name: &str, path: &str) -> String {
+pub(crate) fn axis_label(name: &str, path: &str) -> String {
     let words = match path {
         "material.friction" => Some("contact friction coefficient μ"),
         "fill[0].grain.aspect_ratio" => Some("aspect ratio a/b"),

@@ -45,13 +45,13 @@ pub use crate::names::{
 };
 
 /// The folder of the member that ran with scenario seed `seed`.
-pub fn member_folder(seed: u64) -> String {
+pub(crate) fn member_folder(seed: u64) -> String {
     format!("seed-{seed}")
 }
 
 /// The scenario seeds of an ensemble of `n` members of a scenario with
 /// seed `base`: `base, base + 1, ..` (wrapping).
-pub fn member_seeds(base: u64, n: u32) -> Vec<u64> {
+pub(crate) fn member_seeds(base: u64, n: u32) -> Vec<u64> {
     (0..u64::from(n)).map(|k| base.wrapping_add(k)).collect()
 }
 
@@ -672,7 +672,7 @@ fn summarise_found(sweep: &Sweep, found: Vec<(Member, Option<Value>)>) -> Ensemb
 }
 
 /// `ensemble.csv`: one row per quantity and wall.
-pub fn stats_csv(e: &EnsembleSummary) -> String {
+pub(crate) fn stats_csv(e: &EnsembleSummary) -> String {
     let mut w = csv::Writer::new(&[
         "quantity", "wall", "n", "mean", "sd", "se", "median", "p05", "p95", "min", "max",
     ]);
@@ -697,7 +697,7 @@ pub fn stats_csv(e: &EnsembleSummary) -> String {
 
 /// The column of a quantity of a wall in `ensemble_seeds.csv`:
 /// `k_height_mean_sides`, `normal_force_n_left`, `fill_height_m`.
-pub fn seed_column(quantity: &str, wall: &str) -> String {
+pub(crate) fn seed_column(quantity: &str, wall: &str) -> String {
     if wall.is_empty() {
         quantity.to_string()
     } else {
@@ -707,7 +707,7 @@ pub fn seed_column(quantity: &str, wall: &str) -> String {
 
 /// `ensemble_seeds.csv`: one row per member (finished or not), one column
 /// per quantity.
-pub fn seeds_csv(e: &EnsembleSummary) -> String {
+pub(crate) fn seeds_csv(e: &EnsembleSummary) -> String {
     let mut header: Vec<String> = ["seed", "folder", "status", "end_reason"].map(String::from).to_vec();
     header.extend(e.quantities.iter().map(|q| seed_column(&q.quantity, &q.wall)));
     let names: Vec<&str> = header.iter().map(String::as_str).collect();

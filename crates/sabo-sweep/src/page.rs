@@ -49,7 +49,7 @@ fn seed_columns(e: &Value) -> Vec<(usize, String)> {
 
 /// The page of an ensemble: `e` is its `ensemble.json`, `first` the first
 /// finished member's `summary.json`, `figures` the `(stem, svg)` charts.
-pub fn ensemble_page(e: &Value, first: Option<&Value>, figures: &[(String, String)]) -> String {
+pub(crate) fn ensemble_page(e: &Value, first: Option<&Value>, figures: &[(String, String)]) -> String {
     let name = str_at(e, "ensemble");
     let members = e["members"].as_array().cloned().unwrap_or_default();
     let mut page = Page::new(&format!("{name}: ensemble of {} seeds", members.len()));
@@ -175,7 +175,7 @@ fn figure_caption(stem: &str) -> String {
 
 /// The page of a sweep: its `sweep.csv` table (each variant linked to its
 /// page) and its design charts.
-pub fn sweep_page(name: &str, file: &str, t: &Table, figures: &[(String, String)]) -> String {
+pub(crate) fn sweep_page(name: &str, file: &str, t: &Table, figures: &[(String, String)]) -> String {
     let mut page = Page::new(&format!("{name}: sweep of {} variants", t.rows.len()));
     let status = t.column("status");
     let finished = status.map_or(0, |c| t.rows.iter().filter(|r| r[c] == FINISHED).count());

@@ -9,7 +9,7 @@ use std::f64::consts::PI;
 use sabo_core::*;
 
 /// The paper's fill density (kg/m^3, docs/physics.md section 7).
-pub const DENSITY: f64 = 2690.0;
+pub(crate) const DENSITY: f64 = 2690.0;
 
 /// The paper's fill (E = 750 kgf/cm^2, nu = 0.3) with friction `mu`.
 pub fn material(friction: f64) -> Material {
@@ -113,7 +113,7 @@ pub fn kinetic_energy(states: &[ParticleState]) -> f64 {
 
 /// The ground of the single-particle worlds: a floor wall at y = 0 from x
 /// = -2 m to 5 m, its fill side up.
-pub fn add_floor(sim: &mut Simulation) {
+pub(crate) fn add_floor(sim: &mut Simulation) {
     sim.add_wall(WallSpec::fixed(
         DVec2::new(-2.0, 0.0),
         DVec2::new(5.0, 0.0),

@@ -29,7 +29,7 @@ pub struct Case {
 }
 
 /// Significant digits of the numbers a case shows.
-pub const DIGITS: usize = 4;
+pub(crate) const DIGITS: usize = 4;
 
 /// `v` with [`DIGITS`] significant digits (plain for ordinary magnitudes,
 /// exponent form otherwise).

@@ -17,10 +17,10 @@ use crate::case::Section;
 /// The list, compiled in.
 pub const LIST: &str = include_str!("../disagreements.ron");
 /// The list's path in the repository, for messages.
-pub const LIST_PATH: &str = "crates/sabo-verify/disagreements.ron";
+pub(crate) const LIST_PATH: &str = "crates/sabo-verify/disagreements.ron";
 /// Sections whose cases may be listed: the comparisons with the paper's
 /// reported values (titles start with these).
-pub const PAPER_SECTIONS: [&str; 2] = ["Example 2", "Example 3"];
+pub(crate) const PAPER_SECTIONS: [&str; 2] = ["Example 2", "Example 3"];
 /// Exit code when every failing case is a listed disagreement with the
 /// paper and the list is current.
 pub const EXIT_KNOWN: u8 = 3;

@@ -164,7 +164,7 @@ vertical-align:top;text-align:left}th{background:#eee}.PASS{background:#d8f5d8;f
 p.setup{white-space:pre-wrap}";
 
 /// `report.html`: one page, the figures embedded.
-pub fn html_page(sections: &[Section], info: &RunInfo) -> String {
+pub(crate) fn html_page(sections: &[Section], info: &RunInfo) -> String {
     let mut s = String::new();
     let _ = write!(
         s,

@@ -43,14 +43,14 @@ impl FinishedRun {
 }
 
 /// The repository's `scenarios/` folder (the workspace root's).
-pub fn scenarios_dir() -> PathBuf {
+pub(crate) fn scenarios_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios")
 }
 
 /// Runs the scenario `file` (relative to [`scenarios_dir`]) into
 /// `out/<stem>` with the runner, then reads the folder back and analyses
 /// it.
-pub fn run_scenario(file: &str, out: &Path) -> Result<FinishedRun, String> {
+pub(crate) fn run_scenario(file: &str, out: &Path) -> Result<FinishedRun, String> {
     let path = scenarios_dir().join(file);
     let stem = Path::new(file)
         .file_stem()
@@ -86,39 +86,14 @@ pub fn run_scenario(file: &str, out: &Path) -> Result<FinishedRun, String> {
     })
 }
 
-/// Runs every `(label, file)` into `out`; a run that fails is a failed
-/// case of `sec`, the others are returned with their labels.
-pub fn run_patterns<'a>(
-    sec: &mut Section,
-    patterns: impl IntoIterator<Item = (&'a str, &'a str)>,
-    out: &Path,
-) -> Vec<(&'a str, FinishedRun)> {
-    let mut done = vec![];
-    for (label, file) in patterns {
-        match run_scenario(file, out) {
-            Ok(r) => done.push((label, r)),
-            Err(e) => sec.cases.push(Case::error(
-                Claim {
-                    name: label,
-                    checked: "the scenario runs",
-                    source: "-",
-                    why: "-",
-                },
-                &e,
-            )),
-        }
-    }
-    done
-}
-
 /// The case "`run` ended at rest, not at its time limit", named `name`,
 /// for one of the paper's runs (the paper runs each example to rest).
-pub fn rest_case(name: &str, checked: &str, run: &FinishedRun) -> Case {
+pub(crate) fn rest_case(name: &str, checked: &str, run: &FinishedRun) -> Case {
     rest_case_from(name, checked, "paper section 3: run to rest", run)
 }
 
 /// The case "`run` ended at rest", its expectation from `source`.
-pub fn rest_case_from(name: &str, checked: &str, source: &str, run: &FinishedRun) -> Case {
+pub(crate) fn rest_case_from(name: &str, checked: &str, source: &str, run: &FinishedRun) -> Case {
     Case::holds(
         Claim {
             name,
@@ -138,7 +113,7 @@ pub fn rest_case_from(name: &str, checked: &str, source: &str, run: &FinishedRun
 
 /// The members each ensemble of the verification runs (docs/verification.md:
 /// the pass rules assume at least this many).
-pub const SEEDS: u32 = 5;
+pub(crate) const SEEDS: u32 = 5;
 
 /// Scenario runs at once (each on one thread): all cores.
 fn jobs() -> usize {
@@ -147,7 +122,7 @@ fn jobs() -> usize {
 
 /// A finished run read back from its folder `dir` (its summary rebuilt
 /// from its files, as `sabo report` does, without writing).
-pub fn read_finished(name: &str, dir: &Path) -> Result<FinishedRun, String> {
+pub(crate) fn read_finished(name: &str, dir: &Path) -> Result<FinishedRun, String> {
     let (_, meta, record) = sabo_runner::output::read_run(dir)?;
     let analysis = sabo_report::analysis::analyse_loaded(&record, sabo_report::design::surcharge_force_n(&meta.loads));
     let summary = sabo_report::summary::summary(&meta, &analysis, Vec::new());
@@ -201,7 +176,7 @@ impl Ensemble {
 /// One ensemble to run: its label, the folder name under the section's
 /// runs, the scenario text and its name in messages.
 #[derive(Clone, Debug)]
-pub struct EnsembleInput {
+pub(crate) struct EnsembleInput {
     /// The pattern's label.
     pub label: String,
     /// Its folder under the section's runs.
@@ -234,7 +209,7 @@ impl EnsembleInput {
 /// members in one pool on all cores; an ensemble that cannot run, or a
 /// member that failed, is a failed case of `sec`; returns the finished
 /// ensembles with their members read back.
-pub fn run_ensembles(sec: &mut Section, inputs: &[EnsembleInput], seeds: u32, out: &Path) -> Vec<Ensemble> {
+pub(crate) fn run_ensembles(sec: &mut Section, inputs: &[EnsembleInput], seeds: u32, out: &Path) -> Vec<Ensemble> {
     let fail = |sec: &mut Section, name: &str, e: &str| {
         sec.cases.push(Case::error(
             Claim {
@@ -291,7 +266,7 @@ pub fn run_ensembles(sec: &mut Section, inputs: &[EnsembleInput], seeds: u32, ou
 }
 
 /// The case "every member of `e` ended at rest".
-pub fn ensemble_rest_case(e: &Ensemble) -> Case {
+pub(crate) fn ensemble_rest_case(e: &Ensemble) -> Case {
     Case::holds(
         Claim {
             name: &format!("{}: rest", e.label),
@@ -313,11 +288,11 @@ pub fn share(n: usize, holds: impl Fn(usize) -> Option<bool>) -> (usize, usize) 
 }
 
 /// Fraction of seeds a qualitative claim must hold in (docs/verification.md).
-pub const CLAIM_SHARE: f64 = 0.8;
+pub(crate) const CLAIM_SHARE: f64 = 0.8;
 
 /// The case of a qualitative claim that holds in `yes` of `n` seeds:
 /// passes at [`CLAIM_SHARE`] or more.
-pub fn share_case(claim: Claim<'_>, expected: String, detail: String, (yes, n): (usize, usize)) -> Case {
+pub(crate) fn share_case(claim: Claim<'_>, expected: String, detail: String, (yes, n): (usize, usize)) -> Case {
     Case::from_claim(
         claim,
         expected,

@@ -39,10 +39,10 @@ pub use codec::{Decoder, Encoder};
 /// moves the boundary loads out of the core's section into one section
 /// per load kind, written through serde ([`crate::loads::saved`]). Files
 /// of other versions are refused.
-pub const FORMAT_VERSION: u32 = 4;
+pub(crate) const FORMAT_VERSION: u32 = 4;
 
 /// The first bytes of every checkpoint.
-pub const MAGIC: &[u8; 8] = b"SABOCKPT";
+pub(crate) const MAGIC: &[u8; 8] = b"SABOCKPT";
 
 /// Magic, version, length and checksum.
 const HEADER_LEN: usize = 8 + 4 + 8 + 4;

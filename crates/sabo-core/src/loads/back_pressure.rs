@@ -122,7 +122,7 @@ fn half_extents(e: &Ellipse) -> (f64, f64) {
 /// The outermost point, towards `outward` (`-1` left, `+1` right), of the
 /// part of `e`'s boundary with `y` in `[lo, hi]` (which must overlap the
 /// ellipse's vertical extent).
-pub fn extreme_point_in_band(e: &Ellipse, outward: f64, lo: f64, hi: f64) -> DVec2 {
+pub(crate) fn extreme_point_in_band(e: &Ellipse, outward: f64, lo: f64, hi: f64) -> DVec2 {
     let (hx, hy) = half_extents(e);
     let (a2, b2) = (e.a * e.a, e.b * e.b);
     let (c, s) = (e.axis.x, e.axis.y);

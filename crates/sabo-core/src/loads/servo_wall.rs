@@ -65,7 +65,7 @@ pub struct ServoWallState {
 
 /// The speed along the inward normal for a target and a measured force
 /// (the module documentation's law).
-pub fn servo_speed(servo: &ServoWall, target: f64, measured: f64) -> f64 {
+pub(crate) fn servo_speed(servo: &ServoWall, target: f64, measured: f64) -> f64 {
     let band = (servo.full_speed_error * target.abs()).max(f64::MIN_POSITIVE);
     servo.max_speed_m_per_s * ((target - measured) / band).clamp(-1.0, 1.0)
 }

@@ -64,7 +64,7 @@ const TAN_PI_8: f64 = 0.414_213_562_373_095_05;
 const WARM_MAX_STEPS: usize = 8;
 
 /// `g(t) = F_j(p_i(t))` as a [`TrigPoly2`] (see the module docs).
-pub fn implicit_along(i: &Ellipse, j: &Ellipse) -> TrigPoly2 {
+pub(crate) fn implicit_along(i: &Ellipse, j: &Ellipse) -> TrigPoly2 {
     let d = j.vec_to_local(i.center - j.center);
     let axis = j.vec_to_local(i.axis);
     let u = axis * i.a;

@@ -69,11 +69,11 @@ use crate::{DVec2, Ellipse, cross, perp};
 /// included. At aspect 10 the narrowest feature of `L`, the tip of j seen
 /// from `c_i`, spans about a tenth of the window, so 32 points put three
 /// or more samples across it.
-pub const WINDOW_SAMPLES: usize = 32;
+pub(crate) const WINDOW_SAMPLES: usize = 32;
 
 /// Scan points around the whole circle when `c_i` is inside j (every ray
 /// meets j): the spacing of [`WINDOW_SAMPLES`] at its widest window.
-pub const FULL_SAMPLES: usize = 64;
+pub(crate) const FULL_SAMPLES: usize = 64;
 
 /// Scan points equally spaced in i's parametric angle (eq. 2's `alpha`),
 /// added where they fall in the reach window. `c` along i's boundary is a
@@ -83,7 +83,7 @@ pub const FULL_SAMPLES: usize = 64;
 /// the extremum test only if two extrema of `c` fall within 22.5 degrees of
 /// `alpha`, half the spacing of [`crate::contact::ellipse_ellipse_implicit`]'s samples (and then the
 /// Newton probes usually catch it).
-pub const PARAM_SAMPLES: usize = 16;
+pub(crate) const PARAM_SAMPLES: usize = 16;
 
 /// Samples of a scan before hidden sign changes are added.
 const MAX_SAMPLES: usize = FULL_SAMPLES + PARAM_SAMPLES;

@@ -5,20 +5,20 @@ use super::font::Anchor;
 use super::svg::Svg;
 
 /// Colours of series, in order (colour-blind safe, Okabe-Ito).
-pub const PALETTE: [&str; 7] = [
+pub(crate) const PALETTE: [&str; 7] = [
     "#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#000000",
 ];
 
 /// Font size of tick labels (px).
-pub const TICK_SIZE: f64 = 12.0;
+pub(crate) const TICK_SIZE: f64 = 12.0;
 /// Font size of axis labels and legends (px).
-pub const LABEL_SIZE: f64 = 14.0;
+pub(crate) const LABEL_SIZE: f64 = 14.0;
 /// Font size of titles (px).
-pub const TITLE_SIZE: f64 = 17.0;
+pub(crate) const TITLE_SIZE: f64 = 17.0;
 
 /// A tick step of 1, 2 or 5 times a power of ten giving about `n` ticks
 /// over `span`.
-pub fn nice_step(span: f64, n: usize) -> f64 {
+pub(crate) fn nice_step(span: f64, n: usize) -> f64 {
     if !(span > 0.0 && span.is_finite()) {
         return 1.0;
     }
@@ -38,7 +38,7 @@ pub fn nice_step(span: f64, n: usize) -> f64 {
 }
 
 /// A tick label with as many decimals as the step needs.
-pub fn tick_label(v: f64, step: f64) -> String {
+pub(crate) fn tick_label(v: f64, step: f64) -> String {
     let decimals = (-step.log10().floor()).max(0.0) as usize;
     let s = format!("{v:.decimals$}");
     if s.starts_with('-') && s.trim_start_matches(['-', '0', '.']).is_empty() {
@@ -51,7 +51,7 @@ pub fn tick_label(v: f64, step: f64) -> String {
 /// A chart: data range `[x0, x1] x [y0, y1]` drawn in the pixel
 /// rectangle at `(left, top)` of `width x height`.
 #[derive(Clone, Copy, Debug)]
-pub struct Chart {
+pub(crate) struct Chart {
     /// Data x range.
     pub x: (f64, f64),
     /// The x tick step; `None`: a 1-2-5 step for about six ticks.
@@ -70,7 +70,7 @@ pub struct Chart {
 
 /// The range `[lo, hi]` widened to whole steps (a zero span gets `[lo,
 /// lo + 1]`).
-pub fn nice_range(lo: f64, hi: f64) -> (f64, f64) {
+pub(crate) fn nice_range(lo: f64, hi: f64) -> (f64, f64) {
     let (lo, hi) = if hi > lo { (lo, hi) } else { (lo, lo + 1.0) };
     let step = nice_step(hi - lo, 5);
     ((lo / step).floor() * step, (hi / step).ceil() * step)

@@ -126,7 +126,7 @@ impl OutlineBuilder for Sink<'_> {
 
 /// The SVG path data of `s` (markup applied) at font size `size` (px),
 /// baseline at `y`, anchored at `x`.
-pub fn path_data(s: &str, x: f64, y: f64, size: f64, anchor: Anchor) -> String {
+pub(crate) fn path_data(s: &str, x: f64, y: f64, size: f64, anchor: Anchor) -> String {
     let f = face();
     let upem = f64::from(f.units_per_em());
     let mut pen = match anchor {

@@ -40,7 +40,7 @@ use crate::record::RunRecord;
 /// normal) are neighbours (15° and 165° both 15°, 178° 2°), as the
 /// earth pressure on a vertical wall cannot tell them apart. 0: a
 /// horizontal chord (the force vertical); 90: a vertical chord.
-pub fn fold_omega(omega_deg: f64) -> f64 {
+pub(crate) fn fold_omega(omega_deg: f64) -> f64 {
     let w = omega_deg.rem_euclid(180.0);
     w.min(180.0 - w)
 }
@@ -369,7 +369,7 @@ fn plot_chart(x: (f64, f64), y: (f64, f64)) -> Chart {
 /// closes the plot and draws the legend: a further overlay (a resultant's
 /// point of application, a reference theory's line) is one more call in
 /// [`wall_pressure`]'s list.
-pub struct PressureFigure<'a> {
+pub(crate) struct PressureFigure<'a> {
     /// The chart: pressure (kPa) against height (m).
     pub chart: Chart,
     /// The SVG, inside the plot's clip group while overlays draw.
@@ -407,7 +407,7 @@ pub fn wall_pressure(record: &RunRecord, analysis: &Analysis) -> String {
 /// diamond at the thrust's height of application, on the pressure axis at
 /// the wall's mean pressure `P / (H t)`, an arrow towards the wall (the
 /// height axis), and the label `P = .. kN/m at h = .. m`.
-pub fn mark_resultants(svg: &mut Svg, chart: &Chart, analysis: &Analysis) {
+pub(crate) fn mark_resultants(svg: &mut Svg, chart: &Chart, analysis: &Analysis) {
     let h = analysis.fill.height_m;
     let t = analysis.fill.thickness_m;
     // Coloured as the pressure figure colours its walls: the k-th side

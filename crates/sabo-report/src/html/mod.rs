@@ -182,7 +182,7 @@ r.setAttribute('data-errors',String(Number(r.getAttribute('data-errors'))+1));})
 /// namespace attributes dropped (HTML gives inline SVG its namespace; the
 /// page names no address), each `id` and `url(#..)` prefixed with
 /// `prefix-` so that several figures' clip paths do not collide.
-pub fn inline_svg(svg: &str, prefix: &str) -> String {
+pub(crate) fn inline_svg(svg: &str, prefix: &str) -> String {
     let body = match svg.find("<svg") {
         Some(k) => &svg[k..],
         None => svg,

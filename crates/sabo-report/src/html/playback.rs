@@ -25,20 +25,20 @@ use crate::record::{RunState, WallGeometry};
 use crate::results_dir::PARTICLES_PVD;
 
 /// Lengths in the page are integers of this unit (m): 0.1 mm.
-pub const LENGTH_UNIT_M: f64 = 1e-4;
+pub(crate) const LENGTH_UNIT_M: f64 = 1e-4;
 /// Angles in the page are integers of this unit (rad): 1 mrad.
-pub const ANGLE_UNIT_RAD: f64 = 1e-3;
+pub(crate) const ANGLE_UNIT_RAD: f64 = 1e-3;
 /// About how many bytes the frames may take in the page.
-pub const BUDGET_BYTES: usize = 1_500_000;
+pub(crate) const BUDGET_BYTES: usize = 1_500_000;
 /// The most frames, however small the run.
-pub const MAX_FRAMES: usize = 120;
+pub(crate) const MAX_FRAMES: usize = 120;
 /// A contact is drawn in the chains when its force is at least this part
 /// of the frame's largest.
-pub const CHAIN_FRACTION: f64 = 0.03;
+pub(crate) const CHAIN_FRACTION: f64 = 0.03;
 
 /// The playback's script, inline in the page (plain JavaScript, no
 /// library): reads the frames, draws one on the canvas, plays them.
-pub const SCRIPT: &str = include_str!("playback.js");
+pub(crate) const SCRIPT: &str = include_str!("playback.js");
 
 /// One frame: its time and, in the page's integer units, each particle's
 /// `x, y, angle` and the chains `i, j, percent`.
@@ -82,7 +82,7 @@ fn angle(a: f64) -> i64 {
 }
 
 /// How many frames a run of `particles` particles gets at most.
-pub fn frame_cap(particles: usize) -> usize {
+pub(crate) fn frame_cap(particles: usize) -> usize {
     // About 16 bytes per particle and as many for its chain contacts.
     (BUDGET_BYTES / (32 * particles.max(1))).clamp(2, MAX_FRAMES)
 }

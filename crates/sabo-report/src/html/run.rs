@@ -207,7 +207,7 @@ fn design_rows(s: &Value) -> Vec<Vec<Cell>> {
 }
 
 /// The header of [`design_rows`].
-pub const DESIGN_HEADER: [&str; 13] = [
+pub(crate) const DESIGN_HEADER: [&str; 13] = [
     "wall",
     "role",
     "status",

@@ -428,7 +428,7 @@ pub fn normal_force(wall: &NamedWall, load: &WallLoad) -> f64 {
 
 /// A force `f` (N) as a pressure on a length `l` of slab thickness `t`
 /// (Pa): `f / (l t)`, zero on no length.
-pub fn as_pressure(f: f64, l: f64, t: f64) -> f64 {
+pub(crate) fn as_pressure(f: f64, l: f64, t: f64) -> f64 {
     if l > 0.0 { f / (l * t) } else { 0.0 }
 }
 

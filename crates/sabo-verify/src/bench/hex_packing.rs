@@ -19,24 +19,24 @@ use crate::case::{Case, Claim, Section, Table, num};
 use crate::physics::{config, mass, material};
 
 /// Disc radius (m).
-pub const RADIUS: f64 = 0.05;
+pub(crate) const RADIUS: f64 = 0.05;
 /// Discs in the column.
-pub const DISCS: usize = 10;
+pub(crate) const DISCS: usize = 10;
 /// Contact stiffness (N/m): the largest overlap `N w / (k sin 60)` is then
 /// 2.4e-6 m, 5e-5 of the radius, so the contact angles stay at 60 degrees
 /// to that order.
-pub const STIFFNESS: f64 = 1e9;
+pub(crate) const STIFFNESS: f64 = 1e9;
 /// Step (s): 0.035 of the critical step `2 sqrt(m / k)`.
 pub const DT: f64 = 1e-5;
 /// Settling time (s): the paper's damping (critical at a wall, over-critical
 /// between discs) brings the column to rest within a few tens of the
 /// contact periods (1 ms).
-pub const SETTLE_S: f64 = 0.2;
+pub(crate) const SETTLE_S: f64 = 0.2;
 /// Relative tolerance on each force: the contact angles differ from 60
 /// degrees by `O(overlap / r) = 5e-5`, and the residual motion after 200
 /// contact periods of critical damping is far below that; 1e-3 leaves a
 /// margin while a wrong lever, normal or force sum misses by far more.
-pub const TOLERANCE: f64 = 1e-3;
+pub(crate) const TOLERANCE: f64 = 1e-3;
 
 /// The column of `n` discs touching (no overlap), at rest, in its box.
 pub fn column(n: usize) -> Simulation {

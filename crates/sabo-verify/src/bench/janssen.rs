@@ -25,12 +25,12 @@ pub const SCENARIO: &str = "verify/janssen-tall-box.ron";
 /// Speed at which the floor is lowered after the deposition (m/s): slow
 /// against the particles' own dynamics (the fall of one diameter under
 /// gravity takes 0.09 s at 0.9 m/s), so the column follows quasi-statically.
-pub const PULL_SPEED: f64 = 0.01;
+pub(crate) const PULL_SPEED: f64 = 0.01;
 /// How long the floor is lowered (s): 5 mm, an eighth of a diameter, enough
 /// for every wall contact to slide and reach the Coulomb limit.
-pub const PULL_TIME: f64 = 0.5;
+pub(crate) const PULL_TIME: f64 = 0.5;
 /// Settling after the floor stops (s).
-pub const SETTLE_TIME: f64 = 0.2;
+pub(crate) const SETTLE_TIME: f64 = 0.2;
 
 /// Sets the velocity of wall `index`.
 fn set_wall_velocity(sim: &mut Simulation, index: u32, velocity: DVec2) {
@@ -135,7 +135,7 @@ fn shape(z: f64, lambda: f64) -> f64 {
 /// lambda))` fitted to `(z, sigma_v)` by least squares for `lambda`
 /// (`gamma` known). Returns `lambda` and its standard error (residuals
 /// over the Jacobian), `None` with fewer than three points.
-pub fn fit_lambda(points: &[(f64, f64)], gamma: f64) -> Option<(f64, f64)> {
+pub(crate) fn fit_lambda(points: &[(f64, f64)], gamma: f64) -> Option<(f64, f64)> {
     if points.len() < 3 {
         return None;
     }
@@ -154,7 +154,7 @@ pub fn fit_lambda(points: &[(f64, f64)], gamma: f64) -> Option<(f64, f64)> {
 /// The saturation `sigma_inf` of Janssen's wall pressure `sigma_inf (1 -
 /// exp(-z / lambda))` fitted to `(z, p)` with `lambda` fixed: linear least
 /// squares, with its standard error. `None` with fewer than two points.
-pub fn fit_saturation(points: &[(f64, f64)], lambda: f64) -> Option<(f64, f64)> {
+pub(crate) fn fit_saturation(points: &[(f64, f64)], lambda: f64) -> Option<(f64, f64)> {
     if points.len() < 2 {
         return None;
     }

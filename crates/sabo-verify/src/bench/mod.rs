@@ -1,7 +1,7 @@
 //! The physics benchmarks beside the paper, each against its analytic or
 //! published reference.
 
-pub mod hex_packing;
+pub(crate) mod hex_packing;
 pub mod janssen;
 pub mod oblique;
 pub mod repose;

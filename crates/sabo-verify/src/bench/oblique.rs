@@ -16,21 +16,21 @@ use crate::physics::{above_floor, config, constant_law, mass};
 
 /// Contact stiffness (N/m): stiff enough that the largest overlap is below
 /// 1% of the lever arm `b` (it enters the moment).
-pub const STIFFNESS: f64 = 1e8;
+pub(crate) const STIFFNESS: f64 = 1e8;
 /// Wall and particle friction (Chung & Ooi's test 6 uses 0.3 for
 /// steel/aluminium; any value serves).
-pub const FRICTION: f64 = 0.3;
+pub(crate) const FRICTION: f64 = 0.3;
 /// Speed of approach (m/s).
-pub const SPEED: f64 = 1.0;
+pub(crate) const SPEED: f64 = 1.0;
 /// Steps per contact time `pi sqrt(m / k)`.
-pub const STEPS_PER_CONTACT: f64 = 1000.0;
+pub(crate) const STEPS_PER_CONTACT: f64 = 1000.0;
 /// Incidence angles from the wall normal (degrees).
-pub const ANGLES_DEG: [f64; 6] = [10.0, 25.0, 40.0, 55.0, 70.0, 85.0];
+pub(crate) const ANGLES_DEG: [f64; 6] = [10.0, 25.0, 40.0, 55.0, 70.0, 85.0];
 /// Tolerance on a rebound velocity or spin times lever, as a fraction of
 /// the approach speed, against the contact-law reference: the engine's
 /// step makes `O(omega dt) = pi / 1000` errors, doubled for the two ends of
 /// the contact, times a factor 1.5.
-pub const LAW_TOLERANCE: f64 = 0.01;
+pub(crate) const LAW_TOLERANCE: f64 = 0.01;
 
 /// What came out of an impact: the centre's velocity and the spin.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -91,7 +91,7 @@ pub fn engine(shape: Shape, angle: f64, v: DVec2, frictionless: bool) -> Option<
 /// slip `u = v_t + omega h` is brought to zero by `J_t = u m_t`, `1/m_t =
 /// 1/m + h^2/I`, if Coulomb allows (`J_t <= mu J_n`: sticking), else `J_t =
 /// mu J_n` (sliding). Returns the rebound and whether it slid.
-pub fn rigid_body(m: f64, inertia: f64, h: f64, v: DVec2, mu: f64) -> (Rebound, bool) {
+pub(crate) fn rigid_body(m: f64, inertia: f64, h: f64, v: DVec2, mu: f64) -> (Rebound, bool) {
     let jn = 2.0 * m * -v.y;
     let mt = 1.0 / (1.0 / m + h * h / inertia);
     let stick = v.x * mt;
@@ -116,7 +116,7 @@ const REFERENCE_STEPS: f64 = 2e5;
 /// contact point on the wall line (lever `b - overlap`), integrated with
 /// [`REFERENCE_STEPS`] steps per contact time: no geometry, no ECS, the
 /// equations alone.
-pub fn law_reference(m: f64, inertia: f64, b: f64, v: DVec2, mu: f64, shear_ratio: f64) -> Rebound {
+pub(crate) fn law_reference(m: f64, inertia: f64, b: f64, v: DVec2, mu: f64, shear_ratio: f64) -> Rebound {
     let tc = PI * (m / STIFFNESS).sqrt();
     let h = tc / REFERENCE_STEPS;
     let (mut vx, mut vy, mut spin) = (v.x, v.y, 0.0);
@@ -141,7 +141,7 @@ pub fn law_reference(m: f64, inertia: f64, b: f64, v: DVec2, mu: f64, shear_rati
 
 /// Support point of `shape` at `angle` in direction -y, relative to the
 /// centre: the contact point on a floor.
-pub fn lowest_point(shape: Shape, angle: f64) -> DVec2 {
+pub(crate) fn lowest_point(shape: Shape, angle: f64) -> DVec2 {
     let (s, c) = angle.sin_cos();
     // Direction -y in the particle's frame, then the support map
     // (a^2 u_x, b^2 u_y) / |(a u_x, b u_y)|.
@@ -155,7 +155,7 @@ pub fn lowest_point(shape: Shape, angle: f64) -> DVec2 {
 /// `speed` (e = 1): the normal impulse at the contact point `r` makes a
 /// moment, `J = 2 u_n / (1/m + r_x^2 / I)`, `v_y' = -v_y + J/m`, `omega' =
 /// r_x J / I`.
-pub fn tilted_rigid_body(shape: Shape, angle: f64, speed: f64) -> Rebound {
+pub(crate) fn tilted_rigid_body(shape: Shape, angle: f64, speed: f64) -> Rebound {
     let (m, inertia) = mass_inertia(shape);
     let r = lowest_point(shape, angle);
     let j = 2.0 * speed / (1.0 / m + r.x * r.x / inertia);

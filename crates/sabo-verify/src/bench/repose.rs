@@ -21,7 +21,7 @@ use crate::runs::{FinishedRun, run_scenario};
 pub const SCENARIO: &str = "verify/repose-collapse.ron";
 /// Width of the columns in which the free surface is read (m): a mean disc
 /// diameter, so every column holds a surface particle.
-pub const SURFACE_BIN: f64 = 0.04;
+pub(crate) const SURFACE_BIN: f64 = 0.04;
 
 /// Runs the collapse into `out` and fits the heap's slope.
 pub fn measure(out: &Path) -> Result<(FinishedRun, Slope), String> {

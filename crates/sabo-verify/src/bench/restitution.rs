@@ -18,7 +18,7 @@ pub const ZETAS: [f64; 5] = [0.05, 0.1, 0.3, 0.5, 0.7];
 /// shifts it by `O(zeta omega dt)` with `omega dt = pi / N <= 3.1e-3`, and
 /// the step count is raised at heavy damping so the end-of-contact error
 /// (`zeta pi / (N e)`) stays at 0.5% (`physics::spring_rule_steps`).
-pub const LINEAR_TOLERANCE: f64 = 0.01;
+pub(crate) const LINEAR_TOLERANCE: f64 = 0.01;
 
 /// Steps per contact time for the eq. 19 runs (their stiffness is about
 /// 20 times the impact world's constant one, so its contact time is about
@@ -46,7 +46,7 @@ const ODE_MAX_STEPS: usize = 2_000_000;
 /// when `e_n` turns negative (eq. 15); returns the exit over the entry
 /// speed, 0 if it lasts beyond [`ODE_MAX_STEPS`] steps (about 60 contact
 /// times).
-pub fn paper_law_ode(zeta: f64, youngs: f64, poisson: f64, r: f64, m: f64, clamp: StiffnessClamp) -> f64 {
+pub(crate) fn paper_law_ode(zeta: f64, youngs: f64, poisson: f64, r: f64, m: f64, clamp: StiffnessClamp) -> f64 {
     let k_of = |x: f64| {
         let b = 2.0 * (2.0 * r * x - x * x).max(0.0).sqrt();
         let ratio = (4.0 * r / b).clamp(clamp.min_x, clamp.max_x);

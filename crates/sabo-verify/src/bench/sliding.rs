@@ -10,7 +10,7 @@ use crate::physics::{PAPER_DT, launched};
 
 const G: f64 = units::STANDARD_GRAVITY;
 /// Friction of floor and particle.
-pub const FRICTION: f64 = 0.5;
+pub(crate) const FRICTION: f64 = 0.5;
 
 /// The section.
 pub fn run() -> Section {

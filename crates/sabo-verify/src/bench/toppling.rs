@@ -18,9 +18,9 @@ use crate::physics::{PAPER_DT, on_floor, support_height};
 /// The ellipse (m).
 pub const SHAPE: Shape = Shape { a: 0.1, b: 0.04 };
 /// Tilts of the long axis from the vertical at release (degrees).
-pub const TILTS_DEG: [f64; 3] = [3.0, 30.0, 60.0];
+pub(crate) const TILTS_DEG: [f64; 3] = [3.0, 30.0, 60.0];
 /// "Flat": the major axis within this angle of the horizontal (rad).
-pub const FLAT_RAD: f64 = 0.01;
+pub(crate) const FLAT_RAD: f64 = 0.01;
 
 /// Angle of the major axis from the horizontal, in `[0, pi/2]`.
 pub fn tilt_from_flat(angle: f64) -> f64 {

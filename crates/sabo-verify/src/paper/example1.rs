@@ -12,7 +12,7 @@ pub const SCENARIO: &str = "example1-179-circles.ron";
 /// The relative error allowed on each conservation check (the issue's
 /// 0.5%): at rest the unbalanced force is below 1e-4 of the weight (the
 /// rest criterion), which bounds both sums far inside it.
-pub const CONSERVATION_TOLERANCE: f64 = 0.005;
+pub(crate) const CONSERVATION_TOLERANCE: f64 = 0.005;
 
 /// The section; the run goes to `runs`.
 pub fn run(runs: &Path) -> Section {

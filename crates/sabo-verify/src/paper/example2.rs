@@ -25,13 +25,13 @@ use crate::runs::{
 };
 
 /// The paper's K range of a pattern (None: the paper gives none).
-pub type PaperRange = Option<(f64, f64)>;
+pub(crate) type PaperRange = Option<(f64, f64)>;
 
 /// The patterns: label, scenario file, the paper's K range. C and D in
 /// square rows (`example2-pattern-{c,d}.ron`) and staggered
 /// (`verify/example2-pattern-{c,d}-staggered.ron`): the paper's text fixes
 /// neither, so both are its patterns here.
-pub const PATTERNS: [(&str, &str, PaperRange); 7] = [
+pub(crate) const PATTERNS: [(&str, &str, PaperRange); 7] = [
     ("A (flat, square rows)", "example2-pattern-a.ron", Some((0.2, 0.3))),
     ("B (flat, staggered)", "example2-pattern-b.ron", None),
     ("C (circles, square rows)", "example2-pattern-c.ron", Some((0.55, 0.65))),

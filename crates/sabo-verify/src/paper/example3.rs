@@ -28,7 +28,7 @@ use crate::runs::{
 };
 
 /// The patterns: letter, scenario file, what it is.
-pub const PATTERNS: [(&str, &str, &str); 5] = [
+pub(crate) const PATTERNS: [(&str, &str, &str); 5] = [
     ("A", "example3-pattern-a.ron", "flat, square rows"),
     ("B", "example3-pattern-b.ron", "flat, staggered"),
     ("C", "example3-pattern-c.ron", "upright, square rows"),
@@ -38,19 +38,19 @@ pub const PATTERNS: [(&str, &str, &str); 5] = [
 
 /// The back pressure of the scenario files (kPa), replaced for the other
 /// pressures of a plan.
-pub const FILE_PRESSURE_KPA: f64 = 10.0;
+pub(crate) const FILE_PRESSURE_KPA: f64 = 10.0;
 
 /// The back pressures of the verification's full run (kPa): one, the
 /// declared subset that fits CI (docs/verification.md).
-pub const FULL_PRESSURES_KPA: [f64; 1] = [10.0];
+pub(crate) const FULL_PRESSURES_KPA: [f64; 1] = [10.0];
 
 /// The back pressures of the study (`cargo xtask verify --study`, kPa).
-pub const STUDY_PRESSURES_KPA: [f64; 3] = [3.0, 10.0, 30.0];
+pub(crate) const STUDY_PRESSURES_KPA: [f64; 3] = [3.0, 10.0, 30.0];
 
 /// `lower third / upper third` of a profile that grows linearly from zero
 /// at the top (a triangle): the thirds' means are 5/6 and 1/6 of the
 /// bottom value.
-pub const TRIANGLE_RATIO: f64 = 5.0;
+pub(crate) const TRIANGLE_RATIO: f64 = 5.0;
 
 /// The dividing ratio between "uniform" (1) and "triangular"
 /// ([`TRIANGLE_RATIO`]): their geometric mean, `sqrt 5 = 2.24`. A profile
