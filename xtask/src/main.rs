@@ -2,7 +2,7 @@
 //! pattern), run through the alias in `.cargo/config.toml`.
 //!
 //! Tasks:
-//! - `cargo xtask bench`: the benchmark harness ([`bench`]): the scenes of
+//! - `cargo xtask bench`: the benchmark harness ([`bench`](mod@bench)): the scenes of
 //!   `scenarios/bench/`, beside the LAMMPS peer with `--lammps`; `cargo
 //!   xtask bench --help` lists the options. `cargo bench --workspace` runs
 //!   the criterion micro-benchmarks.

@@ -85,7 +85,8 @@ impl BroadPhaseGrid {
     }
 
     /// Total number of candidate pairs.
-    pub fn pair_count(&self) -> usize {
+    #[cfg(test)]
+    fn pair_count(&self) -> usize {
         self.partners.len()
     }
 
@@ -126,7 +127,7 @@ impl BroadPhaseGrid {
     }
 
     /// [`BroadPhaseGrid::rebuild`] with a given skin (m).
-    pub fn rebuild_with_skin(&mut self, snapshot: &BodySnapshot, threshold: usize, skin: f64) {
+    pub(crate) fn rebuild_with_skin(&mut self, snapshot: &BodySnapshot, threshold: usize, skin: f64) {
         self.rebuilds += 1;
         self.skin = skin;
         self.built_at.clear();

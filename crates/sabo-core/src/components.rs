@@ -195,7 +195,7 @@ impl ContactDetail {
 
 impl ContactState {
     /// A new contact (no history) with partner `partner`; its geometry and
-    /// force are set by [`ContactState::set_geometry`] and the law.
+    /// force are set by `ContactState::set_geometry` and the law.
     pub fn new(partner: u32) -> Self {
         Self {
             partner,
@@ -213,7 +213,7 @@ impl ContactState {
     }
 
     /// Keeps what the step and the report need of this step's geometry.
-    pub fn set_geometry(&mut self, g: &Contact) {
+    pub(crate) fn set_geometry(&mut self, g: &Contact) {
         self.warm = g.warm;
         self.overlap = g.overlap;
         self.kind = g.kind;
@@ -224,7 +224,13 @@ impl ContactState {
 
     /// Keeps the law's result: the forces for the report and the Coulomb
     /// state, the force on the owner and the two moments for the sums.
-    pub fn set_force(&mut self, f: ContactForce, force_on_owner: DVec2, moment_on_owner: f64, moment_on_partner: f64) {
+    pub(crate) fn set_force(
+        &mut self,
+        f: ContactForce,
+        force_on_owner: DVec2,
+        moment_on_owner: f64,
+        moment_on_partner: f64,
+    ) {
         self.slipping = f.slipping;
         self.detail.normal_force = f.normal;
         self.detail.shear_force = f.shear;

@@ -133,7 +133,7 @@ pub struct GuardTrip {
     pub step: u64,
     /// Simulated time at the end of that step (s).
     pub time: f64,
-    /// The particles concerned, by index (at most [`LISTED_PARTICLES`]).
+    /// The particles concerned, by index (at most `LISTED_PARTICLES`).
     pub particles: Vec<u32>,
     /// How many particles are concerned in all.
     pub particle_count: usize,

@@ -51,3 +51,23 @@ pub use simulation::{
 pub use bevy_ecs;
 pub use glam::DVec2;
 pub use sabo_geom;
+
+/// What a program that builds a world or writes a plugin needs, in one
+/// import: `use sabo_core::prelude::*;`. The world ([`Simulation`] and its
+/// settings), the step's public sets, the plugin door, the components and
+/// resources a system reads and writes, and the load model's types (the
+/// core's loads and their plugins). Everything else is reached by its
+/// module path.
+pub mod prelude {
+    pub use crate::loads::{
+        BackPressure, BackPressurePlugin, LoadKind, LoadLabel, LoadRecord, Ramp, ServoWall, ServoWallPlugin,
+        ServoWallState, Side, Surcharge, SurchargePlugin,
+    };
+    pub use crate::snapshot::BodySnapshot;
+    pub use crate::{
+        BoundaryLoads, BuildError, Checkpoint, CheckpointError, ContactLaw, CoreLoad, CoreLoads, DVec2, Force, Gravity,
+        LoadsUnsettled, MassProperties, Material, MaterialId, ParticleIndex, ParticleSpec, ParticleState, Pose,
+        RunControl, RunEnd, SaboPlugin, Shape, SimSet, SimTime, Simulation, SimulationConfig, Thickness, TimeStep,
+        Velocity, WallBody, WallIndex, WallLoad, WallSpec,
+    };
+}

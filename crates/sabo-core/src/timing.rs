@@ -32,13 +32,6 @@ pub struct SetTiming {
     last: Option<Instant>,
 }
 
-impl SetTiming {
-    /// Clears the totals (e.g. after warm-up steps).
-    pub fn reset(&mut self) {
-        *self = Self::default();
-    }
-}
-
 /// Starts a step's timing (runs before `SimSet::BroadPhase`).
 pub(crate) fn stamp_start(mut t: ResMut<SetTiming>) {
     t.bypass_change_detection().last = Some(Instant::now());

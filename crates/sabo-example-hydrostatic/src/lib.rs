@@ -21,12 +21,7 @@
 
 use bevy_ecs::prelude::*;
 use sabo_core::loads::back_pressure::{ExposureScratch, expose};
-use sabo_core::loads::{BackPressure, Ramp, Side};
-use sabo_core::snapshot::BodySnapshot;
-use sabo_core::{BoundaryLoads, CoreLoads, DVec2, Force, LoadRecord, ParticleIndex, SaboPlugin, Simulation, Thickness};
-use sabo_scenario::checks::Checks;
-use sabo_scenario::loads::{CheckContext, LoadContext, LoadPlugin};
-use sabo_scenario::units::{Length, Pressure};
+use sabo_runner::prelude::*;
 use serde::{Deserialize, Serialize};
 
 /// The name the load is registered under and scenarios use.

@@ -91,19 +91,19 @@ impl Ellipse {
 
     /// Global vector to local coordinates (rotation by `-phi`).
     #[inline]
-    pub fn vec_to_local(&self, v: DVec2) -> DVec2 {
+    pub(crate) fn vec_to_local(&self, v: DVec2) -> DVec2 {
         DVec2::new(v.dot(self.axis), v.dot(self.minor_axis()))
     }
 
     /// Local vector to global coordinates (rotation by `+phi`).
     #[inline]
-    pub fn vec_to_global(&self, v: DVec2) -> DVec2 {
+    pub(crate) fn vec_to_global(&self, v: DVec2) -> DVec2 {
         self.axis * v.x + self.minor_axis() * v.y
     }
 
     /// Global point to local coordinates (centre at the origin).
     #[inline]
-    pub fn to_local(&self, p: DVec2) -> DVec2 {
+    pub(crate) fn to_local(self, p: DVec2) -> DVec2 {
         self.vec_to_local(p - self.center)
     }
 
@@ -130,7 +130,7 @@ impl Ellipse {
     /// Derivative of [`Ellipse::point_at_param`] with respect to `alpha`:
     /// the counter-clockwise tangent `-a sin(alpha) axis + b cos(alpha) minor`.
     #[inline]
-    pub fn tangent_at_param(&self, cs: DVec2) -> DVec2 {
+    pub(crate) fn tangent_at_param(&self, cs: DVec2) -> DVec2 {
         self.axis * (-self.a * cs.y) + self.minor_axis() * (self.b * cs.x)
     }
 

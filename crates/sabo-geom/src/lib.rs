@@ -48,6 +48,15 @@ pub use ellipse::Ellipse;
 pub use glam::DVec2;
 pub use wall::Wall;
 
+/// The geometry in one import, `use sabo_geom::prelude::*;`: the shapes,
+/// the contact type and the three contact functions.
+pub mod prelude {
+    pub use crate::{
+        Contact, ContactKind, ContactMethod, DVec2, Ellipse, Wall, WarmStart, circle_circle, ellipse_ellipse,
+        ellipse_wall,
+    };
+}
+
 /// Rotates a vector by +90 degrees: `perp(r) = (-r.y, r.x)` (docs/physics.md
 /// section 3).
 #[inline]

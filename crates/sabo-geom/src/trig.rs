@@ -6,8 +6,8 @@
 //! ([`crate::contact::ellipse_ellipse_implicit`]); the wall and the circle need degree 1.
 //!
 //! The root finder the implicit method uses: Halley's method on
-//! [`TrigPoly2::half_tangent_quartic`], `g` as a quartic in the half-angle
-//! tangent of the angle from one end of the arc ([`RootSearch`]), which
+//! `TrigPoly2::half_tangent_quartic`, `g` as a quartic in the half-angle
+//! tangent of the angle from one end of the arc (`RootSearch`), which
 //! needs no square root at all.
 
 use crate::{DVec2, cross};
@@ -22,7 +22,7 @@ pub(crate) struct TrigPoly2 {
 impl TrigPoly2 {
     /// `(g, g')` at `u`.
     #[inline]
-    pub fn value_slope(&self, u: DVec2) -> (f64, f64) {
+    pub(crate) fn value_slope(&self, u: DVec2) -> (f64, f64) {
         let [k0, k1, k2, k3, k4] = self.k;
         let (c2, s2) = (u.x * u.x - u.y * u.y, 2.0 * u.x * u.y);
         (
@@ -33,7 +33,7 @@ impl TrigPoly2 {
 
     /// `(g, g', g'')` at `u`.
     #[inline]
-    pub fn value_slope_curvature(&self, u: DVec2) -> (f64, f64, f64) {
+    pub(crate) fn value_slope_curvature(&self, u: DVec2) -> (f64, f64, f64) {
         let [k0, k1, k2, k3, k4] = self.k;
         let (c2, s2) = (u.x * u.x - u.y * u.y, 2.0 * u.x * u.y);
         (
@@ -47,7 +47,7 @@ impl TrigPoly2 {
     /// `R1 = |(k1, k2)|`, `R2 = |(k3, k4)|`. The `m`-th derivative of `g`
     /// (`m >= 1`) is bounded by `R1 + 2^m R2` everywhere.
     #[inline]
-    pub fn amplitudes(&self) -> (f64, f64) {
+    pub(crate) fn amplitudes(&self) -> (f64, f64) {
         let [_, k1, k2, k3, k4] = self.k;
         // `hypot` (a libm call) only where the squares could overflow or
         // lose digits to underflow.
@@ -95,7 +95,7 @@ impl TrigPoly2 {
     /// tan(t/2)`, a quartic in `s` with the sign of `g`, whose roots are
     /// `g`'s (for `t` in `(-pi, pi)`) and need no square root to polish.
     #[inline]
-    pub fn half_tangent_quartic(&self) -> Quartic {
+    pub(crate) fn half_tangent_quartic(&self) -> Quartic {
         let [k0, k1, k2, k3, k4] = self.k;
         Quartic {
             c: [
@@ -135,7 +135,7 @@ impl Quartic {
     /// `(P, P', P'', P''')` at `s`, by Estrin's scheme (short dependency
     /// chains).
     #[inline]
-    pub fn eval4(&self, s: f64) -> (f64, f64, f64, f64) {
+    pub(crate) fn eval4(&self, s: f64) -> (f64, f64, f64, f64) {
         let [c0, c1, c2, c3, c4] = self.c;
         let s2 = s * s;
         let p = (c0 + c1 * s) + s2 * ((c2 + c3 * s) + c4 * s2);
@@ -156,7 +156,7 @@ impl Quartic {
     /// The first step of Halley's method from `s = 0`, where the
     /// derivatives are the coefficients: no evaluation needed.
     #[inline]
-    pub fn halley_from_zero(&self) -> f64 {
+    pub(crate) fn halley_from_zero(&self) -> f64 {
         let [c0, c1, c2, c3, _] = self.c;
         halley_step(c0, c1, 2.0 * c2, 6.0 * c3).0
     }
@@ -166,7 +166,7 @@ impl Quartic {
     /// [`RootSearch`]), stopping early at the first iterate `s` where
     /// `stop(s)` holds.
     #[inline]
-    pub fn root_until(&self, a: f64, b: f64, neg_a: bool, start: f64, stop: impl Fn(f64) -> bool) -> f64 {
+    pub(crate) fn root_until(&self, a: f64, b: f64, neg_a: bool, start: f64, stop: impl Fn(f64) -> bool) -> f64 {
         let mut search = RootSearch::new(a, b, neg_a, start);
         while !stop(search.s) && !search.step(self) {}
         search.s

@@ -41,7 +41,7 @@
 //! - **Surcharge**: a load that pushes the fill down is taken as a uniform
 //!   surcharge `q = -L_y / (B t)` on the fill top
 //!   ([`surcharge_force_n`], [`crate::analysis::analyse_loaded`]).
-//! - **Warnings**: a side wall's K from fewer than [`FEW_CONTACTS`]
+//! - **Warnings**: a side wall's K from fewer than `FEW_CONTACTS`
 //!   contacts; a stage that ended on its time limit before the next began.
 //!
 //! Each wall's quantities ([`WallDesign`]) are computed with the analysis,
@@ -177,7 +177,7 @@ pub fn surcharge_force_n(loads: &[LoadSummary]) -> f64 {
 }
 
 /// The warnings the analysis finds: a side wall's K from fewer than
-/// [`FEW_CONTACTS`] contacts, a stage that ended on its time limit before
+/// `FEW_CONTACTS` contacts, a stage that ended on its time limit before
 /// the next one began (it never settled).
 pub fn warnings(analysis: &Analysis, stages: &[StageSummary]) -> Vec<String> {
     let mut out = Vec::new();

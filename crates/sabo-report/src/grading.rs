@@ -9,12 +9,12 @@
 //!   particle top above the base). The rough top and the looser layer at
 //!   the walls count in it, so it is lower than the bulk's.
 //! - window: away from the walls and the top, the rectangle from
-//!   [`WINDOW_MARGIN_D`] mean diameters inside the bottom's ends, above
+//!   `WINDOW_MARGIN_D` mean diameters inside the bottom's ends, above
 //!   the base and below the fill surface; the areas of the particles whose
 //!   centres lie in it over its area (the centre-count estimate, unbiased
 //!   for a homogeneous packing: the parts of boundary particles outside
 //!   balance the parts of outside particles inside, on average). NaN where
-//!   the fill is too small for a window of [`MIN_WINDOW_D`] diameters a
+//!   the fill is too small for a window of `MIN_WINDOW_D` diameters a
 //!   side.
 //!
 //! Porosity is `1 - ` solid fraction (2D: area voids over total area).
@@ -24,7 +24,7 @@
 //! which is by mass for one density: the sieve curve's measure), the
 //! uniformity coefficient `Cu = d60 / d10`; and the aspect ratios `a / b`
 //! (min, mean, max, and the count of each value when there are at most
-//! [`MAX_DISTINCT_ASPECTS`] distinct ones).
+//! `MAX_DISTINCT_ASPECTS` distinct ones).
 
 use serde::Serialize;
 
@@ -94,7 +94,7 @@ pub struct Grading {
     /// Largest `a / b`.
     pub aspect_ratio_max: f64,
     /// Each distinct `a / b` with its count, ascending, when there are at
-    /// most [`MAX_DISTINCT_ASPECTS`]; empty otherwise.
+    /// most `MAX_DISTINCT_ASPECTS`; empty otherwise.
     pub aspect_ratio_counts: Vec<AspectCount>,
 }
 

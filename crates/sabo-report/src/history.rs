@@ -68,12 +68,12 @@ pub struct HistoryRow {
 
 impl HistoryRow {
     /// Kinetic energy over its rest threshold (NaN without a criterion).
-    pub fn energy_over_threshold(&self) -> f64 {
+    pub(crate) fn energy_over_threshold(&self) -> f64 {
         self.kinetic_energy_j / self.rest_energy_threshold_j
     }
 
     /// Unbalanced force over its rest threshold (NaN without a criterion).
-    pub fn force_over_threshold(&self) -> f64 {
+    pub(crate) fn force_over_threshold(&self) -> f64 {
         self.unbalanced_force_n / self.rest_force_threshold_n
     }
 }

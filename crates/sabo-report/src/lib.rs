@@ -51,6 +51,15 @@ pub use summary::{
 
 use results_dir as names;
 
+/// The report in one import, `use sabo_report::prelude::*;`: a run's
+/// record, its analysis, the results folder and its writers, the summary.
+pub mod prelude {
+    pub use crate::{
+        Analysis, ReportError, ResultsDir, RunFacts, RunMeta, RunRecord, RunState, Summary, WallGeometry, analyse,
+        read_meta, read_record, write_comparison, write_front_comparison, write_report, write_report_with_history,
+    };
+}
+
 /// Why a report could not be made.
 #[derive(Debug)]
 pub enum ReportError {

@@ -3,7 +3,7 @@
 //!
 //! A [`RunRecord`] is built either from a live [`Simulation`]
 //! ([`RunRecord::from_simulation`], at the end of a run) or from the files
-//! of a results folder ([`crate::tables::read_record`], for `sabo report
+//! of a results folder ([`crate::read_record`], for `sabo report
 //! DIR`). Both give the same numbers bit for bit: the tables write every
 //! `f64` in Rust's shortest round-trip form.
 
@@ -91,7 +91,7 @@ pub struct ParticleRow {
 impl ParticleRow {
     /// Half the height of the particle's bounding box:
     /// `sqrt(a^2 sin^2 phi + b^2 cos^2 phi)`.
-    pub fn half_height(&self) -> f64 {
+    pub(crate) fn half_height(&self) -> f64 {
         let (s, c) = self.angle_rad.sin_cos();
         (self.a_m * self.a_m * s * s + self.b_m * self.b_m * c * c).sqrt()
     }

@@ -54,7 +54,7 @@ pub struct ReposeArgs {
     /// heap is made of.
     #[arg(value_name = "SCENARIO")]
     pub scenario: PathBuf,
-    /// The results folder (DIR/seed-<s>/ each, DIR/repose.json). Default:
+    /// The results folder (`DIR/seed-<s>/` each, `DIR/repose.json`). Default:
     /// results/NAME-repose/.
     #[arg(short, long, value_name = "DIR")]
     pub out: Option<PathBuf>,
@@ -98,7 +98,7 @@ pub struct RunArgs {
     /// Do not draw the progress bar.
     #[arg(long)]
     pub no_progress: bool,
-    /// Run an ensemble of N seeds (DIR/seed-<s>/ each, then ensemble.json
+    /// Run an ensemble of N seeds (`DIR/seed-<s>/` each, then `ensemble.json`
     /// and ensemble.csv: statistics over the seeds). Default: the
     /// scenario's `ensemble.seeds`, else one run; 1: one plain run.
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=10_000))]

@@ -73,7 +73,7 @@ fn save_checkpoint(session: &Session, sim: &mut Simulation, state: &mut RunnerSt
 
 /// Steps the world through the stages from where `state` stands, with
 /// snapshots and checkpoints between steps (the snapshots written on a
-/// thread of their own while the run steps on, [`SnapshotWriter`]; all
+/// thread of their own while the run steps on, `SnapshotWriter`; all
 /// written before a checkpoint and before the results), to the run's results; stops
 /// cleanly on Ctrl-C (a checkpoint and a summary marked interrupted) and
 /// on a tripped guard (a checkpoint, `failure.json` and a summary marked

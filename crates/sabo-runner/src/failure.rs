@@ -35,7 +35,7 @@ pub enum Failure {
         /// The error.
         error: std::io::Error,
         /// Whether the message adds what to do about the error's kind
-        /// ([`io_hint`]): for the files a run writes in its results folder.
+        /// (`io_hint`): for the files a run writes in its results folder.
         advise: bool,
     },
     /// A checkpoint could not be written into the results folder (1).
@@ -121,7 +121,7 @@ impl Failure {
 
     /// A failure to write `what` in the results folder `dir`: `cannot
     /// write WHAT in DIR: ERROR`, with what to do about the error's kind
-    /// ([`io_hint`]).
+    /// (`io_hint`).
     pub fn write(dir: &Path, what: &str, error: std::io::Error) -> Self {
         Failure::Io {
             action: format!("cannot write {what} in"),

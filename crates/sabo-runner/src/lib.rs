@@ -70,6 +70,19 @@ pub mod exit {
 
 pub use sabo_scenario::loads::{CheckContext, LoadContext, LoadPlugin, LoadRegistry};
 
+/// Everything a program of your own needs to add a load or a system and
+/// keep every `sabo` command, in one import: `use sabo_runner::prelude::*;`
+/// gives the [`Runner`], the exit codes and the run's [`failure::Failure`],
+/// and the preludes of sabo-core (the world, the sets, the components, the
+/// plugin door) and sabo-scenario (the load model's scenario side, the
+/// checks, the quantities with units).
+pub mod prelude {
+    pub use crate::failure::Failure;
+    pub use crate::{Runner, exit};
+    pub use sabo_core::prelude::*;
+    pub use sabo_scenario::prelude::*;
+}
+
 /// The `sabo` program with the loads of a program's own: build a binary
 /// of your own that registers them and hands over to the runner,
 ///

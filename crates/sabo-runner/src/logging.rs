@@ -66,7 +66,7 @@ pub(crate) fn default_filter(verbose: u8, quiet: bool) -> String {
     format!("warn,sabo_runner={level},sabo_scenario={level},sabo_core={level},sabo_geom={level}")
 }
 
-/// Installs the subscriber: `RUST_LOG` if set, else [`default_filter`].
+/// Installs the subscriber: `RUST_LOG` if set, else `default_filter`.
 /// A second call (tests) leaves the first in place.
 pub fn init(verbose: u8, quiet: bool) {
     let filter = EnvFilter::try_from_default_env().unwrap_or_else(|_| EnvFilter::new(default_filter(verbose, quiet)));

@@ -1,6 +1,6 @@
 //! The progress display of a run: one line on stderr, at most
 //! [`WIDTH`] (80) columns, redrawn in place when stderr is a terminal and
-//! logged every [`LOG_INTERVAL`] otherwise ([`render`] makes it).
+//! logged every `LOG_INTERVAL` otherwise ([`render`] makes it).
 //!
 //! The bar shows the **approach to rest**, not the clock, when the run has
 //! a rest criterion. Each criterion `i` (the kinetic energy against

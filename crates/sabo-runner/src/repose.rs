@@ -4,7 +4,7 @@
 //!
 //! The heap is the verification's collapse scene
 //! (`scenarios/verify/repose-collapse.ron`, built into the binary:
-//! [`TEMPLATE`]) with the scenario's grains, material, contact law, time
+//! `TEMPLATE`) with the scenario's grains, material, contact law, time
 //! step, gravity and thickness: 300 particles deposited in a box 20 mean
 //! diameters wide, whose right wall a second stage removes, so that the
 //! layer collapses onto an apron and comes to rest as a heap. Every length

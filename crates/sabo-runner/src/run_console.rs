@@ -1,6 +1,6 @@
 //! The console's account of a finished run (`sabo run`, `sabo resume`,
 //! `sabo report`): [`print_report`], and the counted words the commands'
-//! lines share ([`plural`]).
+//! lines share (`plural`).
 
 use crate::driver::Report;
 use crate::output;

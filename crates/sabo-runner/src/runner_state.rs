@@ -42,7 +42,7 @@ pub struct RunnerState {
     #[serde(default = "first_history_row")]
     pub history_next: u64,
     /// The rows of `wall_history.csv` so far: in the checkpoint's own
-    /// [`HISTORY_SECTION`] (every `f64` as its bits), not in this JSON.
+    /// `HISTORY_SECTION` (every `f64` as its bits), not in this JSON.
     #[serde(skip)]
     pub history: WallHistory,
 }

@@ -62,7 +62,7 @@ impl StopRequest {
 
     /// True once a stop has been asked for.
     #[inline]
-    pub fn requested(&self) -> bool {
+    pub(crate) fn requested(&self) -> bool {
         self.flag.load(Ordering::Relaxed)
     }
 

@@ -5,10 +5,10 @@
 //! written one after another in the order they were taken, so the files
 //! are the same as when written in place.
 //!
-//! The runner waits for the writer ([`SnapshotWriter::flush`]) before it
+//! The runner waits for the writer (`SnapshotWriter::flush`) before it
 //! saves a checkpoint, whose series counts every snapshot taken so far as
 //! written, and before the results. A write that fails is reported by the
-//! next [`SnapshotWriter::submit`] or [`SnapshotWriter::flush`].
+//! next `SnapshotWriter::submit` or `SnapshotWriter::flush`.
 
 use std::io;
 use std::sync::mpsc::{self, SyncSender};
@@ -49,7 +49,7 @@ impl SnapshotWriter {
     /// Writes `snapshot`, or queues it for the writer thread (started on
     /// the first). Fails with the error of an earlier snapshot that could
     /// not be written.
-    pub fn submit(&mut self, snapshot: Snapshot) -> io::Result<()> {
+    pub(crate) fn submit(&mut self, snapshot: Snapshot) -> io::Result<()> {
         if !self.background {
             return snapshot.write(&self.dir);
         }
@@ -68,7 +68,7 @@ impl SnapshotWriter {
     }
 
     /// Waits until every snapshot submitted is written; the first error.
-    pub fn flush(&mut self) -> io::Result<()> {
+    pub(crate) fn flush(&mut self) -> io::Result<()> {
         match self.worker.take() {
             Some(w) => finish(w),
             None => Ok(()),

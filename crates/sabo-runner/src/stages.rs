@@ -8,7 +8,7 @@
 //! first stage's start, before the stage's own.
 //!
 //! Where the run stands is [`StageState`] (serializable, for checkpoints):
-//! the stage index and its start time and step. [`begin`] starts a stage
+//! the stage index and its start time and step. `begin` starts a stage
 //! on a world: it measures every wall's load (the at-rest loads ramps may
 //! start from), removes the stage's walls, puts its added walls in place
 //! (refusing one that would cut the fill), switches its loads on, and sets

@@ -1,5 +1,5 @@
 //! The `sabo sweep` command: a sweep run here, or over the ranks of an MPI
-//! launcher ([`crate::sweep_mpi`], feature `mpi`), its error printed and
+//! launcher (`crate::sweep_mpi`, feature `mpi`), its error printed and
 //! its exit code returned. The variant pool both use is [`crate::sweep`].
 
 use sabo_scenario::loads::LoadRegistry;

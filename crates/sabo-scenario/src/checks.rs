@@ -70,7 +70,7 @@ impl Checks {
     }
 
     /// The problems found.
-    pub fn into_diagnostics(self) -> Vec<Diagnostic> {
+    pub(crate) fn into_diagnostics(self) -> Vec<Diagnostic> {
         self.out
     }
 
@@ -106,7 +106,7 @@ impl Checks {
     }
 
     /// `v > 0`, finite.
-    pub fn positive_ratio(&mut self, field: &str, v: f64) {
+    pub(crate) fn positive_ratio(&mut self, field: &str, v: f64) {
         if !(v > 0.0 && v.is_finite()) {
             self.push(field, format!("{v} is out of range; allowed: a ratio > 0"));
         }

@@ -46,6 +46,22 @@ pub use error::{Diagnostic, ErrorKind, ScenarioError};
 pub use schema::Scenario;
 pub use spans::{Position, SpanIndex};
 
+/// What a program that loads scenarios or writes a load kind needs, in one
+/// import: `use sabo_scenario::prelude::*;`. Loading and its errors, the
+/// load model's scenario side ([`loads::LoadPlugin`] and its contexts),
+/// the problems collector, and the quantities with units (but
+/// `units::Velocity` and `units::Stiffness`, whose names the core's
+/// component and law take: write them with their module).
+pub mod prelude {
+    pub use crate::checks::Checks;
+    pub use crate::loads::{CheckContext, LoadContext, LoadPlugin, LoadRegistry};
+    pub use crate::units::{Acceleration, Angle, AngularVelocity, Density, Length, Pressure, Time};
+    pub use crate::{
+        Diagnostic, LoadOptions, LoadedScenario, NamedWall, Scenario, ScenarioError, load_file, load_file_with,
+        load_str, load_str_with, to_ron_string,
+    };
+}
+
 /// The RON extensions every scenario is read with: `implicit_some` (write
 /// `x` for `Some(x)`) and `unwrap_variant_newtypes` (write `Lattice(grain:
 /// ..)` for `Lattice((grain: ..))`).

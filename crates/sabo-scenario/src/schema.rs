@@ -196,7 +196,7 @@ pub struct ReferenceAngles {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct EnsembleSettings {
-    /// How many seeds (members), `1..=`[`MAX_ENSEMBLE_SEEDS`]: member `k`
+    /// How many seeds (members), `1..=``MAX_ENSEMBLE_SEEDS`: member `k`
     /// (from 0) runs with the scenario's `seed` plus `k`, and every
     /// packing's own `seed`, where one is set, plus `k`.
     pub seeds: u32,
@@ -1193,7 +1193,7 @@ pub mod defaults {
         Length::from_si(1.0)
     }
     /// The rolling damping ratio, 0.3.
-    pub fn rolling_damping() -> f64 {
+    pub(crate) fn rolling_damping() -> f64 {
         0.3
     }
 
@@ -1218,19 +1218,19 @@ pub mod defaults {
         1.0
     }
     /// `"fill"`.
-    pub fn fill_material() -> String {
+    pub(crate) fn fill_material() -> String {
         FILL_MATERIAL.to_string()
     }
     /// `Random`.
-    pub fn random_orientation() -> Orientation {
+    pub(crate) fn random_orientation() -> Orientation {
         Orientation::Random
     }
     /// 0 m.
-    pub fn zero_length() -> Length {
+    pub(crate) fn zero_length() -> Length {
         Length::from_si(0.0)
     }
     /// 1 cm.
-    pub fn pile_gap() -> Length {
+    pub(crate) fn pile_gap() -> Length {
         Length::from_si(0.01)
     }
     /// 1000.
@@ -1258,11 +1258,11 @@ pub mod defaults {
         0.1
     }
     /// 0.01: at rest within 1% of the target.
-    pub fn servo_tolerance() -> f64 {
+    pub(crate) fn servo_tolerance() -> f64 {
         0.01
     }
     /// `()`.
-    pub fn unit_params() -> Box<ron::value::RawValue> {
+    pub(crate) fn unit_params() -> Box<ron::value::RawValue> {
         ron::value::RawValue::from_boxed_ron("()".into()).expect("`()` is RON")
     }
     /// 1e-6 (sabo-core's default).
@@ -1278,11 +1278,11 @@ pub mod defaults {
         Some(RestSettings::default())
     }
     /// 60 s.
-    pub fn checkpoint_wall_interval() -> Option<Time> {
+    pub(crate) fn checkpoint_wall_interval() -> Option<Time> {
         Some(Time::from_si(60.0))
     }
     /// 3.
-    pub fn checkpoint_keep() -> u32 {
+    pub(crate) fn checkpoint_keep() -> u32 {
         3
     }
     /// 0.5 (sabo-core's default).
@@ -1298,11 +1298,11 @@ pub mod defaults {
         sabo_core::GuardLimits::default().energy_growth
     }
     /// 2 (sabo-core's default).
-    pub fn clamp_min() -> f64 {
+    pub(crate) fn clamp_min() -> f64 {
         sabo_core::StiffnessClamp::default().min_x
     }
     /// 4e4 (sabo-core's default).
-    pub fn clamp_max() -> f64 {
+    pub(crate) fn clamp_max() -> f64 {
         sabo_core::StiffnessClamp::default().max_x
     }
 }
@@ -1323,7 +1323,7 @@ impl Packing {
 impl Scenario {
     /// The walls some stage adds (`add_walls`): absent from the run's start
     /// until that stage.
-    pub fn added_walls(&self) -> impl Iterator<Item = &str> {
+    pub(crate) fn added_walls(&self) -> impl Iterator<Item = &str> {
         self.stages
             .iter()
             .flat_map(|st| st.add_walls.iter().map(String::as_str))

@@ -46,7 +46,7 @@ const KGF: f64 = STANDARD_GRAVITY;
 
 impl Dimension {
     /// Every dimension, for looking up which one a unit belongs to.
-    pub const ALL: [Dimension; 10] = [
+    pub(crate) const ALL: [Dimension; 10] = [
         Dimension::Length,
         Dimension::Density,
         Dimension::Pressure,
@@ -76,7 +76,7 @@ impl Dimension {
     }
 
     /// The SI unit the value is stored and written in.
-    pub fn si_unit(self) -> &'static str {
+    pub(crate) fn si_unit(self) -> &'static str {
         self.units()[0].0
     }
 
@@ -124,7 +124,7 @@ impl Dimension {
     }
 
     /// The accepted units as a comma-separated list, for messages.
-    pub fn unit_list(self) -> String {
+    pub(crate) fn unit_list(self) -> String {
         self.units().iter().map(|(u, _)| *u).collect::<Vec<_>>().join(", ")
     }
 
@@ -234,7 +234,7 @@ pub(crate) fn format_number(v: f64) -> String {
 
 /// Formats a computed number for a message: four significant digits,
 /// trailing zeros dropped (`0.07`, `1.702e-4`). Not for writing values
-/// back (see [`format_number`]).
+/// back (see `format_number`).
 pub fn short(v: f64) -> String {
     let a = v.abs();
     if v == 0.0 || !v.is_finite() {
@@ -325,7 +325,7 @@ impl<D: Dim> Quantity<D> {
         self.si
     }
 
-    /// Parses a quantity string (see [`parse_quantity`]).
+    /// Parses a quantity string (see `parse_quantity`).
     pub fn parse(text: &str) -> Result<Self, UnitError> {
         parse_quantity(text, D::DIMENSION).map(Self::from_si)
     }

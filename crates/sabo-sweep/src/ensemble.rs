@@ -22,7 +22,7 @@
 //! error `se = sd / sqrt(n)`, median, the 5 % and 95 % quantiles (linear
 //! between order statistics: the `(n - 1) q`-th value, Hyndman and Fan's
 //! type 7, numpy's default), min and max. The quantities come from each
-//! member's `summary.json` ([`QUANTITIES`] lists them with their source);
+//! member's `summary.json` (`QUANTITIES` lists them with their source);
 //! the pressure bands of the figures from each member's
 //! `wall_contacts.csv`.
 
@@ -422,7 +422,7 @@ pub struct Member {
 /// One quantity over the members.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct QuantityStats {
-    /// The quantity's name ([`QUANTITIES`]).
+    /// The quantity's name (`QUANTITIES`).
     pub quantity: String,
     /// The wall it belongs to, [`SIDES`] for the side walls pooled, empty
     /// for the fill and the run.

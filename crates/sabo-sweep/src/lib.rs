@@ -39,6 +39,12 @@ pub use plan::{Kind, Sweep, Variant, plan_file};
 pub use schema::SweepFile;
 pub use table::Table;
 
+/// Sweeps and ensembles in one import, `use sabo_sweep::prelude::*;`: the
+/// sweep file, its plan and the table of results.
+pub mod prelude {
+    pub use crate::{Kind, Sweep, SweepFile, Table, Variant, plan_file};
+}
+
 /// The name of a variant's scenario file in its folder (the input that
 /// `sabo run` reads; the run writes its resolved form beside it).
 pub const VARIANT_SCENARIO: &str = "scenario.ron";

@@ -87,7 +87,7 @@ pub struct Sweep {
 
 impl Sweep {
     /// The axes' names, in order.
-    pub fn axis_names(&self) -> Vec<String> {
+    pub(crate) fn axis_names(&self) -> Vec<String> {
         self.def.axes.iter().map(|a| a.label().to_string()).collect()
     }
 }

@@ -51,7 +51,7 @@ pub fn constant_law(k: f64, zeta: f64, tension: TensionRule) -> ContactLaw {
     }
 }
 
-/// Mass of a particle of semi-axes `a`, `b` at [`DENSITY`], unit thickness.
+/// Mass of a particle of semi-axes `a`, `b` at `DENSITY`, unit thickness.
 pub fn mass(a: f64, b: f64) -> f64 {
     DENSITY * std::f64::consts::PI * a * b
 }
@@ -130,7 +130,7 @@ pub fn support_height(shape: Shape, angle: f64) -> f64 {
     (shape.a * shape.a * s * s + shape.b * shape.b * c * c).sqrt()
 }
 
-/// A world of `config` with the floor of [`add_floor`] (friction `mu`) and
+/// A world of `config` with the floor of `add_floor` (friction `mu`) and
 /// one particle of `shape` at orientation `angle` whose lowest point lies
 /// `gap` above the floor, at x = 0, moving with `velocity`.
 pub fn above_floor(
@@ -223,7 +223,7 @@ pub enum Target {
 
 impl Target {
     /// The reduced mass `m*` of the impact (kg).
-    pub fn reduced_mass(self) -> f64 {
+    pub(crate) fn reduced_mass(self) -> f64 {
         match self {
             Target::Wall => mass(IMPACT_RADIUS, IMPACT_RADIUS),
             Target::Disc => mass(IMPACT_RADIUS, IMPACT_RADIUS) / 2.0,

@@ -31,7 +31,7 @@ pub struct Case {
 /// Significant digits of the numbers a case shows.
 pub(crate) const DIGITS: usize = 4;
 
-/// `v` with [`DIGITS`] significant digits (plain for ordinary magnitudes,
+/// `v` with `DIGITS` significant digits (plain for ordinary magnitudes,
 /// exponent form otherwise).
 pub fn num(v: f64) -> String {
     if !v.is_finite() {
@@ -112,7 +112,13 @@ impl Case {
     }
 
     /// A case from its parts.
-    pub fn from_claim(claim: Claim<'_>, expected: String, measured: String, tolerance: String, pass: bool) -> Self {
+    pub(crate) fn from_claim(
+        claim: Claim<'_>,
+        expected: String,
+        measured: String,
+        tolerance: String,
+        pass: bool,
+    ) -> Self {
         Self {
             name: claim.name.to_string(),
             checked: claim.checked.to_string(),
@@ -197,7 +203,7 @@ impl Section {
     }
 
     /// Failing cases that are listed disagreements with the paper.
-    pub fn known_failures(&self) -> usize {
+    pub(crate) fn known_failures(&self) -> usize {
         self.cases.iter().filter(|c| !c.pass && c.known.is_some()).count()
     }
 }

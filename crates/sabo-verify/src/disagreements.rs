@@ -7,7 +7,7 @@
 //! 1 when every failure is a known one. The list is strict both ways: a
 //! listed case that passes, or one that no longer exists, is an error (the
 //! list must follow the model), and only the paper's comparison sections
-//! ([`PAPER_SECTIONS`]) may be listed: a physics benchmark or Example 1's
+//! (`PAPER_SECTIONS`) may be listed: a physics benchmark or Example 1's
 //! conservation checks are never excused.
 
 use serde::Deserialize;
@@ -29,7 +29,7 @@ pub const EXIT_KNOWN: u8 = 3;
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Disagreement {
-    /// The start of the section's title, one of [`PAPER_SECTIONS`].
+    /// The start of the section's title, one of `PAPER_SECTIONS`.
     pub section: String,
     /// The case's name in that section.
     pub case: String,

@@ -2,12 +2,12 @@
 //! re-run, each claim checked against its expected value, and one report
 //! (`target/verify/REPORT.md`, `target/verify/report.html`).
 //!
-//! - [`case`]: a [`Case`](case::Case) is one checked claim: what is
+//! - [`case`]: a [`case::Case`] is one checked claim: what is
 //!   checked, the expected value and its source, the measured value, the
-//!   tolerance and why, pass or fail; a [`Section`](case::Section) groups
+//!   tolerance and why, pass or fail; a [`case::Section`] groups
 //!   the cases of one benchmark or example with its tables, figures and
 //!   findings.
-//! - [`bench`]: the physics benchmarks, each against an analytic or
+//! - [`bench`](mod@bench): the physics benchmarks, each against an analytic or
 //!   published reference.
 //! - [`paper`]: the paper's Examples 1-3.
 //! - [`disagreements`]: the paper's claims our model does not reproduce,

@@ -135,7 +135,7 @@ pub(crate) fn read_finished(name: &str, dir: &Path) -> Result<FinishedRun, Strin
     })
 }
 
-/// An ensemble of the verification: a scenario over [`SEEDS`] seeds.
+/// An ensemble of the verification: a scenario over `SEEDS` seeds.
 #[derive(Debug)]
 pub struct Ensemble {
     /// The pattern's label.

@@ -60,7 +60,7 @@ impl Encoder {
     }
 
     /// An optional `f64`: a presence byte, then the value.
-    pub fn opt_f64(&mut self, v: Option<f64>) {
+    pub(crate) fn opt_f64(&mut self, v: Option<f64>) {
         self.bool(v.is_some());
         if let Some(v) = v {
             self.f64(v);
@@ -100,7 +100,7 @@ impl<'a> Decoder<'a> {
     }
 
     /// True when every byte has been read.
-    pub fn is_done(&self) -> bool {
+    pub(crate) fn is_done(&self) -> bool {
         self.at == self.bytes.len()
     }
 
@@ -168,7 +168,7 @@ impl<'a> Decoder<'a> {
     }
 
     /// An optional `f64`.
-    pub fn opt_f64(&mut self) -> Result<Option<f64>, CheckpointError> {
+    pub(crate) fn opt_f64(&mut self) -> Result<Option<f64>, CheckpointError> {
         Ok(if self.bool()? { Some(self.f64()?) } else { None })
     }
 

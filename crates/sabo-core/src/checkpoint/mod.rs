@@ -12,7 +12,7 @@
 //! world built from the same scenario makes it step bit for bit as the
 //! world it was taken from.
 //!
-//! The file format ([`Checkpoint::to_bytes`]), version [`FORMAT_VERSION`]:
+//! The file format ([`Checkpoint::to_bytes`]), version `FORMAT_VERSION`:
 //!
 //! | bytes | what |
 //! | --- | --- |
@@ -53,7 +53,7 @@ pub const CORE_SECTION: &str = "core";
 /// Why a checkpoint cannot be read or restored.
 #[derive(Clone, Debug, PartialEq)]
 pub enum CheckpointError {
-    /// The bytes do not start with [`MAGIC`].
+    /// The bytes do not start with `MAGIC`.
     NotACheckpoint,
     /// Written by another format version.
     Version {

@@ -4,7 +4,7 @@
 //! With i's boundary `p(t) = c_i + a_i cos t u_i + b_i sin t v_i` and j's
 //! implicit function `F_j(x) = x'^2/a_j^2 + y'^2/b_j^2 - 1` (eq. 1-b, `x'`,
 //! `y'` in j's frame), `g(t) = F_j(p(t))` is a trigonometric polynomial of
-//! degree 2 ([`TrigPoly2`]). Its sign changes are exactly the intersection
+//! degree 2 (`TrigPoly2`). Its sign changes are exactly the intersection
 //! points `P1`, `P2` that the paper finds as the roots of `L(theta) = 0`
 //! (section 2(3)), and `g < 0` on the arc of i inside j. Unlike `L`, `g` is
 //! smooth everywhere, so its roots can be bracketed and polished safely.
@@ -25,7 +25,7 @@
 //!
 //! Each root is polished on its bracket by Halley's method on `g` written as
 //! a quartic in the half-angle tangent of the angle from an end of the arc
-//! ([`TrigPoly2::half_tangent_quartic`], [`crate::trig::RootSearch`]): no
+//! (`TrigPoly2::half_tangent_quartic`, `crate::trig::RootSearch`): no
 //! square root per step, cubic convergence from starts that cost nothing
 //! (a Halley step from the nearer end, or the quadratic model about the
 //! point that splits an extremum's arc), and the searches of all the roots

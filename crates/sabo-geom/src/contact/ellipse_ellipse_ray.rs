@@ -30,9 +30,9 @@
 //! - Reach window: the ray from A lies on the polar line from `c_i`, so
 //!   when `c_i` is outside j only the polar angles of the cone from `c_i`
 //!   tangent to j can give a finite `L`. The scan covers that window
-//!   ([`WINDOW_SAMPLES`] points, both ends on the cone), or the whole circle
-//!   ([`FULL_SAMPLES`] points) when `c_i` is inside j, plus the polar angles
-//!   of [`PARAM_SAMPLES`] points equally spaced in i's parametric angle.
+//!   (`WINDOW_SAMPLES` points, both ends on the cone), or the whole circle
+//!   (`FULL_SAMPLES` points) when `c_i` is inside j, plus the polar angles
+//!   of `PARAM_SAMPLES` points equally spaced in i's parametric angle.
 //! - Hidden sign changes: between two scan points on the same side of j,
 //!   an extremum of `c` (where the slope of `c` turns) or a Newton probe on
 //!   `c` (where `c` heads for zero) finds an arc of i too narrow for the

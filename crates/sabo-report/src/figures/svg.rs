@@ -97,7 +97,7 @@ impl Svg {
     }
 
     /// A filled polygon.
-    pub fn polygon(&mut self, points: &[(f64, f64)], fill: &str) {
+    pub(crate) fn polygon(&mut self, points: &[(f64, f64)], fill: &str) {
         let mut p = String::new();
         for (x, y) in points {
             let _ = write!(p, "{x:.2},{y:.2} ");
@@ -147,7 +147,7 @@ impl Svg {
     }
 
     /// Text turned by -90 degrees (reading upwards) about `(x, y)`.
-    pub fn text_vertical(&mut self, s: &str, x: f64, y: f64, size: f64, fill: &str) {
+    pub(crate) fn text_vertical(&mut self, s: &str, x: f64, y: f64, size: f64, fill: &str) {
         let d = font::path_data(s, x, y, size, Anchor::Middle);
         let _ = writeln!(
             self.body,
@@ -157,7 +157,7 @@ impl Svg {
     }
 
     /// Starts a group clipped to the rectangle (closed by [`Svg::end_group`]).
-    pub fn begin_clip(&mut self, id: &str, x: f64, y: f64, w: f64, h: f64) {
+    pub(crate) fn begin_clip(&mut self, id: &str, x: f64, y: f64, w: f64, h: f64) {
         let _ = writeln!(
             self.body,
             r#"<clipPath id="{id}"><rect x="{x:.2}" y="{y:.2}" width="{w:.2}" height="{h:.2}"/></clipPath><g clip-path="url(#{id})">"#
@@ -165,12 +165,12 @@ impl Svg {
     }
 
     /// Starts a group with an id.
-    pub fn begin_group(&mut self, id: &str) {
+    pub(crate) fn begin_group(&mut self, id: &str) {
         let _ = writeln!(self.body, r#"<g id="{id}">"#);
     }
 
     /// Ends a group.
-    pub fn end_group(&mut self) {
+    pub(crate) fn end_group(&mut self) {
         self.body.push_str("</g>\n");
     }
 

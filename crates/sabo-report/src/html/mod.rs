@@ -147,7 +147,7 @@ impl Page {
         self
     }
 
-    /// A figure: the SVG document `svg` inline ([`inline_svg`], its ids
+    /// A figure: the SVG document `svg` inline (`inline_svg`, its ids
     /// prefixed by `id`) with a caption.
     pub fn figure(&mut self, id: &str, svg: &str, caption: &str) -> &mut Self {
         let _ = writeln!(

@@ -1,17 +1,17 @@
 //! The settling's playback on `results.html`: frames taken from the
 //! ParaView snapshots the run keeps (`particles.pvd`, `vtk/`), capped and
 //! rounded into a compact JSON block in the page, drawn by a small script
-//! ([`SCRIPT`], plain JavaScript) on a canvas with play/pause and a time
+//! (`SCRIPT`, plain JavaScript) on a canvas with play/pause and a time
 //! slider; without scripts the page shows the final state, drawn here as
 //! an inline SVG.
 //!
 //! A frame holds each particle's centre to 0.1 mm and its angle to 1 mrad
 //! (modulo pi: an ellipse is symmetric), the semi-axes once for all
 //! frames, and the particle-particle contacts carrying at least
-//! [`CHAIN_FRACTION`] of the frame's largest force as `i, j` and the force
+//! `CHAIN_FRACTION` of the frame's largest force as `i, j` and the force
 //! in percent of that largest one (the force chains). The number of frames
-//! is capped so that the frames take about [`BUDGET_BYTES`] at most
-//! ([`frame_cap`]): every snapshot of a small run, fewer, evenly spaced,
+//! is capped so that the frames take about `BUDGET_BYTES` at most
+//! (`frame_cap`): every snapshot of a small run, fewer, evenly spaced,
 //! of a large one; the first and the last always. The final state of the
 //! run (its record) closes the playback when no snapshot was taken at its
 //! time. Everything is read from the folder's files, so `sabo report DIR`
@@ -333,7 +333,7 @@ impl Playback {
     /// ellipses (circles where `a = b`) to scale and the force chains (the contacts of at least a
     /// tenth of the largest force), y up; what the page shows without
     /// scripts.
-    pub fn final_svg(&self) -> String {
+    pub(crate) fn final_svg(&self) -> String {
         let b = self.bounds();
         let (w, h) = (b[2] - b[0], b[3] - b[1]);
         let px = 900.0_f64.min(900.0 * w as f64 / h.max(1) as f64);

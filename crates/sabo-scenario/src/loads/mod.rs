@@ -143,7 +143,7 @@ pub struct LoadContext<'a> {
 
 impl LoadContext<'_> {
     /// The index of the wall named `name`.
-    pub fn wall_index(&self, name: &str) -> Result<usize, String> {
+    pub(crate) fn wall_index(&self, name: &str) -> Result<usize, String> {
         self.walls
             .iter()
             .position(|w| w.name == name)
@@ -294,7 +294,7 @@ impl LoadRegistry {
     }
 
     /// The registered names for messages: `` `a`, `b` ``.
-    pub fn describe_names(&self) -> String {
+    pub(crate) fn describe_names(&self) -> String {
         self.loads
             .keys()
             .map(|k| format!("`{k}`"))

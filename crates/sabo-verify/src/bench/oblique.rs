@@ -51,7 +51,7 @@ fn mass_inertia(shape: Shape) -> (f64, f64) {
 
 /// The engine's impact: `shape` at `angle` approaches the floor with
 /// velocity `v`, no spin, gravity off, undamped linear law (so the normal
-/// restitution is 1), friction [`FRICTION`] (0 with `frictionless`).
+/// restitution is 1), friction `FRICTION` (0 with `frictionless`).
 pub fn engine(shape: Shape, angle: f64, v: DVec2, frictionless: bool) -> Option<Rebound> {
     let (m, _) = mass_inertia(shape);
     let tc = PI * (m / STIFFNESS).sqrt();

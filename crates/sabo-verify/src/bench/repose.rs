@@ -5,7 +5,7 @@
 //!
 //! A layer of the discs collapses when its right wall is removed and comes
 //! to rest as a heap; its free surface (the highest point of the particles
-//! in each column of width [`SURFACE_BIN`]) is fitted by a straight line
+//! in each column of width `SURFACE_BIN`) is fitted by a straight line
 //! from the heap's top down to the toe, between [`BAND`] of its height. The
 //! slope's angle is the angle of repose (Nedderman, *Statics and Kinematics
 //! of Granular Materials*, 1992, ch. 1: the usual measure of the friction

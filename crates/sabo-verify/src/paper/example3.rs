@@ -53,7 +53,7 @@ pub(crate) const STUDY_PRESSURES_KPA: [f64; 3] = [3.0, 10.0, 30.0];
 pub(crate) const TRIANGLE_RATIO: f64 = 5.0;
 
 /// The dividing ratio between "uniform" (1) and "triangular"
-/// ([`TRIANGLE_RATIO`]): their geometric mean, `sqrt 5 = 2.24`. A profile
+/// (`TRIANGLE_RATIO`): their geometric mean, `sqrt 5 = 2.24`. A profile
 /// is triangular above it and near uniform between its inverse and it.
 pub fn divide() -> f64 {
     TRIANGLE_RATIO.sqrt()
