@@ -159,6 +159,42 @@ pub struct ContactState {
     pub slipping: bool,
     /// What the report shows of the contact; the step never reads it.
     pub detail: ContactDetail,
+    /// The dashpot coefficients of the pair under a constant stiffness,
+    /// computed on the contact's first evaluation and kept (they depend on
+    /// nothing that changes while the contact lasts).
+    pub damping: DampingCache,
+}
+
+/// The dashpot coefficients `(eta_n, eta_s)` of a contact under a constant
+/// stiffness (eq. 19's `eta = 2 zeta sqrt(m k)` with `k` and the masses
+/// fixed for the contact's life), or none yet. A cache, not state: it is
+/// not checkpointed (a restored contact computes it again, to the same
+/// bits) and two caches always compare equal. Negative: not computed yet
+/// (a dashpot coefficient is never negative).
+#[derive(Clone, Copy, Debug)]
+pub struct DampingCache(pub [f64; 2]);
+
+impl DampingCache {
+    /// Not computed yet.
+    pub const NONE: Self = Self([-1.0; 2]);
+
+    /// The cached `(eta_n, eta_s)`, if computed.
+    #[inline]
+    pub fn get(self) -> Option<(f64, f64)> {
+        (self.0[0] >= 0.0).then_some((self.0[0], self.0[1]))
+    }
+}
+
+impl Default for DampingCache {
+    fn default() -> Self {
+        Self::NONE
+    }
+}
+
+impl PartialEq for DampingCache {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
 }
 
 /// The report's view of a contact in the last step: geometry in the
@@ -209,6 +245,7 @@ impl ContactState {
             kind: ContactKind::Lens,
             slipping: false,
             detail: ContactDetail::default(),
+            damping: DampingCache::NONE,
         }
     }
 
@@ -290,12 +327,13 @@ mod tests {
     #[test]
     fn contact_record_stays_compact() {
         // The step walks every contact record twice (the contacts pass,
-        // the force sums): 112 bytes of step state (104 before the rolling
-        // spring of issue 19) plus 56 of report detail (issue 8; the record
-        // with the whole geometry was 264).
+        // the force sums): 128 bytes of step state (104 before the rolling
+        // spring of issue 19, 112 before the damping cache of issue 18)
+        // plus 56 of report detail (issue 8; the record with the whole
+        // geometry was 264).
         assert_eq!(std::mem::size_of::<ContactDetail>(), 56);
         assert!(
-            std::mem::size_of::<ContactState>() <= 168,
+            std::mem::size_of::<ContactState>() <= 184,
             "{}",
             std::mem::size_of::<ContactState>()
         );

@@ -104,7 +104,18 @@ impl LawContext<'_> {
             self.thickness,
         );
         let k_s = self.law.shear_ratio * k_n;
-        let (eta_n, eta_s) = self.law.damping(k_n, m_i, m_j);
+        // Under a constant stiffness the dashpots depend only on the pair:
+        // computed once per contact (the sqrt and the reduced mass's
+        // division were a third of this function's time).
+        let (eta_n, eta_s) = match (self.law.stiffness, c.damping.get()) {
+            (crate::Stiffness::Constant { .. }, Some(eta)) => eta,
+            (crate::Stiffness::Constant { .. }, None) => {
+                let eta = self.law.damping(k_n, m_i, m_j);
+                c.damping.0 = [eta.0, eta.1];
+                eta
+            }
+            (crate::Stiffness::Paper, _) => self.law.damping(k_n, m_i, m_j),
+        };
         let mu = mat_i.friction.min(mat_j.friction);
         let (du_n, du_s) = (du.dot(g.normal), du.dot(g.tangent));
         let f = advance_springs(

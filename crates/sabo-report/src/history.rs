@@ -303,8 +303,11 @@ impl WallHistory {
             .iter()
             .enumerate()
             .map(|(k, name)| {
-                let end = last.walls.get(k).map_or(0.0, |s| s.normal_n);
-                let before = start.walls.get(k).map_or(0.0, |s| s.normal_n);
+                // `+ 0.0` turns a -0.0 (a wall without contacts) into 0.0,
+                // as the history's CSV writes it: `sabo report DIR`, which
+                // reads the history back, gives the same summary bytes.
+                let end = last.walls.get(k).map_or(0.0, |s| s.normal_n) + 0.0;
+                let before = start.walls.get(k).map_or(0.0, |s| s.normal_n) + 0.0;
                 WallDrift {
                     wall: name.clone(),
                     normal_force_n: end,
@@ -458,6 +461,26 @@ mod tests {
         assert!(c.unbalanced_force_over_rest_threshold.is_nan());
         assert_eq!(relative_change(0.0, 0.0), 0.0);
         assert!(relative_change(1.0, 0.0).is_nan());
+    }
+
+    /// A wall without contacts has a normal force of -0.0 in the run; the
+    /// history's CSV writes it as `0` and `sabo report DIR` reads back
+    /// +0.0: the convergence block is the same either way (the summary's
+    /// bytes do not depend on which one made it).
+    #[test]
+    fn convergence_reads_the_same_from_the_run_and_from_its_csv() {
+        let mut h = WallHistory::new(vec!["left".into()]);
+        for k in 0..=10 {
+            h.rows.push(row(1, k, k as f64 / 10.0, -0.0));
+        }
+        let run = h.convergence().unwrap();
+        let read = WallHistory::parse(&h.to_csv(), "h.csv", &h.walls).unwrap();
+        let report = read.convergence().unwrap();
+        for c in [&run, &report] {
+            assert!(c.walls[0].normal_force_n.is_sign_positive());
+            assert!(c.walls[0].normal_force_window_start_n.is_sign_positive());
+        }
+        assert_eq!(format!("{:?}", run.walls), format!("{:?}", report.walls));
     }
 
     #[test]

@@ -144,6 +144,7 @@ fn get_contact(d: &mut Decoder) -> Result<ContactState, CheckpointError> {
         kind,
         slipping,
         detail,
+        damping: crate::DampingCache::NONE,
     })
 }
 
