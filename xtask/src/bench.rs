@@ -13,7 +13,15 @@
 //! back to back. Writes `target/bench/bench.json` and `target/bench/bench.md`;
 //! `--compare FILE` prints the ratio to an earlier `bench.json`. Each
 //! repetition also runs the paper's Example 1 end to end
-//! ([`bench_example1`], `--only example1`; `target/bench/example1.json`).
+//! ([`bench_example1`], `--only example1`; `target/bench/example1.json`),
+//! and the run measures the ellipse contact kernel on sabo-geom's hard mix
+//! once ([`bench_kernel`], criterion, `--only kernel`).
+//!
+//! `--executor` instead runs the 20,000 and 200,000 falling and resting
+//! disc cases with bevy's single-threaded executor (the core's own) and
+//! with its multi-threaded one, back to back in each repetition (the
+//! worker built with `--features multi-executor`, `SABO_EXECUTOR` picking
+//! the executor), and reports both medians and their ratio.
 //!
 //! The scenes are `scenarios/bench/{discs,ellipses}-N.ron` (falling from a
 //! loose lattice); a resting case is the settled 2,000-particle bed
@@ -28,7 +36,7 @@ use std::process::Command;
 use serde::{Deserialize, Serialize};
 
 use crate::bench_case::{CaseResult, set_names};
-use crate::bench_example1;
+use crate::{bench_example1, bench_kernel};
 
 /// Simulated time over which a bed settles before it is saved (s): the
 /// lattice lands by about 0.9 s; 3 s leaves it still.
@@ -169,6 +177,43 @@ pub struct LammpsResult {
     pub memory_mib: f64,
 }
 
+/// What `bench.json` holds: the cases, the kernel rows, the executor
+/// comparison (each empty where not run).
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+pub struct Report {
+    /// One row per case and thread count.
+    pub cases: Vec<Row>,
+    /// The contact kernel on the hard mix ([`bench_kernel`]).
+    #[serde(default)]
+    pub kernel: Vec<bench_kernel::KernelRow>,
+    /// The executor comparison (`--executor`).
+    #[serde(default)]
+    pub executor: Vec<ExecutorRow>,
+}
+
+/// One case at one thread count under both bevy executors.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct ExecutorRow {
+    /// Case name.
+    pub case: String,
+    /// Particles.
+    pub particles: usize,
+    /// Threads (the world's rayon pool, bevy's task pool and rayon's
+    /// global pool alike).
+    pub threads: usize,
+    /// Steps timed.
+    pub steps: u64,
+    /// Median ns per particle-step with the single-threaded executor.
+    pub single_ns_per_particle_step: f64,
+    /// Median ns per particle-step with the multi-threaded executor.
+    pub multi_ns_per_particle_step: f64,
+    /// Median over repetitions of multi / single particle-steps/s, each
+    /// pair run back to back (above 1: the multi-threaded one is faster).
+    pub multi_over_single: f64,
+    /// Repetitions.
+    pub reps: usize,
+}
+
 /// One repetition of a case: ours and, where run, LAMMPS's right after.
 type RunPair = (CaseResult, Option<LammpsResult>);
 
@@ -216,6 +261,7 @@ struct Options {
     only: Vec<String>,
     threads: Vec<usize>,
     settle: bool,
+    executor: bool,
 }
 
 fn parse(args: &[String], root: &Path) -> Result<Options, String> {
@@ -227,6 +273,7 @@ fn parse(args: &[String], root: &Path) -> Result<Options, String> {
         only: Vec::new(),
         threads: vec![1, 2],
         settle: false,
+        executor: false,
     };
     let mut it = args.iter();
     while let Some(flag) = it.next() {
@@ -235,6 +282,7 @@ fn parse(args: &[String], root: &Path) -> Result<Options, String> {
             "--reps" => o.reps = value()?.parse().map_err(|e| format!("bench: --reps: {e}"))?,
             "--large" => o.large = true,
             "--settle" => o.settle = true,
+            "--executor" => o.executor = true,
             "--lammps" => o.lammps = Some(root.join("xtask/lammps")),
             "--lammps-dir" => o.lammps = Some(value()?.into()),
             "--compare" => o.compare = Some(value()?.into()),
@@ -256,20 +304,27 @@ fn parse(args: &[String], root: &Path) -> Result<Options, String> {
 
 /// Usage of `cargo xtask bench`.
 pub const USAGE: &str = "usage: cargo xtask bench [--reps N] [--large] [--lammps | --lammps-dir DIR] \
-[--only SUBSTRING].. [--threads 1,2] [--compare FILE] [--settle]
+[--only SUBSTRING].. [--threads 1,2] [--compare FILE] [--settle] [--executor]
   --reps N        repetitions per case, medians reported (default 3)
   --large         add the 1,000,000-particle cases
   --lammps        run the LAMMPS peer beside each disc case (`lmp` and `mpirun` on PATH;
                   inputs from xtask/lammps, or --lammps-dir DIR)
   --only S        only cases whose name contains S (repeatable), e.g. --only discs-resting;
-                  --only example1: Example 1 end to end (`sabo` with no arguments)
+                  --only example1: Example 1 end to end (`sabo` with no arguments);
+                  --only kernel: the ellipse contact kernel on the hard mix (criterion,
+                  `cargo bench -p sabo-geom --bench contact -- ellipse_hard`; in every run without --only)
   --threads LIST  thread counts (default 1,2)
   --compare FILE  print the ratio of each case to an earlier target/bench/bench.json
-  --settle        settle the beds of the resting cases again and rewrite scenarios/bench/bed-*.csv";
+  --settle        settle the beds of the resting cases again and rewrite scenarios/bench/bed-*.csv
+  --executor      instead: the 20,000 and 200,000 falling and resting disc cases (or those of --only)
+                  with bevy's single- and multi-threaded executors back to back, medians and ratio";
 
 /// Runs `cargo xtask bench ARGS` from the workspace `root`.
 pub fn main(args: &[String], root: &Path) -> Result<(), String> {
     let opts = parse(args, root)?;
+    if opts.executor {
+        return executors(&opts, root);
+    }
     let worker = build_release(root, "xtask", "xtask")?;
     for shape in ["discs", "ellipses"] {
         for n in BED_SIZES {
@@ -303,12 +358,18 @@ pub fn main(args: &[String], root: &Path) -> Result<(), String> {
         true => Some(build_release(root, "sabo-runner", "sabo")?),
         false => None,
     };
-    if cases.is_empty() && example1.is_none() {
+    let kernel = selected(bench_kernel::NAME);
+    if cases.is_empty() && example1.is_none() && !kernel {
         return Err("bench: no case matches --only".into());
     }
     let out_dir = crate::target_dir(root).join("bench");
     let mut example1_runs = Vec::new();
     std::fs::create_dir_all(&out_dir).map_err(|e| format!("{}: {e}", out_dir.display()))?;
+    // Once: criterion takes its own samples.
+    let kernel_rows = match kernel {
+        true => bench_kernel::run(root, &out_dir)?,
+        false => Vec::new(),
+    };
     // runs[(case, threads)]: ours and LAMMPS's, one pair per repetition.
     let mut runs: BTreeMap<(usize, usize), Vec<RunPair>> = BTreeMap::new();
     for rep in 0..opts.reps {
@@ -358,13 +419,21 @@ pub fn main(args: &[String], root: &Path) -> Result<(), String> {
         }
     }
     let rows: Vec<Row> = runs.iter().map(|(&(k, _), v)| summarize(&cases[k], v)).collect();
-    let json = serde_json::to_string_pretty(&rows).map_err(|e| e.to_string())?;
-    // No table when only the end-to-end case ran.
+    let report = Report {
+        cases: rows.clone(),
+        kernel: kernel_rows,
+        executor: Vec::new(),
+    };
+    let json = serde_json::to_string_pretty(&report).map_err(|e| e.to_string())?;
+    // No table when only the end-to-end case or the kernel ran.
     let mut md = if rows.is_empty() {
         String::new()
     } else {
         markdown(&rows)
     };
+    if !report.kernel.is_empty() {
+        md.push_str(&bench_kernel::markdown(&report.kernel));
+    }
     if example1.is_some() {
         let e2e = bench_example1::summarize(example1_runs, median);
         md.push_str(&bench_example1::markdown(&e2e));
@@ -383,11 +452,17 @@ pub fn main(args: &[String], root: &Path) -> Result<(), String> {
 
 /// `cargo build --release -p PACKAGE`; the path of its binary `binary`.
 pub fn build_release(root: &Path, package: &str, binary: &str) -> Result<PathBuf, String> {
+    build_release_with(root, package, binary, &[])
+}
+
+/// [`build_release`] with more arguments for cargo (e.g. `--features`).
+fn build_release_with(root: &Path, package: &str, binary: &str, extra: &[&str]) -> Result<PathBuf, String> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    eprintln!("bench: cargo build --release -p {package}");
+    eprintln!("bench: cargo build --release -p {package} {}", extra.join(" "));
     let status = Command::new(cargo)
         .current_dir(root)
         .args(["build", "--release", "--quiet", "-p", package])
+        .args(extra)
         .status()
         .map_err(|e| format!("bench: cannot run cargo: {e}"))?;
     if !status.success() {
@@ -398,8 +473,14 @@ pub fn build_release(root: &Path, package: &str, binary: &str) -> Result<PathBuf
 
 /// Runs the worker; its stdout.
 fn run_worker(worker: &Path, args: &[String]) -> Result<String, String> {
+    run_worker_env(worker, args, &[])
+}
+
+/// [`run_worker`] with environment variables set for it.
+fn run_worker_env(worker: &Path, args: &[String], env: &[(&str, String)]) -> Result<String, String> {
     let out = Command::new(worker)
         .args(args)
+        .envs(env.iter().map(|(k, v)| (k, v)))
         .output()
         .map_err(|e| format!("bench: cannot run {}: {e}", worker.display()))?;
     if !out.status.success() {
@@ -608,11 +689,27 @@ pub fn markdown(rows: &[Row]) -> String {
     s
 }
 
+/// A `bench.json`: a [`Report`], or the bare array of rows that runs
+/// before the kernel rows wrote.
+#[derive(Deserialize)]
+#[serde(untagged)]
+enum BenchJson {
+    Report(Report),
+    Rows(Vec<Row>),
+}
+
+/// The case rows of a `bench.json` in either form.
+fn read_rows(text: &str) -> Result<Vec<Row>, serde_json::Error> {
+    Ok(match serde_json::from_str(text)? {
+        BenchJson::Report(r) => r.cases,
+        BenchJson::Rows(rows) => rows,
+    })
+}
+
 /// Ratio of each row's particle-steps/s to the same case in `file`.
 fn compare(file: &Path, rows: &[Row]) -> Result<String, String> {
     let text = std::fs::read_to_string(file).map_err(|e| format!("bench: --compare {}: {e}", file.display()))?;
-    let old: Vec<Row> = serde_json::from_str(&text)
-        .map_err(|e| format!("bench: --compare {}: not a bench.json: {e}", file.display()))?;
+    let old = read_rows(&text).map_err(|e| format!("bench: --compare {}: not a bench.json: {e}", file.display()))?;
     let mut s = String::from(
         "| case | threads | now ns/particle-step | then | speed-up (then / now) |\n|---|---|---|---|---|\n",
     );
@@ -629,6 +726,135 @@ fn compare(file: &Path, rows: &[Row]) -> Result<String, String> {
         }
     }
     Ok(s)
+}
+
+/// The cases of `--executor`: the 20,000 and 200,000 falling and resting
+/// discs.
+fn executor_cases() -> Vec<Case> {
+    cases(false)
+        .into_iter()
+        .filter(|c| c.shape == "discs" && (c.n == 20_000 || c.n == 200_000))
+        .collect()
+}
+
+/// `cargo xtask bench --executor`: each case of [`executor_cases`] (those
+/// of `--only`, if given) at each thread count with bevy's single-threaded
+/// and multi-threaded executors back to back, the order alternating
+/// between repetitions; both medians and the ratio, in `bench.json`
+/// (`executor`) and `bench.md`.
+fn executors(opts: &Options, root: &Path) -> Result<(), String> {
+    let worker = build_release_with(root, "xtask", "xtask", &["--features", "multi-executor"])?;
+    let cases: Vec<Case> = executor_cases()
+        .into_iter()
+        .filter(|c| opts.only.is_empty() || opts.only.iter().any(|s| c.name().contains(s.as_str())))
+        .collect();
+    if cases.is_empty() {
+        return Err("bench: --executor: no case matches --only (discs-{falling,resting}-{20000,200000})".into());
+    }
+    let out_dir = crate::target_dir(root).join("bench");
+    std::fs::create_dir_all(&out_dir).map_err(|e| format!("{}: {e}", out_dir.display()))?;
+    // runs[(case, threads)]: (single, multi) per repetition.
+    let mut runs: BTreeMap<(usize, usize), Vec<(CaseResult, CaseResult)>> = BTreeMap::new();
+    for rep in 0..opts.reps {
+        for (k, case) in cases.iter().enumerate() {
+            for &t in &opts.threads {
+                let mut args = case.worker_args(root);
+                args.extend([
+                    "--threads".into(),
+                    t.to_string(),
+                    "--steps".into(),
+                    case.steps.to_string(),
+                ]);
+                let order = if rep % 2 == 0 {
+                    ["single", "multi"]
+                } else {
+                    ["multi", "single"]
+                };
+                let mut got = BTreeMap::new();
+                for executor in order {
+                    let env = [
+                        ("SABO_EXECUTOR", executor.to_string()),
+                        ("RAYON_NUM_THREADS", t.to_string()),
+                    ];
+                    let r: CaseResult = serde_json::from_str(&run_worker_env(&worker, &args, &env)?)
+                        .map_err(|e| format!("bench: worker output: {e}"))?;
+                    if r.executor != executor {
+                        return Err(format!("bench: the worker ran `{}`, not `{executor}`", r.executor));
+                    }
+                    eprintln!(
+                        "bench: rep {}/{} {} threads {t} {executor}: {:.1} ns/particle-step",
+                        rep + 1,
+                        opts.reps,
+                        case.name(),
+                        ns_per_particle_step(&r)
+                    );
+                    got.insert(executor, r);
+                }
+                let (single, multi) = (got.remove("single"), got.remove("multi"));
+                if let (Some(single), Some(multi)) = (single, multi) {
+                    runs.entry((k, t)).or_default().push((single, multi));
+                }
+            }
+        }
+    }
+    let rows: Vec<ExecutorRow> = runs
+        .iter()
+        .map(|(&(k, _), v)| summarize_executors(&cases[k], v))
+        .collect();
+    let report = Report {
+        executor: rows,
+        ..Report::default()
+    };
+    let json = serde_json::to_string_pretty(&report).map_err(|e| e.to_string())?;
+    let md = executor_markdown(&report.executor);
+    std::fs::write(out_dir.join("bench.json"), json).map_err(|e| e.to_string())?;
+    std::fs::write(out_dir.join("bench.md"), &md).map_err(|e| e.to_string())?;
+    println!("{md}");
+    eprintln!("bench: wrote {}/bench.json and bench.md", out_dir.display());
+    Ok(())
+}
+
+/// ns per particle-step of one run.
+fn ns_per_particle_step(r: &CaseResult) -> f64 {
+    r.wall_s * 1e9 / (r.particles as f64 * r.steps as f64).max(1.0)
+}
+
+/// The medians of one case at one thread count under both executors.
+fn summarize_executors(case: &Case, runs: &[(CaseResult, CaseResult)]) -> ExecutorRow {
+    let first = &runs[0].0;
+    ExecutorRow {
+        case: case.name(),
+        particles: first.particles,
+        threads: first.threads,
+        steps: first.steps,
+        single_ns_per_particle_step: median(runs.iter().map(|(s, _)| ns_per_particle_step(s)).collect()),
+        multi_ns_per_particle_step: median(runs.iter().map(|(_, m)| ns_per_particle_step(m)).collect()),
+        multi_over_single: median(runs.iter().map(|(s, m)| s.wall_s / m.wall_s).collect()),
+        reps: runs.len(),
+    }
+}
+
+/// The executor comparison as a markdown table.
+pub fn executor_markdown(rows: &[ExecutorRow]) -> String {
+    let mut s = String::from(
+        "| case | N | threads | steps | single-threaded executor ns/particle-step | \
+         multi-threaded executor ns/particle-step | multi / single particle-steps/s | reps |\n\
+         |---|---|---|---|---|---|---|---|\n",
+    );
+    for r in rows {
+        s.push_str(&format!(
+            "| {} | {} | {} | {} | {:.1} | {:.1} | {:.2} | {} |\n",
+            r.case,
+            r.particles,
+            r.threads,
+            r.steps,
+            r.single_ns_per_particle_step,
+            r.multi_ns_per_particle_step,
+            r.multi_over_single,
+            r.reps
+        ));
+    }
+    s
 }
 
 #[cfg(test)]
@@ -654,6 +880,54 @@ Loop time of 0.437981 on 1 procs for 20000 steps with 179 atoms
         // v_coord counts each pair twice.
         assert_eq!(r.pair_contacts_per_particle, 3.4189944 / 2.0);
         assert!(parse_lammps("ERROR: no data", 1).is_none());
+    }
+
+    /// `--compare` reads both forms of `bench.json`: the report object and
+    /// the bare array of rows of earlier runs.
+    #[test]
+    fn reads_both_bench_json_forms() {
+        let row = Row {
+            case: "discs-resting-179".into(),
+            particles: 179,
+            threads: 1,
+            steps: 10,
+            particle_steps_per_s: 1e7,
+            ns_per_particle_step: 100.0,
+            contacts_per_particle: 2.0,
+            ns_per_contact: 50.0,
+            peak_bytes_per_particle: 900.0,
+            set_share: BTreeMap::new(),
+            lammps_particle_steps_per_s: None,
+            lammps_contacts_per_particle: None,
+            lammps_bytes_per_particle: None,
+            ratio_to_lammps: None,
+            reps: 1,
+        };
+        let old = serde_json::to_string(&vec![row.clone()]).unwrap();
+        let new = serde_json::to_string(&Report {
+            cases: vec![row],
+            ..Report::default()
+        })
+        .unwrap();
+        for text in [old, new] {
+            let rows = read_rows(&text).unwrap();
+            assert_eq!(rows.len(), 1);
+            assert_eq!(rows[0].case, "discs-resting-179");
+        }
+    }
+
+    #[test]
+    fn executor_cases_are_the_large_disc_ones() {
+        let names: Vec<String> = executor_cases().iter().map(Case::name).collect();
+        assert_eq!(
+            names,
+            [
+                "discs-falling-20000",
+                "discs-falling-200000",
+                "discs-resting-20000",
+                "discs-resting-200000"
+            ]
+        );
     }
 
     #[test]

@@ -7,6 +7,12 @@
 //! wider (the resting case), steps it, and prints one JSON object
 //! ([`CaseResult`]) on stdout. With `--settle FILE` it instead steps the
 //! scene and writes the final particles as a bed file.
+//!
+//! The environment variable `SABO_EXECUTOR` picks the step schedule's
+//! executor: `single` (the default, the core's own) or `multi` (bevy's
+//! multi-threaded executor on a task pool of `--threads` threads; needs the
+//! worker built with `--features multi-executor`, as `cargo xtask bench
+//! --executor` builds it).
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -24,6 +30,9 @@ pub struct CaseResult {
     pub particles: usize,
     /// Worker threads.
     pub threads: usize,
+    /// The step schedule's executor: `single` or `multi` (`SABO_EXECUTOR`).
+    #[serde(default)]
+    pub executor: String,
     /// Steps timed.
     pub steps: u64,
     /// Wall-clock time of the timed steps (s).
@@ -102,6 +111,7 @@ pub fn main(args: &[String]) -> Result<(), String> {
         println!("{width}");
         return Ok(());
     }
+    let executor = set_executor(&mut sim, args.threads)?;
     for _ in 0..args.warm {
         sim.step();
     }
@@ -126,6 +136,7 @@ pub fn main(args: &[String]) -> Result<(), String> {
     let result = CaseResult {
         particles: n,
         threads: args.threads,
+        executor: executor.into(),
         steps: args.steps,
         wall_s,
         pair_contacts_per_particle: pairs as f64 / per,
@@ -137,6 +148,46 @@ pub fn main(args: &[String]) -> Result<(), String> {
     let json = serde_json::to_string(&result).map_err(|e| format!("bench-case: {e}"))?;
     println!("{json}");
     Ok(())
+}
+
+/// Sets the step schedule's executor from `SABO_EXECUTOR` (`single`, the
+/// default, or `multi`); its name.
+fn set_executor(sim: &mut Simulation, threads: usize) -> Result<&'static str, String> {
+    match std::env::var("SABO_EXECUTOR").as_deref() {
+        Err(_) | Ok("" | "single") => Ok("single"),
+        Ok("multi") => multi_executor(sim, threads).map(|()| "multi"),
+        Ok(other) => Err(format!("bench-case: SABO_EXECUTOR={other}; allowed: single, multi")),
+    }
+}
+
+/// Bevy's multi-threaded executor on a compute task pool of `threads`
+/// threads. A rayon loop inside a system that runs on one of the pool's
+/// threads goes to rayon's global pool (`RAYON_NUM_THREADS`, which the
+/// harness sets to `threads`), not to the world's own.
+#[cfg(feature = "multi-executor")]
+fn multi_executor(sim: &mut Simulation, threads: usize) -> Result<(), String> {
+    use bevy_tasks::{ComputeTaskPool, TaskPoolBuilder};
+    let pool = ComputeTaskPool::get_or_init(|| TaskPoolBuilder::new().num_threads(threads.max(1)).build());
+    if pool.thread_num() != threads.max(1) {
+        return Err(format!(
+            "bench-case: bevy's task pool has {} threads, not {threads}",
+            pool.thread_num()
+        ));
+    }
+    sim.set_executor(sabo_core::bevy_ecs::schedule::MultiThreadedExecutor::new());
+    Ok(())
+}
+
+/// Without the `multi-executor` feature bevy's task pool has no threads
+/// (the multi-threaded executor would run every system on the calling
+/// thread), so `multi` is refused.
+#[cfg(not(feature = "multi-executor"))]
+fn multi_executor(_: &mut Simulation, _: usize) -> Result<(), String> {
+    Err(
+        "bench-case: SABO_EXECUTOR=multi needs the worker built with `--features multi-executor` \
+         (`cargo xtask bench --executor` builds it so)"
+            .into(),
+    )
 }
 
 /// The scene's world and its box width; with a bed, the bed tiled `tile`

@@ -3,8 +3,10 @@
 //!
 //! Tasks:
 //! - `cargo xtask bench`: the benchmark harness ([`bench`](mod@bench)): the scenes of
-//!   `scenarios/bench/`, beside the LAMMPS peer with `--lammps`; `cargo
-//!   xtask bench --help` lists the options. `cargo bench --workspace` runs
+//!   `scenarios/bench/`, beside the LAMMPS peer with `--lammps`, the
+//!   contact kernel on a hard mix ([`bench_kernel`]), bevy's two executors
+//!   side by side with `--executor`; `cargo xtask bench --help` lists the
+//!   options. `cargo bench --workspace` runs
 //!   the criterion micro-benchmarks.
 //! - `cargo xtask ci`: runs `.ci/run`, the one definition of CI (format,
 //!   clippy, tests, the verification, the MPI build).
@@ -17,6 +19,7 @@ use std::process::{Command, ExitCode};
 mod bench;
 mod bench_case;
 mod bench_example1;
+mod bench_kernel;
 #[cfg(test)]
 mod module_cycles;
 mod verify;

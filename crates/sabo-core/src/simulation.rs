@@ -463,6 +463,16 @@ impl Simulation {
         self
     }
 
+    /// Replaces the executor of the step schedule, bevy's single-threaded
+    /// one by default (`schedule.rs` says why). For measurements only:
+    /// `cargo xtask bench --executor` sets
+    /// [`bevy_ecs::schedule::MultiThreadedExecutor`] this way to compare the
+    /// two.
+    pub fn set_executor(&mut self, executor: impl bevy_ecs::schedule::SystemExecutor + 'static) -> &mut Self {
+        self.schedule.set_executor(executor);
+        self
+    }
+
     /// Measures the wall-clock time of each system set from now on, read
     /// with [`Simulation::set_timing`] (benchmarks; off by default). Calling
     /// it again only resets the totals.

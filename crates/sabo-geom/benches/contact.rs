@@ -26,6 +26,15 @@
 //!   [`ContactMethod::PaperRay`], the paper's reference method.
 //! - `wall`: an ellipse of aspect 2 against a wall segment.
 //! - `reject`: far pairs, rejected by the bounding circles (goal < 2 ns).
+//! - `ellipse_hard_cold/mix`: [`PAIRS`] pairs that are hard for the
+//!   ellipse-ellipse contact ([`hard_mix`]: X-crossings, near-aligned equal
+//!   ellipses, grazing pairs, aspect ratios up to 10), default method, no
+//!   warm start (issue 18's goal: <= 150 ns per pair). `cargo xtask bench`
+//!   reports its median as the row "kernel, hard mix (cold)";
+//!   `ellipse_hard_cold/{crossing,aligned,grazing,aspect}`: each kind of the
+//!   mix alone.
+//! - `ellipse_hard_warm/{mix,crossing,...}`: the same pairs warm-started
+//!   with the [`Contact::warm`] of the pair one small DEM step earlier.
 //! - `harness`: the benchmark loop alone (a query that reads one field),
 //!   the overhead included in every time above.
 
@@ -160,6 +169,174 @@ fn overlapping_pairs(seed: u64, aspect: f64) -> Vec<(Ellipse, Ellipse, WarmStart
     out
 }
 
+/// The minimum of j's implicit function along i's boundary: negative
+/// exactly when the boundaries overlap (or i lies inside j). Dense sampling,
+/// then a golden-section refinement around the lowest sample, so that it
+/// resolves overlaps far below the sampling's spacing (the grazing pairs
+/// of [`hard_mix`], down to `1e-9 b`). Independent of the kernel.
+fn min_implicit(i: &Ellipse, j: &Ellipse) -> f64 {
+    const N: usize = 1024;
+    let f = |t: f64| {
+        let (s, c) = t.sin_cos();
+        j.implicit(i.point_at_param(DVec2::new(c, s)))
+    };
+    let step = TAU / N as f64;
+    let best = (0..N)
+        .map(|k| k as f64 * step)
+        .min_by(|&x, &y| f(x).total_cmp(&f(y)))
+        .expect("N > 0");
+    // The lowest sample's basin is bracketed by its neighbours.
+    let (mut lo, mut hi) = (best - step, best + step);
+    let g = 0.5 * (5f64.sqrt() - 1.0);
+    let (mut x1, mut x2) = (hi - g * (hi - lo), lo + g * (hi - lo));
+    let (mut f1, mut f2) = (f(x1), f(x2));
+    for _ in 0..80 {
+        if f1 < f2 {
+            hi = x2;
+            (x2, f2) = (x1, f1);
+            x1 = hi - g * (hi - lo);
+            f1 = f(x1);
+        } else {
+            lo = x1;
+            (x1, f1) = (x2, f2);
+            x2 = lo + g * (hi - lo);
+            f2 = f(x2);
+        }
+    }
+    f1.min(f2).min(f(best))
+}
+
+/// The centre distance along the unit vector `n` at which `j` (its centre
+/// moved to `i.center + d n`) just touches `i`, by bisection on
+/// [`min_implicit`] from `d = 0` (overlapping) outwards: exact to round-off.
+fn touching_distance_exact(i: &Ellipse, j: &Ellipse, n: DVec2) -> f64 {
+    let at = |d: f64| Ellipse {
+        center: i.center + n * d,
+        ..*j
+    };
+    let (mut lo, mut hi) = (0.0, i.bounding_radius() + j.bounding_radius());
+    for _ in 0..64 {
+        let mid = 0.5 * (lo + hi);
+        if min_implicit(i, &at(mid)) < 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    lo
+}
+
+/// `j` moved along `n` from `i`'s centre to overlap `i` by `depth` times
+/// the smaller `b` (measured along `n`, from the exact touching distance).
+fn placed(i: &Ellipse, j: &Ellipse, n: DVec2, depth: f64) -> Ellipse {
+    let d = touching_distance_exact(i, j, n) - depth * i.b.min(j.b);
+    Ellipse {
+        center: i.center + n * d,
+        ..*j
+    }
+}
+
+/// One pair of [`hard_mix`]: its kind (a name of [`HARD_KINDS`]), the two
+/// bodies and the warm start of one step earlier.
+type HardPair = (&'static str, Ellipse, Ellipse, WarmStart);
+
+/// The kinds of [`hard_mix`], in the order they are generated.
+const HARD_KINDS: [&str; 4] = ["crossing", "aligned", "grazing", "aspect"];
+
+/// [`PAIRS`] pairs that are hard for the ellipse-ellipse contact, a
+/// quarter of each kind, shuffled (fixed seed) so the kinds interleave:
+///
+/// - X-crossings: two equal ellipses of aspect 2-4 crossed at 60-90
+///   degrees, centres within `0.3 b`: deep overlap, mostly four
+///   intersection points ([`ContactKind::Crossing`]);
+/// - near-aligned equal ellipses (aspect 1.5-5, angle difference 0-2
+///   degrees), half side by side (along the minor axis, a long flat lens)
+///   and half end to end (along the major axis), overlapping by 0.1 %-5 %
+///   of `b`;
+/// - grazing pairs: random sizes, orientations and aspects 1.5-5,
+///   overlapping by `1e-9`-`1e-4` of `b` (log-uniform) along a random
+///   direction;
+/// - a spread of aspect ratios: each body's aspect log-uniform in 1-10,
+///   random orientations, overlapping by 0.1 %-5 % of the smaller `b`.
+///
+/// Each entry also holds the warm-start state of the same pair one small
+/// DEM step earlier ([`step`] applied to both bodies, retried until that
+/// earlier pose overlaps too). Panics unless every pair overlaps by
+/// [`ellipse_ellipse`] with the default method, cold and warm, so the
+/// benchmark never measures a miss.
+fn hard_mix(seed: u64) -> Vec<HardPair> {
+    let mut rng = Rng::new(seed);
+    let mut pairs = Vec::with_capacity(PAIRS);
+    for k in 0..PAIRS {
+        let center = DVec2::new(rng.range(0.0, 100.0), rng.range(0.0, 100.0));
+        let (i, j) = match k % 4 {
+            0 => {
+                let (b, phi) = (rng.range(0.8, 1.2), TAU * rng.f64());
+                let a = rng.range(2.0, 4.0) * b;
+                let cross = rng.range(60.0, 90.0).to_radians();
+                let i = Ellipse::new(center, a, b, phi);
+                let off = rng.unit() * (rng.range(0.0, 0.3) * b);
+                (i, Ellipse::new(center + off, a, b, phi + cross))
+            }
+            1 => {
+                let (b, phi) = (rng.range(0.8, 1.2), TAU * rng.f64());
+                let a = rng.range(1.5, 5.0) * b;
+                let twist = rng.range(-2.0, 2.0).to_radians();
+                let i = Ellipse::new(center, a, b, phi);
+                let j = Ellipse::new(center, a, b, phi + twist);
+                // Side by side for even k / 4, end to end for odd.
+                let n = if (k / 4) % 2 == 0 { i.minor_axis() } else { i.axis };
+                let n = if rng.f64() < 0.5 { n } else { -n };
+                let j = placed(&i, &j, n, rng.range(1e-3, 5e-2));
+                (i, j)
+            }
+            2 => {
+                let (ai, aj) = (rng.range(1.5, 5.0), rng.range(1.5, 5.0));
+                let i = rng.ellipse(center, ai);
+                let j = rng.ellipse(center, aj);
+                let depth = 10f64.powf(rng.range(-9.0, -4.0));
+                let n = rng.unit();
+                let j = placed(&i, &j, n, depth);
+                (i, j)
+            }
+            _ => {
+                let (ai, aj) = (10f64.powf(rng.f64()), 10f64.powf(rng.f64()));
+                let i = rng.ellipse(center, ai);
+                let j = rng.ellipse(center, aj);
+                let n = rng.unit();
+                let j = placed(&i, &j, n, rng.range(1e-3, 5e-2));
+                (i, j)
+            }
+        };
+        assert!(
+            min_implicit(&i, &j) < 0.0 || i.contains(j.center),
+            "hard mix pair {k} does not overlap by the oracle: {i:?} {j:?}"
+        );
+        assert!(
+            ellipse_ellipse(&i, &j, ContactMethod::default(), None).is_some(),
+            "hard mix pair {k} overlaps but the kernel finds no contact: {i:?} {j:?}"
+        );
+        // The same pair one DEM step earlier, for the warm start.
+        let warm = (0..1000)
+            .find_map(|_| {
+                let (i0, j0) = (step(&mut rng, &i), step(&mut rng, &j));
+                ellipse_ellipse(&i0, &j0, ContactMethod::default(), None).map(|c| c.warm)
+            })
+            .unwrap_or_else(|| panic!("hard mix pair {k}: no overlapping pose one step earlier"));
+        assert!(
+            ellipse_ellipse(&i, &j, ContactMethod::default(), Some(warm)).is_some(),
+            "hard mix pair {k}: no contact when warm-started"
+        );
+        pairs.push((HARD_KINDS[k % 4], i, j, warm));
+    }
+    // Fisher-Yates, fixed seed: the kinds interleave irregularly.
+    for k in (1..pairs.len()).rev() {
+        let m = ((k + 1) as f64 * rng.f64()) as usize;
+        pairs.swap(k, m.min(k));
+    }
+    pairs
+}
+
 /// Runs `query` on the `k`-th element of `items`, cycling through them.
 fn cycle<T, R>(b: &mut criterion::Bencher<'_>, items: &[T], mut query: impl FnMut(&T) -> R) {
     let mask = items.len() - 1;
@@ -255,6 +432,33 @@ fn ellipses(c: &mut Criterion) {
     g.finish();
 }
 
+fn hard(c: &mut Criterion) {
+    let pairs = hard_mix(50);
+    // The mix, then each kind alone (a quarter of the pairs each).
+    let mut sets = vec![("mix", pairs.clone())];
+    for kind in HARD_KINDS {
+        sets.push((kind, pairs.iter().filter(|p| p.0 == kind).copied().collect()));
+    }
+    let mut g = c.benchmark_group("ellipse_hard_cold");
+    for (name, set) in &sets {
+        g.bench_with_input(BenchmarkId::from_parameter(name), set, |b, set| {
+            cycle(b, set, |(_, i, j, _)| {
+                ellipse_ellipse(i, j, ContactMethod::default(), None)
+            })
+        });
+    }
+    g.finish();
+    let mut g = c.benchmark_group("ellipse_hard_warm");
+    for (name, set) in &sets {
+        g.bench_with_input(BenchmarkId::from_parameter(name), set, |b, set| {
+            cycle(b, set, |(_, i, j, w)| {
+                ellipse_ellipse(i, j, ContactMethod::default(), Some(*w))
+            })
+        });
+    }
+    g.finish();
+}
+
 fn walls(c: &mut Criterion) {
     let mut rng = Rng::new(30);
     let pairs: Vec<_> = (0..PAIRS)
@@ -303,6 +507,6 @@ fn config() -> Criterion {
 criterion_group! {
     name = benches;
     config = config();
-    targets = circles, ellipses, walls, rejection
+    targets = circles, ellipses, hard, walls, rejection
 }
 criterion_main!(benches);
