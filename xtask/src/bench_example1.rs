@@ -1,8 +1,9 @@
 //! The end-to-end case of `cargo xtask bench`: the `sabo` binary with no
 //! arguments, as a user first runs it (`cargo run --release`): the paper's
 //! Example 1, 179 circles from no contact to rest, with its whole results
-//! folder (tables, figures, ParaView snapshots, checkpoint). Issue 8's goal
-//! for it is 0.5 s of wall time, the binary already built.
+//! folder (tables, figures, ParaView snapshots, checkpoint). The goal for
+//! it is [`GOAL_S`] of wall time, the binary already built (issue 18; issue
+//! 8's was 0.5 s).
 //!
 //! Each repetition runs the binary once in `target/bench/example1/` and
 //! reads the wall time of the whole process and the stepping's own wall
@@ -10,6 +11,9 @@
 
 use std::path::Path;
 use std::process::Command;
+
+/// The goal for the end-to-end wall time (s), issue 18.
+pub const GOAL_S: f64 = 0.3;
 use std::time::Instant;
 
 use serde::{Deserialize, Serialize};
@@ -90,7 +94,7 @@ pub fn summarize(runs: Vec<Run>, median: impl Fn(Vec<f64>) -> f64) -> Report {
 pub fn markdown(r: &Report) -> String {
     format!(
         "\n{NAME} (`sabo` with no arguments, binary built): wall {:.3} s median ({:.3} s fastest) over {} runs, \
-         of which stepping {:.3} s ({} steps); goal 0.5 s\n",
+         of which stepping {:.3} s ({} steps); goal {GOAL_S} s\n",
         r.wall_s,
         r.wall_min_s,
         r.runs.len(),
