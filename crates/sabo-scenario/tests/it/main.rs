@@ -3,6 +3,7 @@
 
 mod fuzz;
 mod limits;
+mod load_kinds;
 mod output_settings;
 mod packings;
 mod scenarios_folder;
