@@ -84,9 +84,10 @@ impl BroadPhaseGrid {
         &self.partners[self.offsets[i] as usize..self.offsets[i + 1] as usize]
     }
 
-    /// Total number of candidate pairs.
-    #[cfg(test)]
-    fn pair_count(&self) -> usize {
+    /// Total number of candidate pairs: the work of the contacts pass and
+    /// the force sums, which go parallel only where it is large enough
+    /// ([`crate::ParallelThreshold`]).
+    pub(crate) fn pair_count(&self) -> usize {
         self.partners.len()
     }
 

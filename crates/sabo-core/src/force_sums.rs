@@ -157,8 +157,9 @@ fn add_owner(out: &mut [Sum], base: usize, i: usize, pc: &[ContactState], wc: &[
 ///
 /// Particle `p` takes its terms in owner order: the partner's share of the
 /// contacts of the owners before it, then its own contacts by partner,
-/// then its walls. Below the [`ParallelThreshold`] one pass over the
-/// owners adds each contact to both particles. Above it, the owners are
+/// then its walls. Below the [`ParallelThreshold`] (of owners, or of the
+/// broad phase's candidate pairs) one pass over the owners adds each
+/// contact to both particles. Above it, the owners are
 /// split in chunks of [`crate::parallel::CHUNK`] (by particle index, whatever the
 /// number of threads): each chunk first lists the partner shares that
 /// fall beyond it (spills), then each chunk sums its own particles from
@@ -166,9 +167,14 @@ fn add_owner(out: &mut [Sum], base: usize, i: usize, pc: &[ContactState], wc: &[
 /// paths add the same terms in the same order: the sums are bitwise the
 /// same for any thread count. (The parallel path needs the owners in index
 /// order, as spawned; a world whose query order differs sums serially.)
+#[expect(
+    clippy::too_many_arguments,
+    reason = "a Bevy system: each argument is a resource or query it reads, which Bevy passes by type"
+)]
 pub fn accumulate_contact_forces(
     bodies: Res<BodySnapshot>,
     threshold: Res<ParallelThreshold>,
+    grid: Res<crate::broad_phase::BroadPhaseGrid>,
     mut acc: ResMut<ForceAccumulator>,
     mut diagnostics: ResMut<Diagnostics>,
     mut scratch: Local<SumScratch>,
@@ -177,7 +183,10 @@ pub fn accumulate_contact_forces(
 ) {
     let acc = &mut acc.bypass_change_detection().0;
     let n = forces.iter().len();
+    // Parallel with enough owners and enough candidate pairs (the contacts
+    // pass's rule): the same bits either way.
     let parallel = owners.iter().len() >= threshold.0
+        && grid.pair_count() >= threshold.0
         && owners.iter().len() == n
         && owners.iter().enumerate().all(|(k, (i, _, _))| i.0 as usize == k);
     let tally = if parallel {
