@@ -51,6 +51,9 @@ pub(crate) struct LawContext<'a> {
     pub rolling: Option<crate::RollingResistance>,
     /// The materials by [`crate::MaterialId`].
     pub materials: &'a [crate::Material],
+    /// Each material's compliance factor, [`crate::Material::compliance`],
+    /// computed once per step (eq. 19 reads two per contact).
+    pub compliance: &'a [f64],
     /// The time step (s).
     pub dt: f64,
     /// The slab thickness (m).
@@ -82,8 +85,7 @@ impl LawContext<'_> {
         c: &mut ContactState,
         g: &Contact,
         du: DVec2,
-        mat_i: &crate::Material,
-        mat_j: &crate::Material,
+        (mat_i, mat_j): (usize, usize),
         radius_j: f64,
         m_i: f64,
         m_j: Option<f64>,
@@ -94,11 +96,11 @@ impl LawContext<'_> {
         let (k_n, clamps) = self.law.normal_stiffness(
             g.width,
             Side {
-                material: mat_i,
+                compliance: self.compliance[mat_i],
                 curvature_radius: g.curvature_radius_i,
             },
             Side {
-                material: mat_j,
+                compliance: self.compliance[mat_j],
                 curvature_radius: radius_j,
             },
             self.thickness,
@@ -116,7 +118,7 @@ impl LawContext<'_> {
             }
             (crate::Stiffness::Paper, _) => self.law.damping(k_n, m_i, m_j),
         };
-        let mu = mat_i.friction.min(mat_j.friction);
+        let mu = self.materials[mat_i].friction.min(self.materials[mat_j].friction);
         let (du_n, du_s) = (du.dot(g.normal), du.dot(g.tangent));
         let f = advance_springs(
             &mut c.springs,
@@ -149,8 +151,7 @@ impl LawContext<'_> {
         let j = c.partner as usize;
         let (di, dj) = (b.displacement[i], b.displacement[j]);
         let du = contact_displacement(di.linear, di.angular, g.lever_i, dj.linear, dj.angular, g.lever_j);
-        let mat_i = &self.materials[b.material[i].0 as usize];
-        let mat_j = &self.materials[b.material[j].0 as usize];
+        let mats = (b.material[i].0 as usize, b.material[j].0 as usize);
         let (i_i, i_j) = if self.rolling.is_some() {
             (inertia(b, i), inertia(b, j))
         } else {
@@ -160,8 +161,7 @@ impl LawContext<'_> {
             c,
             g,
             du,
-            mat_i,
-            mat_j,
+            mats,
             g.curvature_radius_j,
             b.mass[i],
             Some(b.mass[j]),
@@ -178,11 +178,10 @@ impl LawContext<'_> {
         let w = &self.walls.0[c.partner as usize];
         let di = b.displacement[i];
         let du = contact_displacement(di.linear, di.angular, g.lever_i, w.displacement, 0.0, DVec2::ZERO);
-        let mat_i = &self.materials[b.material[i].0 as usize];
-        let mat_w = &self.materials[w.material.0 as usize];
+        let mats = (b.material[i].0 as usize, w.material.0 as usize);
         let radius_w = w.effective_length.unwrap_or(g.curvature_radius_i);
         let i_i = if self.rolling.is_some() { inertia(b, i) } else { 0.0 };
-        self.apply(c, g, du, mat_i, mat_w, radius_w, b.mass[i], None, di.angular, i_i, 0.0);
+        self.apply(c, g, du, mats, radius_w, b.mass[i], None, di.angular, i_i, 0.0);
     }
 
     /// Adds one evaluation's clamps to the counts (integers: the sum does

@@ -44,13 +44,17 @@ pub fn contacts(
     mut diagnostics: ResMut<Diagnostics>,
     mut owners: OwnerQuery,
     mut serial_added: Local<Vec<ContactState>>,
+    mut compliance: Local<Vec<f64>>,
 ) {
     let method = method.0;
+    compliance.clear();
+    compliance.extend(materials.0.iter().map(crate::Material::compliance));
     let (long_chord, short_chord) = (AtomicU64::new(0), AtomicU64::new(0));
     let ctx = LawContext {
         law: law.0,
         rolling: rolling.0,
         materials: &materials.0,
+        compliance: &compliance,
         dt: dt.0,
         thickness: thickness.0,
         bodies: &bodies,

@@ -2,8 +2,6 @@
 //! tension, Coulomb slip, and the stiffness of eq. 19 (paper eqs. 14-19,
 //! docs/physics.md section 4). Pure functions on plain values, tested directly.
 
-use crate::Material;
-
 /// How the normal stiffness `k_n` of a contact is found.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Stiffness {
@@ -123,9 +121,11 @@ impl ClampCount {
 
 /// One body's side of a contact, as the stiffness needs it.
 #[derive(Clone, Copy, Debug)]
-pub struct Side<'a> {
-    /// The body's material.
-    pub material: &'a Material,
+pub struct Side {
+    /// The body's material's compliance factor `(1 - nu^2) / E` (1/Pa),
+    /// [`crate::Material::compliance`] (computed once per material and step by
+    /// the contacts pass).
+    pub compliance: f64,
     /// Radius of curvature at the contact (m); for a wall, its effective
     /// length.
     pub curvature_radius: f64,
@@ -138,12 +138,12 @@ impl ContactLaw {
     ///
     /// Eq. 19 is per unit thickness: for a slab of thickness `t` the
     /// stiffness is `t` times larger.
-    pub fn normal_stiffness(&self, width: f64, i: Side<'_>, j: Side<'_>, thickness: f64) -> (f64, ClampCount) {
+    pub fn normal_stiffness(&self, width: f64, i: Side, j: Side, thickness: f64) -> (f64, ClampCount) {
         match self.stiffness {
             Stiffness::Constant { normal } => (normal, ClampCount::default()),
             Stiffness::Paper => {
                 let mut clamps = ClampCount::default();
-                let mut clamped = |s: Side<'_>| {
+                let mut clamped = |s: Side| {
                     let x = 4.0 * s.curvature_radius / width;
                     // NaN (B = 0 with r = 0 cannot occur, but 0/0 would) and
                     // +inf (B = 0) both count as a short chord.
@@ -158,7 +158,7 @@ impl ContactLaw {
                     }
                 };
                 let (x_i, x_j) = (clamped(i), clamped(j));
-                let (c_i, c_j) = (i.material.compliance(), j.material.compliance());
+                let (c_i, c_j) = (i.compliance, j.compliance);
                 // Same material (the paper's case): one logarithm, eq. 19 as
                 // printed, `c (2/3 + ln(x_i x_j))`.
                 let sum = if c_i == c_j {
@@ -334,10 +334,11 @@ pub fn advance_springs(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::Material;
 
-    fn side(material: &Material, r: f64) -> Side<'_> {
+    fn side(material: &Material, r: f64) -> Side {
         Side {
-            material,
+            compliance: material.compliance(),
             curvature_radius: r,
         }
     }
