@@ -116,6 +116,19 @@ impl Case {
         }
         args
     }
+
+    /// The worker's arguments to time this case's steps on `threads`
+    /// threads.
+    fn timed_args(&self, root: &Path, threads: usize) -> Vec<String> {
+        let mut args = self.worker_args(root);
+        args.extend([
+            "--threads".into(),
+            threads.to_string(),
+            "--steps".into(),
+            self.steps.to_string(),
+        ]);
+        args
+    }
 }
 
 /// The cases: discs and 2:1 ellipses, falling and resting, N = 179, 2,000,
@@ -390,13 +403,7 @@ pub fn main(args: &[String], root: &Path) -> Result<(), String> {
                 _ => None,
             };
             for &t in &opts.threads {
-                let mut args = case.worker_args(root);
-                args.extend([
-                    "--threads".into(),
-                    t.to_string(),
-                    "--steps".into(),
-                    case.steps.to_string(),
-                ]);
+                let args = case.timed_args(root, t);
                 let ours: CaseResult = serde_json::from_str(&run_worker(&worker, &args)?)
                     .map_err(|e| format!("bench: worker output: {e}"))?;
                 let peer = match (&opts.lammps, &data) {
@@ -758,13 +765,7 @@ fn executors(opts: &Options, root: &Path) -> Result<(), String> {
     for rep in 0..opts.reps {
         for (k, case) in cases.iter().enumerate() {
             for &t in &opts.threads {
-                let mut args = case.worker_args(root);
-                args.extend([
-                    "--threads".into(),
-                    t.to_string(),
-                    "--steps".into(),
-                    case.steps.to_string(),
-                ]);
+                let args = case.timed_args(root, t);
                 let order = if rep % 2 == 0 {
                     ["single", "multi"]
                 } else {
