@@ -63,15 +63,9 @@ pub fn contacts(
         short_chord: &short_chord,
     };
     // `added` (one per thread, kept between steps on the serial path)
-    // holds each list's new contacts until they are merged in. Parallel
-    // only with enough candidate pairs as well as enough owners: a falling
-    // bed with almost none costs more to split than it shares (both paths
-    // give the same bits, so the choice only changes the time).
-    let threshold = if grid.pair_count() >= threshold.0 {
-        threshold.0
-    } else {
-        usize::MAX
-    };
+    // holds each list's new contacts until they are merged in; parallel
+    // only with enough candidate pairs too.
+    let threshold = grid.pair_threshold(threshold.0);
     for_each_owner(
         &mut owners,
         threshold,

@@ -185,8 +185,7 @@ pub fn accumulate_contact_forces(
     let n = forces.iter().len();
     // Parallel with enough owners and enough candidate pairs (the contacts
     // pass's rule): the same bits either way.
-    let parallel = owners.iter().len() >= threshold.0
-        && grid.pair_count() >= threshold.0
+    let parallel = owners.iter().len() >= grid.pair_threshold(threshold.0)
         && owners.iter().len() == n
         && owners.iter().enumerate().all(|(k, (i, _, _))| i.0 as usize == k);
     let tally = if parallel {
