@@ -3,18 +3,17 @@
 //!
 //! A particle is an entity with [`ParticleIndex`], [`Shape`], [`Pose`],
 //! [`Velocity`], [`Displacement`], [`MassProperties`],
-//! [`crate::MaterialId`], [`Force`], [`ParticleContacts`] and
-//! [`WallContacts`]. A wall is an entity with [`WallIndex`], [`WallBody`] and
-//! [`WallLoad`].
+//! [`crate::MaterialId`] and [`Force`]. A wall is an entity with
+//! [`WallIndex`], [`WallBody`] and [`WallLoad`].
 //!
-//! Contacts are components too: each particle-particle contact lives in the
-//! [`ParticleContacts`] list of the pair's particle with the smaller index,
-//! sorted by partner index, and each particle-wall contact in the particle's
-//! [`WallContacts`]. A contact and its spring history exist while the pair
-//! overlaps and end when it separates. Keeping the list on the owner (not a
-//! contact entity per pair) means no archetype moves when contacts start and
-//! end, and lets the narrow phase and the force law run over particles in
-//! parallel.
+//! A contact ([`ContactState`]) belongs to the pair's particle with the
+//! smaller index (a wall contact to its particle) and lives, with its
+//! spring history, while the pair overlaps. The contacts of all owners are
+//! kept together in one arena, the [`crate::contact_store::ContactStore`]
+//! resource, compressed by owner and sorted by partner, not in a list
+//! component per particle: the contacts pass and the force sums then walk
+//! them as contiguous runs in index order, no archetype moves when a
+//! contact starts or ends, and no per-particle heap list is allocated.
 
 use bevy_ecs::component::Component;
 use glam::DVec2;
@@ -128,12 +127,13 @@ pub struct Force {
 }
 
 /// One particle-particle or particle-wall contact with its history, kept
-/// compact (112 bytes of step state, 56 of report detail): the step reads
-/// only what it carries to the next step (partner, age, springs, warm
-/// start) and writes its results (forces and moments for the sums, overlap
-/// and kind for the guards); the full geometry of the pair ([`Contact`])
-/// lives only while the fused contacts pass ([`crate::contacts`]) computes
-/// the force from it.
+/// compact (128 bytes): the step reads only what it carries to the next
+/// step (partner, age, springs, warm start) and writes its results (forces
+/// and moments for the sums, overlap and kind for the guards). The report's
+/// view ([`ContactDetail`]) lies beside it in the
+/// [`crate::contact_store::ContactStore`], and the full geometry of the
+/// pair ([`Contact`]) lives only while the fused contacts pass
+/// ([`crate::contacts`]) computes the force from it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ContactState {
     /// The partner: a particle index, or a wall index for wall contacts.
@@ -157,8 +157,6 @@ pub struct ContactState {
     pub kind: ContactKind,
     /// True when the Coulomb limit of eq. 18 was reached this step.
     pub slipping: bool,
-    /// What the report shows of the contact; the step never reads it.
-    pub detail: ContactDetail,
     /// The dashpot coefficients of the pair under a constant stiffness,
     /// computed on the contact's first evaluation and kept (they depend on
     /// nothing that changes while the contact lasts).
@@ -244,47 +242,40 @@ impl ContactState {
             overlap: 0.0,
             kind: ContactKind::Lens,
             slipping: false,
-            detail: ContactDetail::default(),
             damping: DampingCache::NONE,
         }
     }
 
-    /// Keeps what the step and the report need of this step's geometry.
-    pub(crate) fn set_geometry(&mut self, g: &Contact) {
+    /// Keeps what the step needs of this step's geometry, and in `detail`
+    /// what the report needs.
+    pub(crate) fn set_geometry(&mut self, g: &Contact, detail: &mut ContactDetail) {
         self.warm = g.warm;
         self.overlap = g.overlap;
         self.kind = g.kind;
-        self.detail.point = g.point;
-        self.detail.normal = g.normal;
-        self.detail.width = g.width;
+        detail.point = g.point;
+        detail.normal = g.normal;
+        detail.width = g.width;
     }
 
-    /// Keeps the law's result: the forces for the report and the Coulomb
-    /// state, the force on the owner and the two moments for the sums.
+    /// Keeps the law's result: the Coulomb state, the force on the owner
+    /// and the two moments for the sums, and in `detail` the forces for
+    /// the report.
     pub(crate) fn set_force(
         &mut self,
         f: ContactForce,
         force_on_owner: DVec2,
         moment_on_owner: f64,
         moment_on_partner: f64,
+        detail: &mut ContactDetail,
     ) {
         self.slipping = f.slipping;
-        self.detail.normal_force = f.normal;
-        self.detail.shear_force = f.shear;
+        detail.normal_force = f.normal;
+        detail.shear_force = f.shear;
         self.force_on_owner = force_on_owner;
         self.moment_on_owner = moment_on_owner;
         self.moment_on_partner = moment_on_partner;
     }
 }
-
-/// The particle-particle contacts this particle owns (partners with a
-/// larger index), sorted by partner index.
-#[derive(Component, Clone, Debug, Default, PartialEq)]
-pub struct ParticleContacts(pub Vec<ContactState>);
-
-/// The particle's contacts with walls, sorted by wall index.
-#[derive(Component, Clone, Debug, Default, PartialEq)]
-pub struct WallContacts(pub Vec<ContactState>);
 
 /// Dense index of a wall, `0..W` in spawn order.
 #[derive(Component, Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -328,12 +319,12 @@ mod tests {
     fn contact_record_stays_compact() {
         // The step walks every contact record twice (the contacts pass,
         // the force sums): 128 bytes of step state (104 before the rolling
-        // spring of issue 19, 112 before the damping cache of issue 18)
-        // plus 56 of report detail (issue 8; the record with the whole
-        // geometry was 264).
+        // spring of issue 19, 112 before the damping cache of issue 18);
+        // the 56 bytes of report detail lie in their own array since issue
+        // 18 (issue 8; the record with the whole geometry was 264).
         assert_eq!(std::mem::size_of::<ContactDetail>(), 56);
         assert!(
-            std::mem::size_of::<ContactState>() <= 184,
+            std::mem::size_of::<ContactState>() <= 128,
             "{}",
             std::mem::size_of::<ContactState>()
         );

@@ -10,9 +10,9 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use glam::DVec2;
 use sabo_geom::{Contact, cross, perp};
 
-use crate::ContactState;
 use crate::law::{ClampCount, Side, advance_springs};
 use crate::snapshot::{BodySnapshot, WallSnapshot};
+use crate::{ContactDetail, ContactState};
 
 /// The displacement increment at the contact point of the owner relative to
 /// the partner's, `du = (dx_i + dphi_i perp(r_i)) - (dx_j + dphi_j perp(r_j))`
@@ -82,7 +82,7 @@ impl LawContext<'_> {
     )]
     fn apply(
         &self,
-        c: &mut ContactState,
+        (c, detail): (&mut ContactState, &mut ContactDetail),
         g: &Contact,
         du: DVec2,
         (mat_i, mat_j): (usize, usize),
@@ -140,13 +140,13 @@ impl LawContext<'_> {
             moment_i += m_r;
             moment_j -= m_r;
         }
-        c.set_force(f, force, moment_i, moment_j);
+        c.set_force(f, force, moment_i, moment_j, detail);
         self.count(clamps);
     }
 
     /// The law at the contact `c` of owner `i` with particle `c.partner`,
-    /// of geometry `g`.
-    pub(crate) fn particle_pair(&self, i: usize, c: &mut ContactState, g: &Contact) {
+    /// of geometry `g`; the report's forces go to `detail`.
+    pub(crate) fn particle_pair(&self, i: usize, c: &mut ContactState, detail: &mut ContactDetail, g: &Contact) {
         let b = self.bodies;
         let j = c.partner as usize;
         let (di, dj) = (b.displacement[i], b.displacement[j]);
@@ -158,7 +158,7 @@ impl LawContext<'_> {
             (0.0, 0.0)
         };
         self.apply(
-            c,
+            (c, detail),
             g,
             du,
             mats,
@@ -172,8 +172,8 @@ impl LawContext<'_> {
     }
 
     /// The law at the contact `c` of particle `i` with wall `c.partner`, of
-    /// geometry `g`.
-    pub(crate) fn wall(&self, i: usize, c: &mut ContactState, g: &Contact) {
+    /// geometry `g`; the report's forces go to `detail`.
+    pub(crate) fn wall(&self, i: usize, c: &mut ContactState, detail: &mut ContactDetail, g: &Contact) {
         let b = self.bodies;
         let w = &self.walls.0[c.partner as usize];
         let di = b.displacement[i];
@@ -181,7 +181,18 @@ impl LawContext<'_> {
         let mats = (b.material[i].0 as usize, w.material.0 as usize);
         let radius_w = w.effective_length.unwrap_or(g.curvature_radius_i);
         let i_i = if self.rolling.is_some() { inertia(b, i) } else { 0.0 };
-        self.apply(c, g, du, mats, radius_w, b.mass[i], None, di.angular, i_i, 0.0);
+        self.apply(
+            (c, detail),
+            g,
+            du,
+            mats,
+            radius_w,
+            b.mass[i],
+            None,
+            di.angular,
+            i_i,
+            0.0,
+        );
     }
 
     /// Adds one evaluation's clamps to the counts (integers: the sum does

@@ -17,9 +17,10 @@ use bevy_ecs::prelude::*;
 use crate::broad_phase::BroadPhaseGrid;
 use crate::contact_force::LawContext;
 use crate::contact_lists::{GeometryMethod, update_particle_contacts, update_wall_contacts};
-use crate::parallel::{OwnerQuery, ParallelThreshold, for_each_owner};
+use crate::contact_store::ContactStore;
+use crate::parallel::ParallelThreshold;
 use crate::snapshot::{BodySnapshot, WallSnapshot};
-use crate::{ContactLawParams, ContactState, Diagnostics, Materials, RollingResistanceParams, Thickness, TimeStep};
+use crate::{ContactLawParams, Diagnostics, Materials, RollingResistanceParams, Thickness, TimeStep};
 
 /// The contacts system (in [`crate::SimSet::NarrowPhase`]): every
 /// particle's contact lists updated from its candidates and the force of
@@ -42,8 +43,7 @@ pub fn contacts(
     thickness: Res<Thickness>,
     threshold: Res<ParallelThreshold>,
     mut diagnostics: ResMut<Diagnostics>,
-    mut owners: OwnerQuery,
-    mut serial_added: Local<Vec<ContactState>>,
+    mut store: ResMut<ContactStore>,
     mut compliance: Local<Vec<f64>>,
 ) {
     let method = method.0;
@@ -62,22 +62,25 @@ pub fn contacts(
         long_chord: &long_chord,
         short_chord: &short_chord,
     };
-    // `added` (one per thread, kept between steps on the serial path)
-    // holds each list's new contacts until they are merged in; parallel
-    // only with enough candidate pairs too.
+    // Parallel over segments of owners with enough owners and enough
+    // candidate pairs.
     let threshold = grid.pair_threshold(threshold.0);
-    for_each_owner(
-        &mut owners,
-        threshold,
-        &mut *serial_added,
-        Vec::new,
-        |added, i, pc, wc| {
-            update_particle_contacts(i, &mut pc.0, added, grid.candidates(i), &bodies, method, |c, g| {
-                ctx.particle_pair(i, c, g)
-            });
-            update_wall_contacts(i, &mut wc.0, added, &bodies, &walls, |c, g| ctx.wall(i, c, g));
-        },
-    );
+    let store = store.bypass_change_detection();
+    store.resize(bodies.len());
+    store.update(threshold, |i, old, new| {
+        update_particle_contacts(
+            i,
+            old.particles,
+            &mut new.particles,
+            grid.candidates(i),
+            &bodies,
+            method,
+            |c, d, g| ctx.particle_pair(i, c, d, g),
+        );
+        update_wall_contacts(i, old.walls, &mut new.walls, &bodies, &walls, |c, d, g| {
+            ctx.wall(i, c, d, g)
+        });
+    });
     let d = diagnostics.bypass_change_detection();
     d.clamps.long_chord += long_chord.into_inner();
     d.clamps.short_chord += short_chord.into_inner();

@@ -8,10 +8,11 @@ use glam::DVec2;
 use rayon::prelude::*;
 use sabo_geom::ContactKind;
 
+use crate::contact_store::ContactStore;
 use crate::guards::OverlapContact;
 use crate::parallel::{CHUNK as SUM_CHUNK, ParallelThreshold};
 use crate::snapshot::BodySnapshot;
-use crate::{ContactState, Diagnostics, Force, Gravity, MassProperties, ParticleContacts, ParticleIndex, WallContacts};
+use crate::{ContactState, Diagnostics, Force, Gravity, MassProperties, ParticleIndex};
 
 /// Per-particle sums of contact forces and moments, indexed by particle.
 #[derive(Resource, Clone, Debug, Default)]
@@ -165,8 +166,7 @@ fn add_owner(out: &mut [Sum], base: usize, i: usize, pc: &[ContactState], wc: &[
 /// fall beyond it (spills), then each chunk sums its own particles from
 /// the earlier chunks' spills and its own owners, on its own thread. Both
 /// paths add the same terms in the same order: the sums are bitwise the
-/// same for any thread count. (The parallel path needs the owners in index
-/// order, as spawned; a world whose query order differs sums serially.)
+/// same for any thread count.
 #[expect(
     clippy::too_many_arguments,
     reason = "a Bevy system: each argument is a resource or query it reads, which Bevy passes by type"
@@ -175,24 +175,19 @@ pub fn accumulate_contact_forces(
     bodies: Res<BodySnapshot>,
     threshold: Res<ParallelThreshold>,
     grid: Res<crate::broad_phase::BroadPhaseGrid>,
+    store: Res<ContactStore>,
     mut acc: ResMut<ForceAccumulator>,
     mut diagnostics: ResMut<Diagnostics>,
     mut scratch: Local<SumScratch>,
-    owners: Query<(&ParticleIndex, &ParticleContacts, &WallContacts)>,
     mut forces: Query<(&ParticleIndex, &mut Force)>,
 ) {
     let acc = &mut acc.bypass_change_detection().0;
-    let n = forces.iter().len();
     // Parallel with enough owners and enough candidate pairs (the contacts
     // pass's rule): the same bits either way.
-    let parallel = owners.iter().len() >= grid.pair_threshold(threshold.0)
-        && owners.iter().len() == n
-        && owners.iter().enumerate().all(|(k, (i, _, _))| i.0 as usize == k);
-    let tally = if parallel {
-        let items: Vec<(&ParticleContacts, &WallContacts)> = owners.iter().map(|(_, p, w)| (p, w)).collect();
-        parallel_sums(acc, &mut scratch, &items, &bodies)
+    let tally = if store.len() >= grid.pair_threshold(threshold.0) {
+        parallel_sums(acc, &mut scratch, &store, &bodies)
     } else {
-        serial_sums(acc, n, &owners, &bodies)
+        serial_sums(acc, &store, &bodies)
     };
     tally.write(diagnostics.bypass_change_detection());
     for (i, mut f) in &mut forces {
@@ -203,57 +198,55 @@ pub fn accumulate_contact_forces(
     }
 }
 
-/// The sums on the calling thread: one pass over the owners in query
-/// order, tallied chunk by chunk as the parallel path does.
-fn serial_sums(
-    acc: &mut Vec<Sum>,
-    n: usize,
-    owners: &Query<(&ParticleIndex, &ParticleContacts, &WallContacts)>,
-    bodies: &BodySnapshot,
-) -> ContactTally {
+/// The sums on the calling thread: one pass over the owners in index
+/// order, tallied segment by segment as the parallel path does.
+fn serial_sums(acc: &mut Vec<Sum>, store: &ContactStore, bodies: &BodySnapshot) -> ContactTally {
     acc.clear();
-    acc.resize(n, (DVec2::ZERO, 0.0));
-    let (mut total, mut chunk) = (ContactTally::default(), ContactTally::default());
-    for (k, (i, pc, wc)) in owners.iter().enumerate() {
-        if k > 0 && k % SUM_CHUNK == 0 {
-            total.merge(&chunk);
-            chunk = ContactTally::default();
+    acc.resize(store.len(), (DVec2::ZERO, 0.0));
+    let mut total = ContactTally::default();
+    for (s, seg) in store.segments().iter().enumerate() {
+        let mut chunk = ContactTally::default();
+        for k in 0..seg.owners() {
+            let i = s * SUM_CHUNK + k;
+            let (pc, wc) = (seg.particles.owner(k), seg.walls.owner(k));
+            add_owner(acc, 0, i, pc, wc);
+            chunk.owner(i as u32, pc, wc, bodies);
         }
-        add_owner(acc, 0, i.0 as usize, &pc.0, &wc.0);
-        chunk.owner(i.0, &pc.0, &wc.0, bodies);
+        total.merge(&chunk);
     }
-    total.merge(&chunk);
     total
 }
 
-/// The sums split over threads by chunks of owners (see
-/// [`accumulate_contact_forces`]); `items[k]` are particle `k`'s contacts.
+/// The sums split over threads by segments of owners (see
+/// [`accumulate_contact_forces`]).
 fn parallel_sums(
     acc: &mut Vec<Sum>,
     scratch: &mut SumScratch,
-    items: &[(&ParticleContacts, &WallContacts)],
+    store: &ContactStore,
     bodies: &BodySnapshot,
 ) -> ContactTally {
-    let n = items.len();
-    let chunks = n.div_ceil(SUM_CHUNK);
-    let range = |c: usize| c * SUM_CHUNK..((c + 1) * SUM_CHUNK).min(n);
+    let n = store.len();
+    let segments = store.segments();
+    let chunks = segments.len();
     scratch.spills.resize_with(chunks, Default::default);
     scratch.tallies.resize(chunks, ContactTally::default());
-    // The partner shares beyond each chunk, in owner order; an owner's
+    // The partner shares beyond each segment, in owner order; an owner's
     // partners are sorted, so its last one says whether it has any.
     scratch
         .spills
         .par_iter_mut()
+        .zip(segments.par_iter())
         .enumerate()
-        .for_each(|(c, (spill, reach))| {
+        .for_each(|(c, ((spill, reach), seg))| {
             spill.clear();
             *reach = 0;
-            let end = range(c).end;
-            for (pc, _) in &items[range(c)] {
-                if pc.0.last().is_none_or(|l| (l.partner as usize) < end) {
+            let end = (c + 1) * SUM_CHUNK;
+            for k in 0..seg.owners() {
+                let pc = seg.particles.owner(k);
+                if pc.last().is_none_or(|l| (l.partner as usize) < end) {
                     continue;
                 }
-                for s in pc.0.iter().filter(|s| s.partner as usize >= end) {
+                for s in pc.iter().filter(|s| s.partner as usize >= end) {
                     *reach = (*reach).max(s.partner as usize);
                     spill.push(Spill {
                         target: s.partner,
@@ -268,9 +261,10 @@ fn parallel_sums(
     let spills = &scratch.spills;
     acc.par_chunks_mut(SUM_CHUNK)
         .zip(scratch.tallies.par_iter_mut())
+        .zip(segments.par_iter())
         .enumerate()
-        .for_each(|(c, (out, tally))| {
-            let r = range(c);
+        .for_each(|(c, ((out, tally), seg))| {
+            let r = c * SUM_CHUNK..c * SUM_CHUNK + out.len();
             for (spill, reach) in &spills[..c] {
                 if *reach < r.start {
                     continue;
@@ -282,9 +276,10 @@ fn parallel_sums(
                 }
             }
             *tally = ContactTally::default();
-            for (i, (pc, wc)) in r.clone().zip(&items[r.clone()]) {
-                add_owner(out, r.start, i, &pc.0, &wc.0);
-                tally.owner(i as u32, &pc.0, &wc.0, bodies);
+            for k in 0..seg.owners() {
+                let (pc, wc) = (seg.particles.owner(k), seg.walls.owner(k));
+                add_owner(out, r.start, r.start + k, pc, wc);
+                tally.owner((r.start + k) as u32, pc, wc, bodies);
             }
         });
     let mut total = ContactTally::default();

@@ -6,12 +6,13 @@ use bevy_ecs::prelude::*;
 use glam::DVec2;
 
 use crate::Gravity;
+use crate::contact_store::ContactStore;
 use crate::force_sums::ForceAccumulator;
 use crate::guards::{GuardParticles, Guards, StepFacts, StepSums};
 use crate::snapshot::WallSnapshot;
 use crate::{
-    Diagnostics, LoadsUnsettled, ParticleIndex, PrescribedMotions, RunControl, RunEnd, SimTime, TimeStep, WallBody,
-    WallContacts, WallIndex, WallLoad,
+    Diagnostics, LoadsUnsettled, PrescribedMotions, RunControl, RunEnd, SimTime, TimeStep, WallBody, WallIndex,
+    WallLoad,
 };
 
 /// Sums, per wall, the forces the particles apply to it (`-F_i` of each
@@ -21,7 +22,7 @@ use crate::{
 /// `sum F_i . dx_wall` over the wall contacts, to the energy guard's
 /// [`Guards::external_work`].
 pub fn gather_wall_loads(
-    particles: Query<(&ParticleIndex, &WallContacts)>,
+    store: Res<ContactStore>,
     mut walls: Query<(&WallIndex, &mut WallLoad)>,
     wall_snapshot: Res<WallSnapshot>,
     mut guards: ResMut<Guards>,
@@ -30,8 +31,8 @@ pub fn gather_wall_loads(
     scratch.clear();
     scratch.resize(walls.iter().len(), WallLoad::default());
     let mut work = 0.0;
-    for (_, wc) in &particles {
-        for c in &wc.0 {
+    for seg in store.segments() {
+        for c in seg.walls.records() {
             let l = &mut scratch[c.partner as usize];
             l.force -= c.force_on_owner;
             l.contacts += 1;

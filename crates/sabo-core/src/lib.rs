@@ -1,7 +1,8 @@
 //! The sabo DEM engine: a 2D distinct element method with ellipse particles
 //! on a bevy_ecs core (docs/physics.md sections 3-6, ARCHITECTURE.md "The step").
 //!
-//! Particles, walls and contacts are ECS components ([`components`]); the
+//! Particles and walls are ECS entities with components ([`components`]),
+//! their contacts one arena resource ([`ContactStore`]); the
 //! step is a schedule of ordered system sets ([`SimSet`]): broad phase,
 //! narrow phase, forces (with [`BoundaryLoads`] for user loads), integrate,
 //! gather. [`Simulation`] is the public API: add materials, particles and
@@ -16,6 +17,7 @@ pub mod checkpoint;
 pub mod components;
 pub mod contact_force;
 pub mod contact_lists;
+pub mod contact_store;
 pub mod contacts;
 pub mod force_sums;
 pub mod gather;
@@ -34,6 +36,7 @@ pub mod units;
 
 pub use checkpoint::{Checkpoint, CheckpointError};
 pub use components::*;
+pub use contact_store::ContactStore;
 pub use guards::{DT_WARN_FRACTION, GuardKind, GuardLimits, GuardTrip};
 pub use law::{ContactLaw, DampingMass, RollingResistance, Stiffness, StiffnessClamp, TensionRule};
 pub use loads::{

@@ -8,8 +8,6 @@ use bevy_ecs::prelude::*;
 use rayon::prelude::*;
 use std::ops::Range;
 
-use crate::{ParticleContacts, ParticleIndex, WallContacts};
-
 /// Default problem size (particles) at which loops go parallel. A rayon
 /// split costs a few microseconds; a particle's step costs about 0.1 us, so
 /// below a few thousand particles splitting does not pay.
@@ -50,57 +48,5 @@ where
         }
     } else {
         outs.par_iter_mut().enumerate().for_each(|(k, out)| f(range(k), out));
-    }
-}
-
-/// Applies `f` to every item, in parallel when there are at least
-/// `threshold` items, with per-thread state made by `init` (one for the
-/// serial path) and passed to every call on that thread.
-pub(crate) fn for_each_mut_init<T, S, I, F>(items: &mut [T], threshold: usize, init: I, f: F)
-where
-    T: Send,
-    I: Fn() -> S + Sync + Send,
-    F: Fn(&mut S, &mut T) + Sync + Send,
-{
-    if items.len() < threshold {
-        let mut state = init();
-        items.iter_mut().for_each(|t| f(&mut state, t));
-    } else {
-        items.par_iter_mut().with_min_len(CHUNK / 4).for_each_init(init, f);
-    }
-}
-
-/// The contact owners as the narrow phase and the contact law visit them.
-pub(crate) type OwnerQuery<'w, 's> = Query<
-    'w,
-    's,
-    (
-        &'static ParticleIndex,
-        &'static mut ParticleContacts,
-        &'static mut WallContacts,
-    ),
->;
-
-/// Applies `f(state, i, particle contacts, wall contacts)` to every owner
-/// `i`. Below `threshold` owners it walks the query on the calling thread
-/// with `serial` as the state (no buffer, so no allocation per step);
-/// above, it gathers the owners and splits them over threads, each with a
-/// state from `init`. Each owner is computed on its own either way.
-pub(crate) fn for_each_owner<S, I, F>(owners: &mut OwnerQuery, threshold: usize, serial: &mut S, init: I, f: F)
-where
-    S: Send,
-    I: Fn() -> S + Sync + Send,
-    F: Fn(&mut S, usize, &mut ParticleContacts, &mut WallContacts) + Sync + Send,
-{
-    if owners.iter().len() < threshold {
-        for (i, p, w) in owners.iter_mut() {
-            f(serial, i.0 as usize, p.into_inner(), w.into_inner());
-        }
-    } else {
-        let mut items: Vec<_> = owners
-            .iter_mut()
-            .map(|(i, p, w)| (i.0 as usize, p.into_inner(), w.into_inner()))
-            .collect();
-        for_each_mut_init(&mut items, threshold, init, |s, (i, p, w)| f(s, *i, p, w));
     }
 }

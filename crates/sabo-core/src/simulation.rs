@@ -16,8 +16,8 @@ use crate::snapshot::{BodySnapshot, WallSnapshot};
 use crate::timing::SetTiming;
 use crate::{
     ContactLaw, ContactLawParams, Diagnostics, Displacement, Force, Gravity, Integrator, IntegratorKind,
-    MassProperties, Material, MaterialId, Materials, ParticleContacts, ParticleIndex, Pose, RunControl, RunEnd, Shape,
-    SimTime, Stiffness, Thickness, TimeStep, Velocity, WallBody, WallContacts, WallIndex, WallLoad,
+    MassProperties, Material, MaterialId, Materials, ParticleIndex, Pose, RunControl, RunEnd, Shape, SimTime,
+    Stiffness, Thickness, TimeStep, Velocity, WallBody, WallIndex, WallLoad,
 };
 
 use crate::guards::DT_WARN_FRACTION;
@@ -241,6 +241,7 @@ impl Simulation {
         world.insert_resource(WallSnapshot::default());
         world.insert_resource(BroadPhaseGrid::default());
         world.insert_resource(ForceAccumulator::default());
+        world.insert_resource(crate::contact_store::ContactStore::default());
         world.insert_resource(Guards {
             limits: config.guards,
             ..Guards::default()
@@ -319,7 +320,6 @@ impl Simulation {
                     spec.material,
                     Force::default(),
                 ),
-                (ParticleContacts::default(), WallContacts::default()),
             ))
             .id())
     }

@@ -9,7 +9,7 @@
 
 use glam::DVec2;
 use sabo_core::sabo_geom::Wall;
-use sabo_core::{ParticleContacts, ParticleIndex, Simulation, WallContacts};
+use sabo_core::{ContactStore, Simulation};
 
 /// Scenario facts the analysis needs besides the bodies.
 #[derive(Clone, Debug, PartialEq)]
@@ -184,40 +184,35 @@ impl RunState {
                 mass_kg: p.mass.mass,
             })
             .collect();
-        let world = sim.world_mut();
+        let store = sim.world().resource::<ContactStore>();
         let mut contacts = Vec::new();
         let mut wall_contacts = Vec::new();
-        let mut q = world.query::<(&ParticleIndex, &ParticleContacts, &WallContacts)>();
-        for (i, pc, wc) in q.iter(world) {
-            for c in &pc.0 {
-                let g = &c.detail;
-                contacts.push(ContactRow {
-                    i: i.0,
-                    j: c.partner,
-                    point: g.point,
-                    width_m: g.width,
-                    omega_rad: g.omega(),
-                    normal: g.normal,
-                    normal_force_n: g.normal_force,
-                    shear_force_n: g.shear_force,
-                    force_on_i: c.force_on_owner,
-                    overlap_m: c.overlap,
-                });
-            }
-            for c in &wc.0 {
-                let g = &c.detail;
-                wall_contacts.push(WallContactRow {
-                    wall: c.partner as usize,
-                    particle: i.0,
-                    point: g.point,
-                    width_m: g.width,
-                    normal: g.normal,
-                    normal_force_n: g.normal_force,
-                    shear_force_n: g.shear_force,
-                    force_on_wall: -c.force_on_owner,
-                    overlap_m: c.overlap,
-                });
-            }
+        for (i, c, g) in store.iter_particle_contacts() {
+            contacts.push(ContactRow {
+                i,
+                j: c.partner,
+                point: g.point,
+                width_m: g.width,
+                omega_rad: g.omega(),
+                normal: g.normal,
+                normal_force_n: g.normal_force,
+                shear_force_n: g.shear_force,
+                force_on_i: c.force_on_owner,
+                overlap_m: c.overlap,
+            });
+        }
+        for (i, c, g) in store.iter_wall_contacts() {
+            wall_contacts.push(WallContactRow {
+                wall: c.partner as usize,
+                particle: i,
+                point: g.point,
+                width_m: g.width,
+                normal: g.normal,
+                normal_force_n: g.normal_force,
+                shear_force_n: g.shear_force,
+                force_on_wall: -c.force_on_owner,
+                overlap_m: c.overlap,
+            });
         }
         contacts.sort_by_key(|c| (c.i, c.j));
         wall_contacts.sort_by_key(|c| (c.particle, c.wall));

@@ -59,16 +59,9 @@ pub fn mass(a: f64, b: f64) -> f64 {
 /// Every contact of the world (particle-particle, then particle-wall, by
 /// owner index).
 pub fn contacts(sim: &mut Simulation) -> Vec<ContactState> {
-    let mut q = sim
-        .world_mut()
-        .query::<(&ParticleIndex, &ParticleContacts, &WallContacts)>();
-    let mut owners: Vec<_> = q
-        .iter(sim.world())
-        .map(|(i, p, w)| (i.0, p.0.clone(), w.0.clone()))
-        .collect();
-    owners.sort_by_key(|o| o.0);
-    let mut out: Vec<ContactState> = owners.iter().flat_map(|o| o.1.iter().copied()).collect();
-    out.extend(owners.iter().flat_map(|o| o.2.iter().copied()));
+    let store = sim.world().resource::<ContactStore>();
+    let mut out: Vec<ContactState> = store.iter_particle_contacts().map(|(_, c, _)| *c).collect();
+    out.extend(store.iter_wall_contacts().map(|(_, c, _)| *c));
     out
 }
 

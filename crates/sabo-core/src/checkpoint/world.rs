@@ -30,13 +30,14 @@ use sabo_geom::{ContactKind, WarmStart};
 
 use super::{CheckpointError, Decoder, Encoder};
 use crate::contact_lists::GeometryMethod;
+use crate::contact_store::ContactStore;
 use crate::guards::{GuardKind, GuardLimits, GuardTrip, Guards, OverlapContact};
 use crate::law::{ClampCount, SpringState};
 use crate::{
     ContactDetail, ContactLawParams, ContactState, Diagnostics, Displacement, Force, Gravity, IntegratorKind,
-    LocalDamping, MassProperties, MaterialId, Materials, ParticleContacts, ParticleIndex, Pose, PrescribedMotions,
-    RestCriterion, RollingResistanceParams, RunControl, RunEnd, Shape, SimTime, Thickness, TimeStep, Velocity,
-    WallBody, WallContacts, WallIndex, WallLoad,
+    LocalDamping, MassProperties, MaterialId, Materials, ParticleIndex, Pose, PrescribedMotions, RestCriterion,
+    RollingResistanceParams, RunControl, RunEnd, Shape, SimTime, Thickness, TimeStep, Velocity, WallBody, WallIndex,
+    WallLoad,
 };
 
 /// The settings compared, not restored: `(name, Debug text)`.
@@ -74,7 +75,7 @@ fn rolling_on(world: &World) -> bool {
         .is_some_and(|r| r.0.is_some())
 }
 
-fn put_contact(e: &mut Encoder, c: &ContactState) {
+fn put_contact(e: &mut Encoder, c: &ContactState, d: &ContactDetail) {
     e.u32(c.partner);
     e.u32(c.age);
     e.f64(c.springs.normal);
@@ -92,7 +93,6 @@ fn put_contact(e: &mut Encoder, c: &ContactState) {
         ContactKind::Degenerate => 3,
     });
     e.bool(c.slipping);
-    let d = &c.detail;
     e.vec2(d.point);
     e.vec2(d.normal);
     e.f64(d.width);
@@ -103,7 +103,7 @@ fn put_contact(e: &mut Encoder, c: &ContactState) {
 /// Bytes of one encoded contact, for the length check of a list.
 const CONTACT_BYTES: usize = 2 * 4 + 2 * 8 + 2 * 16 + 16 + 3 * 8 + 1 + 1 + 2 * 16 + 3 * 8;
 
-fn get_contact(d: &mut Decoder) -> Result<ContactState, CheckpointError> {
+fn get_contact(d: &mut Decoder) -> Result<(ContactState, ContactDetail), CheckpointError> {
     let (partner, age) = (d.u32()?, d.u32()?);
     let springs = SpringState {
         normal: d.f64()?,
@@ -132,7 +132,7 @@ fn get_contact(d: &mut Decoder) -> Result<ContactState, CheckpointError> {
         normal_force: d.f64()?,
         shear_force: d.f64()?,
     };
-    Ok(ContactState {
+    let contact = ContactState {
         partner,
         age,
         springs,
@@ -143,19 +143,19 @@ fn get_contact(d: &mut Decoder) -> Result<ContactState, CheckpointError> {
         overlap,
         kind,
         slipping,
-        detail,
         damping: crate::DampingCache::NONE,
-    })
+    };
+    Ok((contact, detail))
 }
 
-fn put_contacts(e: &mut Encoder, list: &[ContactState]) {
+fn put_contacts(e: &mut Encoder, list: &[ContactState], details: &[ContactDetail]) {
     e.len(list.len());
-    for c in list {
-        put_contact(e, c);
+    for (c, d) in list.iter().zip(details) {
+        put_contact(e, c, d);
     }
 }
 
-fn get_contacts(d: &mut Decoder) -> Result<Vec<ContactState>, CheckpointError> {
+fn get_contacts(d: &mut Decoder) -> Result<Vec<(ContactState, ContactDetail)>, CheckpointError> {
     let n = d.len(CONTACT_BYTES)?;
     (0..n).map(|_| get_contact(d)).collect()
 }
@@ -369,8 +369,8 @@ struct SavedParticle {
     mass: MassProperties,
     material: MaterialId,
     force: Force,
-    contacts: Vec<ContactState>,
-    wall_contacts: Vec<ContactState>,
+    contacts: Vec<(ContactState, ContactDetail)>,
+    wall_contacts: Vec<(ContactState, ContactDetail)>,
 }
 
 /// Bytes of a particle without its contact lists.
@@ -408,8 +408,28 @@ pub fn capture(world: &mut World) -> Result<Vec<u8>, CheckpointError> {
         e.str(text);
     }
     let particles = by_index::<ParticleIndex>(world, |i| i.0)?;
+    let walls = by_index::<WallIndex>(world, |i| i.0)?;
+    let store = world.resource::<ContactStore>();
+    if store.len() > particles.len() {
+        return Err(CheckpointError::Mismatch(format!(
+            "the contact store has {} owners, the world {} particles",
+            store.len(),
+            particles.len()
+        )));
+    }
+    // Particles added since the last step have no contacts yet.
+    let contacts = |k: usize| -> [(&[ContactState], &[ContactDetail]); 2] {
+        if k < store.len() {
+            [
+                (store.particle_contacts(k), store.particle_details(k)),
+                (store.wall_contacts(k), store.wall_details(k)),
+            ]
+        } else {
+            [(&[], &[]), (&[], &[])]
+        }
+    };
     e.len(particles.len());
-    for id in particles {
+    for (k, id) in particles.iter().copied().enumerate() {
         let r = world.entity(id);
         let missing = || CheckpointError::Mismatch(format!("particle entity {id} lacks a core component"));
         let (shape, pose, velocity) = (
@@ -438,10 +458,10 @@ pub fn capture(world: &mut World) -> Result<Vec<u8>, CheckpointError> {
         e.u8((material.0 >> 8) as u8);
         e.vec2(force.force);
         e.f64(force.moment);
-        put_contacts(&mut e, &r.get::<ParticleContacts>().ok_or_else(missing)?.0);
-        put_contacts(&mut e, &r.get::<WallContacts>().ok_or_else(missing)?.0);
+        for (list, details) in contacts(k) {
+            put_contacts(&mut e, list, details);
+        }
     }
-    let walls = by_index::<WallIndex>(world, |i| i.0)?;
     e.len(walls.len());
     for id in walls {
         let r = world.entity(id);
@@ -462,14 +482,9 @@ pub fn capture(world: &mut World) -> Result<Vec<u8>, CheckpointError> {
     if rolling_on(world) {
         // The rolling springs of every contact, particle by particle, in
         // list order (particle contacts, then wall contacts).
-        let particles = by_index::<ParticleIndex>(world, |i| i.0)?;
-        for id in particles {
-            let r = world.entity(id);
-            for list in [
-                r.get::<ParticleContacts>().map(|c| &c.0),
-                r.get::<WallContacts>().map(|c| &c.0),
-            ] {
-                for c in list.into_iter().flatten() {
+        for k in 0..particles.len() {
+            for (list, _) in contacts(k) {
+                for c in list {
                     e.f64(c.springs.rolling);
                 }
             }
@@ -576,7 +591,7 @@ pub fn restore(world: &mut World, bytes: &[u8]) -> Result<(), CheckpointError> {
     }
     if rolling_on(world) {
         for p in &mut particles {
-            for c in p.contacts.iter_mut().chain(p.wall_contacts.iter_mut()) {
+            for (c, _) in p.contacts.iter_mut().chain(p.wall_contacts.iter_mut()) {
                 c.springs.rolling = d.f64()?;
             }
         }
@@ -596,11 +611,13 @@ pub fn restore(world: &mut World, bytes: &[u8]) -> Result<(), CheckpointError> {
             wall_ids.len()
         )));
     }
+    let mut lists = Vec::with_capacity(particles.len());
     for (id, p) in particle_ids.into_iter().zip(particles) {
         let mut r = world.entity_mut(id);
         r.insert((p.shape, p.pose, p.velocity, p.displacement, p.mass, p.material, p.force));
-        r.insert((ParticleContacts(p.contacts), WallContacts(p.wall_contacts)));
+        lists.push((p.contacts, p.wall_contacts));
     }
+    world.resource_mut::<ContactStore>().replace(lists);
     for (id, (body, load)) in wall_ids.into_iter().zip(walls) {
         world.entity_mut(id).insert((body, load));
     }

@@ -15,6 +15,7 @@ use crate::{DVec2, Ellipse, perp};
 /// are the radii. One circle inside the other gives
 /// [`ContactKind::Contained`], with the same conventions as for ellipses;
 /// two identical circles on top of each other [`ContactKind::Degenerate`].
+#[inline]
 pub fn circle_circle(ci: DVec2, ri: f64, cj: DVec2, rj: f64) -> Option<Contact> {
     let e = cj - ci;
     let d2 = e.length_squared();

@@ -9,6 +9,7 @@ use crate::Ellipse;
 /// count as no contact. Two circles take the exact closed form whatever the
 /// method. `warm` is the previous step's [`Contact::warm`] of this pair (same
 /// order), if any.
+#[inline]
 pub fn ellipse_ellipse(i: &Ellipse, j: &Ellipse, method: ContactMethod, warm: Option<WarmStart>) -> Option<Contact> {
     let reach = i.bounding_radius() + j.bounding_radius();
     if (j.center - i.center).length_squared() >= reach * reach {

@@ -6,7 +6,7 @@
 
 use std::path::Path;
 
-use sabo_core::{ParticleContacts, RunEnd, Simulation};
+use sabo_core::{ContactStore, RunEnd, Simulation};
 use sabo_scenario::{LoadedScenario, load_file, load_str};
 
 fn three_discs_src() -> String {
@@ -16,15 +16,11 @@ fn three_discs_src() -> String {
 
 /// Every particle-particle contact's `(owner, partner, f_n, f_s)`.
 fn pair_forces(sim: &mut Simulation) -> Vec<(u32, u32, f64, f64)> {
-    let mut q = sim
-        .world_mut()
-        .query::<(&sabo_core::ParticleIndex, &ParticleContacts)>();
-    let mut out: Vec<_> = q
-        .iter(sim.world())
-        .flat_map(|(i, pc)| {
-            pc.0.iter()
-                .map(move |c| (i.0, c.partner, c.detail.normal_force, c.detail.shear_force))
-        })
+    let mut out: Vec<_> = sim
+        .world()
+        .resource::<ContactStore>()
+        .iter_particle_contacts()
+        .map(|(i, c, d)| (i, c.partner, d.normal_force, d.shear_force))
         .collect();
     out.sort_by_key(|c| (c.0, c.1));
     out

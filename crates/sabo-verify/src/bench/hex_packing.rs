@@ -11,8 +11,8 @@
 use std::f64::consts::FRAC_PI_3;
 
 use sabo_core::{
-    ContactLaw, DVec2, Integrator, MaterialId, ParticleContacts, ParticleIndex, ParticleSpec, Shape, Simulation,
-    Stiffness, WallContacts, WallSpec, units,
+    ContactLaw, ContactStore, DVec2, Integrator, MaterialId, ParticleSpec, Shape, Simulation, Stiffness, WallSpec,
+    units,
 };
 
 use crate::case::{Case, Claim, Section, Table, num};
@@ -75,14 +75,16 @@ pub fn column(n: usize) -> Simulation {
 
 /// Normal forces of every contact: `(owner, partner, is_wall, f_n)`.
 fn normal_forces(sim: &mut Simulation) -> Vec<(u32, u32, bool, f64)> {
-    let mut q = sim
-        .world_mut()
-        .query::<(&ParticleIndex, &ParticleContacts, &WallContacts)>();
-    let mut out = vec![];
-    for (i, p, w) in q.iter(sim.world()) {
-        out.extend(p.0.iter().map(|c| (i.0, c.partner, false, c.detail.normal_force)));
-        out.extend(w.0.iter().map(|c| (i.0, c.partner, true, c.detail.normal_force)));
-    }
+    let store = sim.world().resource::<ContactStore>();
+    let mut out: Vec<_> = store
+        .iter_particle_contacts()
+        .map(|(i, c, d)| (i, c.partner, false, d.normal_force))
+        .collect();
+    out.extend(
+        store
+            .iter_wall_contacts()
+            .map(|(i, c, d)| (i, c.partner, true, d.normal_force)),
+    );
     out.sort_by(|a, b| a.partial_cmp(b).unwrap_or(std::cmp::Ordering::Equal));
     out
 }

@@ -1,0 +1,412 @@
+//! Every contact of the world in one arena (ARCHITECTURE.md "Contacts"):
+//! the particle-particle contacts of each owner (the pair's particle with
+//! the smaller index) sorted by partner, and each particle's wall contacts
+//! sorted by wall, compressed by owner.
+//!
+//! The owners are cut into segments of [`CHUNK`] particles by index (never
+//! by the number of threads). A segment holds its owners' records back to
+//! back with the end of each owner's run, and the report-only detail of
+//! each record ([`ContactDetail`]) in an array of its own, so the step's
+//! passes walk 128-byte records and never the report's 56 bytes. The
+//! contacts pass rewrites a segment into a spare one and swaps the two:
+//! the segments of a step are independent, so they are rewritten in
+//! parallel, each in the same way whatever thread takes it, and no list
+//! grows or moves in place. The spares come from a pool of a few segments
+//! (one per worker), so no step allocates once warm and the memory is the
+//! contacts' own plus a few segments.
+
+use std::ops::Range;
+use std::sync::Mutex;
+
+use bevy_ecs::prelude::*;
+use rayon::prelude::*;
+
+use crate::parallel::CHUNK;
+use crate::{ContactDetail, ContactState};
+
+/// One kind of contact list (particle or wall contacts) of a segment's
+/// owners: the records owner by owner, their details, and where each
+/// owner's run ends.
+#[derive(Clone, Debug, Default)]
+pub struct ContactLists {
+    records: Vec<ContactState>,
+    details: Vec<ContactDetail>,
+    end: Vec<u32>,
+}
+
+impl ContactLists {
+    fn clear(&mut self) {
+        self.records.clear();
+        self.details.clear();
+        self.end.clear();
+    }
+
+    /// The range in `records` of the segment's `k`-th owner.
+    #[inline]
+    fn range(&self, k: usize) -> Range<usize> {
+        let start = if k == 0 { 0 } else { self.end[k - 1] as usize };
+        start..self.end[k] as usize
+    }
+
+    /// The records of the segment's `k`-th owner.
+    #[inline]
+    pub fn owner(&self, k: usize) -> &[ContactState] {
+        &self.records[self.range(k)]
+    }
+
+    /// The details of the segment's `k`-th owner's records.
+    #[inline]
+    pub fn owner_details(&self, k: usize) -> &[ContactDetail] {
+        &self.details[self.range(k)]
+    }
+
+    /// Appends a contact of the owner being written.
+    #[inline]
+    pub(crate) fn push(&mut self, record: ContactState, detail: ContactDetail) {
+        self.records.push(record);
+        self.details.push(detail);
+    }
+
+    /// Appends `record` with a default detail for the owner being written
+    /// and returns both, to be filled in place.
+    #[inline]
+    pub(crate) fn push_default(&mut self, record: ContactState) -> (&mut ContactState, &mut ContactDetail) {
+        self.records.push(record);
+        self.details.push(ContactDetail::default());
+        let k = self.records.len() - 1;
+        (&mut self.records[k], &mut self.details[k])
+    }
+
+    /// Ends the run of the owner being written.
+    #[inline]
+    pub(crate) fn close_owner(&mut self) {
+        self.end.push(self.records.len() as u32);
+    }
+
+    /// Number of owners written.
+    fn owners(&self) -> usize {
+        self.end.len()
+    }
+
+    /// Every record of the segment, owner by owner.
+    pub fn records(&self) -> &[ContactState] {
+        &self.records
+    }
+}
+
+/// One owner's contacts as they were before an update.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Owner<'a> {
+    /// Its particle-particle contacts, sorted by partner.
+    pub particles: &'a [ContactState],
+    /// Its wall contacts, sorted by wall.
+    pub walls: &'a [ContactState],
+}
+
+/// The contacts of [`CHUNK`] consecutive owners (fewer in the last
+/// segment).
+#[derive(Clone, Debug, Default)]
+pub struct Segment {
+    /// Particle-particle contacts, each owner's sorted by partner.
+    pub particles: ContactLists,
+    /// Particle-wall contacts, each particle's sorted by wall.
+    pub walls: ContactLists,
+}
+
+impl Segment {
+    fn clear(&mut self) {
+        self.particles.clear();
+        self.walls.clear();
+    }
+
+    /// Number of owners in the segment.
+    pub fn owners(&self) -> usize {
+        self.particles.owners()
+    }
+}
+
+/// The world's contacts, by owner ([`crate::ParticleIndex`]), in segments
+/// of [`CHUNK`] owners. Read a particle's with
+/// [`ContactStore::particle_contacts`] and [`ContactStore::wall_contacts`]
+/// (and their details); the contacts pass writes them.
+#[derive(Resource, Debug, Default)]
+pub struct ContactStore {
+    segments: Vec<Segment>,
+    owners: usize,
+    /// Spare segments the update writes into, swapped with the segments
+    /// they replace (one per worker in use).
+    spares: Mutex<Vec<Segment>>,
+}
+
+/// Where owner `i` lies: its segment and its place in it.
+#[inline]
+fn place(i: usize) -> (usize, usize) {
+    (i / CHUNK, i % CHUNK)
+}
+
+impl ContactStore {
+    /// Number of owners (particles).
+    pub fn len(&self) -> usize {
+        self.owners
+    }
+
+    /// True when there are no particles.
+    pub fn is_empty(&self) -> bool {
+        self.owners == 0
+    }
+
+    /// The segments in owner order: segment `s` holds owners `s * CHUNK..`.
+    pub fn segments(&self) -> &[Segment] {
+        &self.segments
+    }
+
+    /// Particle `i`'s particle-particle contacts (partners `> i`, sorted).
+    pub fn particle_contacts(&self, i: usize) -> &[ContactState] {
+        let (s, k) = place(i);
+        self.segments[s].particles.owner(k)
+    }
+
+    /// The report detail of [`ContactStore::particle_contacts`], record by record.
+    pub fn particle_details(&self, i: usize) -> &[ContactDetail] {
+        let (s, k) = place(i);
+        self.segments[s].particles.owner_details(k)
+    }
+
+    /// Particle `i`'s wall contacts (sorted by wall).
+    pub fn wall_contacts(&self, i: usize) -> &[ContactState] {
+        let (s, k) = place(i);
+        self.segments[s].walls.owner(k)
+    }
+
+    /// The report detail of [`ContactStore::wall_contacts`], record by record.
+    pub fn wall_details(&self, i: usize) -> &[ContactDetail] {
+        let (s, k) = place(i);
+        self.segments[s].walls.owner_details(k)
+    }
+
+    /// Every particle-particle contact as `(owner, record, detail)`, in
+    /// owner order, each owner's by partner.
+    pub fn iter_particle_contacts(&self) -> impl Iterator<Item = (u32, &ContactState, &ContactDetail)> + '_ {
+        (0..self.owners).flat_map(move |i| {
+            let (c, d) = (self.particle_contacts(i), self.particle_details(i));
+            c.iter().zip(d).map(move |(c, d)| (i as u32, c, d))
+        })
+    }
+
+    /// Every particle-wall contact as `(particle, record, detail)`, in
+    /// particle order, each particle's by wall.
+    pub fn iter_wall_contacts(&self) -> impl Iterator<Item = (u32, &ContactState, &ContactDetail)> + '_ {
+        (0..self.owners).flat_map(move |i| {
+            let (c, d) = (self.wall_contacts(i), self.wall_details(i));
+            c.iter().zip(d).map(move |(c, d)| (i as u32, c, d))
+        })
+    }
+
+    /// Number of particle-particle and of particle-wall contacts.
+    pub fn counts(&self) -> (usize, usize) {
+        self.segments.iter().fold((0, 0), |(p, w), s| {
+            (p + s.particles.records.len(), w + s.walls.records.len())
+        })
+    }
+
+    /// Sets the number of owners to `n`: new owners have no contacts,
+    /// owners beyond `n` are dropped with theirs.
+    pub(crate) fn resize(&mut self, n: usize) {
+        if n == self.owners {
+            return;
+        }
+        self.segments.resize_with(n.div_ceil(CHUNK), Segment::default);
+        for (s, seg) in self.segments.iter_mut().enumerate() {
+            let owners = (n - s * CHUNK).min(CHUNK);
+            for lists in [&mut seg.particles, &mut seg.walls] {
+                let end = lists.end.len();
+                if owners < end {
+                    let keep = lists.end[owners - 1] as usize;
+                    lists.end.truncate(owners);
+                    lists.records.truncate(keep);
+                    lists.details.truncate(keep);
+                } else {
+                    let last = lists.end.last().copied().unwrap_or(0);
+                    lists.end.resize(owners, last);
+                }
+            }
+        }
+        self.owners = n;
+    }
+
+    /// Replaces every contact: `lists(i)` gives owner `i`'s particle
+    /// contacts and wall contacts, each with its details (a restored
+    /// checkpoint).
+    pub(crate) fn replace<I>(&mut self, owners: I)
+    where
+        I: IntoIterator<Item = (Vec<(ContactState, ContactDetail)>, Vec<(ContactState, ContactDetail)>)>,
+    {
+        self.segments.clear();
+        self.owners = 0;
+        for (i, (pc, wc)) in owners.into_iter().enumerate() {
+            if i % CHUNK == 0 {
+                self.segments.push(Segment::default());
+            }
+            let seg = self.segments.last_mut().expect("pushed above");
+            for (lists, contacts) in [(&mut seg.particles, pc), (&mut seg.walls, wc)] {
+                for (c, d) in contacts {
+                    lists.push(c, d);
+                }
+                lists.close_owner();
+            }
+            self.owners += 1;
+        }
+    }
+
+    /// Rewrites every segment: `write(i, old, new)` appends owner `i`'s
+    /// new contacts to `new` (both lists, each closed with
+    /// `close_owner`), given its contacts before the update, `old`. With at least
+    /// `threshold` owners the segments are rewritten in parallel, else on
+    /// the calling thread; each segment is written the same way either way.
+    pub(crate) fn update<F>(&mut self, threshold: usize, write: F)
+    where
+        F: Fn(usize, Owner, &mut Segment) + Sync + Send,
+    {
+        let spares = &self.spares;
+        let take = || spares.lock().map(|mut p| p.pop()).ok().flatten().unwrap_or_default();
+        let rewrite = |s: usize, seg: &mut Segment, spare: &mut Segment| {
+            spare.clear();
+            let base = s * CHUNK;
+            let (mut p, mut w) = (0, 0);
+            for k in 0..seg.owners() {
+                let (p_end, w_end) = (seg.particles.end[k] as usize, seg.walls.end[k] as usize);
+                let old = Owner {
+                    particles: &seg.particles.records[p..p_end],
+                    walls: &seg.walls.records[w..w_end],
+                };
+                write(base + k, old, spare);
+                (p, w) = (p_end, w_end);
+            }
+            std::mem::swap(seg, spare);
+        };
+        if self.owners < threshold {
+            let mut spare = Spare {
+                segment: take(),
+                pool: spares,
+            };
+            for (s, seg) in self.segments.iter_mut().enumerate() {
+                rewrite(s, seg, &mut spare.segment);
+            }
+        } else {
+            self.segments.par_iter_mut().enumerate().for_each_init(
+                || Spare {
+                    segment: take(),
+                    pool: spares,
+                },
+                |spare, (s, seg)| rewrite(s, seg, &mut spare.segment),
+            );
+        }
+    }
+}
+
+/// A worker's spare segment, back to the pool when the worker is done.
+struct Spare<'a> {
+    segment: Segment,
+    pool: &'a Mutex<Vec<Segment>>,
+}
+
+impl Drop for Spare<'_> {
+    fn drop(&mut self) {
+        if let Ok(mut p) = self.pool.lock() {
+            p.push(std::mem::take(&mut self.segment));
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn contact(partner: u32) -> (ContactState, ContactDetail) {
+        let d = ContactDetail {
+            width: f64::from(partner),
+            ..ContactDetail::default()
+        };
+        (ContactState::new(partner), d)
+    }
+
+    /// Owners across several segments keep their own runs through a
+    /// replace, a grow and a shrink, with each record's detail beside it.
+    #[test]
+    fn owners_keep_their_runs_across_segments() {
+        let n = 2 * CHUNK + 5;
+        let lists = |i: usize| {
+            let pc: Vec<_> = (0..(i % 3) as u32).map(|k| contact(i as u32 + 1 + k)).collect();
+            let wc: Vec<_> = (0..(i % 2) as u32).map(contact).collect();
+            (pc, wc)
+        };
+        let mut store = ContactStore::default();
+        store.replace((0..n).map(lists));
+        assert_eq!(store.len(), n);
+        assert_eq!(store.segments().len(), 3);
+        let check = |store: &ContactStore, upto: usize| {
+            for i in 0..upto {
+                let (pc, wc) = lists(i);
+                let got: Vec<u32> = store.particle_contacts(i).iter().map(|c| c.partner).collect();
+                let want: Vec<u32> = pc.iter().map(|c| c.0.partner).collect();
+                assert_eq!(got, want, "owner {i}");
+                let widths: Vec<f64> = store.particle_details(i).iter().map(|d| d.width).collect();
+                assert_eq!(widths, want.iter().map(|&p| f64::from(p)).collect::<Vec<_>>());
+                assert_eq!(store.wall_contacts(i).len(), wc.len());
+                assert_eq!(store.wall_details(i).len(), wc.len());
+            }
+        };
+        check(&store, n);
+        store.resize(n + CHUNK);
+        check(&store, n);
+        assert!((n..n + CHUNK).all(|i| store.particle_contacts(i).is_empty() && store.wall_contacts(i).is_empty()));
+        store.resize(CHUNK + 3);
+        check(&store, CHUNK + 3);
+        assert_eq!(store.segments().len(), 2);
+        let (p, w) = store.counts();
+        let want = (0..CHUNK + 3)
+            .map(|i| (i % 3, i % 2))
+            .fold((0, 0), |a, b| (a.0 + b.0, a.1 + b.1));
+        assert_eq!((p, w), want);
+    }
+
+    /// The serial and the parallel update write the same segments.
+    #[test]
+    fn update_is_the_same_serial_and_parallel() {
+        let n = 3 * CHUNK + 17;
+        let run = |threshold: usize| {
+            let mut store = ContactStore::default();
+            store.resize(n);
+            for _ in 0..3 {
+                store.update(threshold, |i, old, new| {
+                    // Each owner keeps its old contacts, ages them, and
+                    // gains one more while it has fewer than its index mod 4.
+                    for c in old.particles {
+                        let mut c = *c;
+                        c.age += 1;
+                        new.particles.push(c, contact(c.partner).1);
+                    }
+                    if old.particles.len() < i % 4 {
+                        let (c, d) = contact(i as u32 + 1 + old.particles.len() as u32);
+                        new.particles.push(c, d);
+                    }
+                    new.particles.close_owner();
+                    new.walls.close_owner();
+                });
+            }
+            (0..n)
+                .map(|i| {
+                    store
+                        .particle_contacts(i)
+                        .iter()
+                        .map(|c| (c.partner, c.age))
+                        .collect::<Vec<_>>()
+                })
+                .collect::<Vec<_>>()
+        };
+        let serial = run(usize::MAX);
+        assert_eq!(serial, run(1));
+        assert_eq!(serial[7], vec![(8, 2), (9, 1), (10, 0)]);
+        assert!(serial[4].is_empty());
+    }
+}
