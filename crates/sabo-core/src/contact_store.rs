@@ -22,6 +22,7 @@ use bevy_ecs::prelude::*;
 use rayon::prelude::*;
 
 use crate::parallel::CHUNK;
+use crate::segment_sums::SegmentSums;
 use crate::{ContactDetail, ContactState};
 
 /// One kind of contact list (particle or wall contacts) of a segment's
@@ -111,12 +112,16 @@ pub struct Segment {
     pub particles: ContactLists,
     /// Particle-wall contacts, each particle's sorted by wall.
     pub walls: ContactLists,
+    /// The segment's part of this step's force sums
+    /// ([`crate::segment_sums`]), written by the contacts pass.
+    pub(crate) sums: SegmentSums,
 }
 
 impl Segment {
-    fn clear(&mut self) {
+    fn clear(&mut self, owners: usize) {
         self.particles.clear();
         self.walls.clear();
+        self.sums.clear(owners);
     }
 
     /// Number of owners in the segment.
@@ -270,7 +275,7 @@ impl ContactStore {
         let spares = &self.spares;
         let take = || spares.lock().map(|mut p| p.pop()).ok().flatten().unwrap_or_default();
         let rewrite = |s: usize, seg: &mut Segment, spare: &mut Segment| {
-            spare.clear();
+            spare.clear(seg.owners());
             let base = s * CHUNK;
             let (mut p, mut w) = (0, 0);
             for k in 0..seg.owners() {

@@ -68,6 +68,7 @@ pub fn contacts(
     let store = store.bypass_change_detection();
     store.resize(bodies.len());
     store.update(threshold, |i, old, new| {
+        let (p0, w0) = (new.particles.records().len(), new.walls.records().len());
         update_particle_contacts(
             i,
             old.particles,
@@ -80,6 +81,11 @@ pub fn contacts(
         update_wall_contacts(i, old.walls, &mut new.walls, &bodies, &walls, |c, d, g| {
             ctx.wall(i, c, d, g)
         });
+        // The forces onto the segment's particles, while the records are
+        // in cache ([`crate::force_sums`]).
+        let base = i - i % crate::parallel::CHUNK;
+        let (pc, wc) = (&new.particles.records()[p0..], &new.walls.records()[w0..]);
+        new.sums.add_owner(base, i, pc, wc, &bodies);
     });
     let d = diagnostics.bypass_change_detection();
     d.clamps.long_chord += long_chord.into_inner();

@@ -29,6 +29,7 @@ pub mod material;
 pub mod parallel;
 pub mod resources;
 pub mod schedule;
+pub mod segment_sums;
 pub mod simulation;
 pub mod snapshot;
 pub mod timing;

@@ -1,0 +1,174 @@
+//! Each segment's part of the step's force sums and contact tally
+//! ([`crate::force_sums`]): written by the contacts pass into the segment
+//! of the [`crate::contact_store::ContactStore`] it rewrites, while the
+//! contact records are in cache.
+
+use glam::DVec2;
+use sabo_geom::ContactKind;
+
+use crate::guards::OverlapContact;
+use crate::snapshot::BodySnapshot;
+use crate::{ContactState, Diagnostics};
+
+/// A sum of a contact force and moment onto one particle.
+pub(crate) type Sum = (DVec2, f64);
+
+/// The partner's share of a contact whose partner lies beyond its owner's
+/// chunk: `-F_i` and `cross(r_j, -F_i)` onto particle `target`.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Spill {
+    pub(crate) target: u32,
+    pub(crate) force_on_owner: DVec2,
+    pub(crate) moment_on_partner: f64,
+}
+
+/// One segment's part of the sums, written by the contacts pass: the
+/// sums of its particles from its own owners' contacts, in owner order,
+/// and the partner shares that fall beyond it (spills), and its contact
+/// tally.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct SegmentSums {
+    pub(crate) sums: Vec<Sum>,
+    pub(crate) spills: Vec<Spill>,
+    pub(crate) tally: ContactTally,
+}
+
+impl SegmentSums {
+    /// Zero sums for a segment of `owners` particles.
+    pub(crate) fn clear(&mut self, owners: usize) {
+        self.sums.clear();
+        self.sums.resize(owners, (DVec2::ZERO, 0.0));
+        self.spills.clear();
+        self.tally = ContactTally::default();
+    }
+
+    /// Adds owner `i`'s contacts (`pc`, `wc`, its new lists) to the
+    /// sums of the segment that starts at particle `base`: its own share
+    /// of each contact and wall contact, and the partner's share where the
+    /// partner is in the segment (a spill where it is beyond). Each
+    /// particle's sum takes its terms in owner order, each owner's
+    /// contacts by partner, walls last.
+    pub(crate) fn add_owner(
+        &mut self,
+        base: usize,
+        i: usize,
+        pc: &[ContactState],
+        wc: &[ContactState],
+        bodies: &BodySnapshot,
+    ) {
+        let end = base + self.sums.len();
+        let out = &mut self.sums;
+        for c in pc {
+            let j = c.partner as usize;
+            out[i - base].0 += c.force_on_owner;
+            out[i - base].1 += c.moment_on_owner;
+            if j < end {
+                out[j - base].0 -= c.force_on_owner;
+                out[j - base].1 += c.moment_on_partner;
+            } else {
+                self.spills.push(Spill {
+                    target: c.partner,
+                    force_on_owner: c.force_on_owner,
+                    moment_on_partner: c.moment_on_partner,
+                });
+            }
+        }
+        for c in wc {
+            out[i - base].0 += c.force_on_owner;
+            out[i - base].1 += c.moment_on_owner;
+        }
+        self.tally.owner(i as u32, pc, wc, bodies);
+    }
+}
+
+/// The diagnostics' contact counts and the deepest contact, folded over a
+/// run of owners in owner order; chunks of [`crate::parallel::CHUNK`] owners are folded
+/// on their own and merged in order, on the serial and the parallel path
+/// alike.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct ContactTally {
+    pp: usize,
+    pw: usize,
+    slipping: usize,
+    abnormal: u64,
+    max_overlap: f64,
+    // The deepest contact relative to the smaller semi-minor axis, for the
+    // overlap guard: compared by multiplication, divided once at the end.
+    deepest: Option<OverlapContact>,
+    deepest_overlap: f64,
+    deepest_size: f64,
+}
+
+impl Default for ContactTally {
+    fn default() -> Self {
+        Self {
+            pp: 0,
+            pw: 0,
+            slipping: 0,
+            abnormal: 0,
+            max_overlap: 0.0,
+            deepest: None,
+            deepest_overlap: 0.0,
+            deepest_size: 1.0,
+        }
+    }
+}
+
+impl ContactTally {
+    /// Keeps `contact` if its overlap ratio `overlap / size` is larger.
+    fn deeper(&mut self, overlap: f64, size: f64, contact: OverlapContact) {
+        if overlap * self.deepest_size > self.deepest_overlap * size {
+            (self.deepest_overlap, self.deepest_size) = (overlap, size);
+            self.deepest = Some(contact);
+        }
+    }
+
+    /// Adds owner `owner`'s contacts.
+    fn owner(&mut self, owner: u32, pc: &[ContactState], wc: &[ContactState], bodies: &BodySnapshot) {
+        let e_i = &bodies.ellipse[owner as usize];
+        let b_i = e_i.b.min(e_i.a);
+        for (k, c) in pc.iter().chain(wc).enumerate() {
+            self.slipping += usize::from(c.slipping);
+            self.abnormal += u64::from(c.kind != ContactKind::Lens);
+            self.max_overlap = self.max_overlap.max(c.overlap);
+            let wall = k >= pc.len();
+            let size = if wall {
+                b_i
+            } else {
+                let e = &bodies.ellipse[c.partner as usize];
+                b_i.min(e.b.min(e.a))
+            };
+            let contact = OverlapContact {
+                owner,
+                partner: c.partner,
+                wall,
+            };
+            self.deeper(c.overlap, size, contact);
+        }
+        self.pp += pc.len();
+        self.pw += wc.len();
+    }
+
+    /// Adds the tally of the owners that follow.
+    pub(crate) fn merge(&mut self, o: &ContactTally) {
+        self.pp += o.pp;
+        self.pw += o.pw;
+        self.slipping += o.slipping;
+        self.abnormal += o.abnormal;
+        self.max_overlap = self.max_overlap.max(o.max_overlap);
+        if let Some(c) = o.deepest {
+            self.deeper(o.deepest_overlap, o.deepest_size, c);
+        }
+    }
+
+    /// Writes the step's contact diagnostics.
+    pub(crate) fn write(&self, d: &mut Diagnostics) {
+        d.particle_contacts = self.pp;
+        d.wall_contacts = self.pw;
+        d.slipping_contacts = self.slipping;
+        d.abnormal_contacts += self.abnormal;
+        d.max_overlap = self.max_overlap;
+        d.max_overlap_ratio = self.deepest_overlap / self.deepest_size;
+        d.max_overlap_contact = self.deepest;
+    }
+}
