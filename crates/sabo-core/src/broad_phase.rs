@@ -22,7 +22,9 @@
 use bevy_ecs::prelude::*;
 use glam::DVec2;
 
-use crate::parallel::{ParallelThreshold, for_each_chunk};
+use rayon::prelude::*;
+
+use crate::parallel::{CHUNK, ParallelThreshold, for_each_chunk};
 use crate::snapshot::BodySnapshot;
 
 /// Upper bound on the number of grid cells, as a multiple of the particle
@@ -112,20 +114,37 @@ impl BroadPhaseGrid {
     /// has moved more than `MOVE_FRACTION` of the skin (a little under
     /// half) since the list was built.
     pub fn is_stale(&self, snapshot: &BodySnapshot) -> bool {
+        self.is_stale_split(snapshot, usize::MAX)
+    }
+
+    /// [`BroadPhaseGrid::is_stale`], split over threads in chunks of
+    /// [`crate::parallel::CHUNK`] particles from `threshold` particles on
+    /// (a yes or no: the same answer either way).
+    fn is_stale_split(&self, snapshot: &BodySnapshot, threshold: usize) -> bool {
         if snapshot.len() != self.built_at.len() {
             return true;
         }
         let limit = (MOVE_FRACTION * self.skin).powi(2);
+        let moved = |(e, (&p, &r)): (&sabo_geom::Ellipse, (&DVec2, &f64))| {
+            (e.center - p).length_squared() > limit || e.bounding_radius() > r
+        };
+        if snapshot.len() < threshold {
+            return snapshot
+                .ellipse
+                .iter()
+                .zip(self.built_at.iter().zip(&self.built_radius))
+                .any(moved);
+        }
         snapshot
             .ellipse
-            .iter()
-            .zip(self.built_at.iter().zip(&self.built_radius))
-            .any(|(e, (&p, &r))| (e.center - p).length_squared() > limit || e.bounding_radius() > r)
+            .par_chunks(CHUNK)
+            .zip(self.built_at.par_chunks(CHUNK).zip(self.built_radius.par_chunks(CHUNK)))
+            .any(|(e, (p, r))| e.iter().zip(p.iter().zip(r)).any(moved))
     }
 
     /// Rebuilds the list only if it is stale.
     pub fn update(&mut self, snapshot: &BodySnapshot, threshold: usize) {
-        if self.is_stale(snapshot) {
+        if self.is_stale_split(snapshot, threshold) {
             self.rebuild(snapshot, threshold);
         }
     }
@@ -350,6 +369,7 @@ mod tests {
         // Skin 0.15 * 0.14 = 0.021 > the gap: the pair is a candidate.
         assert_eq!(grid.candidates(0), &[1]);
         assert!(!grid.is_stale(&snap));
+        assert!(!grid.is_stale_split(&snap, 1), "the split check agrees");
         // Each moves 0.0102 towards the other (< 0.49 skin = 0.01029): the
         // circles now overlap, the list is not stale and holds the pair.
         snap.ellipse[0].center.x += 0.0102;
@@ -361,6 +381,7 @@ mod tests {
         // A move past 0.49 skin: stale, rebuilt.
         snap.ellipse[2].center.x -= 0.011;
         assert!(grid.is_stale(&snap));
+        assert!(grid.is_stale_split(&snap, 1), "the split check agrees");
         grid.update(&snap, usize::MAX);
         assert_eq!(grid.rebuilds(), 2);
         // A particle that grows makes the list stale too.

@@ -23,8 +23,10 @@ use crate::{Diagnostics, Force, Gravity, MassProperties, ParticleIndex};
 #[derive(Resource, Clone, Debug, Default)]
 pub struct ForceAccumulator(pub Vec<(DVec2, f64)>);
 
-/// Gathers the contact sums onto the particles and writes [`Force`]
-/// (overwriting last step's) and the contact diagnostics.
+/// Gathers the contact sums onto the particles, adds the weight `m g`
+/// and writes [`Force`] (overwriting last step's) and the contact
+/// diagnostics: the first system of the `Forces` set, before the
+/// boundary loads.
 ///
 /// Particle `p` of segment `s` takes its terms in this order: the terms
 /// of its own segment's owners, in owner order (the partner's share of
@@ -38,9 +40,10 @@ pub struct ForceAccumulator(pub Vec<(DVec2, f64)>);
 /// particles or fewer, sums exactly as before.)
 pub fn accumulate_contact_forces(
     store: Res<ContactStore>,
+    gravity: Res<Gravity>,
     mut acc: ResMut<ForceAccumulator>,
     mut diagnostics: ResMut<Diagnostics>,
-    mut forces: Query<(&ParticleIndex, &mut Force)>,
+    mut forces: Query<(&ParticleIndex, &MassProperties, &mut Force)>,
 ) {
     let acc = &mut acc.bypass_change_detection().0;
     let segments = store.segments();
@@ -59,18 +62,13 @@ pub fn accumulate_contact_forces(
         }
     }
     tally.write(diagnostics.bypass_change_detection());
-    for (i, mut f) in &mut forces {
+    // The weight `m g`, once per particle (docs/physics.md section 5),
+    // added to the contact sum as the force is written.
+    let g = gravity.0;
+    for (i, m, mut f) in &mut forces {
         let (force, moment) = acc.get(i.0 as usize).copied().unwrap_or((DVec2::ZERO, 0.0));
         let f = f.bypass_change_detection();
-        f.force = force;
+        f.force = force + g * m.mass;
         f.moment = moment;
-    }
-}
-
-/// Adds the weight `m g` to every particle, once (docs/physics.md section 5).
-pub fn apply_gravity(gravity: Res<Gravity>, mut q: Query<(&MassProperties, &mut Force)>) {
-    let g = gravity.0;
-    for (m, mut f) in &mut q {
-        f.bypass_change_detection().force += g * m.mass;
     }
 }

@@ -5,15 +5,10 @@ use bevy_ecs::prelude::*;
 
 use glam::DVec2;
 
-use crate::Gravity;
 use crate::contact_store::ContactStore;
-use crate::force_sums::ForceAccumulator;
-use crate::guards::{GuardParticles, Guards, StepFacts, StepSums};
+use crate::guards::{GuardParticles, Guards, StepFacts, StepTotals};
 use crate::snapshot::WallSnapshot;
-use crate::{
-    Diagnostics, LoadsUnsettled, PrescribedMotions, RunControl, RunEnd, SimTime, TimeStep, WallBody, WallIndex,
-    WallLoad,
-};
+use crate::{Diagnostics, LoadsUnsettled, RunControl, RunEnd, SimTime, TimeStep, WallBody, WallIndex, WallLoad};
 
 /// Sums, per wall, the forces the particles apply to it (`-F_i` of each
 /// wall contact), in particle order.
@@ -47,7 +42,8 @@ pub fn gather_wall_loads(
     guards.bypass_change_detection().external_work += work;
 }
 
-/// Kinetic and potential energy, then the numerical guards
+/// Kinetic and potential energy (summed by the integration,
+/// [`StepTotals`]), then the numerical guards
 /// ([`crate::guards`]), the rest criterion (not while a load says it is
 /// unsettled, [`LoadsUnsettled`]) and the time limit; advances the clock by
 /// one step.
@@ -56,7 +52,6 @@ pub fn gather_wall_loads(
     reason = "a Bevy system: each argument is a resource or query it reads, which Bevy passes by type"
 )]
 pub(crate) fn gather_energy_and_clock(
-    gravity: Res<Gravity>,
     dt: Res<TimeStep>,
     control: Res<RunControl>,
     mut time: ResMut<SimTime>,
@@ -65,38 +60,14 @@ pub(crate) fn gather_energy_and_clock(
     mut guards: ResMut<Guards>,
     particles: GuardParticles,
     walls: Query<&WallBody>,
-    contact_sums: Res<ForceAccumulator>,
-    prescribed: Res<PrescribedMotions>,
+    totals: Res<StepTotals>,
 ) {
     let loads_unsettled = std::mem::take(&mut unsettled.bypass_change_detection().0);
-    let g = gravity.0;
-    let mut sums = StepSums::new();
-    let (mut weight, mut load_work) = (0.0, 0.0);
-    let any_prescribed = !prescribed.0.is_empty();
-    for (i, m, v, pose, shape, f, disp) in &particles {
-        if any_prescribed && prescribed.get(i.0).is_some() {
-            // A prescribed particle is held by its prescription: its
-            // reaction is no unbalanced force, its weight is not the fill's,
-            // and its energy is not the free particles' (docs/physics.md
-            // section 5, "Prescribed motion").
-            sums.lo = sums.lo.min(pose.position);
-            sums.hi = sums.hi.max(pose.position);
-            sums.count += 1;
-            continue;
-        }
-        // The boundary loads: the force less the contacts' and the weight.
-        let (contact_force, contact_moment) = contact_sums.0[i.0 as usize];
-        load_work +=
-            (f.force - contact_force - g * m.mass).dot(disp.linear) + (f.moment - contact_moment) * disp.angular;
-        sums.kinetic += 0.5 * (m.mass * v.linear.length_squared() + m.inertia * v.angular * v.angular);
-        sums.potential -= m.mass * g.dot(pose.position);
-        sums.reference += m.mass * g.length() * 2.0 * shape.b.min(shape.a);
-        sums.unbalanced += f.force.length();
-        sums.lo = sums.lo.min(pose.position);
-        sums.hi = sums.hi.max(pose.position);
-        sums.count += 1;
-        weight += m.mass * g.length();
-    }
+    let StepTotals {
+        sums,
+        weight,
+        load_work,
+    } = *totals;
     let time = time.bypass_change_detection();
     time.step += 1;
     time.time = time.step as f64 * dt.0;

@@ -197,6 +197,63 @@ impl Default for StepSums {
     }
 }
 
+/// The step's sums over the particles, taken by the integration as it
+/// moves each particle (its state after the move, in query order) and
+/// read by the `Gather` set: no second pass over the particles.
+#[derive(Resource, Clone, Copy, Debug, Default)]
+pub struct StepTotals {
+    /// Energies, unbalanced force and the particles' box.
+    pub sums: StepSums,
+    /// Total weight `sum m |g|` of the free particles (N).
+    pub weight: f64,
+    /// Work of the boundary loads on the particles this step (J): the
+    /// force less the contacts' and the weight, times the displacement.
+    pub load_work: f64,
+}
+
+impl StepTotals {
+    /// Adds one particle after its move: `contact` is its contact force
+    /// and moment of the step, `prescribed` true when its motion is
+    /// prescribed (then only its position counts: its reaction is no
+    /// unbalanced force, its weight is not the fill's, its energy not the
+    /// free particles'; docs/physics.md section 5, "Prescribed motion").
+    #[expect(
+        clippy::too_many_arguments,
+        reason = "one particle's state after the move, each a separate component of the integration's query"
+    )]
+    #[inline]
+    pub(crate) fn add(
+        &mut self,
+        g: DVec2,
+        prescribed: bool,
+        (contact_force, contact_moment): (DVec2, f64),
+        m: &MassProperties,
+        v: &Velocity,
+        pose: &Pose,
+        shape: &Shape,
+        f: &Force,
+        disp: &Displacement,
+    ) {
+        let sums = &mut self.sums;
+        if prescribed {
+            sums.lo = sums.lo.min(pose.position);
+            sums.hi = sums.hi.max(pose.position);
+            sums.count += 1;
+            return;
+        }
+        self.load_work +=
+            (f.force - contact_force - g * m.mass).dot(disp.linear) + (f.moment - contact_moment) * disp.angular;
+        sums.kinetic += 0.5 * (m.mass * v.linear.length_squared() + m.inertia * v.angular * v.angular);
+        sums.potential -= m.mass * g.dot(pose.position);
+        sums.reference += m.mass * g.length() * 2.0 * shape.b.min(shape.a);
+        sums.unbalanced += f.force.length();
+        sums.lo = sums.lo.min(pose.position);
+        sums.hi = sums.hi.max(pose.position);
+        sums.count += 1;
+        self.weight += m.mass * g.length();
+    }
+}
+
 /// The particle data the guards read (the Gather pass's query).
 pub(crate) type GuardParticles<'w, 's> = Query<
     'w,

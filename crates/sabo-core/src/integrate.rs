@@ -4,8 +4,11 @@
 use bevy_ecs::prelude::*;
 use glam::DVec2;
 
+use crate::force_sums::ForceAccumulator;
+use crate::guards::StepTotals;
+use crate::snapshot::BodySnapshot;
 use crate::{
-    Displacement, Force, Integrator, IntegratorKind, LocalDamping, MassProperties, ParticleIndex, Pose,
+    Displacement, Force, Gravity, Integrator, IntegratorKind, LocalDamping, MassProperties, ParticleIndex, Pose,
     PrescribedMotions, Shape, SimTime, TimeStep, Velocity, WallBody,
 };
 
@@ -80,12 +83,26 @@ pub fn advance(
 /// particle with a prescribed motion ([`PrescribedMotions`]) moves at its
 /// velocity whatever the forces; the others under their force, reduced by
 /// [`local_damping`] when [`LocalDamping`] is on.
+///
+/// The same pass writes each particle's new ellipse and displacement into
+/// the [`BodySnapshot`] the next step reads, and adds the particle to the
+/// step's sums ([`StepTotals`]: energies, unbalanced force, load work),
+/// so that no other pass over the particles is needed before the next
+/// step.
+#[expect(
+    clippy::too_many_arguments,
+    reason = "a Bevy system: each argument is a resource or query it reads, which Bevy passes by type"
+)]
 pub fn integrate(
     dt: Res<TimeStep>,
     scheme: Res<IntegratorKind>,
     time: Res<SimTime>,
     damping: Res<LocalDamping>,
     prescribed: Res<PrescribedMotions>,
+    gravity: Res<Gravity>,
+    contact_sums: Res<ForceAccumulator>,
+    mut bodies: ResMut<BodySnapshot>,
+    mut totals: ResMut<StepTotals>,
     mut particles: Query<(
         &ParticleIndex,
         &Shape,
@@ -97,11 +114,15 @@ pub fn integrate(
     )>,
     mut walls: Query<&mut WallBody>,
 ) {
-    let (dt, scheme, first, alpha) = (dt.0, scheme.0, time.step == 0, damping.0);
+    let (dt, scheme, first, alpha, g) = (dt.0, scheme.0, time.step == 0, damping.0, gravity.0);
     let any_prescribed = !prescribed.0.is_empty();
+    let bodies = bodies.bypass_change_detection();
+    let totals = totals.bypass_change_detection();
+    *totals = StepTotals::default();
     for (index, shape, mass, force, mut velocity, mut pose, mut disp) in &mut particles {
         let velocity = velocity.bypass_change_detection();
-        let d = match any_prescribed.then(|| prescribed.get(index.0)).flatten() {
+        let held = any_prescribed.then(|| prescribed.get(index.0)).flatten();
+        let d = match held {
             Some(v) => {
                 *velocity = v;
                 Displacement {
@@ -125,6 +146,13 @@ pub fn integrate(
             }
         }
         *disp.bypass_change_detection() = d;
+        let k = index.0 as usize;
+        if let (Some(e), Some(s)) = (bodies.ellipse.get_mut(k), bodies.displacement.get_mut(k)) {
+            *e = pose.ellipse(shape);
+            *s = d;
+        }
+        let contact = contact_sums.0.get(k).copied().unwrap_or((DVec2::ZERO, 0.0));
+        totals.add(g, held.is_some(), contact, mass, velocity, pose, shape, force, &d);
     }
     for mut w in &mut walls {
         let w = w.bypass_change_detection();

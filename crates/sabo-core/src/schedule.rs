@@ -101,8 +101,7 @@ pub(crate) fn step_schedule() -> Schedule {
     );
     schedule.add_systems(contacts::contacts.in_set(SimSet::NarrowPhase));
     schedule.add_systems(
-        (force_sums::accumulate_contact_forces, force_sums::apply_gravity)
-            .chain()
+        force_sums::accumulate_contact_forces
             .in_set(SimSet::Forces)
             .before(BoundaryLoads),
     );

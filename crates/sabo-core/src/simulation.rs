@@ -242,6 +242,7 @@ impl Simulation {
         world.insert_resource(BroadPhaseGrid::default());
         world.insert_resource(ForceAccumulator::default());
         world.insert_resource(crate::contact_store::ContactStore::default());
+        world.insert_resource(crate::guards::StepTotals::default());
         world.insert_resource(Guards {
             limits: config.guards,
             ..Guards::default()

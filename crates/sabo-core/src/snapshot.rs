@@ -9,7 +9,9 @@ use sabo_geom::Ellipse;
 use crate::{Displacement, MassProperties, MaterialId, ParticleIndex, Pose, Shape, WallBody, WallIndex};
 
 /// Particles by index: shape at the current pose, last displacement, mass
-/// and material. Rebuilt at the start of every step.
+/// and material, as at the start of the step (the integration writes the
+/// next step's pose and displacement as it moves each particle; the first
+/// system of a step copies whatever else changed).
 #[derive(Resource, Clone, Debug, Default)]
 pub struct BodySnapshot {
     /// Each particle's ellipse at its current pose.
@@ -47,23 +49,45 @@ impl BodySnapshot {
 #[derive(Resource, Clone, Debug, Default)]
 pub struct WallSnapshot(pub Vec<WallBody>);
 
-/// Copies every particle into [`BodySnapshot`] and every wall into
+/// The particles a snapshot must copy again: every component it keeps,
+/// changed since the last copy.
+type Stale = Or<(
+    Changed<ParticleIndex>,
+    Changed<Shape>,
+    Changed<Pose>,
+    Changed<Displacement>,
+    Changed<MassProperties>,
+    Changed<MaterialId>,
+)>;
+
+/// Brings [`BodySnapshot`] up to date and copies every wall into
 /// [`WallSnapshot`] (first system of [`crate::SimSet::BroadPhase`]).
+///
+/// The integration writes each particle's new pose and displacement into
+/// the snapshot as it moves it ([`crate::integrate::integrate`]), and the
+/// core writes its components without change detection, so only what
+/// changed otherwise is copied here: new particles (a component added
+/// counts as changed), a restored checkpoint, a particle a program moved
+/// or resized between steps. A step in a settled world copies nothing.
 pub fn take_snapshot(
     mut bodies: ResMut<BodySnapshot>,
     mut walls: ResMut<WallSnapshot>,
-    particles: Query<(
-        &ParticleIndex,
-        &Shape,
-        &Pose,
-        &Displacement,
-        &MassProperties,
-        &MaterialId,
-    )>,
+    all: Query<(), With<ParticleIndex>>,
+    particles: Query<
+        (
+            &ParticleIndex,
+            &Shape,
+            &Pose,
+            &Displacement,
+            &MassProperties,
+            &MaterialId,
+        ),
+        Stale,
+    >,
     wall_query: Query<(&WallIndex, &WallBody)>,
 ) {
     let bodies = bodies.bypass_change_detection();
-    bodies.resize(particles.iter().len());
+    bodies.resize(all.iter().len());
     for (idx, shape, pose, disp, mass, material) in &particles {
         let k = idx.0 as usize;
         bodies.ellipse[k] = pose.ellipse(shape);
