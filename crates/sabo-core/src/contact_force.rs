@@ -54,6 +54,10 @@ pub(crate) struct LawContext<'a> {
     /// Each material's compliance factor, [`crate::Material::compliance`],
     /// computed once per step (eq. 19 reads two per contact).
     pub compliance: &'a [f64],
+    /// The friction coefficient of each pair of materials, `min(mu_i,
+    /// mu_j)` (eq. 18), at `i * materials.len() + j`, computed once per
+    /// step.
+    pub pair_friction: &'a [f64],
     /// The time step (s).
     pub dt: f64,
     /// The slab thickness (m).
@@ -118,7 +122,7 @@ impl LawContext<'_> {
             }
             (crate::Stiffness::Paper, _) => self.law.damping(k_n, m_i, m_j),
         };
-        let mu = self.materials[mat_i].friction.min(self.materials[mat_j].friction);
+        let mu = self.pair_friction[mat_i * self.materials.len() + mat_j];
         let (du_n, du_s) = (du.dot(g.normal), du.dot(g.tangent));
         let f = advance_springs(
             &mut c.springs,

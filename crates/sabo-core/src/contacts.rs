@@ -44,17 +44,28 @@ pub fn contacts(
     threshold: Res<ParallelThreshold>,
     mut diagnostics: ResMut<Diagnostics>,
     mut store: ResMut<ContactStore>,
-    mut compliance: Local<Vec<f64>>,
+    mut per_material: Local<(Vec<f64>, Vec<f64>)>,
 ) {
     let method = method.0;
+    // The constants of each material and each pair of materials, once per
+    // step, not per contact.
+    let (compliance, pair_friction) = &mut *per_material;
     compliance.clear();
     compliance.extend(materials.0.iter().map(crate::Material::compliance));
+    pair_friction.clear();
+    pair_friction.extend(
+        materials
+            .0
+            .iter()
+            .flat_map(|a| materials.0.iter().map(|b| a.friction.min(b.friction))),
+    );
     let (long_chord, short_chord) = (AtomicU64::new(0), AtomicU64::new(0));
     let ctx = LawContext {
         law: law.0,
         rolling: rolling.0,
         materials: &materials.0,
-        compliance: &compliance,
+        compliance,
+        pair_friction,
         dt: dt.0,
         thickness: thickness.0,
         bodies: &bodies,
