@@ -117,8 +117,9 @@ pub fn integrate(
     let (dt, scheme, first, alpha, g) = (dt.0, scheme.0, time.step == 0, damping.0, gravity.0);
     let any_prescribed = !prescribed.0.is_empty();
     let bodies = bodies.bypass_change_detection();
-    let totals = totals.bypass_change_detection();
-    *totals = StepTotals::default();
+    // Summed in a local (in registers, not through the resource on every
+    // particle), written once.
+    let mut sums = StepTotals::default();
     for (index, shape, mass, force, mut velocity, mut pose, mut disp) in &mut particles {
         let velocity = velocity.bypass_change_detection();
         let held = any_prescribed.then(|| prescribed.get(index.0)).flatten();
@@ -152,8 +153,9 @@ pub fn integrate(
             *s = d;
         }
         let contact = contact_sums.0.get(k).copied().unwrap_or((DVec2::ZERO, 0.0));
-        totals.add(g, held.is_some(), contact, mass, velocity, pose, shape, force, &d);
+        sums.add(g, held.is_some(), contact, mass, velocity, pose, shape, force, &d);
     }
+    *totals.bypass_change_detection() = sums;
     for mut w in &mut walls {
         let w = w.bypass_change_detection();
         w.displacement = w.velocity * dt;

@@ -77,7 +77,9 @@ impl SegmentSums {
             out[i - base].0 += c.force_on_owner;
             out[i - base].1 += c.moment_on_owner;
         }
-        self.tally.owner(i as u32, pc, wc, bodies);
+        let mut tally = self.tally;
+        tally.owner(i as u32, pc, wc, bodies);
+        self.tally = tally;
     }
 }
 
