@@ -87,21 +87,8 @@ impl BroadPhaseGrid {
     }
 
     /// Total number of candidate pairs.
-    pub(crate) fn pair_count(&self) -> usize {
+    pub fn pair_count(&self) -> usize {
         self.partners.len()
-    }
-
-    /// The particle count above which the contacts pass and the force sums
-    /// split over threads: `threshold` ([`crate::ParallelThreshold`]) when
-    /// there are at least as many candidate pairs, else never. A falling
-    /// bed with almost no pairs costs more to split than it shares; both
-    /// paths give the same bits, so the choice only changes the time.
-    pub(crate) fn pair_threshold(&self, threshold: usize) -> usize {
-        if self.pair_count() >= threshold {
-            threshold
-        } else {
-            usize::MAX
-        }
     }
 
     /// Times the candidate list has been rebuilt.

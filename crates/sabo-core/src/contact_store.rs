@@ -36,10 +36,16 @@ pub struct ContactLists {
 }
 
 impl ContactLists {
-    fn clear(&mut self) {
+    /// Empties the lists for a rewrite expected to hold about `expected`
+    /// records: capacity is grown to that plus a sixteenth, not doubled, so
+    /// the arena stays near the contacts' own size.
+    fn clear_for(&mut self, expected: usize) {
         self.records.clear();
         self.details.clear();
         self.end.clear();
+        let want = expected + expected / 16 + 8;
+        self.records.reserve_exact(want);
+        self.details.reserve_exact(want);
     }
 
     /// The range in `records` of the segment's `k`-th owner.
@@ -118,10 +124,11 @@ pub struct Segment {
 }
 
 impl Segment {
-    fn clear(&mut self, owners: usize) {
-        self.particles.clear();
-        self.walls.clear();
-        self.sums.clear(owners);
+    /// Empties `self` to receive the rewrite of `old`.
+    fn clear_for(&mut self, old: &Segment) {
+        self.particles.clear_for(old.particles.records.len());
+        self.walls.clear_for(old.walls.records.len());
+        self.sums.clear(old.owners());
     }
 
     /// Number of owners in the segment.
@@ -275,7 +282,7 @@ impl ContactStore {
         let spares = &self.spares;
         let take = || spares.lock().map(|mut p| p.pop()).ok().flatten().unwrap_or_default();
         let rewrite = |s: usize, seg: &mut Segment, spare: &mut Segment| {
-            spare.clear(seg.owners());
+            spare.clear_for(seg);
             let base = s * CHUNK;
             let (mut p, mut w) = (0, 0);
             for k in 0..seg.owners() {

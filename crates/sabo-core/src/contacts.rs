@@ -1,14 +1,17 @@
 //! The fused contacts pass (ARCHITECTURE.md "The step", 2-3): for each owner, the
 //! narrow phase finds the exact geometry of every candidate pair
 //! ([`crate::contact_lists`]) and the contact law computes the pair's force
-//! from it at once ([`crate::contact_force`]), in one walk over the contact lists.
+//! from it at once ([`crate::contact_force`]), and the force goes into the
+//! sums of the owner's segment ([`crate::segment_sums`]), in one walk over
+//! the contacts of the [`ContactStore`].
 //!
 //! The geometry of a pair (about 170 bytes) is used while it is in
-//! registers and cache and only what the next step and the report need is
-//! kept in the [`ContactState`]; run as two passes, the geometry had to be
-//! stored in every contact and every list walked twice. Each contact's
-//! force depends only on its own geometry, history and the step's snapshot,
-//! so fusing the passes leaves every number as it was.
+//! registers and cache and only what the next step needs is kept in the
+//! [`crate::ContactState`], what the report needs in its
+//! [`crate::ContactDetail`]; run as separate passes, the geometry had to
+//! be stored in every contact and every record read again for the sums.
+//! Each contact's force depends only on its own geometry, history and the
+//! step's snapshot, so fusing the passes leaves every force as it was.
 
 use std::sync::atomic::AtomicU64;
 
@@ -23,8 +26,9 @@ use crate::snapshot::{BodySnapshot, WallSnapshot};
 use crate::{ContactLawParams, Diagnostics, Materials, RollingResistanceParams, Thickness, TimeStep};
 
 /// The contacts system (in [`crate::SimSet::NarrowPhase`]): every
-/// particle's contact lists updated from its candidates and the force of
-/// every contact, in parallel over owners above the [`ParallelThreshold`].
+/// owner's contacts rewritten from its candidates, the force of every
+/// contact, and each segment's force sums and contact tally, in parallel
+/// over the store's segments above the [`ParallelThreshold`].
 /// Clamp counts of eq. 19 are integers, so their sum does not depend on
 /// the order.
 #[expect(
@@ -73,9 +77,12 @@ pub fn contacts(
         long_chord: &long_chord,
         short_chord: &short_chord,
     };
-    // Parallel over segments of owners with enough owners and enough
-    // candidate pairs.
-    let threshold = grid.pair_threshold(threshold.0);
+    // Parallel over segments of owners with enough owners. (Until the
+    // contact arena, the parallel path gathered the owners into a list
+    // every step and went parallel only with enough candidate pairs too;
+    // without that gathering a falling bed with few pairs gains from the
+    // split as well.)
+    let threshold = threshold.0;
     let store = store.bypass_change_detection();
     store.resize(bodies.len());
     store.update(threshold, |i, old, new| {

@@ -7,9 +7,10 @@
 //! The design's detection and contact-force stages are one fused system,
 //! [`crate::contacts::contacts`] in `NarrowPhase`: it finds each pair's
 //! geometry and computes its force from it at once, so the geometry is
-//! never stored and the contact lists are walked once, not twice (issue 8).
-//! After `NarrowPhase` every contact holds this step's force; `Forces`
-//! sums them per particle and adds gravity. Systems in one set may run
+//! never stored and the contacts are walked once (issues 8 and 18), each
+//! force added to its segment's sums on the way. After `NarrowPhase`
+//! every contact holds this step's force; `Forces` gathers the sums per
+//! particle and adds gravity. Systems in one set may run
 //! in any order unless ordered; the heavy ones split their own loops over
 //! threads (see [`crate::parallel`]).
 
