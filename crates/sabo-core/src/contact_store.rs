@@ -172,46 +172,61 @@ impl ContactStore {
         &self.segments
     }
 
+    /// Owner `i`'s lists of one kind: its wall contacts or its particle
+    /// contacts, and its place in its segment.
+    #[inline]
+    fn lists(&self, i: usize, walls: bool) -> (&ContactLists, usize) {
+        let (s, k) = place(i);
+        let seg = &self.segments[s];
+        (if walls { &seg.walls } else { &seg.particles }, k)
+    }
+
     /// Particle `i`'s particle-particle contacts (partners `> i`, sorted).
     pub fn particle_contacts(&self, i: usize) -> &[ContactState] {
-        let (s, k) = place(i);
-        self.segments[s].particles.owner(k)
+        let (l, k) = self.lists(i, false);
+        l.owner(k)
     }
 
     /// The report detail of [`ContactStore::particle_contacts`], record by record.
     pub fn particle_details(&self, i: usize) -> &[ContactDetail] {
-        let (s, k) = place(i);
-        self.segments[s].particles.owner_details(k)
+        let (l, k) = self.lists(i, false);
+        l.owner_details(k)
     }
 
     /// Particle `i`'s wall contacts (sorted by wall).
     pub fn wall_contacts(&self, i: usize) -> &[ContactState] {
-        let (s, k) = place(i);
-        self.segments[s].walls.owner(k)
+        let (l, k) = self.lists(i, true);
+        l.owner(k)
     }
 
     /// The report detail of [`ContactStore::wall_contacts`], record by record.
     pub fn wall_details(&self, i: usize) -> &[ContactDetail] {
-        let (s, k) = place(i);
-        self.segments[s].walls.owner_details(k)
+        let (l, k) = self.lists(i, true);
+        l.owner_details(k)
+    }
+
+    /// Every contact of one kind as `(owner, record, detail)`, in owner
+    /// order, each owner's by partner.
+    fn iter_kind(&self, walls: bool) -> impl Iterator<Item = (u32, &ContactState, &ContactDetail)> + '_ {
+        (0..self.owners).flat_map(move |i| {
+            let (l, k) = self.lists(i, walls);
+            l.owner(k)
+                .iter()
+                .zip(l.owner_details(k))
+                .map(move |(c, d)| (i as u32, c, d))
+        })
     }
 
     /// Every particle-particle contact as `(owner, record, detail)`, in
     /// owner order, each owner's by partner.
     pub fn iter_particle_contacts(&self) -> impl Iterator<Item = (u32, &ContactState, &ContactDetail)> + '_ {
-        (0..self.owners).flat_map(move |i| {
-            let (c, d) = (self.particle_contacts(i), self.particle_details(i));
-            c.iter().zip(d).map(move |(c, d)| (i as u32, c, d))
-        })
+        self.iter_kind(false)
     }
 
     /// Every particle-wall contact as `(particle, record, detail)`, in
     /// particle order, each particle's by wall.
     pub fn iter_wall_contacts(&self) -> impl Iterator<Item = (u32, &ContactState, &ContactDetail)> + '_ {
-        (0..self.owners).flat_map(move |i| {
-            let (c, d) = (self.wall_contacts(i), self.wall_details(i));
-            c.iter().zip(d).map(move |(c, d)| (i as u32, c, d))
-        })
+        self.iter_kind(true)
     }
 
     /// Number of particle-particle and of particle-wall contacts.
