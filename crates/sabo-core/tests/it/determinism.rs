@@ -9,30 +9,69 @@ use sabo_core::*;
 /// The run's whole state, as a checkpoint encodes it bit for bit, and the
 /// particle states.
 fn run(threads: usize, threshold: usize) -> (Vec<u8>, Vec<ParticleState>) {
-    run_with(threads, threshold, SimulationConfig::default())
+    let (state, states, _) = run_with(threads, threshold, SimulationConfig::default());
+    (state, states)
 }
 
-/// [`run`] from `base`'s settings.
-fn run_with(threads: usize, threshold: usize, base: SimulationConfig) -> (Vec<u8>, Vec<ParticleState>) {
+/// [`run`] from `base`'s settings; also the number of contacts, summed
+/// over the steps, whose partner lies in a later segment of the contact
+/// store than their owner (those whose force on the partner is summed as
+/// a spill).
+fn run_with(threads: usize, threshold: usize, base: SimulationConfig) -> (Vec<u8>, Vec<ParticleState>, usize) {
     let config = SimulationConfig {
         threads: Some(threads),
         parallel_threshold: threshold,
         ..base
     };
-    // 1200 particles: more than the 256 a parallel loop's piece takes at
-    // least, and more than one broad-phase chunk of 1024, so the work does
-    // split over the threads.
-    let mut sim = common::lattice_of_discs(config, 30, 40, 1200, 3);
+    // 1200 particles: more than one segment of 1024, so the work does
+    // split over the threads and the force sums take the spill path.
+    let mut sim = dense_lattice(config, 30, 40);
+    let chunk = sabo_core::parallel::CHUNK as u32;
+    let mut spills = 0;
     for _ in 0..2500 {
         sim.step();
+        spills += sim
+            .world()
+            .resource::<ContactStore>()
+            .iter_particle_contacts()
+            .filter(|(i, c, _)| c.partner / chunk > i / chunk)
+            .count();
     }
     let state = checkpoint::world::capture(sim.world_mut()).unwrap();
-    (state, sim.particle_states())
+    (state, sim.particle_states(), spills)
+}
+
+/// `cols x rows` discs of radius 0.07 m on a square lattice of pitch
+/// 0.1401 m (gaps of 0.1 mm) on the floor of a box, numbered row by row,
+/// with small random velocities: every disc touches its neighbours within
+/// a few dozen steps, so contacts cross the boundary between two segments
+/// of the contact store (rows 33 and 34 of 30 columns) for most of the run.
+fn dense_lattice(config: SimulationConfig, cols: usize, rows: usize) -> Simulation {
+    let mut sim = Simulation::new(config, vec![Material::paper_fill()]);
+    let pitch = 0.1401;
+    common::add_box(&mut sim, pitch * cols as f64, 10.0, MaterialId(0));
+    let mut rng = common::Rng(7);
+    for r in 0..rows {
+        for c in 0..cols {
+            let mut spec = ParticleSpec::new(
+                Shape::circle(0.07),
+                DVec2::new((c as f64 + 0.5) * pitch, 0.0701 + r as f64 * pitch),
+                0.0,
+                MaterialId(0),
+            );
+            spec.velocity.linear = DVec2::new(rng.range(-0.01, 0.01), rng.range(-0.01, 0.01));
+            sim.add_particle(spec).unwrap();
+        }
+    }
+    sim
 }
 
 #[test]
 fn one_two_and_four_threads_give_bitwise_identical_states() {
-    let (serial, states) = run(1, usize::MAX);
+    let (serial, states, spills) = run_with(1, usize::MAX, SimulationConfig::default());
+    // Contacts across the boundary of two segments of the contact store:
+    // the sums' spill path is exercised.
+    assert!(spills > 0, "no contact crosses a segment boundary");
     // Threshold 1: every loop takes the parallel path.
     for threads in [2, 4] {
         let (parallel, _) = run(threads, 1);
@@ -54,8 +93,8 @@ fn rolling_resistance_and_local_damping_keep_the_states_bitwise_identical() {
         local_damping: 0.7,
         ..SimulationConfig::default()
     };
-    let (serial, _) = run_with(1, usize::MAX, base.clone());
-    let (parallel, _) = run_with(2, 1, base.clone());
+    let (serial, _, _) = run_with(1, usize::MAX, base.clone());
+    let (parallel, _, _) = run_with(2, 1, base.clone());
     assert!(parallel == serial, "2 threads differ from one");
     // And the options do change the run (so the comparison is of them).
     let (plain, _) = run(1, usize::MAX);
