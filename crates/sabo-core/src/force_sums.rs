@@ -5,7 +5,7 @@
 //! The sums are taken in two parts. The contacts pass adds each contact,
 //! as soon as its force is known and its record is still in cache, to the
 //! sums of its segment of [`crate::parallel::CHUNK`] owners
-//! ([`crate::segment_sums::SegmentSums`]): both shares where the partner lies in the same
+//! ([`crate::segment_sums`]): both shares where the partner lies in the same
 //! segment, the owner's alone (and a spill for the partner) where it lies
 //! beyond. Then [`accumulate_contact_forces`], first system of the
 //! `Forces` set, gathers the segments' sums, adds the spills in segment
