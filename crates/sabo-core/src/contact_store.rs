@@ -128,7 +128,7 @@ impl Segment {
     fn clear_for(&mut self, old: &Segment) {
         self.particles.clear_for(old.particles.records.len());
         self.walls.clear_for(old.walls.records.len());
-        self.sums.clear(old.owners());
+        self.sums.clear();
     }
 
     /// Number of owners in the segment.
@@ -285,18 +285,23 @@ impl ContactStore {
         }
     }
 
-    /// Rewrites every segment: `write(i, old, new)` appends owner `i`'s
-    /// new contacts to `new` (both lists, each closed with
-    /// `close_owner`), given its contacts before the update, `old`. With at least
-    /// `threshold` owners the segments are rewritten in parallel, else on
-    /// the calling thread; each segment is written the same way either way.
-    pub(crate) fn update<F>(&mut self, threshold: usize, write: F)
+    /// Rewrites every segment: `write(i, old, new, sums)` appends owner
+    /// `i`'s new contacts to `new` (both lists, each closed with
+    /// `close_owner`), given its contacts before the update, `old`;
+    /// `sums` is the segment's chunk of `per_particle` (one item per
+    /// particle, cut in chunks of [`CHUNK`] like the segments), for the
+    /// writer's per-particle results. With at least `threshold` owners the
+    /// segments are rewritten in parallel, else on the calling thread;
+    /// each segment is written the same way either way.
+    pub(crate) fn update<T, F>(&mut self, threshold: usize, per_particle: &mut [T], write: F)
     where
-        F: Fn(usize, Owner, &mut Segment) + Sync + Send,
+        T: Send,
+        F: Fn(usize, Owner, &mut Segment, &mut [T]) + Sync + Send,
     {
+        assert_eq!(per_particle.len(), self.owners, "one item per particle");
         let spares = &self.spares;
         let take = || spares.lock().map(|mut p| p.pop()).ok().flatten().unwrap_or_default();
-        let rewrite = |s: usize, seg: &mut Segment, spare: &mut Segment| {
+        let rewrite = |s: usize, seg: &mut Segment, spare: &mut Segment, sums: &mut [T]| {
             spare.clear_for(seg);
             let base = s * CHUNK;
             let (mut p, mut w) = (0, 0);
@@ -306,7 +311,7 @@ impl ContactStore {
                     particles: &seg.particles.records[p..p_end],
                     walls: &seg.walls.records[w..w_end],
                 };
-                write(base + k, old, spare);
+                write(base + k, old, spare, sums);
                 (p, w) = (p_end, w_end);
             }
             std::mem::swap(seg, spare);
@@ -316,17 +321,21 @@ impl ContactStore {
                 segment: take(),
                 pool: spares,
             };
-            for (s, seg) in self.segments.iter_mut().enumerate() {
-                rewrite(s, seg, &mut spare.segment);
+            for (s, (seg, sums)) in self.segments.iter_mut().zip(per_particle.chunks_mut(CHUNK)).enumerate() {
+                rewrite(s, seg, &mut spare.segment, sums);
             }
         } else {
-            self.segments.par_iter_mut().enumerate().for_each_init(
-                || Spare {
-                    segment: take(),
-                    pool: spares,
-                },
-                |spare, (s, seg)| rewrite(s, seg, &mut spare.segment),
-            );
+            self.segments
+                .par_iter_mut()
+                .zip(per_particle.par_chunks_mut(CHUNK))
+                .enumerate()
+                .for_each_init(
+                    || Spare {
+                        segment: take(),
+                        pool: spares,
+                    },
+                    |spare, (s, (seg, sums))| rewrite(s, seg, &mut spare.segment, sums),
+                );
         }
     }
 }
@@ -405,7 +414,8 @@ mod tests {
             let mut store = ContactStore::default();
             store.resize(n);
             for _ in 0..3 {
-                store.update(threshold, |i, old, new| {
+                let mut unused = vec![(); n];
+                store.update(threshold, &mut unused, |i, old, new, _| {
                     // Each owner keeps its old contacts, ages them, and
                     // gains one more while it has fewer than its index mod 4.
                     for c in old.particles {

@@ -21,6 +21,7 @@ use crate::broad_phase::BroadPhaseGrid;
 use crate::contact_force::LawContext;
 use crate::contact_lists::{GeometryMethod, update_particle_contacts, update_wall_contacts};
 use crate::contact_store::ContactStore;
+use crate::force_sums::ForceAccumulator;
 use crate::parallel::ParallelThreshold;
 use crate::snapshot::{BodySnapshot, WallSnapshot};
 use crate::{ContactLawParams, Diagnostics, Materials, RollingResistanceParams, Thickness, TimeStep};
@@ -48,6 +49,7 @@ pub fn contacts(
     threshold: Res<ParallelThreshold>,
     mut diagnostics: ResMut<Diagnostics>,
     mut store: ResMut<ContactStore>,
+    mut acc: ResMut<ForceAccumulator>,
     mut per_material: Local<(Vec<f64>, Vec<f64>)>,
 ) {
     let method = method.0;
@@ -85,7 +87,15 @@ pub fn contacts(
     let threshold = threshold.0;
     let store = store.bypass_change_detection();
     store.resize(bodies.len());
-    store.update(threshold, |i, old, new| {
+    // Each segment's own sums go straight into its chunk of the
+    // accumulator, zeroed as the segment starts (while it is written, so
+    // the chunk stays in cache; not the whole array up front).
+    let acc = &mut acc.bypass_change_detection().0;
+    acc.resize(bodies.len(), (glam::DVec2::ZERO, 0.0));
+    store.update(threshold, acc, |i, old, new, sums| {
+        if i % crate::parallel::CHUNK == 0 {
+            sums.fill((glam::DVec2::ZERO, 0.0));
+        }
         let (p0, w0) = (new.particles.records().len(), new.walls.records().len());
         update_particle_contacts(
             i,
@@ -103,7 +113,7 @@ pub fn contacts(
         // in cache ([`crate::force_sums`]).
         let base = i - i % crate::parallel::CHUNK;
         let (pc, wc) = (&new.particles.records()[p0..], &new.walls.records()[w0..]);
-        new.sums.add_owner(base, i, pc, wc, &bodies);
+        new.sums.add_owner(sums, base, i, pc, wc, &bodies);
     });
     let d = diagnostics.bypass_change_detection();
     d.clamps.long_chord += long_chord.into_inner();

@@ -7,9 +7,10 @@
 //! sums of its segment of [`crate::parallel::CHUNK`] owners
 //! ([`crate::segment_sums`]): both shares where the partner lies in the same
 //! segment, the owner's alone (and a spill for the partner) where it lies
-//! beyond. Then [`accumulate_contact_forces`], first system of the
-//! `Forces` set, gathers the segments' sums, adds the spills in segment
-//! order and writes [`crate::Force`]. The contact records are walked once
+//! beyond; a segment's own sums are written straight into its chunk of
+//! [`ForceAccumulator`]. Then [`accumulate_contact_forces`], first system
+//! of the `Forces` set, adds the spills in segment order and writes
+//! [`crate::Force`]. The contact records are walked once
 //! per step, not twice.
 
 use bevy_ecs::prelude::*;
@@ -45,16 +46,12 @@ pub fn accumulate_contact_forces(
     mut diagnostics: ResMut<Diagnostics>,
     mut forces: Query<(&ParticleIndex, &MassProperties, &mut Force)>,
 ) {
+    // The segments' own sums are in the accumulator already (the contacts
+    // pass wrote them); the spills follow, in segment order.
     let acc = &mut acc.bypass_change_detection().0;
-    let segments = store.segments();
-    acc.clear();
-    acc.reserve(store.len());
     let mut tally = ContactTally::default();
-    for seg in segments {
-        acc.extend_from_slice(&seg.sums.sums);
+    for seg in store.segments() {
         tally.merge(&seg.sums.tally);
-    }
-    for seg in segments {
         for spill in &seg.sums.spills {
             let t = &mut acc[spill.target as usize];
             t.0 -= spill.force_on_owner;

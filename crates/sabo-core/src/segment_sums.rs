@@ -22,42 +22,40 @@ pub(crate) struct Spill {
     pub(crate) moment_on_partner: f64,
 }
 
-/// One segment's part of the sums, written by the contacts pass: the
-/// sums of its particles from its own owners' contacts, in owner order,
-/// and the partner shares that fall beyond it (spills), and its contact
-/// tally.
+/// One segment's part of the sums besides the sums of its own particles
+/// (which the contacts pass writes straight into the segment's chunk of
+/// [`crate::force_sums::ForceAccumulator`]): the partner shares that fall
+/// beyond it (spills), and its contact tally.
 #[derive(Clone, Debug, Default)]
 pub(crate) struct SegmentSums {
-    pub(crate) sums: Vec<Sum>,
     pub(crate) spills: Vec<Spill>,
     pub(crate) tally: ContactTally,
 }
 
 impl SegmentSums {
-    /// Zero sums for a segment of `owners` particles.
-    pub(crate) fn clear(&mut self, owners: usize) {
-        self.sums.clear();
-        self.sums.resize(owners, (DVec2::ZERO, 0.0));
+    /// No spills, an empty tally.
+    pub(crate) fn clear(&mut self) {
         self.spills.clear();
         self.tally = ContactTally::default();
     }
 
-    /// Adds owner `i`'s contacts (`pc`, `wc`, its new lists) to the
-    /// sums of the segment that starts at particle `base`: its own share
+    /// Adds owner `i`'s contacts (`pc`, `wc`, its new lists) to `out`, the
+    /// sums of the segment's particles (zero before its first owner; the
+    /// segment starts at particle `base`): its own share
     /// of each contact and wall contact, and the partner's share where the
     /// partner is in the segment (a spill where it is beyond). Each
     /// particle's sum takes its terms in owner order, each owner's
     /// contacts by partner, walls last.
     pub(crate) fn add_owner(
         &mut self,
+        out: &mut [Sum],
         base: usize,
         i: usize,
         pc: &[ContactState],
         wc: &[ContactState],
         bodies: &BodySnapshot,
     ) {
-        let end = base + self.sums.len();
-        let out = &mut self.sums;
+        let end = base + out.len();
         for c in pc {
             let j = c.partner as usize;
             out[i - base].0 += c.force_on_owner;
