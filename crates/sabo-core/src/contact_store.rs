@@ -289,13 +289,14 @@ impl ContactStore {
     /// `i`'s new contacts to `new` (both lists, each closed with
     /// `close_owner`), given its contacts before the update, `old`;
     /// `sums` is the segment's chunk of `per_particle` (one item per
-    /// particle, cut in chunks of [`CHUNK`] like the segments), for the
-    /// writer's per-particle results. With at least `threshold` owners the
+    /// particle, cut in chunks of [`CHUNK`] like the segments), reset to
+    /// `T::default()` as the segment starts (so it is in cache while the
+    /// segment is written), for the writer's per-particle results. With at least `threshold` owners the
     /// segments are rewritten in parallel, else on the calling thread;
     /// each segment is written the same way either way.
     pub(crate) fn update<T, F>(&mut self, threshold: usize, per_particle: &mut [T], write: F)
     where
-        T: Send,
+        T: Send + Copy + Default,
         F: Fn(usize, Owner, &mut Segment, &mut [T]) + Sync + Send,
     {
         assert_eq!(per_particle.len(), self.owners, "one item per particle");
@@ -303,6 +304,7 @@ impl ContactStore {
         let take = || spares.lock().map(|mut p| p.pop()).ok().flatten().unwrap_or_default();
         let rewrite = |s: usize, seg: &mut Segment, spare: &mut Segment, sums: &mut [T]| {
             spare.clear_for(seg);
+            sums.fill(T::default());
             let base = s * CHUNK;
             let (mut p, mut w) = (0, 0);
             for k in 0..seg.owners() {

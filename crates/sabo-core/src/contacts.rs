@@ -88,14 +88,10 @@ pub fn contacts(
     let store = store.bypass_change_detection();
     store.resize(bodies.len());
     // Each segment's own sums go straight into its chunk of the
-    // accumulator, zeroed as the segment starts (while it is written, so
-    // the chunk stays in cache; not the whole array up front).
+    // accumulator (the store zeroes the chunk as the segment starts).
     let acc = &mut acc.bypass_change_detection().0;
     acc.resize(bodies.len(), (glam::DVec2::ZERO, 0.0));
     store.update(threshold, acc, |i, old, new, sums| {
-        if i % crate::parallel::CHUNK == 0 {
-            sums.fill((glam::DVec2::ZERO, 0.0));
-        }
         let (p0, w0) = (new.particles.records().len(), new.walls.records().len());
         update_particle_contacts(
             i,
