@@ -65,6 +65,7 @@ struct Args {
     tile: usize,
     settle: Option<PathBuf>,
     lammps_data: Option<PathBuf>,
+    shuffle: Option<u64>,
 }
 
 fn parse(args: &[String]) -> Result<Args, String> {
@@ -77,6 +78,7 @@ fn parse(args: &[String]) -> Result<Args, String> {
         tile: 1,
         settle: None,
         lammps_data: None,
+        shuffle: None,
     };
     let mut it = args.iter();
     while let Some(flag) = it.next() {
@@ -91,6 +93,7 @@ fn parse(args: &[String]) -> Result<Args, String> {
             "--tile" => a.tile = num(value()?)? as usize,
             "--settle" => a.settle = Some(value()?.into()),
             "--lammps-data" => a.lammps_data = Some(value()?.into()),
+            "--shuffle" => a.shuffle = Some(num(value()?)?),
             other => return Err(format!("bench-case: unknown argument `{other}`")),
         }
     }
@@ -214,9 +217,23 @@ fn build(args: &Args) -> Result<(Simulation, f64), String> {
             })
             .collect();
     }
+    if let Some(seed) = args.shuffle {
+        shuffle(&mut loaded.particles, seed);
+    }
     let sim = loaded.simulation(Some(args.threads)).map_err(|e| e.to_string())?;
     let tiled = if args.bed.is_some() { args.tile as f64 } else { 1.0 };
     Ok((sim, width * tiled))
+}
+
+/// Puts `particles` in a random order (Fisher-Yates on the packings'
+/// seeded generator): the spawn order, and so the particle index, then
+/// has no relation to position, the worst case for memory locality.
+fn shuffle(particles: &mut [ParticleSpec], seed: u64) {
+    let mut rng = sabo_scenario::rng::Rng::new(seed);
+    for i in (1..particles.len()).rev() {
+        let j = (rng.range(0.0, (i + 1) as f64) as usize).min(i);
+        particles.swap(i, j);
+    }
 }
 
 /// The header of a bed file.

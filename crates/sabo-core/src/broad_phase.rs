@@ -129,6 +129,13 @@ impl BroadPhaseGrid {
             .any(|(e, (p, r))| e.iter().zip(p.iter().zip(r)).any(moved))
     }
 
+    /// Makes the list stale, so that the next update rebuilds it (after a
+    /// reordering, [`crate::reorder`]: its candidates are by index).
+    pub(crate) fn invalidate(&mut self) {
+        self.built_at.clear();
+        self.built_radius.clear();
+    }
+
     /// Rebuilds the list only if it is stale.
     pub fn update(&mut self, snapshot: &BodySnapshot, threshold: usize) {
         if self.is_stale_split(snapshot, threshold) {

@@ -1,7 +1,7 @@
 //! ECS components: particles, walls and their contacts (docs/physics.md
 //! sections 1-5).
 //!
-//! A particle is an entity with [`ParticleIndex`], [`Shape`], [`Pose`],
+//! A particle is an entity with [`ParticleId`], [`ParticleIndex`], [`Shape`], [`Pose`],
 //! [`Velocity`], [`Displacement`], [`MassProperties`],
 //! [`crate::MaterialId`] and [`Force`]. A wall is an entity with
 //! [`WallIndex`], [`WallBody`] and [`WallLoad`].
@@ -21,10 +21,23 @@ use sabo_geom::{Contact, ContactKind, Ellipse, WarmStart, perp};
 
 use crate::law::{ContactForce, SpringState};
 
-/// Dense index of a particle, `0..N` in spawn order: the key of the
-/// per-step snapshot and of contact lists.
+/// Dense index of a particle, `0..N`: its slot in the per-step arrays
+/// (the [`crate::snapshot::BodySnapshot`], the force sums, the
+/// [`crate::contact_store::ContactStore`]). It starts as the spawn order
+/// and changes when the world is reordered along a space-filling curve
+/// ([`crate::reorder`]), so that particles near in space are near in
+/// memory; valid within a step, never a particle's name across steps
+/// (that is [`ParticleId`]).
 #[derive(Component, Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub struct ParticleIndex(pub u32);
+
+/// A particle's stable number, `0..N` in spawn order (the order of the
+/// scenario's particles): the name every output, checkpoint, prescribed
+/// motion and diagnostic uses. Reordering ([`crate::reorder`]) changes a
+/// particle's [`ParticleIndex`], never its id; a system that keeps state
+/// per particle across steps keys it by id.
+#[derive(Component, Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct ParticleId(pub u32);
 
 /// A particle's shape: an ellipse of semi-axes `a >= b`, or a circle
 /// (`a == b`).
@@ -213,6 +226,16 @@ pub struct ContactDetail {
 }
 
 impl ContactDetail {
+    /// The same detail seen from the partner: the normal (and so the
+    /// tangent) reversed; the point, the width and the forces `f_n`, `f_s`
+    /// are the pair's, whichever body is called i.
+    pub fn seen_from_partner(&self) -> Self {
+        Self {
+            normal: -self.normal,
+            ..*self
+        }
+    }
+
     /// The unit tangent `t = (cos omega, sin omega)`: the normal turned by
     /// +90 degrees, exactly as sabo-geom builds the pair (docs/physics.md
     /// section 2).
@@ -243,6 +266,42 @@ impl ContactState {
             kind: ContactKind::Lens,
             slipping: false,
             damping: DampingCache::NONE,
+        }
+    }
+
+    /// The state to warm-start the next geometry query of the pair from,
+    /// or none: a new contact, or one whose owner changed at a reordering
+    /// ([`ContactState::seen_from_partner`]), starts cold.
+    #[inline]
+    pub fn warm_start(&self) -> Option<WarmStart> {
+        (!self.warm.p1.x.is_nan()).then_some(self.warm)
+    }
+
+    /// The same contact owned by its partner, whose new partner is
+    /// `owner`: the force on the owner reversed, the two moments
+    /// exchanged, the rolling spring's moment (on the owner) reversed.
+    /// The spring forces `e_n`, `e_s` are unchanged: the normal, the
+    /// tangent and the relative displacement all reverse, so their
+    /// components along each other do not (docs/physics.md sections 2-4).
+    /// The warm start is the old owner's and is dropped: the next query
+    /// starts cold. (The force and moments are the last step's results,
+    /// which the next contacts pass computes again before anything sums
+    /// them; they are turned only so that the record stays true.)
+    pub fn seen_from_partner(&self, owner: u32) -> Self {
+        Self {
+            partner: owner,
+            springs: SpringState {
+                rolling: -self.springs.rolling,
+                ..self.springs
+            },
+            warm: WarmStart {
+                p1: DVec2::NAN,
+                p2: DVec2::NAN,
+            },
+            force_on_owner: -self.force_on_owner,
+            moment_on_owner: self.moment_on_partner,
+            moment_on_partner: self.moment_on_owner,
+            ..*self
         }
     }
 

@@ -45,7 +45,7 @@ fn merge_sorted(
         if prev.is_some() {
             read += 1;
         }
-        if let Some(g) = query(j, prev.map(|k| old[k].warm)) {
+        if let Some(g) = query(j, prev.and_then(|k| old[k].warm_start())) {
             // Written in its place at once (one copy of the record).
             let (c, d) = match prev {
                 Some(k) => {

@@ -150,6 +150,23 @@ pub struct ContactStore {
     spares: Mutex<Vec<Segment>>,
 }
 
+/// A particle contact whose owner is now named `a` and its partner `b`
+/// (new indices, or ids), given to the smaller of the two as `(owner,
+/// record, detail)`: as it was if that is `a`, else seen from the partner
+/// ([`ContactState::seen_from_partner`]).
+pub(crate) fn owned_by_smaller(
+    a: u32,
+    b: u32,
+    c: &ContactState,
+    d: &ContactDetail,
+) -> (u32, ContactState, ContactDetail) {
+    if a < b {
+        (a, ContactState { partner: b, ..*c }, *d)
+    } else {
+        (b, c.seen_from_partner(a), d.seen_from_partner())
+    }
+}
+
 /// Where owner `i` lies: its segment and its place in it.
 #[inline]
 fn place(i: usize) -> (usize, usize) {
@@ -268,21 +285,63 @@ impl ContactStore {
     where
         I: IntoIterator<Item = (Vec<(ContactState, ContactDetail)>, Vec<(ContactState, ContactDetail)>)>,
     {
-        self.segments.clear();
-        self.owners = 0;
+        let (mut pp, mut pw) = (Vec::new(), Vec::new());
+        let mut n = 0;
         for (i, (pc, wc)) in owners.into_iter().enumerate() {
-            if i % CHUNK == 0 {
-                self.segments.push(Segment::default());
-            }
-            let seg = self.segments.last_mut().expect("pushed above");
-            for (lists, contacts) in [(&mut seg.particles, pc), (&mut seg.walls, wc)] {
-                for (c, d) in contacts {
-                    lists.push(c, d);
+            pp.extend(pc.into_iter().map(|(c, d)| (i as u32, c, d)));
+            pw.extend(wc.into_iter().map(|(c, d)| (i as u32, c, d)));
+            n += 1;
+        }
+        self.fill(n, &pp, &pw);
+    }
+
+    /// Re-keys every contact after a reordering that gave owner `i` the
+    /// index `new_of_old[i]` ([`crate::reorder`]): each wall contact goes
+    /// to its particle's new index; a particle contact stays with its
+    /// owner where the owner's new index is still the smaller of the
+    /// pair's, else it goes to its partner, seen from there
+    /// ([`ContactState::seen_from_partner`]); each owner's contacts are
+    /// sorted by partner again. Every contact keeps its history.
+    pub(crate) fn permute(&mut self, new_of_old: &[u32]) {
+        assert_eq!(new_of_old.len(), self.owners, "one new index per owner");
+        let (n_pp, n_pw) = self.counts();
+        let (mut pp, mut pw) = (Vec::with_capacity(n_pp), Vec::with_capacity(n_pw));
+        for (i, c, d) in self.iter_particle_contacts() {
+            pp.push(owned_by_smaller(
+                new_of_old[i as usize],
+                new_of_old[c.partner as usize],
+                c,
+                d,
+            ));
+        }
+        for (i, c, d) in self.iter_wall_contacts() {
+            pw.push((new_of_old[i as usize], *c, *d));
+        }
+        // A pair is owned once and a particle meets a wall once: the keys
+        // are unique, so the unstable sort gives one order.
+        pp.sort_unstable_by_key(|(owner, c, _)| (*owner, c.partner));
+        pw.sort_unstable_by_key(|(owner, c, _)| (*owner, c.partner));
+        self.fill(self.owners, &pp, &pw);
+    }
+
+    /// Rebuilds the segments for `n` owners from every contact as
+    /// `(owner, record, detail)`, sorted by owner (and by partner within
+    /// an owner), particle contacts `pp` and wall contacts `pw`.
+    fn fill(&mut self, n: usize, pp: &[(u32, ContactState, ContactDetail)], pw: &[(u32, ContactState, ContactDetail)]) {
+        self.segments.clear();
+        self.segments.resize_with(n.div_ceil(CHUNK), Segment::default);
+        let (mut p, mut w) = (0, 0);
+        for i in 0..n {
+            let seg = &mut self.segments[i / CHUNK];
+            for (lists, all, at) in [(&mut seg.particles, pp, &mut p), (&mut seg.walls, pw, &mut w)] {
+                while let Some((_, c, d)) = all.get(*at).filter(|(owner, ..)| *owner as usize == i) {
+                    lists.push(*c, *d);
+                    *at += 1;
                 }
                 lists.close_owner();
             }
-            self.owners += 1;
         }
+        self.owners = n;
     }
 
     /// Rewrites every segment: `write(i, old, new, sums)` appends owner

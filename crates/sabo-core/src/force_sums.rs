@@ -18,6 +18,7 @@ use glam::DVec2;
 
 use crate::contact_store::ContactStore;
 use crate::segment_sums::ContactTally;
+use crate::snapshot::BodySnapshot;
 use crate::{Diagnostics, Force, Gravity, MassProperties, ParticleIndex};
 
 /// Per-particle sums of contact forces and moments, indexed by particle.
@@ -41,6 +42,7 @@ pub struct ForceAccumulator(pub Vec<(DVec2, f64)>);
 /// particles or fewer, sums exactly as before.)
 pub fn accumulate_contact_forces(
     store: Res<ContactStore>,
+    bodies: Res<BodySnapshot>,
     gravity: Res<Gravity>,
     mut acc: ResMut<ForceAccumulator>,
     mut diagnostics: ResMut<Diagnostics>,
@@ -58,7 +60,7 @@ pub fn accumulate_contact_forces(
             t.1 += spill.moment_on_partner;
         }
     }
-    tally.write(diagnostics.bypass_change_detection());
+    tally.write(diagnostics.bypass_change_detection(), &bodies.id);
     // The weight `m g`, once per particle (docs/physics.md section 5),
     // added to the contact sum as the force is written.
     let g = gravity.0;

@@ -33,7 +33,7 @@
 use bevy_ecs::prelude::*;
 use glam::DVec2;
 
-use crate::{Displacement, Force, MassProperties, ParticleIndex, Pose, Shape, Velocity};
+use crate::{Displacement, Force, MassProperties, ParticleId, Pose, Shape, Velocity};
 
 /// Fraction of the critical time step `2 sqrt(m_min / k_max)` above which a
 /// warning is raised. With the paper's over-critical damping (`zeta =
@@ -133,7 +133,7 @@ pub struct GuardTrip {
     pub step: u64,
     /// Simulated time at the end of that step (s).
     pub time: f64,
-    /// The particles concerned, by index (at most `LISTED_PARTICLES`).
+    /// The particles concerned, by id (at most `LISTED_PARTICLES`).
     pub particles: Vec<u32>,
     /// How many particles are concerned in all.
     pub particle_count: usize,
@@ -149,9 +149,12 @@ pub struct GuardTrip {
 /// The deepest contact of a step, for the overlap guard.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub struct OverlapContact {
-    /// The owner particle.
+    /// The owner particle: its index while the contacts pass folds the
+    /// tally, its id ([`crate::ParticleId`]) once written to
+    /// [`crate::Diagnostics`].
     pub owner: u32,
-    /// The partner: a particle, or a wall when `wall` is set.
+    /// The partner: a particle (index, then id, as the owner), or a wall
+    /// when `wall` is set.
     pub partner: u32,
     /// True for a particle-wall contact.
     pub wall: bool,
@@ -259,7 +262,7 @@ pub(crate) type GuardParticles<'w, 's> = Query<
     'w,
     's,
     (
-        &'static ParticleIndex,
+        &'static ParticleId,
         &'static MassProperties,
         &'static Velocity,
         &'static Pose,
@@ -318,7 +321,7 @@ fn listed(particles: &[u32], count: usize) -> String {
     }
 }
 
-/// The particles (by index, sorted) for which `bad` holds, the first
+/// The particles (by id, sorted) for which `bad` holds, the first
 /// [`LISTED_PARTICLES`] and the count.
 fn find(
     particles: &GuardParticles,

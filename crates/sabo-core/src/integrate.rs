@@ -8,8 +8,8 @@ use crate::force_sums::ForceAccumulator;
 use crate::guards::StepTotals;
 use crate::snapshot::BodySnapshot;
 use crate::{
-    Displacement, Force, Gravity, Integrator, IntegratorKind, LocalDamping, MassProperties, ParticleIndex, Pose,
-    PrescribedMotions, Shape, SimTime, TimeStep, Velocity, WallBody,
+    Displacement, Force, Gravity, Integrator, IntegratorKind, LocalDamping, MassProperties, ParticleId, ParticleIndex,
+    Pose, PrescribedMotions, Shape, SimTime, TimeStep, Velocity, WallBody,
 };
 
 /// Cundall's local non-viscous damping (Cundall 1987; Itasca PFC's "local
@@ -79,6 +79,18 @@ pub fn advance(
     }
 }
 
+/// What the integration reads and writes of a particle.
+type MovedParticle = (
+    &'static ParticleIndex,
+    &'static ParticleId,
+    &'static Shape,
+    &'static MassProperties,
+    &'static Force,
+    &'static mut Velocity,
+    &'static mut Pose,
+    &'static mut Displacement,
+);
+
 /// The integration system: moves every particle and every moving wall. A
 /// particle with a prescribed motion ([`PrescribedMotions`]) moves at its
 /// velocity whatever the forces; the others under their force, reduced by
@@ -103,15 +115,7 @@ pub fn integrate(
     contact_sums: Res<ForceAccumulator>,
     mut bodies: ResMut<BodySnapshot>,
     mut totals: ResMut<StepTotals>,
-    mut particles: Query<(
-        &ParticleIndex,
-        &Shape,
-        &MassProperties,
-        &Force,
-        &mut Velocity,
-        &mut Pose,
-        &mut Displacement,
-    )>,
+    mut particles: Query<MovedParticle>,
     mut walls: Query<&mut WallBody>,
 ) {
     let (dt, scheme, first, alpha, g) = (dt.0, scheme.0, time.step == 0, damping.0, gravity.0);
@@ -120,9 +124,9 @@ pub fn integrate(
     // Summed in a local (in registers, not through the resource on every
     // particle), written once.
     let mut sums = StepTotals::default();
-    for (index, shape, mass, force, mut velocity, mut pose, mut disp) in &mut particles {
+    for (index, id, shape, mass, force, mut velocity, mut pose, mut disp) in &mut particles {
         let velocity = velocity.bypass_change_detection();
-        let held = any_prescribed.then(|| prescribed.get(index.0)).flatten();
+        let held = any_prescribed.then(|| prescribed.get(id.0)).flatten();
         let d = match held {
             Some(v) => {
                 *velocity = v;

@@ -27,6 +27,7 @@ pub mod law;
 pub mod loads;
 pub mod material;
 pub mod parallel;
+pub mod reorder;
 pub mod resources;
 pub mod schedule;
 pub mod segment_sums;
@@ -46,10 +47,12 @@ pub use loads::{
 };
 pub use material::{Material, MaterialId};
 pub use parallel::{DEFAULT_PARALLEL_THRESHOLD, ParallelThreshold};
+pub use reorder::Reordering;
 pub use resources::*;
 pub use schedule::{BoundaryLoads, CoreLoad, CoreLoads, SimSet, Step};
 pub use simulation::{
-    BuildError, LoadPart, ParticleSpec, ParticleState, SaboPlugin, SavePart, Simulation, SimulationConfig, WallSpec,
+    BuildError, LoadPart, PairContact, ParticleSpec, ParticleState, SaboPlugin, SavePart, Simulation, SimulationConfig,
+    WallSpec,
 };
 
 pub use bevy_ecs;
@@ -70,8 +73,8 @@ pub mod prelude {
     pub use crate::snapshot::BodySnapshot;
     pub use crate::{
         BoundaryLoads, BuildError, Checkpoint, CheckpointError, ContactLaw, CoreLoad, CoreLoads, DVec2, Force, Gravity,
-        LoadsUnsettled, MassProperties, Material, MaterialId, ParticleIndex, ParticleSpec, ParticleState, Pose,
-        RunControl, RunEnd, SaboPlugin, Shape, SimSet, SimTime, Simulation, SimulationConfig, Thickness, TimeStep,
-        Velocity, WallBody, WallIndex, WallLoad, WallSpec,
+        LoadsUnsettled, MassProperties, Material, MaterialId, ParticleId, ParticleIndex, ParticleSpec, ParticleState,
+        Pose, RunControl, RunEnd, SaboPlugin, Shape, SimSet, SimTime, Simulation, SimulationConfig, Thickness,
+        TimeStep, Velocity, WallBody, WallIndex, WallLoad, WallSpec,
     };
 }

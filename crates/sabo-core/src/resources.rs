@@ -54,9 +54,10 @@ pub struct RollingResistanceParams(pub Option<crate::RollingResistance>);
 #[derive(Resource, Clone, Copy, Debug, PartialEq, Default)]
 pub struct LocalDamping(pub f64);
 
-/// Particles whose motion is prescribed, by particle index: `Some(v)` moves
+/// Particles whose motion is prescribed, by particle id
+/// ([`crate::ParticleId`]): `Some(v)` moves
 /// the particle at the constant velocity `v` whatever the forces on it
-/// (zero: a fixed particle); `None` or an index past the end: a free
+/// (zero: a fixed particle); `None` or an id past the end: a free
 /// particle. Empty (the default): every particle is free. Set before the
 /// run from the scenario ([`crate::Simulation::prescribe_motion`]); it is
 /// a setting, not state, so a checkpoint does not carry it.
@@ -64,10 +65,10 @@ pub struct LocalDamping(pub f64);
 pub struct PrescribedMotions(pub Vec<Option<crate::Velocity>>);
 
 impl PrescribedMotions {
-    /// The prescribed velocity of particle `index`, if it has one.
+    /// The prescribed velocity of particle `id`, if it has one.
     #[inline]
-    pub fn get(&self, index: u32) -> Option<crate::Velocity> {
-        self.0.get(index as usize).copied().flatten()
+    pub fn get(&self, id: u32) -> Option<crate::Velocity> {
+        self.0.get(id as usize).copied().flatten()
     }
 }
 

@@ -17,12 +17,14 @@
 use bevy_ecs::prelude::*;
 use bevy_ecs::schedule::{ScheduleLabel, SingleThreadedExecutor};
 
-use crate::{broad_phase, contacts, force_sums, gather, integrate, snapshot};
+use crate::{broad_phase, contacts, force_sums, gather, integrate, reorder, snapshot};
 
 /// The five stages of a step, run in this order.
 #[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum SimSet {
-    /// Snapshot of all bodies; candidate pairs from the cell grid.
+    /// The particles reordered along a space-filling curve when due
+    /// ([`crate::reorder`]); snapshot of all bodies; candidate pairs from
+    /// the cell grid.
     BroadPhase,
     /// The fused contacts pass ([`crate::contacts`]): exact contact
     /// geometry, contacts created, updated, ended, and the contact law's
@@ -96,7 +98,11 @@ pub(crate) fn step_schedule() -> Schedule {
     );
     schedule.configure_sets(BoundaryLoads.in_set(SimSet::Forces));
     schedule.add_systems(
-        (snapshot::take_snapshot, broad_phase::broad_phase)
+        (
+            reorder::reorder_particles,
+            snapshot::take_snapshot,
+            broad_phase::broad_phase,
+        )
             .chain()
             .in_set(SimSet::BroadPhase),
     );

@@ -161,14 +161,20 @@ impl ContactTally {
         }
     }
 
-    /// Writes the step's contact diagnostics.
-    pub(crate) fn write(&self, d: &mut Diagnostics) {
+    /// Writes the step's contact diagnostics; `ids` (by index) names the
+    /// deepest contact's particles by their stable ids.
+    pub(crate) fn write(&self, d: &mut Diagnostics, ids: &[u32]) {
         d.particle_contacts = self.pp;
         d.wall_contacts = self.pw;
         d.slipping_contacts = self.slipping;
         d.abnormal_contacts += self.abnormal;
         d.max_overlap = self.max_overlap;
         d.max_overlap_ratio = self.deepest_overlap / self.deepest_size;
-        d.max_overlap_contact = self.deepest;
+        let id = |i: u32| ids.get(i as usize).copied().unwrap_or(i);
+        d.max_overlap_contact = self.deepest.map(|c| OverlapContact {
+            owner: id(c.owner),
+            partner: if c.wall { c.partner } else { id(c.partner) },
+            ..c
+        });
     }
 }

@@ -9,15 +9,16 @@ use sabo_geom::ContactMethod;
 use crate::broad_phase::BroadPhaseGrid;
 use crate::checkpoint::{CORE_SECTION, Checkpoint, CheckpointError};
 use crate::contact_lists::GeometryMethod;
+use crate::contact_store::{ContactStore, owned_by_smaller};
 use crate::force_sums::ForceAccumulator;
 use crate::guards::{GuardLimits, Guards};
 use crate::parallel::ParallelThreshold;
 use crate::snapshot::{BodySnapshot, WallSnapshot};
 use crate::timing::SetTiming;
 use crate::{
-    ContactLaw, ContactLawParams, Diagnostics, Displacement, Force, Gravity, Integrator, IntegratorKind,
-    MassProperties, Material, MaterialId, Materials, ParticleIndex, Pose, RunControl, RunEnd, Shape, SimTime,
-    Stiffness, Thickness, TimeStep, Velocity, WallBody, WallIndex, WallLoad,
+    ContactDetail, ContactLaw, ContactLawParams, ContactState, Diagnostics, Displacement, Force, Gravity, Integrator,
+    IntegratorKind, MassProperties, Material, MaterialId, Materials, ParticleId, ParticleIndex, Pose, RunControl,
+    RunEnd, Shape, SimTime, Stiffness, Thickness, TimeStep, Velocity, WallBody, WallIndex, WallLoad,
 };
 
 use crate::guards::DT_WARN_FRACTION;
@@ -51,6 +52,10 @@ pub struct SimulationConfig {
     /// Cundall's local damping coefficient `alpha` in `[0, 1)`
     /// ([`crate::LocalDamping`]); 0 (default): off.
     pub local_damping: f64,
+    /// When the particles are reordered along a space-filling curve for
+    /// memory locality ([`crate::Reordering`]; moves results by
+    /// round-off only).
+    pub reorder: crate::Reordering,
 }
 
 impl Default for SimulationConfig {
@@ -68,6 +73,7 @@ impl Default for SimulationConfig {
             guards: GuardLimits::default(),
             rolling: None,
             local_damping: 0.0,
+            reorder: crate::Reordering::default(),
         }
     }
 }
@@ -180,7 +186,10 @@ impl<P: SaboPlugin + ?Sized> SaboPlugin for &P {
 /// The state of one particle, for reading results.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ParticleState {
-    /// Index.
+    /// The particle's stable id ([`ParticleId`]): its number in spawn order.
+    pub id: u32,
+    /// Its current slot in the step's arrays ([`ParticleIndex`]), which a
+    /// reordering changes.
     pub index: u32,
     /// Shape.
     pub shape: Shape,
@@ -192,6 +201,22 @@ pub struct ParticleState {
     pub mass: MassProperties,
     /// Resultant force and moment of the last step.
     pub force: Force,
+}
+
+/// A particle-particle contact named by the particles' ids
+/// ([`Simulation::pair_contacts`]): `i < j`, and the record and detail seen
+/// from `i` (normal from `i` towards `j`, `state.force_on_owner` the force
+/// on `i`, `state.partner == j`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PairContact {
+    /// The particle with the smaller id.
+    pub i: u32,
+    /// The other particle's id.
+    pub j: u32,
+    /// The contact's record, seen from `i`.
+    pub state: ContactState,
+    /// The contact's report detail, seen from `i`.
+    pub detail: ContactDetail,
 }
 
 /// Saves a plugin's state into its checkpoint section.
@@ -230,6 +255,7 @@ impl Simulation {
         world.insert_resource(ContactLawParams(config.law));
         world.insert_resource(crate::RollingResistanceParams(config.rolling));
         world.insert_resource(crate::LocalDamping(config.local_damping));
+        world.insert_resource(config.reorder);
         world.insert_resource(crate::PrescribedMotions::default());
         world.insert_resource(Materials(materials));
         world.insert_resource(IntegratorKind(config.integrator));
@@ -307,12 +333,12 @@ impl Simulation {
                 "particle mass must be positive, got {mass} kg"
             )));
         }
-        let index = ParticleIndex(self.particles);
+        let (index, id) = (ParticleIndex(self.particles), ParticleId(self.particles));
         self.particles += 1;
         Ok(self
             .world
             .spawn((
-                (index, spec.shape, pose, spec.velocity, Displacement::default()),
+                (index, id, spec.shape, pose, spec.velocity, Displacement::default()),
                 (
                     MassProperties {
                         mass,
@@ -325,17 +351,18 @@ impl Simulation {
             .id())
     }
 
-    /// Prescribes the motion of particle `index`: from the next step on it
+    /// Prescribes the motion of particle `id` ([`ParticleId`], its number
+    /// in spawn order): from the next step on it
     /// moves at the constant `velocity` whatever the forces on it (zero: a
     /// fixed particle, e.g. a support of a statics setup or a rough base).
     /// Its contacts load the other bodies as any particle's do; it is left
     /// out of the rest criterion's and the energy guard's sums
     /// (docs/physics.md section 5, "Prescribed motion"). A setting, like
     /// the bodies: a checkpoint does not carry it.
-    pub fn prescribe_motion(&mut self, index: u32, velocity: Velocity) -> Result<(), BuildError> {
-        if index >= self.particles {
+    pub fn prescribe_motion(&mut self, id: u32, velocity: Velocity) -> Result<(), BuildError> {
+        if id >= self.particles {
             return Err(BuildError::Invalid(format!(
-                "no particle {index} to prescribe the motion of ({} particles)",
+                "no particle {id} to prescribe the motion of ({} particles)",
                 self.particles
             )));
         }
@@ -345,12 +372,12 @@ impl Simulation {
         let n = self.particles as usize;
         let mut p = self.world.resource_mut::<crate::PrescribedMotions>();
         p.0.resize(n, None);
-        p.0[index as usize] = Some(velocity);
+        p.0[id as usize] = Some(velocity);
         // Its velocity from the start, so that the first step's contacts and
         // the energies see it.
-        let mut q = self.world.query::<(&ParticleIndex, &mut Velocity)>();
+        let mut q = self.world.query::<(&ParticleId, &mut Velocity)>();
         for (i, mut v) in q.iter_mut(&mut self.world) {
-            if i.0 == index {
+            if i.0 == id {
                 *v = velocity;
             }
         }
@@ -413,7 +440,7 @@ impl Simulation {
         out.into_iter().map(|(_, b)| b).collect()
     }
 
-    /// Every particle's ellipse at its current pose, by index.
+    /// Every particle's ellipse at its current pose, by id.
     pub fn particle_ellipses(&mut self) -> Vec<sabo_geom::Ellipse> {
         self.particle_states()
             .iter()
@@ -701,14 +728,21 @@ impl Simulation {
         Ok(())
     }
 
-    /// Every particle's state, by index.
+    /// Every particle's state, by id.
     pub fn particle_states(&mut self) -> Vec<ParticleState> {
-        let mut q = self
-            .world
-            .query::<(&ParticleIndex, &Shape, &Pose, &Velocity, &MassProperties, &Force)>();
+        let mut q = self.world.query::<(
+            &ParticleId,
+            &ParticleIndex,
+            &Shape,
+            &Pose,
+            &Velocity,
+            &MassProperties,
+            &Force,
+        )>();
         let mut out: Vec<ParticleState> = q
             .iter(&self.world)
-            .map(|(i, s, p, v, m, f)| ParticleState {
+            .map(|(id, i, s, p, v, m, f)| ParticleState {
+                id: id.0,
                 index: i.0,
                 shape: *s,
                 pose: *p,
@@ -717,7 +751,56 @@ impl Simulation {
                 force: *f,
             })
             .collect();
-        out.sort_by_key(|p| p.index);
+        out.sort_by_key(|p| p.id);
+        out
+    }
+
+    /// Each particle's id ([`ParticleId`]) by its current index.
+    pub fn particle_ids(&mut self) -> Vec<u32> {
+        let mut q = self.world.query::<(&ParticleIndex, &ParticleId)>();
+        let mut ids = vec![0; self.particles as usize];
+        for (i, id) in q.iter(&self.world) {
+            if let Some(slot) = ids.get_mut(i.0 as usize) {
+                *slot = id.0;
+            }
+        }
+        ids
+    }
+
+    /// Every particle-particle contact of the last step, named by the
+    /// particles' ids and seen from the one with the smaller id
+    /// ([`PairContact`]), sorted by `(i, j)`: the same whatever the
+    /// particles' current order ([`crate::reorder`]).
+    pub fn pair_contacts(&mut self) -> Vec<PairContact> {
+        let ids = self.particle_ids();
+        let store = self.world.resource::<ContactStore>();
+        let mut out: Vec<PairContact> = store
+            .iter_particle_contacts()
+            .map(|(owner, c, d)| {
+                let (i, state, detail) = owned_by_smaller(ids[owner as usize], ids[c.partner as usize], c, d);
+                PairContact {
+                    i,
+                    j: state.partner,
+                    state,
+                    detail,
+                }
+            })
+            .collect();
+        out.sort_unstable_by_key(|c| (c.i, c.j));
+        out
+    }
+
+    /// Every particle-wall contact of the last step as `(particle id,
+    /// record, detail)` (the record's partner is the wall index), sorted by
+    /// particle id, then wall.
+    pub fn wall_contacts(&mut self) -> Vec<(u32, ContactState, ContactDetail)> {
+        let ids = self.particle_ids();
+        let store = self.world.resource::<ContactStore>();
+        let mut out: Vec<_> = store
+            .iter_wall_contacts()
+            .map(|(owner, c, d)| (ids[owner as usize], *c, *d))
+            .collect();
+        out.sort_unstable_by_key(|(p, c, _)| (*p, c.partner));
         out
     }
 

@@ -6,7 +6,7 @@ use bevy_ecs::prelude::*;
 use glam::DVec2;
 use sabo_geom::Ellipse;
 
-use crate::{Displacement, MassProperties, MaterialId, ParticleIndex, Pose, Shape, WallBody, WallIndex};
+use crate::{Displacement, MassProperties, MaterialId, ParticleId, ParticleIndex, Pose, Shape, WallBody, WallIndex};
 
 /// Particles by index: shape at the current pose, last displacement, mass
 /// and material, as at the start of the step (the integration writes the
@@ -22,6 +22,8 @@ pub struct BodySnapshot {
     pub mass: Vec<f64>,
     /// Each particle's material.
     pub material: Vec<MaterialId>,
+    /// Each particle's stable id ([`crate::ParticleId`]), by index.
+    pub id: Vec<u32>,
 }
 
 impl BodySnapshot {
@@ -41,6 +43,7 @@ impl BodySnapshot {
             self.displacement.resize(n, Displacement::default());
             self.mass.resize(n, 0.0);
             self.material.resize(n, MaterialId::default());
+            self.id.resize(n, 0);
         }
     }
 }
@@ -53,12 +56,24 @@ pub struct WallSnapshot(pub Vec<WallBody>);
 /// changed since the last copy.
 type Stale = Or<(
     Changed<ParticleIndex>,
+    Changed<ParticleId>,
     Changed<Shape>,
     Changed<Pose>,
     Changed<Displacement>,
     Changed<MassProperties>,
     Changed<MaterialId>,
 )>;
+
+/// What the snapshot copies of a particle.
+type Copied = (
+    &'static ParticleIndex,
+    &'static ParticleId,
+    &'static Shape,
+    &'static Pose,
+    &'static Displacement,
+    &'static MassProperties,
+    &'static MaterialId,
+);
 
 /// Brings [`BodySnapshot`] up to date and copies every wall into
 /// [`WallSnapshot`] (first system of [`crate::SimSet::BroadPhase`]).
@@ -67,29 +82,21 @@ type Stale = Or<(
 /// the snapshot as it moves it ([`crate::integrate::integrate`]), and the
 /// core writes its components without change detection, so only what
 /// changed otherwise is copied here: new particles (a component added
-/// counts as changed), a restored checkpoint, a particle a program moved
-/// or resized between steps. A step in a settled world copies nothing.
+/// counts as changed), a restored checkpoint, a reordering (every
+/// particle's index changed), a particle a program moved or resized
+/// between steps. A step in a settled world copies nothing.
 pub fn take_snapshot(
     mut bodies: ResMut<BodySnapshot>,
     mut walls: ResMut<WallSnapshot>,
     all: Query<(), With<ParticleIndex>>,
-    particles: Query<
-        (
-            &ParticleIndex,
-            &Shape,
-            &Pose,
-            &Displacement,
-            &MassProperties,
-            &MaterialId,
-        ),
-        Stale,
-    >,
+    particles: Query<Copied, Stale>,
     wall_query: Query<(&WallIndex, &WallBody)>,
 ) {
     let bodies = bodies.bypass_change_detection();
     bodies.resize(all.iter().len());
-    for (idx, shape, pose, disp, mass, material) in &particles {
+    for (idx, id, shape, pose, disp, mass, material) in &particles {
         let k = idx.0 as usize;
+        bodies.id[k] = id.0;
         bodies.ellipse[k] = pose.ellipse(shape);
         bodies.displacement[k] = *disp;
         bodies.mass[k] = mass.mass;

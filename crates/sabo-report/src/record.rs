@@ -8,8 +8,8 @@
 //! `f64` in Rust's shortest round-trip form.
 
 use glam::DVec2;
+use sabo_core::Simulation;
 use sabo_core::sabo_geom::Wall;
-use sabo_core::{ContactStore, Simulation};
 
 /// Scenario facts the analysis needs besides the bodies.
 #[derive(Clone, Debug, PartialEq)]
@@ -66,7 +66,9 @@ pub(crate) fn x_extent(particles: &[ParticleRow]) -> (f64, f64) {
 /// One particle's state: a row of `particles.csv`.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct ParticleRow {
-    /// Dense index `0..N`.
+    /// The particle's stable number `0..N`, its place in the scenario's
+    /// list (sabo-core's `ParticleId`), whatever order the run kept the
+    /// particles in.
     pub index: u32,
     /// Centre (m).
     pub position: DVec2,
@@ -105,7 +107,7 @@ impl ParticleRow {
 /// One particle-particle contact: a row of `contacts.csv` (`i < j`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ContactRow {
-    /// The particle with the smaller index.
+    /// The particle with the smaller number ([`ParticleRow::index`]).
     pub i: u32,
     /// The other particle.
     pub j: u32,
@@ -156,7 +158,7 @@ pub struct WallContactRow {
 pub struct RunState {
     /// Simulated time (s).
     pub time_s: f64,
-    /// Every particle, by index.
+    /// Every particle, by number ([`ParticleRow::index`]).
     pub particles: Vec<ParticleRow>,
     /// Every particle-particle contact, by `(i, j)`.
     pub contacts: Vec<ContactRow>,
@@ -172,7 +174,7 @@ impl RunState {
             .particle_states()
             .into_iter()
             .map(|p| ParticleRow {
-                index: p.index,
+                index: p.id,
                 position: p.pose.position,
                 angle_rad: p.pose.angle,
                 a_m: p.shape.a,
@@ -184,25 +186,28 @@ impl RunState {
                 mass_kg: p.mass.mass,
             })
             .collect();
-        let store = sim.world().resource::<ContactStore>();
-        let mut contacts = Vec::new();
-        let mut wall_contacts = Vec::new();
-        for (i, c, g) in store.iter_particle_contacts() {
-            contacts.push(ContactRow {
-                i,
-                j: c.partner,
-                point: g.point,
-                width_m: g.width,
-                omega_rad: g.omega(),
-                normal: g.normal,
-                normal_force_n: g.normal_force,
-                shear_force_n: g.shear_force,
-                force_on_i: c.force_on_owner,
-                overlap_m: c.overlap,
-            });
-        }
-        for (i, c, g) in store.iter_wall_contacts() {
-            wall_contacts.push(WallContactRow {
+        // Named by the particles' stable ids, whatever their order in the
+        // step's arrays.
+        let contacts: Vec<ContactRow> = sim
+            .pair_contacts()
+            .into_iter()
+            .map(|p| ContactRow {
+                i: p.i,
+                j: p.j,
+                point: p.detail.point,
+                width_m: p.detail.width,
+                omega_rad: p.detail.omega(),
+                normal: p.detail.normal,
+                normal_force_n: p.detail.normal_force,
+                shear_force_n: p.detail.shear_force,
+                force_on_i: p.state.force_on_owner,
+                overlap_m: p.state.overlap,
+            })
+            .collect();
+        let wall_contacts: Vec<WallContactRow> = sim
+            .wall_contacts()
+            .into_iter()
+            .map(|(i, c, g)| WallContactRow {
                 wall: c.partner as usize,
                 particle: i,
                 point: g.point,
@@ -212,10 +217,8 @@ impl RunState {
                 shear_force_n: g.shear_force,
                 force_on_wall: -c.force_on_owner,
                 overlap_m: c.overlap,
-            });
-        }
-        contacts.sort_by_key(|c| (c.i, c.j));
-        wall_contacts.sort_by_key(|c| (c.particle, c.wall));
+            })
+            .collect();
         Self {
             time_s,
             particles,

@@ -65,12 +65,13 @@ pub fn contacts(sim: &mut Simulation) -> Vec<ContactState> {
     out
 }
 
-/// Overwrites the velocity of particle `index` (for the symplectic Euler
-/// scheme, whose next step starts from the stored velocity).
-pub fn set_velocity(sim: &mut Simulation, index: u32, velocity: Velocity) {
-    let mut q = sim.world_mut().query::<(&ParticleIndex, &mut Velocity)>();
+/// Overwrites the velocity of particle `id` ([`ParticleId`]; for the
+/// symplectic Euler scheme, whose next step starts from the stored
+/// velocity).
+pub fn set_velocity(sim: &mut Simulation, id: u32, velocity: Velocity) {
+    let mut q = sim.world_mut().query::<(&ParticleId, &mut Velocity)>();
     for (i, mut v) in q.iter_mut(sim.world_mut()) {
-        if i.0 == index {
+        if i.0 == id {
             *v = velocity;
         }
     }

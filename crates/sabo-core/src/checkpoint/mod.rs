@@ -37,9 +37,11 @@ pub use codec::{Decoder, Encoder};
 /// the loaded range (the storage sand's height) where version 2 had an
 /// optional one (none: the fill's top, each step); version 4 (issue 17)
 /// moves the boundary loads out of the core's section into one section
-/// per load kind, written through serde ([`crate::loads::saved`]). Files
-/// of other versions are refused.
-pub(crate) const FORMAT_VERSION: u32 = 4;
+/// per load kind, written through serde ([`crate::loads::saved`]);
+/// version 5 (issue 18) stores each particle's stable id beside its state,
+/// which is kept in index order (the order of the last reordering,
+/// [`crate::reorder`]). Files of other versions are refused.
+pub(crate) const FORMAT_VERSION: u32 = 5;
 
 /// The first bytes of every checkpoint.
 pub(crate) const MAGIC: &[u8; 8] = b"SABOCKPT";
@@ -259,16 +261,17 @@ mod tests {
         // Version 1 (contacts with their whole geometry, before issue 8's
         // compact record), version 2 (a back pressure's top optional,
         // before issue 15 fixed it) and version 3 (the loads in the core's
-        // section, before issue 17's section per load kind) are refused
-        // with both versions named.
-        for v in [1u32, 2, 3] {
+        // section, before issue 17's section per load kind) and version 4
+        // (no particle ids, before issue 18's reordering) are refused with
+        // both versions named.
+        for v in [1u32, 2, 3, 4] {
             let mut old = bytes.clone();
             old[8..12].copy_from_slice(&v.to_le_bytes());
             let err = Checkpoint::from_bytes(&old).unwrap_err();
             assert_eq!(err, CheckpointError::Version { found: v });
             let text = err.to_string();
             assert!(
-                text.contains(&format!("version {v};")) && text.contains("reads version 4"),
+                text.contains(&format!("version {v};")) && text.contains("reads version 5"),
                 "{text}"
             );
         }

@@ -35,9 +35,9 @@ use crate::guards::{GuardKind, GuardLimits, GuardTrip, Guards, OverlapContact};
 use crate::law::{ClampCount, SpringState};
 use crate::{
     ContactDetail, ContactLawParams, ContactState, Diagnostics, Displacement, Force, Gravity, IntegratorKind,
-    LocalDamping, MassProperties, MaterialId, Materials, ParticleIndex, Pose, PrescribedMotions, RestCriterion,
-    RollingResistanceParams, RunControl, RunEnd, Shape, SimTime, Thickness, TimeStep, Velocity, WallBody, WallIndex,
-    WallLoad,
+    LocalDamping, MassProperties, MaterialId, Materials, ParticleId, ParticleIndex, Pose, PrescribedMotions,
+    Reordering, RestCriterion, RollingResistanceParams, RunControl, RunEnd, Shape, SimTime, Thickness, TimeStep,
+    Velocity, WallBody, WallIndex, WallLoad,
 };
 
 /// The settings compared, not restored: `(name, Debug text)`.
@@ -48,6 +48,7 @@ fn settings(world: &World) -> Vec<(&'static str, String)> {
         ("thickness", format!("{:?}", world.resource::<Thickness>().0)),
         ("integrator", format!("{:?}", world.resource::<IntegratorKind>().0)),
         ("contact method", format!("{:?}", world.resource::<GeometryMethod>().0)),
+        ("reordering", format!("{:?}", world.resource::<Reordering>())),
     ];
     // The options the paper has not, named only when on, so that a
     // checkpoint without them is byte for byte what it was before them.
@@ -58,7 +59,7 @@ fn settings(world: &World) -> Vec<(&'static str, String)> {
         s.push(("local damping", format!("{:?}", d.0)));
     }
     if let Some(p) = world.get_resource::<PrescribedMotions>().filter(|p| !p.0.is_empty()) {
-        // Only the prescribed particles, by index: a rough base is a row,
+        // Only the prescribed particles, by id: a rough base is a row,
         // not the whole fill.
         let listed: Vec<(usize, crate::Velocity)> =
             p.0.iter().enumerate().filter_map(|(i, v)| v.map(|v| (i, v))).collect();
@@ -362,6 +363,7 @@ fn get_control(d: &mut Decoder) -> Result<RunControl, CheckpointError> {
 
 /// One particle's components, as saved.
 struct SavedParticle {
+    id: u32,
     shape: Shape,
     pose: Pose,
     velocity: Velocity,
@@ -374,7 +376,7 @@ struct SavedParticle {
 }
 
 /// Bytes of a particle without its contact lists.
-const PARTICLE_BYTES: usize = 2 * 8 + 2 * 16 + 8 + 16 + 8 + 16 + 8 + 2 * 8 + 2 + 16 + 8 + 2 * 8;
+const PARTICLE_BYTES: usize = 4 + 2 * 8 + 2 * 16 + 8 + 16 + 8 + 16 + 8 + 2 * 8 + 2 + 16 + 8 + 2 * 8;
 
 /// The particle and wall entities by index; an error if the indices are
 /// not `0..n`.
@@ -437,12 +439,14 @@ pub fn capture(world: &mut World) -> Result<Vec<u8>, CheckpointError> {
             r.get::<Pose>().ok_or_else(missing)?,
             r.get::<Velocity>().ok_or_else(missing)?,
         );
-        let (displacement, mass, material, force) = (
+        let (particle_id, displacement, mass, material, force) = (
+            r.get::<ParticleId>().ok_or_else(missing)?,
             r.get::<Displacement>().ok_or_else(missing)?,
             r.get::<MassProperties>().ok_or_else(missing)?,
             r.get::<MaterialId>().ok_or_else(missing)?,
             r.get::<Force>().ok_or_else(missing)?,
         );
+        e.u32(particle_id.0);
         e.f64(shape.a);
         e.f64(shape.b);
         e.vec2(pose.position);
@@ -531,6 +535,7 @@ pub fn restore(world: &mut World, bytes: &[u8]) -> Result<(), CheckpointError> {
     let n = d.len(PARTICLE_BYTES)?;
     let mut particles = Vec::with_capacity(n);
     for _ in 0..n {
+        let id = d.u32()?;
         let shape = Shape {
             a: d.f64()?,
             b: d.f64()?,
@@ -558,6 +563,7 @@ pub fn restore(world: &mut World, bytes: &[u8]) -> Result<(), CheckpointError> {
             moment: d.f64()?,
         };
         particles.push(SavedParticle {
+            id,
             shape,
             pose,
             velocity,
@@ -599,8 +605,11 @@ pub fn restore(world: &mut World, bytes: &[u8]) -> Result<(), CheckpointError> {
     if !d.is_done() {
         return Err(d.error("bytes after the last wall"));
     }
-    // Everything decoded: only now touch the world.
-    let particle_ids = by_index::<ParticleIndex>(world, |i| i.0)?;
+    // Everything decoded: only now touch the world. The particles are
+    // found by their stable ids, since the world was built in spawn order
+    // and the checkpoint is in the index order at the time it was taken;
+    // each gets back the index it had then.
+    let particle_ids = by_index::<ParticleId>(world, |i| i.0)?;
     let wall_ids = by_index::<WallIndex>(world, |i| i.0)?;
     if particle_ids.len() != particles.len() || wall_ids.len() != walls.len() {
         return Err(CheckpointError::Mismatch(format!(
@@ -611,13 +620,37 @@ pub fn restore(world: &mut World, bytes: &[u8]) -> Result<(), CheckpointError> {
             wall_ids.len()
         )));
     }
+    let mut seen = vec![false; particles.len()];
+    for p in &particles {
+        match seen.get_mut(p.id as usize) {
+            Some(s) if !*s => *s = true,
+            _ => {
+                return Err(CheckpointError::Malformed(format!(
+                    "particle id {} twice or out of range (0..{})",
+                    p.id,
+                    particles.len()
+                )));
+            }
+        }
+    }
     let mut lists = Vec::with_capacity(particles.len());
-    for (id, p) in particle_ids.into_iter().zip(particles) {
-        let mut r = world.entity_mut(id);
-        r.insert((p.shape, p.pose, p.velocity, p.displacement, p.mass, p.material, p.force));
+    for (k, p) in particles.into_iter().enumerate() {
+        let mut r = world.entity_mut(particle_ids[p.id as usize]);
+        r.insert((
+            ParticleIndex(k as u32),
+            p.shape,
+            p.pose,
+            p.velocity,
+            p.displacement,
+            p.mass,
+            p.material,
+            p.force,
+        ));
         lists.push((p.contacts, p.wall_contacts));
     }
     world.resource_mut::<ContactStore>().replace(lists);
+    // The candidate list is by index, and the indices may have changed.
+    world.resource_mut::<crate::broad_phase::BroadPhaseGrid>().invalidate();
     for (id, (body, load)) in wall_ids.into_iter().zip(walls) {
         world.entity_mut(id).insert((body, load));
     }

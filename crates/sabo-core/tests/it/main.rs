@@ -10,6 +10,7 @@ mod determinism;
 mod guards;
 mod impact;
 mod plugin;
+mod reorder;
 mod rest_on_wall;
 mod rolling;
 mod sliding;

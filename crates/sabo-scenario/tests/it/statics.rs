@@ -6,7 +6,7 @@
 
 use std::path::Path;
 
-use sabo_core::{ContactStore, RunEnd, Simulation};
+use sabo_core::{RunEnd, Simulation};
 use sabo_scenario::{LoadedScenario, load_file, load_str};
 
 fn three_discs_src() -> String {
@@ -16,14 +16,10 @@ fn three_discs_src() -> String {
 
 /// Every particle-particle contact's `(owner, partner, f_n, f_s)`.
 fn pair_forces(sim: &mut Simulation) -> Vec<(u32, u32, f64, f64)> {
-    let mut out: Vec<_> = sim
-        .world()
-        .resource::<ContactStore>()
-        .iter_particle_contacts()
-        .map(|(i, c, d)| (i, c.partner, d.normal_force, d.shear_force))
-        .collect();
-    out.sort_by_key(|c| (c.0, c.1));
-    out
+    sim.pair_contacts()
+        .iter()
+        .map(|c| (c.i, c.j, c.detail.normal_force, c.detail.shear_force))
+        .collect()
 }
 
 /// The closed form of the three-disc case: `(F_n, F_t) / (m g)` at contact

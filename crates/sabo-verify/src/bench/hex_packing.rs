@@ -11,8 +11,7 @@
 use std::f64::consts::FRAC_PI_3;
 
 use sabo_core::{
-    ContactLaw, ContactStore, DVec2, Integrator, MaterialId, ParticleSpec, Shape, Simulation, Stiffness, WallSpec,
-    units,
+    ContactLaw, DVec2, Integrator, MaterialId, ParticleSpec, Shape, Simulation, Stiffness, WallSpec, units,
 };
 
 use crate::case::{Case, Claim, Section, Table, num};
@@ -75,15 +74,15 @@ pub fn column(n: usize) -> Simulation {
 
 /// Normal forces of every contact: `(owner, partner, is_wall, f_n)`.
 fn normal_forces(sim: &mut Simulation) -> Vec<(u32, u32, bool, f64)> {
-    let store = sim.world().resource::<ContactStore>();
-    let mut out: Vec<_> = store
-        .iter_particle_contacts()
-        .map(|(i, c, d)| (i, c.partner, false, d.normal_force))
+    let mut out: Vec<_> = sim
+        .pair_contacts()
+        .iter()
+        .map(|c| (c.i, c.j, false, c.detail.normal_force))
         .collect();
     out.extend(
-        store
-            .iter_wall_contacts()
-            .map(|(i, c, d)| (i, c.partner, true, d.normal_force)),
+        sim.wall_contacts()
+            .iter()
+            .map(|(i, c, d)| (*i, c.partner, true, d.normal_force)),
     );
     out.sort_by(|a, b| a.partial_cmp(b).unwrap_or(std::cmp::Ordering::Equal));
     out

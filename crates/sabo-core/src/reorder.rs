@@ -1,0 +1,252 @@
+//! Reordering the particles for memory locality (ARCHITECTURE.md
+//! "Particle order"): every so many steps the particles' indices
+//! ([`ParticleIndex`]) are reassigned in a space-filling scan of their
+//! centres, vertical bands from left to right and each band row by row
+//! ([`band_order`]), so that particles near in space are near in the
+//! step's arrays ([`crate::snapshot::BodySnapshot`], the
+//! [`ContactStore`], the force sums) and a contact's two bodies are read
+//! from nearby memory.
+//!
+//! The spawn order gives that locality only when the particles were
+//! spawned row by row in a narrow box; a fill listed in random order (a
+//! random packing), one that has mixed, or one whose rows are thousands
+//! of particles long reads the snapshot far and wide, and a step of
+//! 200,000 discs takes up to three times as long (docs/performance.md,
+//! "Particle order"). A Hilbert curve, the classic space-filling curve,
+//! was measured as well: as local by a cache simulation, but 35-40 %
+//! slower in the contacts pass than the bands, whose reads run forward
+//! like the pass does.
+//!
+//! A particle's stable name is its [`crate::ParticleId`], which a
+//! reordering never changes: every output, checkpoint, prescribed motion
+//! and diagnostic uses it. A reordering changes the order in which each
+//! particle's contact forces are summed, so results move by round-off
+//! (not more: every contact keeps its history, re-owned by its other body
+//! where the order of the pair flipped, see
+//! [`crate::ContactState::seen_from_partner`]). It depends only on the
+//! positions, sizes and the step count, never on the thread count, so
+//! results stay bitwise the same for any number of threads, and a resumed
+//! run reorders at the same steps as the run it continues.
+
+use bevy_ecs::prelude::*;
+use glam::DVec2;
+
+use crate::broad_phase::BroadPhaseGrid;
+use crate::contact_store::ContactStore;
+use crate::{ParticleIndex, Pose, Shape, SimTime};
+
+/// When the particles are reordered: at the start of every step whose
+/// number (steps taken before it) is a multiple of `every_steps`, the
+/// first step included, in worlds of at least `min_particles` particles.
+/// `every_steps == 0`: never.
+#[derive(Resource, Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Reordering {
+    /// Steps between reorderings; 0: never.
+    pub every_steps: u64,
+    /// Fewest particles for which reordering pays.
+    pub min_particles: usize,
+}
+
+impl Reordering {
+    /// Never reorder.
+    pub const OFF: Self = Self {
+        every_steps: 0,
+        min_particles: 0,
+    };
+
+    /// True when the step that follows `steps_taken` steps reorders a
+    /// world of `particles` particles.
+    pub fn due(&self, steps_taken: u64, particles: usize) -> bool {
+        self.every_steps > 0 && particles >= self.min_particles && steps_taken.is_multiple_of(self.every_steps)
+    }
+}
+
+impl Default for Reordering {
+    /// Every 1,000 steps, from 4,096 particles (four segments of the
+    /// contact store). Below that the step's arrays fit in the cache
+    /// whatever the order; a reordering of 200,000 particles costs about
+    /// as much as one step, so every 1,000 steps it is a tenth of a
+    /// percent (docs/performance.md, "Particle order").
+    fn default() -> Self {
+        Self {
+            every_steps: 1000,
+            min_particles: 4 * crate::parallel::CHUNK,
+        }
+    }
+}
+
+/// Width of a band of [`band_order`], in mean particle diameters (of the
+/// bounding circles): 16 to 64 measured alike for 200,000 discs, and 32
+/// makes a segment of the contact store ([`crate::parallel::CHUNK`] =
+/// 1024 owners) a block about as high as it is wide.
+pub const BAND_DIAMETERS: f64 = 32.0;
+
+/// The new index of each particle, by old index: the box of all centres
+/// cut into vertical bands `band_width` wide, the bands from left to
+/// right, each band's particles row by row from the bottom (rows `row`
+/// high), each row from left to right; ties by old index.
+///
+/// The contacts pass walks the owners in index order and reads each
+/// owner's partners of larger index: in this order those are the next
+/// particles of its row and the particles of the row above, a window of
+/// one row (a few kilobytes) that moves forward with the owner, and the
+/// reads run as forward streams that the hardware prefetches.
+pub fn band_order(centres: &[DVec2], band_width: f64, row: f64, keys: &mut Vec<(u64, u32)>) -> Vec<u32> {
+    let lo = centres.iter().fold(DVec2::INFINITY, |lo, c| lo.min(*c));
+    keys.clear();
+    keys.extend(centres.iter().enumerate().map(|(i, c)| {
+        let r = *c - lo;
+        let band = (r.x / band_width) as u64;
+        let row = (r.y / row) as u64;
+        // The position inside the band's row, in 2^20 steps of its width.
+        let along = ((r.x / band_width - band as f64) * f64::from(1u32 << 20)) as u64;
+        // 22 bits of band, 22 of row, 20 of position: 4 million bands and
+        // rows, far more than any world has.
+        (
+            band.min(MASK_22) << 42 | row.min(MASK_22) << 20 | along.min((1 << 20) - 1),
+            i as u32,
+        )
+    }));
+    keys.sort_unstable();
+    let mut new_of_old = vec![0u32; centres.len()];
+    for (new, &(_, old)) in keys.iter().enumerate() {
+        new_of_old[old as usize] = new as u32;
+    }
+    new_of_old
+}
+
+/// The largest number in 22 bits.
+const MASK_22: u64 = (1 << 22) - 1;
+
+/// Scratch of [`reorder_particles`], kept between reorderings.
+#[derive(Default)]
+pub struct ReorderScratch {
+    centres: Vec<DVec2>,
+    radius_sum: f64,
+    keys: Vec<(u64, u32)>,
+}
+
+/// The reordering system, first of [`crate::SimSet::BroadPhase`] (before
+/// the snapshot): when [`Reordering::due`], gives every particle the index
+/// of its place in the [`band_order`] (bands [`BAND_DIAMETERS`] mean
+/// diameters wide, rows one mean diameter high), re-keys the contacts
+/// (`ContactStore::permute`) and has the candidate list rebuilt. The
+/// snapshot then copies the particles whose index changed.
+pub fn reorder_particles(
+    time: Res<SimTime>,
+    settings: Res<Reordering>,
+    mut store: ResMut<ContactStore>,
+    mut grid: ResMut<BroadPhaseGrid>,
+    mut particles: Query<(&mut ParticleIndex, &Pose, &Shape)>,
+    mut scratch: Local<ReorderScratch>,
+) {
+    let n = particles.iter().len();
+    if !settings.due(time.step, n) {
+        return;
+    }
+    let scratch = &mut *scratch;
+    scratch.centres.clear();
+    scratch.centres.resize(n, DVec2::ZERO);
+    scratch.radius_sum = 0.0;
+    for (i, pose, shape) in &particles {
+        scratch.radius_sum += shape.bounding_radius();
+        // Indices are 0..n (the core keeps them so); one out of range
+        // would be a bug elsewhere, and the world is left as it is.
+        let Some(c) = scratch.centres.get_mut(i.0 as usize) else {
+            return;
+        };
+        *c = pose.position;
+    }
+    let d = 2.0 * scratch.radius_sum / n as f64;
+    let new_of_old = band_order(&scratch.centres, BAND_DIAMETERS * d, d, &mut scratch.keys);
+    if new_of_old.iter().enumerate().all(|(i, &k)| i == k as usize) {
+        return;
+    }
+    for (mut i, ..) in &mut particles {
+        let k = new_of_old[i.0 as usize];
+        if k != i.0 {
+            i.0 = k;
+        }
+    }
+    // Particles added since the last step have no contacts yet: the store
+    // grows to every particle first.
+    let store = store.bypass_change_detection();
+    store.resize(n);
+    store.permute(&new_of_old);
+    grid.bypass_change_detection().invalidate();
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A `side` x `side` unit lattice listed in a scrambled order.
+    fn scrambled_lattice(side: usize) -> (Vec<usize>, Vec<DVec2>) {
+        let n = side * side;
+        // 2311 is prime and does not divide n: a permutation.
+        let cell_of: Vec<usize> = (0..n).map(|k| (k * 2311) % n).collect();
+        let centres = cell_of
+            .iter()
+            .map(|&k| DVec2::new((k % side) as f64, (k / side) as f64))
+            .collect();
+        (cell_of, centres)
+    }
+
+    #[test]
+    fn band_order_is_bands_then_rows_then_position() {
+        // 64 x 64 lattice, bands 8 wide, rows 1 high: band b holds columns
+        // 8b..8b+8, and inside it the cells come row by row, left to right.
+        let side = 64;
+        let (cell_of, centres) = scrambled_lattice(side);
+        let order = band_order(&centres, 8.0, 1.0, &mut Vec::new());
+        let mut seen = vec![false; order.len()];
+        for (old, &new) in order.iter().enumerate() {
+            assert!(!std::mem::replace(&mut seen[new as usize], true), "index {new} twice");
+            let (x, y) = (cell_of[old] % side, cell_of[old] / side);
+            let expected = (x / 8) * 8 * side + y * 8 + x % 8;
+            assert_eq!(new as usize, expected, "cell ({x}, {y})");
+        }
+    }
+
+    #[test]
+    fn band_order_keeps_neighbours_close() {
+        // The scrambled order puts lattice neighbours about n / 3 = 1365
+        // apart in index. In the band order a neighbour in the row is 1
+        // place away, one in the next row a band width (8) away, and one
+        // across a band's edge (one horizontal pair in 8) a band (512)
+        // away: a mean of (7/8 + 512/8 + 8) / 2 = 36.4 over both kinds of
+        // pair (less along the top row and right column, which count
+        // fewer pairs).
+        let side = 64;
+        let (cell_of, centres) = scrambled_lattice(side);
+        let order = band_order(&centres, 8.0, 1.0, &mut Vec::new());
+        let mut old_at = vec![0; side * side];
+        for (old, &cell) in cell_of.iter().enumerate() {
+            old_at[cell] = old;
+        }
+        let gap = |index: &dyn Fn(usize) -> usize| {
+            let mut sum = 0;
+            for y in 0..side - 1 {
+                for x in 0..side - 1 {
+                    let c = y * side + x;
+                    sum += index(c).abs_diff(index(c + 1)) + index(c).abs_diff(index(c + side));
+                }
+            }
+            sum as f64 / (2 * (side - 1) * (side - 1)) as f64
+        };
+        let before = gap(&|c| old_at[c]);
+        let after = gap(&|c| order[old_at[c]] as usize);
+        assert!(before > 1000.0 && after < 37.0, "mean index gap {before} -> {after}");
+    }
+
+    #[test]
+    fn due_only_at_multiples_and_above_the_size() {
+        let r = Reordering {
+            every_steps: 10,
+            min_particles: 100,
+        };
+        assert!(r.due(0, 100) && r.due(20, 1000));
+        assert!(!r.due(5, 1000) && !r.due(0, 99));
+        assert!(!Reordering::OFF.due(0, 1_000_000));
+    }
+}

@@ -1,0 +1,208 @@
+//! Reordering the particles for memory locality (sabo-core's `reorder`)
+//! keeps every particle its id and its motion: a run that reorders gives,
+//! particle by particle and contact by contact named by id, what a run
+//! that never reorders gives, to round-off; it is bitwise the same for
+//! any number of threads, and a run resumed across a reordering is
+//! bitwise the straight one.
+
+use sabo_test_support::worlds as common;
+
+use sabo_core::*;
+
+/// Reorder every 100 steps whatever the size (the default waits for
+/// 4,096 particles).
+const OFTEN: Reordering = Reordering {
+    every_steps: 100,
+    min_particles: 0,
+};
+
+/// 20 x 20 particles, every third an 8:5 ellipse, each disc with its own size
+/// (so that a particle given another's id shows), dropped with small
+/// random velocities (up to 1 m/s, so that they collide at once) into a box and spawned in a scrambled order (so that
+/// the first reordering moves nearly every index). Particle 7 (by id) is
+/// held fixed, so a prescribed motion must follow its particle.
+fn scrambled_fill(config: SimulationConfig) -> Simulation {
+    let mut sim = Simulation::new(config, vec![Material::paper_fill()]);
+    let (cols, rows, pitch) = (20usize, 20usize, 0.15);
+    common::add_box(&mut sim, pitch * cols as f64, 10.0, MaterialId(0));
+    let mut rng = common::Rng(11);
+    let mut specs = Vec::new();
+    for r in 0..rows {
+        for c in 0..cols {
+            let k = specs.len() as f64;
+            let shape = if specs.len() % 3 == 0 {
+                Shape { a: 0.08, b: 0.05 }
+            } else {
+                Shape::circle(0.06 + 1e-5 * k)
+            };
+            let mut spec = ParticleSpec::new(
+                shape,
+                DVec2::new((c as f64 + 0.5) * pitch, 0.1 + r as f64 * pitch),
+                rng.range(0.0, 3.0),
+                MaterialId(0),
+            );
+            spec.velocity.linear = DVec2::new(rng.range(-1.0, 1.0), rng.range(-1.0, 1.0));
+            specs.push(spec);
+        }
+    }
+    // A scrambled spawn order: 127 is prime and does not divide 400.
+    let n = specs.len();
+    for k in 0..n {
+        sim.add_particle(specs[(k * 127) % n]).unwrap();
+    }
+    sim.prescribe_motion(7, Velocity::default()).unwrap();
+    sim
+}
+
+fn steps(sim: &mut Simulation, n: usize) {
+    for _ in 0..n {
+        sim.step();
+        assert!(sim.diagnostics().end.is_none(), "{:?}", sim.diagnostics().end);
+    }
+}
+
+/// The largest difference between two runs' particles and contacts, named
+/// by id: positions (m), angles (rad), velocities (m/s) and contact normal
+/// and shear forces (N); panics if a particle's shape or mass, or the set
+/// of touching pairs, differs.
+fn largest_difference(a: &mut Simulation, b: &mut Simulation) -> [f64; 4] {
+    let (pa, pb) = (a.particle_states(), b.particle_states());
+    assert_eq!(pa.len(), pb.len());
+    let mut d = [0.0f64; 4];
+    for (x, y) in pa.iter().zip(&pb) {
+        assert_eq!(x.id, y.id);
+        assert!(
+            x.shape == y.shape && x.mass == y.mass,
+            "particle {} is another particle",
+            x.id
+        );
+        d[0] = d[0].max((x.pose.position - y.pose.position).length());
+        d[1] = d[1].max((x.pose.angle - y.pose.angle).abs());
+        d[2] = d[2].max((x.velocity.linear - y.velocity.linear).length());
+    }
+    let (ca, cb) = (a.pair_contacts(), b.pair_contacts());
+    let pairs = |c: &[PairContact]| c.iter().map(|c| (c.i, c.j)).collect::<Vec<_>>();
+    assert_eq!(pairs(&ca), pairs(&cb), "the touching pairs differ");
+    for (x, y) in ca.iter().zip(&cb) {
+        assert!(
+            (x.detail.normal - y.detail.normal).length() < 1e-6,
+            "normal of {}-{}",
+            x.i,
+            x.j
+        );
+        d[3] = d[3]
+            .max((x.detail.normal_force - y.detail.normal_force).abs())
+            .max((x.detail.shear_force - y.detail.shear_force).abs());
+    }
+    let (wa, wb) = (a.wall_contacts(), b.wall_contacts());
+    let keys = |w: &[(u32, ContactState, ContactDetail)]| w.iter().map(|(i, c, _)| (*i, c.partner)).collect::<Vec<_>>();
+    assert_eq!(keys(&wa), keys(&wb), "the wall contacts differ");
+    for ((_, _, x), (_, _, y)) in wa.iter().zip(&wb) {
+        d[3] = d[3]
+            .max((x.normal_force - y.normal_force).abs())
+            .max((x.shear_force - y.shear_force).abs());
+    }
+    d
+}
+
+/// Runs the fill with and without reordering and compares them by id.
+fn compare(base: SimulationConfig, what: &str) {
+    let mut plain = scrambled_fill(SimulationConfig {
+        reorder: Reordering::OFF,
+        ..base.clone()
+    });
+    let mut reordered = scrambled_fill(SimulationConfig { reorder: OFTEN, ..base });
+    steps(&mut plain, 600);
+    steps(&mut reordered, 600);
+    // The reordering did move the particles' indices, and contacts are
+    // owned by the other particle of their pair than in the plain run
+    // (the one with the smaller index, not the smaller id).
+    let states = reordered.particle_states();
+    let moved = states.iter().filter(|p| p.index != p.id).count();
+    assert!(moved > 300, "{what}: only {moved} of 400 particles changed index");
+    let contacts = reordered.pair_contacts();
+    let reowned = contacts
+        .iter()
+        .filter(|c| states[c.i as usize].index > states[c.j as usize].index)
+        .count();
+    assert!(
+        reowned >= 10,
+        "{what}: {reowned} of {} contacts re-owned",
+        contacts.len()
+    );
+    // The held particle is held by id, whatever its index.
+    assert_eq!(states[7].velocity, Velocity::default(), "{what}: particle 7 moves");
+    let [dx, dphi, dv, df] = largest_difference(&mut plain, &mut reordered);
+    // Only the order of the force sums changed: round-off of 1e-16 m at
+    // the first contacts, which the colliding fill doubles about every
+    // 150 steps (measured: 1e-13 m and 3e-8 N after 650 steps, with
+    // rolling resistance a spike of 3e-6 N where a rolling spring reached
+    // its limit in one run and not the other; 4e-8 m and 0.2 N after
+    // 3,000). A contact re-owned wrongly (a spring or a moment with the
+    // wrong sign, a lost history) changes its force by its whole size,
+    // tens of newtons here, and moves the bodies by 1e-6 m and more
+    // within a few steps: the bounds lie orders of magnitude between the
+    // two.
+    assert!(
+        dx < 1e-11 && dphi < 1e-9 && dv < 1e-8 && df < 1e-4,
+        "{what}: {dx:e} m, {dphi:e} rad, {dv:e} m/s, {df:e} N"
+    );
+}
+
+#[test]
+fn a_reordered_run_gives_every_particle_and_contact_what_an_unreordered_one_does() {
+    compare(SimulationConfig::default(), "the paper's law");
+    compare(
+        SimulationConfig {
+            rolling: Some(RollingResistance {
+                coefficient: 0.1,
+                damping_ratio: 0.3,
+            }),
+            ..SimulationConfig::default()
+        },
+        "with rolling resistance",
+    );
+}
+
+/// The state of a run, bit for bit (the checkpoint's bytes).
+fn state(sim: &mut Simulation) -> Vec<u8> {
+    sim.checkpoint().unwrap().to_bytes()
+}
+
+#[test]
+fn reordering_runs_are_bitwise_the_same_for_any_thread_count() {
+    let run = |threads, threshold| {
+        let mut sim = scrambled_fill(SimulationConfig {
+            threads: Some(threads),
+            parallel_threshold: threshold,
+            reorder: OFTEN,
+            ..SimulationConfig::default()
+        });
+        steps(&mut sim, 450);
+        state(&mut sim)
+    };
+    let serial = run(1, usize::MAX);
+    for threads in [2, 4] {
+        assert!(run(threads, 1) == serial, "{threads} threads differ from one");
+    }
+}
+
+#[test]
+fn a_run_resumed_across_a_reordering_is_the_straight_run() {
+    let config = SimulationConfig {
+        reorder: OFTEN,
+        ..SimulationConfig::default()
+    };
+    let mut straight = scrambled_fill(config.clone());
+    steps(&mut straight, 450);
+    // Stopped after the reordering of step 200 and before that of 300; the
+    // resumed world is built in spawn order and gets the indices back.
+    let mut first = scrambled_fill(config.clone());
+    steps(&mut first, 250);
+    let c = Checkpoint::from_bytes(&first.checkpoint().unwrap().to_bytes()).unwrap();
+    let mut resumed = scrambled_fill(config);
+    resumed.restore(&c).unwrap();
+    assert!(resumed.particle_states().iter().any(|p| p.index != p.id));
+    steps(&mut resumed, 200);
+    assert!(state(&mut resumed) == state(&mut straight));
+}
