@@ -8,6 +8,12 @@
 //! ([`CaseResult`]) on stdout. With `--settle FILE` it instead steps the
 //! scene and writes the final particles as a bed file.
 //!
+//! `--shuffle SEED` spawns the particles in a random order (their
+//! indices then have no relation to their positions, the worst case for
+//! memory locality); `--no-reorder` turns the core's reordering of the
+//! particles off ([`sabo_core::Reordering::OFF`]): together they measure
+//! what the reordering is worth.
+//!
 //! The environment variable `SABO_EXECUTOR` picks the step schedule's
 //! executor: `single` (the default, the core's own) or `multi` (bevy's
 //! multi-threaded executor on a task pool of `--threads` threads; needs the
@@ -66,6 +72,7 @@ struct Args {
     settle: Option<PathBuf>,
     lammps_data: Option<PathBuf>,
     shuffle: Option<u64>,
+    no_reorder: bool,
 }
 
 fn parse(args: &[String]) -> Result<Args, String> {
@@ -79,6 +86,7 @@ fn parse(args: &[String]) -> Result<Args, String> {
         settle: None,
         lammps_data: None,
         shuffle: None,
+        no_reorder: false,
     };
     let mut it = args.iter();
     while let Some(flag) = it.next() {
@@ -94,6 +102,7 @@ fn parse(args: &[String]) -> Result<Args, String> {
             "--settle" => a.settle = Some(value()?.into()),
             "--lammps-data" => a.lammps_data = Some(value()?.into()),
             "--shuffle" => a.shuffle = Some(num(value()?)?),
+            "--no-reorder" => a.no_reorder = true,
             other => return Err(format!("bench-case: unknown argument `{other}`")),
         }
     }
@@ -220,7 +229,10 @@ fn build(args: &Args) -> Result<(Simulation, f64), String> {
     if let Some(seed) = args.shuffle {
         shuffle(&mut loaded.particles, seed);
     }
-    let sim = loaded.simulation(Some(args.threads)).map_err(|e| e.to_string())?;
+    let mut sim = loaded.simulation(Some(args.threads)).map_err(|e| e.to_string())?;
+    if args.no_reorder {
+        sim.world_mut().insert_resource(sabo_core::Reordering::OFF);
+    }
     let tiled = if args.bed.is_some() { args.tile as f64 } else { 1.0 };
     Ok((sim, width * tiled))
 }

@@ -37,14 +37,18 @@ use crate::{ParticleIndex, Pose, Shape, SimTime};
 
 /// When the particles are reordered: at the start of every step whose
 /// number (steps taken before it) is a multiple of `every_steps`, the
-/// first step included, in worlds of at least `min_particles` particles.
-/// `every_steps == 0`: never.
-#[derive(Resource, Clone, Copy, Debug, PartialEq, Eq)]
+/// first step included, in worlds of at least `min_particles` particles,
+/// if the current order is disordered enough ([`disorder`] at least
+/// `min_disorder`). `every_steps == 0`: never.
+#[derive(Resource, Clone, Copy, Debug, PartialEq)]
 pub struct Reordering {
-    /// Steps between reorderings; 0: never.
+    /// Steps between checks; 0: never.
     pub every_steps: u64,
     /// Fewest particles for which reordering pays.
     pub min_particles: usize,
+    /// Least [`disorder`] of the current order for which it is replaced;
+    /// 0: whenever due.
+    pub min_disorder: f64,
 }
 
 impl Reordering {
@@ -52,27 +56,53 @@ impl Reordering {
     pub const OFF: Self = Self {
         every_steps: 0,
         min_particles: 0,
+        min_disorder: 0.0,
     };
 
-    /// True when the step that follows `steps_taken` steps reorders a
-    /// world of `particles` particles.
+    /// True when the step that follows `steps_taken` steps checks the
+    /// order of a world of `particles` particles.
     pub fn due(&self, steps_taken: u64, particles: usize) -> bool {
         self.every_steps > 0 && particles >= self.min_particles && steps_taken.is_multiple_of(self.every_steps)
     }
 }
 
 impl Default for Reordering {
-    /// Every 1,000 steps, from 4,096 particles (four segments of the
-    /// contact store). Below that the step's arrays fit in the cache
-    /// whatever the order; a reordering of 200,000 particles costs about
-    /// as much as one step, so every 1,000 steps it is a tenth of a
-    /// percent (docs/performance.md, "Particle order").
+    /// Checked every 1,000 steps from 4,096 particles (four segments of
+    /// the contact store), replaced when a tenth of the neighbours are far
+    /// apart in memory. Below 4,096 particles the step's arrays fit in the
+    /// cache whatever the order. A reordering that is not needed costs:
+    /// the passes that iterate the particles' components (the force write,
+    /// the integration) go in spawn order and then read the index-ordered
+    /// arrays out of order, up to 20 ns per particle-step more at 200,000
+    /// (docs/performance.md, "Particle order"); a spawn order that is
+    /// already local (row by row, in rows of up to a few thousand) is kept.
     fn default() -> Self {
         Self {
             every_steps: 1000,
             min_particles: 4 * crate::parallel::CHUNK,
+            min_disorder: 0.1,
         }
     }
+}
+
+/// How far the current order is from a local one: of the pairs of
+/// particles next to each other in the band order (`keys`, sorted, as
+/// [`band_order`] leaves them: each with its current index), the fraction
+/// whose current indices lie more than [`crate::parallel::CHUNK`] apart.
+/// Near 0 for a fill spawned row by row in rows of fewer than `CHUNK`
+/// (and for the band order itself, but across a band's edge in a fill
+/// more than `CHUNK / 32` rows high), near 1 for a random order. It
+/// depends only on the positions and the current indices, so a resumed
+/// run decides as the run it continues.
+pub fn disorder(keys: &[(u64, u32)]) -> f64 {
+    if keys.len() < 2 {
+        return 0.0;
+    }
+    let far = keys
+        .windows(2)
+        .filter(|w| w[0].1.abs_diff(w[1].1) as usize > crate::parallel::CHUNK)
+        .count();
+    far as f64 / (keys.len() - 1) as f64
 }
 
 /// Width of a band of [`band_order`], in mean particle diameters (of the
@@ -84,7 +114,9 @@ pub const BAND_DIAMETERS: f64 = 32.0;
 /// The new index of each particle, by old index: the box of all centres
 /// cut into vertical bands `band_width` wide, the bands from left to
 /// right, each band's particles row by row from the bottom (rows `row`
-/// high), each row from left to right; ties by old index.
+/// high), each row from left to right; ties by old index. `keys` is
+/// scratch, left sorted: each particle's key and old index in the new
+/// order.
 ///
 /// The contacts pass walks the owners in index order and reads each
 /// owner's partners of larger index: in this order those are the next
@@ -127,8 +159,9 @@ pub struct ReorderScratch {
 }
 
 /// The reordering system, first of [`crate::SimSet::BroadPhase`] (before
-/// the snapshot): when [`Reordering::due`], gives every particle the index
-/// of its place in the [`band_order`] (bands [`BAND_DIAMETERS`] mean
+/// the snapshot): when [`Reordering::due`] and the current order's
+/// [`disorder`] is at least [`Reordering::min_disorder`], gives every
+/// particle the index of its place in the [`band_order`] (bands [`BAND_DIAMETERS`] mean
 /// diameters wide, rows one mean diameter high), re-keys the contacts
 /// (`ContactStore::permute`) and has the candidate list rebuilt. The
 /// snapshot then copies the particles whose index changed.
@@ -159,7 +192,7 @@ pub fn reorder_particles(
     }
     let d = 2.0 * scratch.radius_sum / n as f64;
     let new_of_old = band_order(&scratch.centres, BAND_DIAMETERS * d, d, &mut scratch.keys);
-    if new_of_old.iter().enumerate().all(|(i, &k)| i == k as usize) {
+    if disorder(&scratch.keys) < settings.min_disorder || new_of_old.iter().enumerate().all(|(i, &k)| i == k as usize) {
         return;
     }
     for (mut i, ..) in &mut particles {
@@ -240,10 +273,30 @@ mod tests {
     }
 
     #[test]
+    fn disorder_is_near_one_for_a_scrambled_order_and_near_zero_for_rows() {
+        // 64 x 64: a scrambled order puts a neighbour more than 1024
+        // places away with probability (3/4)^2 = 0.56; in row-major order
+        // only the 7 steps from one band to the next (of 4095) are that
+        // far.
+        let side = 64;
+        let (_, scrambled) = scrambled_lattice(side);
+        let rows: Vec<DVec2> = (0..side * side)
+            .map(|k| DVec2::new((k % side) as f64, (k / side) as f64))
+            .collect();
+        let mut keys = Vec::new();
+        band_order(&scrambled, 8.0, 1.0, &mut keys);
+        let mixed = disorder(&keys);
+        band_order(&rows, 8.0, 1.0, &mut keys);
+        let local = disorder(&keys);
+        assert!(mixed > 0.5 && (local - 7.0 / 4095.0).abs() < 1e-12, "{mixed} {local}");
+    }
+
+    #[test]
     fn due_only_at_multiples_and_above_the_size() {
         let r = Reordering {
             every_steps: 10,
             min_particles: 100,
+            min_disorder: 0.1,
         };
         assert!(r.due(0, 100) && r.due(20, 1000));
         assert!(!r.due(5, 1000) && !r.due(0, 99));

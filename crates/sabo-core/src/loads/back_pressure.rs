@@ -11,8 +11,8 @@
 //! `top_m` (or at the fill's top, if that is lower: the bands above carry
 //! nothing). In each band, of the particles whose vertical extent overlaps the
 //! band, the *exposed* one is the outermost on the side (for the left side
-//! the one whose boundary within the band reaches furthest to -x; ties to
-//! the lower index). It gets a horizontal force, towards the inside of the
+//! the one whose boundary within the band reaches furthest to -x; of two
+//! as far out, the one whose centre is lower, then further left). It gets a horizontal force, towards the inside of the
 //! frame, of `p h t`: `p` the pressure at this time, `h` the band's
 //! *exposed height* (the band's height, clipped at the top of the loaded
 //! range and at the highest top of the particles overlapping it) and `t`
@@ -148,6 +148,8 @@ struct Band {
     /// `outward * x` of the best point, `-inf` when empty.
     reach: f64,
     particle: u32,
+    /// The best particle's centre (which breaks ties).
+    centre: DVec2,
     point: DVec2,
     /// Highest top of the particles overlapping the band.
     top: f64,
@@ -203,10 +205,15 @@ pub fn expose(load: &BackPressure, ellipses: &[Ellipse], scratch: &mut ExposureS
             let p = extreme_point_in_band(e, o, band_lo, band_hi);
             let b = &mut scratch.bands[k];
             b.top = b.top.max(hi);
-            // Strictly further out wins: ties keep the lower index.
-            if o * p.x > b.reach {
-                b.reach = o * p.x;
+            // Further out wins; of two as far out, the one whose centre
+            // is lower, then further left (an order of the bodies, not of
+            // their indices, which a reordering changes).
+            let r = o * p.x;
+            let c = e.center;
+            if r > b.reach || (r == b.reach && (c.y, c.x) < (b.centre.y, b.centre.x)) {
+                b.reach = r;
                 b.particle = i as u32;
+                b.centre = c;
                 b.point = p;
             }
         }
@@ -384,5 +391,35 @@ mod tests {
         assert!((s.exposed[0].height_m - 0.05).abs() < 1e-15);
         expose(&load(Side::Right), &ellipses, &mut s);
         assert_eq!(s.exposed[0].particle, 0);
+    }
+
+    #[test]
+    fn a_tie_goes_to_the_lower_centre_whatever_the_order() {
+        // Two discs stacked at the same x, touching at y = 0.5, in the band
+        // 0.375-0.625: each reaches into it by 0.125 from its centre's
+        // height (exact in binary), so both extreme points are equally far
+        // out. The lower disc is exposed, listed first or second (the
+        // indices a reordering gives must not pick the particle).
+        let (low, high) = (
+            Ellipse::circle(DVec2::new(0.5, 0.25), 0.25),
+            Ellipse::circle(DVec2::new(0.5, 0.75), 0.25),
+        );
+        let (pl, ph) = (
+            extreme_point_in_band(&low, -1.0, 0.375, 0.625),
+            extreme_point_in_band(&high, -1.0, 0.375, 0.625),
+        );
+        assert_eq!(pl.x, ph.x, "not a tie: {pl} {ph}");
+        let band = BackPressure {
+            band_height_m: 0.25,
+            bottom_m: 0.375,
+            top_m: 0.625,
+            ..load(Side::Left)
+        };
+        let mut s = ExposureScratch::default();
+        for (ellipses, lower) in [([low, high], 0), ([high, low], 1)] {
+            expose(&band, &ellipses, &mut s);
+            assert_eq!(s.exposed.len(), 1);
+            assert_eq!(s.exposed[0].particle, lower, "{ellipses:?}");
+        }
     }
 }

@@ -9,11 +9,12 @@ use sabo_test_support::worlds as common;
 
 use sabo_core::*;
 
-/// Reorder every 100 steps whatever the size (the default waits for
-/// 4,096 particles).
+/// Reorder every 100 steps whatever the size and the order (the default
+/// waits for 4,096 particles and an order far from local).
 const OFTEN: Reordering = Reordering {
     every_steps: 100,
     min_particles: 0,
+    min_disorder: 0.0,
 };
 
 /// 20 x 20 particles, every third an 8:5 ellipse, each disc with its own size
