@@ -1,5 +1,6 @@
 //! Reordering the particles for memory locality (ARCHITECTURE.md
-//! "Particle order"): every so many steps the particles' indices
+//! "Particle order"): every so many steps the particles' order is
+//! checked, and where it is far from local ([`disorder`]) their indices
 //! ([`ParticleIndex`]) are reassigned in a space-filling scan of their
 //! centres, vertical bands from left to right and each band row by row
 //! ([`band_order`]), so that particles near in space are near in the
@@ -13,9 +14,9 @@
 //! of particles long reads the snapshot far and wide, and a step of
 //! 200,000 discs takes up to three times as long (docs/performance.md,
 //! "Particle order"). A Hilbert curve, the classic space-filling curve,
-//! was measured as well: as local by a cache simulation, but 35-40 %
-//! slower in the contacts pass than the bands, whose reads run forward
-//! like the pass does.
+//! was measured as well: as local by a cache simulation, but the
+//! contacts pass took about 1.5 times as long as with the bands, whose
+//! reads run forward like the pass does.
 //!
 //! A particle's stable name is its [`crate::ParticleId`], which a
 //! reordering never changes: every output, checkpoint, prescribed motion
