@@ -71,12 +71,11 @@ impl Default for Reordering {
     /// Checked every 1,000 steps from 4,096 particles (four segments of
     /// the contact store), replaced when a tenth of the neighbours are far
     /// apart in memory. Below 4,096 particles the step's arrays fit in the
-    /// cache whatever the order. A reordering that is not needed costs:
-    /// the passes that iterate the particles' components (the force write,
-    /// the integration) go in spawn order and then read the index-ordered
-    /// arrays out of order, up to 20 ns per particle-step more at 200,000
-    /// (docs/performance.md, "Particle order"); a spawn order that is
-    /// already local (row by row, in rows of up to a few thousand) is kept.
+    /// cache whatever the order. A spawn order that is already local (row
+    /// by row, in rows of up to a few thousand) is kept: the band order
+    /// gains nothing on it that the measurements could tell from the noise
+    /// (docs/performance.md, "Particle order"), and a reordering moves the
+    /// results by round-off.
     fn default() -> Self {
         Self {
             every_steps: 1000,
@@ -155,8 +154,56 @@ const MASK_22: u64 = (1 << 22) - 1;
 #[derive(Default)]
 pub struct ReorderScratch {
     centres: Vec<DVec2>,
-    radius_sum: f64,
+    radii: Vec<f64>,
     keys: Vec<(u64, u32)>,
+}
+
+/// Set by [`reorder_particles`] when the indices changed: bevy's table of
+/// particles is to be put in the new index order ([`sort_particle_table`]).
+#[derive(Resource, Clone, Copy, Debug, Default)]
+pub struct TableUnsorted(pub bool);
+
+/// A marker put on and taken off every particle in index order, to sort
+/// bevy's table (see [`sort_particle_table`]).
+#[derive(Component)]
+struct Sorting;
+
+/// Puts the rows of bevy's particle table (of each table, where user
+/// components split the particles over several) in index order, so that
+/// the passes that iterate the particles' components (the force write,
+/// the integration, the loads) read and write the index-ordered arrays
+/// in order. An entity that changes archetype is appended to its new
+/// table: a marker component inserted on every particle in index order,
+/// then removed in index order, moves each table's rows over and back in
+/// that order. Entity ids and every component, a user's own included,
+/// stay with their particle. Nothing happens when the table is in order
+/// already.
+///
+/// The order of the table is also the order in which the integration
+/// sums the step's energies ([`crate::guards::StepTotals`]), so it is part
+/// of the state: a restored checkpoint sorts the table too
+/// ([`crate::checkpoint::world::restore`]).
+pub fn sort_particle_table(world: &mut World) {
+    let mut q = world.query::<(Entity, &ParticleIndex)>();
+    let mut order: Vec<(u32, Entity)> = q.iter(world).map(|(e, i)| (i.0, e)).collect();
+    if order.windows(2).all(|w| w[0].0 < w[1].0) {
+        return;
+    }
+    order.sort_unstable_by_key(|(i, _)| *i);
+    for &(_, e) in &order {
+        world.entity_mut(e).insert(Sorting);
+    }
+    for &(_, e) in &order {
+        world.entity_mut(e).remove::<Sorting>();
+    }
+}
+
+/// The system that sorts the table after a reordering
+/// ([`sort_particle_table`]), second of [`crate::SimSet::BroadPhase`].
+pub fn sort_table_after_reorder(world: &mut World) {
+    if std::mem::take(&mut world.resource_mut::<TableUnsorted>().bypass_change_detection().0) {
+        sort_particle_table(world);
+    }
 }
 
 /// The reordering system, first of [`crate::SimSet::BroadPhase`] (before
@@ -164,13 +211,15 @@ pub struct ReorderScratch {
 /// [`disorder`] is at least [`Reordering::min_disorder`], gives every
 /// particle the index of its place in the [`band_order`] (bands [`BAND_DIAMETERS`] mean
 /// diameters wide, rows one mean diameter high), re-keys the contacts
-/// (`ContactStore::permute`) and has the candidate list rebuilt. The
-/// snapshot then copies the particles whose index changed.
+/// (`ContactStore::permute`), has the candidate list rebuilt and the
+/// particle table sorted ([`sort_table_after_reorder`]). The snapshot then
+/// copies the particles whose index changed.
 pub fn reorder_particles(
     time: Res<SimTime>,
     settings: Res<Reordering>,
     mut store: ResMut<ContactStore>,
     mut grid: ResMut<BroadPhaseGrid>,
+    mut unsorted: ResMut<TableUnsorted>,
     mut particles: Query<(&mut ParticleIndex, &Pose, &Shape)>,
     mut scratch: Local<ReorderScratch>,
 ) {
@@ -181,17 +230,20 @@ pub fn reorder_particles(
     let scratch = &mut *scratch;
     scratch.centres.clear();
     scratch.centres.resize(n, DVec2::ZERO);
-    scratch.radius_sum = 0.0;
+    scratch.radii.clear();
+    scratch.radii.resize(n, 0.0);
     for (i, pose, shape) in &particles {
-        scratch.radius_sum += shape.bounding_radius();
         // Indices are 0..n (the core keeps them so); one out of range
         // would be a bug elsewhere, and the world is left as it is.
-        let Some(c) = scratch.centres.get_mut(i.0 as usize) else {
+        let k = i.0 as usize;
+        if k >= n {
             return;
-        };
-        *c = pose.position;
+        }
+        scratch.centres[k] = pose.position;
+        scratch.radii[k] = shape.bounding_radius();
     }
-    let d = 2.0 * scratch.radius_sum / n as f64;
+    // Summed in index order, not in the table's order.
+    let d = 2.0 * scratch.radii.iter().sum::<f64>() / n as f64;
     let new_of_old = band_order(&scratch.centres, BAND_DIAMETERS * d, d, &mut scratch.keys);
     if disorder(&scratch.keys) < settings.min_disorder || new_of_old.iter().enumerate().all(|(i, &k)| i == k as usize) {
         return;
@@ -208,6 +260,7 @@ pub fn reorder_particles(
     store.resize(n);
     store.permute(&new_of_old);
     grid.bypass_change_detection().invalidate();
+    unsorted.bypass_change_detection().0 = true;
 }
 
 #[cfg(test)]

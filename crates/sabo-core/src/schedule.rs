@@ -100,6 +100,7 @@ pub(crate) fn step_schedule() -> Schedule {
     schedule.add_systems(
         (
             reorder::reorder_particles,
+            reorder::sort_table_after_reorder,
             snapshot::take_snapshot,
             broad_phase::broad_phase,
         )

@@ -649,8 +649,10 @@ pub fn restore(world: &mut World, bytes: &[u8]) -> Result<(), CheckpointError> {
         lists.push((p.contacts, p.wall_contacts));
     }
     world.resource_mut::<ContactStore>().replace(lists);
-    // The candidate list is by index, and the indices may have changed.
+    // The candidate list is by index, and the indices may have changed;
+    // the particle table goes into index order, as it was.
     world.resource_mut::<crate::broad_phase::BroadPhaseGrid>().invalidate();
+    crate::reorder::sort_particle_table(world);
     for (id, (body, load)) in wall_ids.into_iter().zip(walls) {
         world.entity_mut(id).insert((body, load));
     }

@@ -131,6 +131,14 @@ fn compare(base: SimulationConfig, what: &str) {
         "{what}: {reowned} of {} contacts re-owned",
         contacts.len()
     );
+    // bevy's table follows the new order: the components are iterated in
+    // index order.
+    let mut q = reordered.world_mut().query::<&ParticleIndex>();
+    let table: Vec<u32> = q.iter(reordered.world()).map(|i| i.0).collect();
+    assert!(
+        table.windows(2).all(|w| w[0] < w[1]),
+        "{what}: the table is not in index order"
+    );
     // The held particle is held by id, whatever its index.
     assert_eq!(states[7].velocity, Velocity::default(), "{what}: particle 7 moves");
     let [dx, dphi, dv, df] = largest_difference(&mut plain, &mut reordered);
@@ -195,7 +203,9 @@ fn a_run_resumed_across_a_reordering_is_the_straight_run() {
         ..SimulationConfig::default()
     };
     let mut straight = scrambled_fill(config.clone());
-    steps(&mut straight, 450);
+    steps(&mut straight, 290);
+    let at_290 = state(&mut straight);
+    steps(&mut straight, 160);
     // Stopped after the reordering of step 200 and before that of 300; the
     // resumed world is built in spawn order and gets the indices back.
     let mut first = scrambled_fill(config.clone());
@@ -204,6 +214,11 @@ fn a_run_resumed_across_a_reordering_is_the_straight_run() {
     let mut resumed = scrambled_fill(config);
     resumed.restore(&c).unwrap();
     assert!(resumed.particle_states().iter().any(|p| p.index != p.id));
-    steps(&mut resumed, 200);
+    // Before the next reordering as well as after it: the energies are
+    // summed in the order of bevy's table, which the restore puts back
+    // in index order (a reordering would do it too).
+    steps(&mut resumed, 40);
+    assert!(state(&mut resumed) == at_290, "at step 290");
+    steps(&mut resumed, 160);
     assert!(state(&mut resumed) == state(&mut straight));
 }
