@@ -24,8 +24,8 @@ use crate::law::{ContactForce, SpringState};
 /// Dense index of a particle, `0..N`: its slot in the per-step arrays
 /// (the [`crate::snapshot::BodySnapshot`], the force sums, the
 /// [`crate::contact_store::ContactStore`]). It starts as the spawn order
-/// and changes when the world is reordered along a space-filling curve
-/// ([`crate::reorder`]), so that particles near in space are near in
+/// and changes when the world is reordered into band order for memory
+/// locality ([`crate::reorder`]), so that particles near in space are near in
 /// memory; valid within a step, never a particle's name across steps
 /// (that is [`ParticleId`]).
 #[derive(Component, Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]

@@ -22,8 +22,8 @@ use crate::{broad_phase, contacts, force_sums, gather, integrate, reorder, snaps
 /// The five stages of a step, run in this order.
 #[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum SimSet {
-    /// The particles reordered along a space-filling curve when due
-    /// ([`crate::reorder`]); snapshot of all bodies; candidate pairs from
+    /// The particles reordered for memory locality when due, and bevy's
+    /// particle table with them ([`crate::reorder`]); snapshot of all bodies; candidate pairs from
     /// the cell grid.
     BroadPhase,
     /// The fused contacts pass ([`crate::contacts`]): exact contact

@@ -52,9 +52,8 @@ pub struct SimulationConfig {
     /// Cundall's local damping coefficient `alpha` in `[0, 1)`
     /// ([`crate::LocalDamping`]); 0 (default): off.
     pub local_damping: f64,
-    /// When the particles are reordered along a space-filling curve for
-    /// memory locality ([`crate::Reordering`]; moves results by
-    /// round-off only).
+    /// When the particles are reordered for memory locality
+    /// ([`crate::Reordering`]; moves results by round-off only).
     pub reorder: crate::Reordering,
 }
 

@@ -53,10 +53,10 @@ impl BodySnapshot {
 pub struct WallSnapshot(pub Vec<WallBody>);
 
 /// The particles a snapshot must copy again: every component it keeps,
-/// changed since the last copy.
+/// changed since the last copy (the id never changes after the spawn,
+/// which adds the index as well).
 type Stale = Or<(
     Changed<ParticleIndex>,
-    Changed<ParticleId>,
     Changed<Shape>,
     Changed<Pose>,
     Changed<Displacement>,

@@ -12,9 +12,9 @@
 //! nothing). In each band, of the particles whose vertical extent overlaps the
 //! band, the *exposed* one is the outermost on the side (for the left side
 //! the one whose boundary within the band reaches furthest to -x; of two
-//! as far out, the one whose centre is lower, then further left). It gets a horizontal force, towards the inside of the
-//! frame, of `p h t`: `p` the pressure at this time, `h` the band's
-//! *exposed height* (the band's height, clipped at the top of the loaded
+//! as far out, the one whose centre is lower, then further left). It gets
+//! a horizontal force, towards the inside of the frame, of `p h t`: `p`
+//! the pressure at this time, `h` the band's *exposed height* (the band's height, clipped at the top of the loaded
 //! range and at the highest top of the particles overlapping it) and `t`
 //! the thickness. The force acts at the particle's extreme point in the
 //! band: the outermost point of its boundary between the band's lower and

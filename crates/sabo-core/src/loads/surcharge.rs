@@ -10,7 +10,8 @@
 //! nearer: columns beyond carry nothing). In each column, of the particles
 //! whose horizontal extent overlaps it, the *exposed* one is the highest
 //! (the one whose boundary within the column reaches furthest up; of two
-//! as high, the one whose centre is further left, then lower). It gets the downward force `q w t`: `w` the column's
+//! as high, the one whose centre is further left, then lower). It gets
+//! the downward force `q w t`: `w` the column's
 //! *exposed width* (its width, clipped at `right_m` and at the furthest
 //! right end of the particles overlapping it) and `t` the thickness. The
 //! force acts at the particle's highest boundary point within the column,
