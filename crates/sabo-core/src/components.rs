@@ -29,6 +29,7 @@ use crate::law::{ContactForce, SpringState};
 /// memory; valid within a step, never a particle's name across steps
 /// (that is [`ParticleId`]).
 #[derive(Component, Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+#[component(summary_tick)]
 pub struct ParticleIndex(pub u32);
 
 /// A particle's stable number, `0..N` in spawn order (the order of the
@@ -42,6 +43,7 @@ pub struct ParticleId(pub u32);
 /// A particle's shape: an ellipse of semi-axes `a >= b`, or a circle
 /// (`a == b`).
 #[derive(Component, Clone, Copy, Debug, PartialEq)]
+#[component(summary_tick)]
 pub struct Shape {
     /// Semi-major axis `a` (m).
     pub a: f64,
@@ -68,6 +70,7 @@ impl Shape {
 
 /// Position of the centre and orientation of the major axis.
 #[derive(Component, Clone, Copy, Debug, PartialEq)]
+#[component(summary_tick)]
 pub struct Pose {
     /// Centre (m).
     pub position: DVec2,
@@ -112,6 +115,7 @@ pub struct Velocity {
 /// The change of position and angle over the last step, `dx_i`, `dphi_i` of
 /// eqs. 12-13.
 #[derive(Component, Clone, Copy, Debug, Default, PartialEq)]
+#[component(summary_tick)]
 pub struct Displacement {
     /// Displacement of the centre (m).
     pub linear: DVec2,
@@ -122,6 +126,7 @@ pub struct Displacement {
 /// Mass `m = rho pi a b t` and moment of inertia `I = m (a^2 + b^2) / 4`
 /// (docs/physics.md, Conventions).
 #[derive(Component, Clone, Copy, Debug, PartialEq)]
+#[component(summary_tick)]
 pub struct MassProperties {
     /// Mass (kg).
     pub mass: f64,

@@ -17,6 +17,7 @@ use bevy_ecs::prelude::*;
 use glam::DVec2;
 
 use crate::contact_store::ContactStore;
+use crate::parallel::{CHUNK, ParallelThreshold, map_pieces};
 use crate::segment_sums::ContactTally;
 use crate::snapshot::BodySnapshot;
 use crate::{Diagnostics, Force, Gravity, MassProperties, ParticleIndex};
@@ -45,6 +46,7 @@ pub fn accumulate_contact_forces(
     bodies: Res<BodySnapshot>,
     gravity: Res<Gravity>,
     mut acc: ResMut<ForceAccumulator>,
+    threshold: Res<ParallelThreshold>,
     mut diagnostics: ResMut<Diagnostics>,
     mut forces: Query<(&ParticleIndex, &MassProperties, &mut Force)>,
 ) {
@@ -63,11 +65,26 @@ pub fn accumulate_contact_forces(
     tally.write(diagnostics.bypass_change_detection(), &bodies.id);
     // The weight `m g`, once per particle (docs/physics.md section 5),
     // added to the contact sum as the force is written.
-    let g = gravity.0;
-    for (i, m, mut f) in &mut forces {
-        let (force, moment) = acc.get(i.0 as usize).copied().unwrap_or((DVec2::ZERO, 0.0));
-        let f = f.bypass_change_detection();
-        f.force = force + g * m.mass;
-        f.moment = moment;
+    // Each particle's force is its own: split over threads by table rows
+    // above the threshold, with the same result.
+    let (g, acc) = (gravity.0, &*acc);
+    let parallel = bodies.len() >= threshold.0;
+    let tables = forces
+        .contiguous_iter_mut()
+        .expect("the particle components are table components, so the query is dense");
+    for (index, mass, mut force) in tables {
+        let force = force.bypass_change_detection();
+        let pieces: Vec<_> = index
+            .chunks(CHUNK)
+            .zip(mass.chunks(CHUNK))
+            .zip(force.chunks_mut(CHUNK))
+            .collect();
+        map_pieces(pieces, parallel, |((index, mass), force)| {
+            for ((i, m), f) in index.iter().zip(mass).zip(force) {
+                let (sum, moment) = acc.get(i.0 as usize).copied().unwrap_or((DVec2::ZERO, 0.0));
+                f.force = sum + g * m.mass;
+                f.moment = moment;
+            }
+        });
     }
 }

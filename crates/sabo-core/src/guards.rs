@@ -257,6 +257,30 @@ impl StepTotals {
     }
 }
 
+impl StepTotals {
+    /// The totals of the parts `parts` (each the sums of one chunk of
+    /// particles), added in the order given: the first part as it is,
+    /// then each next one term by term; the box's bounds by min and max.
+    pub(crate) fn sum_in_order(parts: impl IntoIterator<Item = Self>) -> Self {
+        parts
+            .into_iter()
+            .reduce(|mut t, p| {
+                let (s, q) = (&mut t.sums, &p.sums);
+                s.kinetic += q.kinetic;
+                s.potential += q.potential;
+                s.reference += q.reference;
+                s.unbalanced += q.unbalanced;
+                s.lo = s.lo.min(q.lo);
+                s.hi = s.hi.max(q.hi);
+                s.count += q.count;
+                t.weight += p.weight;
+                t.load_work += p.load_work;
+                t
+            })
+            .unwrap_or_default()
+    }
+}
+
 /// The particle data the guards read (the Gather pass's query).
 pub(crate) type GuardParticles<'w, 's> = Query<
     'w,

@@ -3,9 +3,11 @@
 
 use bevy_ecs::prelude::*;
 use glam::DVec2;
+use sabo_geom::Ellipse;
 
 use crate::force_sums::ForceAccumulator;
 use crate::guards::StepTotals;
+use crate::parallel::{CHUNK, ParallelThreshold};
 use crate::snapshot::BodySnapshot;
 use crate::{
     Displacement, Force, Gravity, Integrator, IntegratorKind, LocalDamping, MassProperties, ParticleId, ParticleIndex,
@@ -79,7 +81,8 @@ pub fn advance(
     }
 }
 
-/// What the integration reads and writes of a particle.
+/// What the integration reads and writes of a particle (all table
+/// components, so the query iterates contiguously by table).
 type MovedParticle = (
     &'static ParticleIndex,
     &'static ParticleId,
@@ -91,6 +94,82 @@ type MovedParticle = (
     &'static mut Displacement,
 );
 
+/// The step's settings the integration reads, once per run.
+struct MoveSettings<'a> {
+    dt: f64,
+    scheme: Integrator,
+    first: bool,
+    alpha: f64,
+    g: DVec2,
+    /// The prescribed motions, when any particle has one.
+    prescribed: Option<&'a PrescribedMotions>,
+    /// Each particle's contact force and moment of the step, by index.
+    contact_sums: &'a [(DVec2, f64)],
+}
+
+/// Consecutive table rows of particles, at most [`CHUNK`] of them: their
+/// components, and the snapshot entries they write (`snapshot_first`: the
+/// particle index of `ellipse[0]`).
+struct Rows<'a> {
+    index: &'a [ParticleIndex],
+    id: &'a [ParticleId],
+    shape: &'a [Shape],
+    mass: &'a [MassProperties],
+    force: &'a [Force],
+    velocity: &'a mut [Velocity],
+    pose: &'a mut [Pose],
+    disp: &'a mut [Displacement],
+    ellipse: &'a mut [Ellipse],
+    snapshot_disp: &'a mut [Displacement],
+    snapshot_first: usize,
+}
+
+/// Moves the particles of `rows` ([`integrate`]) and returns their sums.
+fn move_rows(s: &MoveSettings, rows: Rows) -> StepTotals {
+    let mut sums = StepTotals::default();
+    let moving = rows
+        .velocity
+        .iter_mut()
+        .zip(rows.pose.iter_mut())
+        .zip(rows.disp.iter_mut());
+    for (r, ((velocity, pose), disp)) in moving.enumerate() {
+        let (shape, mass, force) = (&rows.shape[r], &rows.mass[r], &rows.force[r]);
+        let held = s.prescribed.and_then(|p| p.get(rows.id[r].0));
+        let d = match held {
+            Some(v) => {
+                *velocity = v;
+                Displacement {
+                    linear: v.linear * s.dt,
+                    angular: v.angular * s.dt,
+                }
+            }
+            None if s.alpha > 0.0 => {
+                let damped = local_damping(s.alpha, force, velocity);
+                advance(s.scheme, s.first, s.dt, &damped, mass, velocity, disp)
+            }
+            None => advance(s.scheme, s.first, s.dt, force, mass, velocity, disp),
+        };
+        pose.position += d.linear;
+        if d.angular != 0.0 {
+            pose.angle += d.angular;
+            if !shape.is_circle() {
+                let (sin, cos) = pose.angle.sin_cos();
+                pose.axis = DVec2::new(cos, sin);
+            }
+        }
+        *disp = d;
+        let k = rows.index[r].0 as usize;
+        let slot = k.checked_sub(rows.snapshot_first);
+        if let Some((e, sd)) = slot.and_then(|k| rows.ellipse.get_mut(k).zip(rows.snapshot_disp.get_mut(k))) {
+            *e = pose.ellipse(shape);
+            *sd = d;
+        }
+        let contact = s.contact_sums.get(k).copied().unwrap_or((DVec2::ZERO, 0.0));
+        sums.add(s.g, held.is_some(), contact, mass, velocity, pose, shape, force, &d);
+    }
+    sums
+}
+
 /// The integration system: moves every particle and every moving wall. A
 /// particle with a prescribed motion ([`PrescribedMotions`]) moves at its
 /// velocity whatever the forces; the others under their force, reduced by
@@ -101,6 +180,18 @@ type MovedParticle = (
 /// step's sums ([`StepTotals`]: energies, unbalanced force, load work),
 /// so that no other pass over the particles is needed before the next
 /// step.
+///
+/// **Split and sums.** The particles are taken by bevy's table rows in
+/// chunks of [`CHUNK`]; each chunk's sums are taken in row order, and the
+/// chunks' sums added in chunk order, so the totals depend on the table's
+/// layout and never on the number of threads. The core keeps one table in
+/// index order ([`crate::reorder`]), and then, above the
+/// [`ParallelThreshold`], the chunks run in parallel (each writes its own
+/// stretch of the snapshot). A table out of index order (a program that
+/// gave some particles a component of its own splits them into tables of
+/// their own) is moved on one thread, with the same chunks. (Until
+/// 2026-12-25 the sums ran over all particles at once; a world of at most
+/// [`CHUNK`] particles sums exactly as before.)
 #[expect(
     clippy::too_many_arguments,
     reason = "a Bevy system: each argument is a resource or query it reads, which Bevy passes by type"
@@ -113,56 +204,99 @@ pub fn integrate(
     prescribed: Res<PrescribedMotions>,
     gravity: Res<Gravity>,
     contact_sums: Res<ForceAccumulator>,
+    threshold: Res<ParallelThreshold>,
     mut bodies: ResMut<BodySnapshot>,
     mut totals: ResMut<StepTotals>,
     mut particles: Query<MovedParticle>,
     mut walls: Query<&mut WallBody>,
 ) {
-    let (dt, scheme, first, alpha, g) = (dt.0, scheme.0, time.step == 0, damping.0, gravity.0);
-    let any_prescribed = !prescribed.0.is_empty();
+    let settings = MoveSettings {
+        dt: dt.0,
+        scheme: scheme.0,
+        first: time.step == 0,
+        alpha: damping.0,
+        g: gravity.0,
+        prescribed: (!prescribed.0.is_empty()).then_some(&*prescribed),
+        contact_sums: &contact_sums.0,
+    };
     let bodies = bodies.bypass_change_detection();
-    // Summed in a local (in registers, not through the resource on every
-    // particle), written once.
-    let mut sums = StepTotals::default();
-    for (index, id, shape, mass, force, mut velocity, mut pose, mut disp) in &mut particles {
-        let velocity = velocity.bypass_change_detection();
-        let held = any_prescribed.then(|| prescribed.get(id.0)).flatten();
-        let d = match held {
-            Some(v) => {
-                *velocity = v;
-                Displacement {
-                    linear: v.linear * dt,
-                    angular: v.angular * dt,
-                }
-            }
-            None if alpha > 0.0 => {
-                let damped = local_damping(alpha, force, velocity);
-                advance(scheme, first, dt, &damped, mass, velocity, &disp)
-            }
-            None => advance(scheme, first, dt, force, mass, velocity, &disp),
-        };
-        let pose = pose.bypass_change_detection();
-        pose.position += d.linear;
-        if d.angular != 0.0 {
-            pose.angle += d.angular;
-            if !shape.is_circle() {
-                let (s, c) = pose.angle.sin_cos();
-                pose.axis = DVec2::new(c, s);
+    let parallel = bodies.len() >= threshold.0;
+    let mut sums = Vec::new();
+    let tables = particles
+        .contiguous_iter_mut()
+        .expect("the particle components are table components, so the query is dense");
+    for (index, id, shape, mass, force, mut velocity, mut pose, mut disp) in tables {
+        let (velocity, pose, disp) = (
+            velocity.bypass_change_detection(),
+            pose.bypass_change_detection(),
+            disp.bypass_change_detection(),
+        );
+        let n = index.len();
+        let first = index.first().map_or(0, |i| i.0 as usize);
+        let in_order = first + n <= bodies.len() && index.iter().enumerate().all(|(r, i)| i.0 as usize == first + r);
+        if in_order {
+            let ellipse = &mut bodies.ellipse[first..first + n];
+            let snapshot_disp = &mut bodies.displacement[first..first + n];
+            let pieces: Vec<Rows> = (index.chunks(CHUNK).zip(id.chunks(CHUNK)))
+                .zip(shape.chunks(CHUNK).zip(mass.chunks(CHUNK)).zip(force.chunks(CHUNK)))
+                .zip(
+                    velocity
+                        .chunks_mut(CHUNK)
+                        .zip(pose.chunks_mut(CHUNK))
+                        .zip(disp.chunks_mut(CHUNK)),
+                )
+                .zip(ellipse.chunks_mut(CHUNK).zip(snapshot_disp.chunks_mut(CHUNK)))
+                .enumerate()
+                .map(
+                    |(
+                        k,
+                        ((((index, id), ((shape, mass), force)), ((velocity, pose), disp)), (ellipse, snapshot_disp)),
+                    )| {
+                        Rows {
+                            index,
+                            id,
+                            shape,
+                            mass,
+                            force,
+                            velocity,
+                            pose,
+                            disp,
+                            ellipse,
+                            snapshot_disp,
+                            snapshot_first: first + k * CHUNK,
+                        }
+                    },
+                )
+                .collect();
+            sums.extend(crate::parallel::map_pieces(pieces, parallel, |rows| {
+                move_rows(&settings, rows)
+            }));
+        } else {
+            for start in (0..n).step_by(CHUNK) {
+                let rows = start..(start + CHUNK).min(n);
+                sums.push(move_rows(
+                    &settings,
+                    Rows {
+                        index: &index[rows.clone()],
+                        id: &id[rows.clone()],
+                        shape: &shape[rows.clone()],
+                        mass: &mass[rows.clone()],
+                        force: &force[rows.clone()],
+                        velocity: &mut velocity[rows.clone()],
+                        pose: &mut pose[rows.clone()],
+                        disp: &mut disp[rows],
+                        ellipse: &mut bodies.ellipse,
+                        snapshot_disp: &mut bodies.displacement,
+                        snapshot_first: 0,
+                    },
+                ));
             }
         }
-        *disp.bypass_change_detection() = d;
-        let k = index.0 as usize;
-        if let (Some(e), Some(s)) = (bodies.ellipse.get_mut(k), bodies.displacement.get_mut(k)) {
-            *e = pose.ellipse(shape);
-            *s = d;
-        }
-        let contact = contact_sums.0.get(k).copied().unwrap_or((DVec2::ZERO, 0.0));
-        sums.add(g, held.is_some(), contact, mass, velocity, pose, shape, force, &d);
     }
-    *totals.bypass_change_detection() = sums;
+    *totals.bypass_change_detection() = StepTotals::sum_in_order(sums);
     for mut w in &mut walls {
         let w = w.bypass_change_detection();
-        w.displacement = w.velocity * dt;
+        w.displacement = w.velocity * dt.0;
         w.segment.start += w.displacement;
         w.segment.end += w.displacement;
     }

@@ -34,4 +34,5 @@ impl Material {
 
 /// Index of a [`Material`] in the [`crate::Materials`] table.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default, bevy_ecs::component::Component)]
+#[component(summary_tick)]
 pub struct MaterialId(pub u16);

@@ -50,3 +50,19 @@ where
         outs.par_iter_mut().enumerate().for_each(|(k, out)| f(range(k), out));
     }
 }
+
+/// Maps `f` over `pieces` (each a chunk of the work, owning its slices),
+/// in parallel when `parallel`, and returns the results in the pieces'
+/// order: the same results, in the same order, for any thread count.
+pub(crate) fn map_pieces<P, R, F>(pieces: Vec<P>, parallel: bool, f: F) -> Vec<R>
+where
+    P: Send,
+    R: Send,
+    F: Fn(P) -> R + Sync + Send,
+{
+    if parallel && pieces.len() > 1 {
+        pieces.into_par_iter().map(f).collect()
+    } else {
+        pieces.into_iter().map(f).collect()
+    }
+}

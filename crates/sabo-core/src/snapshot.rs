@@ -2,6 +2,7 @@
 //! and [`crate::WallIndex`]: what the broad phase, narrow phase and force
 //! law read about a contact's partner, without random access into the ECS.
 
+use bevy_ecs::change_detection::ContiguousRef;
 use bevy_ecs::prelude::*;
 use glam::DVec2;
 use sabo_geom::Ellipse;
@@ -52,27 +53,17 @@ impl BodySnapshot {
 #[derive(Resource, Clone, Debug, Default)]
 pub struct WallSnapshot(pub Vec<WallBody>);
 
-/// The particles a snapshot must copy again: every component it keeps,
-/// changed since the last copy (the id never changes after the spawn,
-/// which adds the index as well).
-type Stale = Or<(
-    Changed<ParticleIndex>,
-    Changed<Shape>,
-    Changed<Pose>,
-    Changed<Displacement>,
-    Changed<MassProperties>,
-    Changed<MaterialId>,
-)>;
-
-/// What the snapshot copies of a particle.
+/// What the snapshot copies of a particle, with the change ticks of
+/// every component it keeps (the id never changes after the spawn, which
+/// adds the index as well).
 type Copied = (
-    &'static ParticleIndex,
     &'static ParticleId,
-    &'static Shape,
-    &'static Pose,
-    &'static Displacement,
-    &'static MassProperties,
-    &'static MaterialId,
+    Ref<'static, ParticleIndex>,
+    Ref<'static, Shape>,
+    Ref<'static, Pose>,
+    Ref<'static, Displacement>,
+    Ref<'static, MassProperties>,
+    Ref<'static, MaterialId>,
 );
 
 /// Brings [`BodySnapshot`] up to date and copies every wall into
@@ -84,23 +75,57 @@ type Copied = (
 /// changed otherwise is copied here: new particles (a component added
 /// counts as changed), a restored checkpoint, a reordering (every
 /// particle's index changed), a particle a program moved or resized
-/// between steps. A step in a settled world copies nothing.
+/// between steps.
+///
+/// The kept components carry bevy's summary tick (`#[component(summary_tick)]`:
+/// the latest change to any row of a table's column), so a table in which
+/// none of them changed is skipped without looking at its rows: a step in
+/// a settled world reads no particle. In a table where one did, each row's
+/// change ticks say which particles to copy, as bevy's `Changed` filter
+/// would.
 pub fn take_snapshot(
     mut bodies: ResMut<BodySnapshot>,
     mut walls: ResMut<WallSnapshot>,
     all: Query<(), With<ParticleIndex>>,
-    particles: Query<Copied, Stale>,
+    particles: Query<Copied>,
     wall_query: Query<(&WallIndex, &WallBody)>,
 ) {
     let bodies = bodies.bypass_change_detection();
     bodies.resize(all.iter().len());
-    for (idx, id, shape, pose, disp, mass, material) in &particles {
-        let k = idx.0 as usize;
-        bodies.id[k] = id.0;
-        bodies.ellipse[k] = pose.ellipse(shape);
-        bodies.displacement[k] = *disp;
-        bodies.mass[k] = mass.mass;
-        bodies.material[k] = *material;
+    let tables = particles
+        .contiguous_iter()
+        .expect("the particle components are table components, so the query is dense");
+    for (id, index, shape, pose, disp, mass, material) in tables {
+        let (index, index_ticks) = ContiguousRef::split(index);
+        let (shape, shape_ticks) = ContiguousRef::split(shape);
+        let (pose, pose_ticks) = ContiguousRef::split(pose);
+        let (disp, disp_ticks) = ContiguousRef::split(disp);
+        let (mass, mass_ticks) = ContiguousRef::split(mass);
+        let (material, material_ticks) = ContiguousRef::split(material);
+        let ticks = [
+            &index_ticks,
+            &shape_ticks,
+            &pose_ticks,
+            &disp_ticks,
+            &mass_ticks,
+            &material_ticks,
+        ];
+        // `None` (no summary tick) counts as changed: look at the rows.
+        if ticks.iter().all(|t| t.summary_tick_is_changed() == Some(false)) {
+            continue;
+        }
+        let (last_run, this_run) = (index_ticks.last_run(), index_ticks.this_run());
+        for r in 0..index.len() {
+            if !ticks.iter().any(|t| t.changed()[r].is_newer_than(last_run, this_run)) {
+                continue;
+            }
+            let k = index[r].0 as usize;
+            bodies.id[k] = id[r].0;
+            bodies.ellipse[k] = pose[r].ellipse(&shape[r]);
+            bodies.displacement[k] = disp[r];
+            bodies.mass[k] = mass[r].mass;
+            bodies.material[k] = material[r];
+        }
     }
     let walls = walls.bypass_change_detection();
     walls.0.clear();

@@ -62,3 +62,29 @@ pub fn lattice_of_discs(config: SimulationConfig, cols: usize, rows: usize, n: u
     }
     sim
 }
+
+/// `cols x rows` discs of radius 0.07 m on a square lattice of pitch
+/// 0.1401 m (gaps of 0.1 mm) on the floor of a box, numbered row by row,
+/// with small random velocities: every disc touches its neighbours within
+/// a few dozen steps. With 30 columns and more than 34 rows, contacts
+/// cross the boundary between two segments of 1,024 owners of the contact
+/// store (rows 33 and 34) for most of a run.
+pub fn dense_lattice(config: SimulationConfig, cols: usize, rows: usize) -> Simulation {
+    let mut sim = Simulation::new(config, vec![Material::paper_fill()]);
+    let pitch = 0.1401;
+    add_box(&mut sim, pitch * cols as f64, 10.0, MaterialId(0));
+    let mut rng = Rng(7);
+    for r in 0..rows {
+        for c in 0..cols {
+            let mut spec = ParticleSpec::new(
+                Shape::circle(0.07),
+                DVec2::new((c as f64 + 0.5) * pitch, 0.0701 + r as f64 * pitch),
+                0.0,
+                MaterialId(0),
+            );
+            spec.velocity.linear = DVec2::new(rng.range(-0.01, 0.01), rng.range(-0.01, 0.01));
+            sim.add_particle(spec).unwrap();
+        }
+    }
+    sim
+}

@@ -25,7 +25,7 @@ fn run_with(threads: usize, threshold: usize, base: SimulationConfig) -> (Vec<u8
     };
     // 1200 particles: more than one segment of 1024, so the work does
     // split over the threads and the force sums take the spill path.
-    let mut sim = dense_lattice(config, 30, 40);
+    let mut sim = common::dense_lattice(config, 30, 40);
     let chunk = sabo_core::parallel::CHUNK as u32;
     let mut spills = 0;
     for _ in 0..2500 {
@@ -39,31 +39,6 @@ fn run_with(threads: usize, threshold: usize, base: SimulationConfig) -> (Vec<u8
     }
     let state = checkpoint::world::capture(sim.world_mut()).unwrap();
     (state, sim.particle_states(), spills)
-}
-
-/// `cols x rows` discs of radius 0.07 m on a square lattice of pitch
-/// 0.1401 m (gaps of 0.1 mm) on the floor of a box, numbered row by row,
-/// with small random velocities: every disc touches its neighbours within
-/// a few dozen steps, so contacts cross the boundary between two segments
-/// of the contact store (rows 33 and 34 of 30 columns) for most of the run.
-fn dense_lattice(config: SimulationConfig, cols: usize, rows: usize) -> Simulation {
-    let mut sim = Simulation::new(config, vec![Material::paper_fill()]);
-    let pitch = 0.1401;
-    common::add_box(&mut sim, pitch * cols as f64, 10.0, MaterialId(0));
-    let mut rng = common::Rng(7);
-    for r in 0..rows {
-        for c in 0..cols {
-            let mut spec = ParticleSpec::new(
-                Shape::circle(0.07),
-                DVec2::new((c as f64 + 0.5) * pitch, 0.0701 + r as f64 * pitch),
-                0.0,
-                MaterialId(0),
-            );
-            spec.velocity.linear = DVec2::new(rng.range(-0.01, 0.01), rng.range(-0.01, 0.01));
-            sim.add_particle(spec).unwrap();
-        }
-    }
-    sim
 }
 
 #[test]

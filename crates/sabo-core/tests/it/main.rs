@@ -15,3 +15,4 @@ mod rest_on_wall;
 mod rolling;
 mod sliding;
 mod system_order;
+mod tables;
