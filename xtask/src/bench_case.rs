@@ -51,6 +51,11 @@ pub struct CaseResult {
     pub set_s: Vec<f64>,
     /// Peak resident memory of the process (bytes, `VmHWM`).
     pub peak_rss_bytes: u64,
+    /// The particle order's disorder ([`Simulation::particle_disorder`])
+    /// before the timed steps and after them (the core reorders a world
+    /// above its threshold in between).
+    #[serde(default)]
+    pub disorder: (f64, f64),
     /// Peak resident memory before the scene was loaded (bytes): the
     /// process's own baseline.
     pub base_rss_bytes: u64,
@@ -134,6 +139,7 @@ pub fn main(args: &[String]) -> Result<(), String> {
         return write_bed(out, &mut sim);
     }
     sim.enable_set_timing();
+    let disorder_before = sim.particle_disorder();
     let (mut pairs, mut walls) = (0u64, 0u64);
     let start = Instant::now();
     for _ in 0..args.steps {
@@ -143,6 +149,7 @@ pub fn main(args: &[String]) -> Result<(), String> {
         walls += d.wall_contacts as u64;
     }
     let wall_s = start.elapsed().as_secs_f64();
+    let disorder = (disorder_before, sim.particle_disorder());
     let timing = sim.set_timing().cloned().unwrap_or_else(SetTiming::default);
     let per = (n as f64 * args.steps as f64).max(1.0);
     let result = CaseResult {
@@ -156,6 +163,7 @@ pub fn main(args: &[String]) -> Result<(), String> {
         set_s: timing.totals.iter().map(|d| d.as_secs_f64()).collect(),
         peak_rss_bytes: peak_rss_bytes(),
         base_rss_bytes,
+        disorder,
     };
     let json = serde_json::to_string(&result).map_err(|e| format!("bench-case: {e}"))?;
     println!("{json}");

@@ -158,6 +158,55 @@ pub struct ReorderScratch {
     keys: Vec<(u64, u32)>,
 }
 
+impl ReorderScratch {
+    /// Takes each particle's centre and bounding radius by its index from
+    /// `(index, pose, shape)`, for `n` particles; false (and nothing
+    /// usable) when an index is out of range, which would be a bug
+    /// elsewhere: the core keeps the indices `0..n`.
+    fn gather<'a>(
+        &mut self,
+        n: usize,
+        particles: impl Iterator<Item = (&'a ParticleIndex, &'a Pose, &'a Shape)>,
+    ) -> bool {
+        self.centres.clear();
+        self.centres.resize(n, DVec2::ZERO);
+        self.radii.clear();
+        self.radii.resize(n, 0.0);
+        for (i, pose, shape) in particles {
+            let k = i.0 as usize;
+            if k >= n {
+                return false;
+            }
+            self.centres[k] = pose.position;
+            self.radii[k] = shape.bounding_radius();
+        }
+        true
+    }
+
+    /// The band order of the gathered particles ([`band_order`]: bands of
+    /// [`BAND_DIAMETERS`] mean diameters, rows of one), new index by old;
+    /// the keys are left in `self.keys` for [`disorder`].
+    fn band_order(&mut self) -> Vec<u32> {
+        // Summed in index order, not in the table's order.
+        let d = 2.0 * self.radii.iter().sum::<f64>() / self.centres.len().max(1) as f64;
+        band_order(&self.centres, BAND_DIAMETERS * d, d, &mut self.keys)
+    }
+}
+
+/// The [`disorder`] of a world's current particle order, the number the
+/// reordering compares with [`Reordering::min_disorder`] (0 for an empty
+/// world). For benchmarks and diagnostics; it changes nothing.
+pub fn current_disorder(world: &mut World) -> f64 {
+    let mut q = world.query::<(&ParticleIndex, &Pose, &Shape)>();
+    let n = q.iter(world).len();
+    let mut scratch = ReorderScratch::default();
+    if n == 0 || !scratch.gather(n, q.iter(world)) {
+        return 0.0;
+    }
+    scratch.band_order();
+    disorder(&scratch.keys)
+}
+
 /// Set by [`reorder_particles`] when the indices changed: bevy's table of
 /// particles is to be put in the new index order ([`sort_particle_table`]).
 #[derive(Resource, Clone, Copy, Debug, Default)]
@@ -228,23 +277,11 @@ pub fn reorder_particles(
         return;
     }
     let scratch = &mut *scratch;
-    scratch.centres.clear();
-    scratch.centres.resize(n, DVec2::ZERO);
-    scratch.radii.clear();
-    scratch.radii.resize(n, 0.0);
-    for (i, pose, shape) in &particles {
-        // Indices are 0..n (the core keeps them so); one out of range
-        // would be a bug elsewhere, and the world is left as it is.
-        let k = i.0 as usize;
-        if k >= n {
-            return;
-        }
-        scratch.centres[k] = pose.position;
-        scratch.radii[k] = shape.bounding_radius();
+    // An index out of range leaves the world as it is.
+    if !scratch.gather(n, particles.iter()) {
+        return;
     }
-    // Summed in index order, not in the table's order.
-    let d = 2.0 * scratch.radii.iter().sum::<f64>() / n as f64;
-    let new_of_old = band_order(&scratch.centres, BAND_DIAMETERS * d, d, &mut scratch.keys);
+    let new_of_old = scratch.band_order();
     if disorder(&scratch.keys) < settings.min_disorder || new_of_old.iter().enumerate().all(|(i, &k)| i == k as usize) {
         return;
     }

@@ -755,6 +755,13 @@ impl Simulation {
         out
     }
 
+    /// How far the particles' current order is from the band order of
+    /// their positions ([`crate::reorder::current_disorder`]): near 0 for
+    /// an order that follows the positions, near 1 for a random one.
+    pub fn particle_disorder(&mut self) -> f64 {
+        crate::reorder::current_disorder(&mut self.world)
+    }
+
     /// Each particle's id ([`ParticleId`]) by its current index.
     pub fn particle_ids(&mut self) -> Vec<u32> {
         let mut q = self.world.query::<(&ParticleIndex, &ParticleId)>();

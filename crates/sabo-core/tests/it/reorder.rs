@@ -222,3 +222,45 @@ fn a_run_resumed_across_a_reordering_is_the_straight_run() {
     steps(&mut resumed, 160);
     assert!(state(&mut resumed) == state(&mut straight));
 }
+
+#[test]
+fn the_disorder_of_a_random_order_is_high_and_of_the_reordered_one_low() {
+    // 100 x 60 discs apart on a lattice (no contacts), spawned in a random
+    // order: more than a segment of 1,024, so band-order neighbours of a
+    // random order lie about n / 3 indices apart, nearly all beyond 1,024.
+    let (cols, rows) = (100, 60);
+    let mut order: Vec<usize> = (0..cols * rows).collect();
+    let mut rng = sabo_test_support::worlds::Rng(5);
+    for k in (1..order.len()).rev() {
+        let j = (rng.uniform() * (k + 1) as f64) as usize;
+        order.swap(k, j.min(k));
+    }
+    let config = SimulationConfig {
+        reorder: Reordering {
+            every_steps: 1,
+            min_particles: 1,
+            min_disorder: 0.1,
+        },
+        ..SimulationConfig::default()
+    };
+    let mut sim = Simulation::new(config, vec![Material::paper_fill()]);
+    sabo_test_support::worlds::add_box(&mut sim, 0.2 * cols as f64, 20.0, MaterialId(0));
+    for k in order {
+        let (c, r) = (k % cols, k / cols);
+        let at = DVec2::new((c as f64 + 0.5) * 0.2, 0.2 + r as f64 * 0.2);
+        sim.add_particle(ParticleSpec::new(Shape::circle(0.07), at, 0.0, MaterialId(0)))
+            .unwrap();
+    }
+    let random = sim.particle_disorder();
+    // Of 5,999 neighbour pairs, those within 1,024 of each other by
+    // chance are about 2 x 1,024 / 6,000 = 34 %: the disorder is near
+    // 0.66, far above the threshold of 0.1.
+    assert!(random > 0.5, "disorder of a random order {random}");
+    sim.step();
+    // In the band order itself only neighbours across a band's edge lie
+    // far apart (a box 20 m wide: 5 bands of 32 diameters, 4.5 m, so 4
+    // of 5,999 pairs).
+    let reordered = sim.particle_disorder();
+    assert!(reordered < 0.01, "disorder after the reordering {reordered}");
+    assert!(sim.particle_states().iter().any(|p| p.index != p.id));
+}
