@@ -37,15 +37,25 @@ pub struct ContactLists {
 
 impl ContactLists {
     /// Empties the lists for a rewrite expected to hold about `expected`
-    /// records: capacity is grown to that plus a sixteenth, not doubled, so
-    /// the arena stays near the contacts' own size.
+    /// records. Capacity is kept while it holds `expected` plus a
+    /// thirty-second; below that it is replaced by a fresh buffer of
+    /// `expected` plus a sixteenth, not doubled, so the arena stays near the
+    /// contacts' own size. The gap between the two is what keeps a growing
+    /// bed from allocating every step: until 2026-12-25 the buffers were
+    /// grown to exactly the sixteenth each rewrite, so a segment whose
+    /// contacts grew by one from one step to the next reallocated both of
+    /// its buffers (and the old contents were copied by `realloc`, though
+    /// the lists had just been emptied).
     fn clear_for(&mut self, expected: usize) {
         self.records.clear();
         self.details.clear();
         self.end.clear();
-        let want = expected + expected / 16 + 8;
-        self.records.reserve_exact(want);
-        self.details.reserve_exact(want);
+        if self.records.capacity() < expected + expected / 32 + 8 {
+            self.records = Vec::with_capacity(expected + expected / 16 + 8);
+        }
+        if self.details.capacity() < expected + expected / 32 + 8 {
+            self.details = Vec::with_capacity(expected + expected / 16 + 8);
+        }
     }
 
     /// The range in `records` of the segment's `k`-th owner.

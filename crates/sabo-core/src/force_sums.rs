@@ -17,7 +17,7 @@ use bevy_ecs::prelude::*;
 use glam::DVec2;
 
 use crate::contact_store::ContactStore;
-use crate::parallel::{CHUNK, ParallelThreshold, map_pieces};
+use crate::parallel::{CHUNK, ParallelThreshold, for_each_piece};
 use crate::segment_sums::ContactTally;
 use crate::snapshot::BodySnapshot;
 use crate::{Diagnostics, Force, Gravity, MassProperties, ParticleIndex};
@@ -74,12 +74,8 @@ pub fn accumulate_contact_forces(
         .expect("the particle components are table components, so the query is dense");
     for (index, mass, mut force) in tables {
         let force = force.bypass_change_detection();
-        let pieces: Vec<_> = index
-            .chunks(CHUNK)
-            .zip(mass.chunks(CHUNK))
-            .zip(force.chunks_mut(CHUNK))
-            .collect();
-        map_pieces(pieces, parallel, |((index, mass), force)| {
+        let pieces = index.chunks(CHUNK).zip(mass.chunks(CHUNK)).zip(force.chunks_mut(CHUNK));
+        for_each_piece(pieces, parallel, |((index, mass), force)| {
             for ((i, m), f) in index.iter().zip(mass).zip(force) {
                 let (sum, moment) = acc.get(i.0 as usize).copied().unwrap_or((DVec2::ZERO, 0.0));
                 f.force = sum + g * m.mass;

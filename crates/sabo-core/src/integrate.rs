@@ -209,6 +209,7 @@ pub fn integrate(
     mut totals: ResMut<StepTotals>,
     mut particles: Query<MovedParticle>,
     mut walls: Query<&mut WallBody>,
+    mut sums: Local<Vec<StepTotals>>,
 ) {
     let settings = MoveSettings {
         dt: dt.0,
@@ -221,7 +222,7 @@ pub fn integrate(
     };
     let bodies = bodies.bypass_change_detection();
     let parallel = bodies.len() >= threshold.0;
-    let mut sums = Vec::new();
+    sums.clear();
     let tables = particles
         .contiguous_iter_mut()
         .expect("the particle components are table components, so the query is dense");
@@ -237,7 +238,7 @@ pub fn integrate(
         if in_order {
             let ellipse = &mut bodies.ellipse[first..first + n];
             let snapshot_disp = &mut bodies.displacement[first..first + n];
-            let pieces: Vec<Rows> = (index.chunks(CHUNK).zip(id.chunks(CHUNK)))
+            let pieces = (index.chunks(CHUNK).zip(id.chunks(CHUNK)))
                 .zip(shape.chunks(CHUNK).zip(mass.chunks(CHUNK)).zip(force.chunks(CHUNK)))
                 .zip(
                     velocity
@@ -266,11 +267,8 @@ pub fn integrate(
                             snapshot_first: first + k * CHUNK,
                         }
                     },
-                )
-                .collect();
-            sums.extend(crate::parallel::map_pieces(pieces, parallel, |rows| {
-                move_rows(&settings, rows)
-            }));
+                );
+            crate::parallel::map_pieces_into(pieces, parallel, &mut sums, |rows: Rows| move_rows(&settings, rows));
         } else {
             for start in (0..n).step_by(CHUNK) {
                 let rows = start..(start + CHUNK).min(n);
@@ -293,7 +291,7 @@ pub fn integrate(
             }
         }
     }
-    *totals.bypass_change_detection() = StepTotals::sum_in_order(sums);
+    *totals.bypass_change_detection() = StepTotals::sum_in_order(sums.drain(..));
     for mut w in &mut walls {
         let w = w.bypass_change_detection();
         w.displacement = w.velocity * dt.0;

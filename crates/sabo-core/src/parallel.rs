@@ -52,17 +52,37 @@ where
 }
 
 /// Maps `f` over `pieces` (each a chunk of the work, owning its slices),
-/// in parallel when `parallel`, and returns the results in the pieces'
-/// order: the same results, in the same order, for any thread count.
-pub(crate) fn map_pieces<P, R, F>(pieces: Vec<P>, parallel: bool, f: F) -> Vec<R>
+/// in parallel when `parallel`, and appends the results to `out` in the
+/// pieces' order: the same results, in the same order, for any thread
+/// count. The serial path allocates nothing (the pieces are consumed as
+/// they come, and `out` keeps its capacity between calls); the parallel
+/// path gathers the pieces into a list first (one entry per chunk), which
+/// rayon needs to split them.
+pub(crate) fn map_pieces_into<P, R, F>(pieces: impl Iterator<Item = P>, parallel: bool, out: &mut Vec<R>, f: F)
 where
     P: Send,
     R: Send,
     F: Fn(P) -> R + Sync + Send,
 {
-    if parallel && pieces.len() > 1 {
-        pieces.into_par_iter().map(f).collect()
+    if parallel {
+        let pieces: Vec<P> = pieces.collect();
+        if pieces.len() > 1 {
+            out.par_extend(pieces.into_par_iter().map(f));
+        } else {
+            out.extend(pieces.into_iter().map(f));
+        }
     } else {
-        pieces.into_iter().map(f).collect()
+        out.extend(pieces.map(f));
     }
+}
+
+/// Runs `f` on each of `pieces`, in parallel when `parallel`: the
+/// [`map_pieces_into`] of work whose pieces write only their own slices
+/// and return nothing (a list of `()` never allocates).
+pub(crate) fn for_each_piece<P, F>(pieces: impl Iterator<Item = P>, parallel: bool, f: F)
+where
+    P: Send,
+    F: Fn(P) + Sync + Send,
+{
+    map_pieces_into(pieces, parallel, &mut Vec::new(), f);
 }
