@@ -368,47 +368,54 @@ mod tests {
         }
     }
 
-    /// A warm step of the resting bench case on the serial path allocates
+    /// A warm step of the resting bench cases on the serial path allocates
     /// nothing (ARCHITECTURE.md, "No allocation per step on the serial
-    /// path"). The count comes from `allocation-counter`, which gives this
-    /// test binary the system allocator plus a counter per thread: the
-    /// other tests, on their own threads, are not counted.
+    /// path"): discs under the linear law and under the paper's, and 2:1
+    /// ellipses. The count comes from `allocation-counter`, which gives
+    /// this test binary the system allocator plus a counter per thread:
+    /// the other tests, on their own threads, are not counted.
     #[test]
     fn a_warm_resting_step_on_the_serial_path_allocates_nothing() {
         let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios/bench");
-        let args: Vec<String> = [
-            "--scenario",
-            &dir.join("discs-2000.ron").display().to_string(),
-            "--bed",
-            &dir.join("bed-discs-2000.csv").display().to_string(),
-            "--threads",
-            "1",
-        ]
-        .map(String::from)
-        .into();
-        let (mut sim, _) = build(&parse(&args).unwrap()).unwrap();
-        // 2,000 discs, below the parallel threshold, and bevy's
-        // single-threaded executor: every allocation of a step is made on
-        // this thread. The bed was settled with this scene's law; its first
-        // steps form the contacts and size the buffers.
-        for _ in 0..30 {
-            sim.step();
-        }
-        let contacts = sim.world().resource::<sabo_core::Diagnostics>().particle_contacts;
-        assert!(contacts > 2000, "a resting bed: {contacts} particle contacts");
-        let info = allocation_counter::measure(|| {
-            for _ in 0..60 {
+        for (scene, bed) in [
+            ("discs-2000.ron", "bed-discs-2000.csv"),
+            ("discs-paper-2000.ron", "bed-discs-2000.csv"),
+            ("ellipses-2000.ron", "bed-ellipses-2000.csv"),
+        ] {
+            let args: Vec<String> = [
+                "--scenario",
+                &dir.join(scene).display().to_string(),
+                "--bed",
+                &dir.join(bed).display().to_string(),
+                "--threads",
+                "1",
+            ]
+            .map(String::from)
+            .into();
+            let (mut sim, _) = build(&parse(&args).unwrap()).unwrap();
+            // 2,000 particles, below the parallel threshold, and bevy's
+            // single-threaded executor: every allocation of a step is made
+            // on this thread. The bed was settled in this box; its first
+            // steps form the contacts and size the buffers.
+            for _ in 0..30 {
                 sim.step();
             }
-        });
-        // One allocation in any of the 60 steps fails this. Until
-        // 2026-12-25 a segment of the contact store whose contacts grew by
-        // one reallocated both of its lists.
-        assert_eq!(
-            info.count_total, 0,
-            "60 warm steps allocated {} times ({} bytes)",
-            info.count_total, info.bytes_total
-        );
+            let contacts = sim.world().resource::<sabo_core::Diagnostics>().particle_contacts;
+            assert!(contacts > 2000, "{scene}: a resting bed, {contacts} particle contacts");
+            let info = allocation_counter::measure(|| {
+                for _ in 0..60 {
+                    sim.step();
+                }
+            });
+            // One allocation in any of the 60 steps fails this. Until
+            // 2026-12-25 a segment of the contact store whose contacts grew
+            // by one reallocated both of its lists.
+            assert_eq!(
+                info.count_total, 0,
+                "{scene}: 60 warm steps allocated {} times ({} bytes)",
+                info.count_total, info.bytes_total
+            );
+        }
     }
 
     #[test]
