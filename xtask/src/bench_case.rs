@@ -149,6 +149,9 @@ pub fn main(args: &[String]) -> Result<(), String> {
         walls += d.wall_contacts as u64;
     }
     let wall_s = start.elapsed().as_secs_f64();
+    // The peak before the disorder's own scratch (44 B per particle) is
+    // allocated on top of a full contact store: the figure is the run's.
+    let peak_rss_bytes = peak_rss_bytes();
     let disorder = (disorder_before, sim.particle_disorder());
     let timing = sim.set_timing().cloned().unwrap_or_else(SetTiming::default);
     let per = (n as f64 * args.steps as f64).max(1.0);
@@ -161,7 +164,7 @@ pub fn main(args: &[String]) -> Result<(), String> {
         pair_contacts_per_particle: pairs as f64 / per,
         wall_contacts_per_particle: walls as f64 / per,
         set_s: timing.totals.iter().map(|d| d.as_secs_f64()).collect(),
-        peak_rss_bytes: peak_rss_bytes(),
+        peak_rss_bytes,
         base_rss_bytes,
         disorder,
     };

@@ -150,8 +150,10 @@ pub fn band_order(centres: &[DVec2], band_width: f64, row: f64, keys: &mut Vec<(
 /// The largest number in 22 bits.
 const MASK_22: u64 = (1 << 22) - 1;
 
-/// Scratch of [`reorder_particles`], kept between reorderings.
-#[derive(Default)]
+/// Scratch of [`reorder_particles`], kept between reorderings (40 bytes
+/// per particle), and shared with [`current_disorder`], which would
+/// otherwise allocate as much again on top of a full contact store.
+#[derive(Resource, Default)]
 pub struct ReorderScratch {
     centres: Vec<DVec2>,
     radii: Vec<f64>,
@@ -197,14 +199,17 @@ impl ReorderScratch {
 /// reordering compares with [`Reordering::min_disorder`] (0 for an empty
 /// world). For benchmarks and diagnostics; it changes nothing.
 pub fn current_disorder(world: &mut World) -> f64 {
+    let mut scratch = world.remove_resource::<ReorderScratch>().unwrap_or_default();
     let mut q = world.query::<(&ParticleIndex, &Pose, &Shape)>();
     let n = q.iter(world).len();
-    let mut scratch = ReorderScratch::default();
-    if n == 0 || !scratch.gather(n, q.iter(world)) {
-        return 0.0;
-    }
-    scratch.band_order();
-    disorder(&scratch.keys)
+    let figure = if n > 0 && scratch.gather(n, q.iter(world)) {
+        scratch.band_order();
+        disorder(&scratch.keys)
+    } else {
+        0.0
+    };
+    world.insert_resource(scratch);
+    figure
 }
 
 /// Set by [`reorder_particles`] when the indices changed: bevy's table of
@@ -270,13 +275,13 @@ pub fn reorder_particles(
     mut grid: ResMut<BroadPhaseGrid>,
     mut unsorted: ResMut<TableUnsorted>,
     mut particles: Query<(&mut ParticleIndex, &Pose, &Shape)>,
-    mut scratch: Local<ReorderScratch>,
+    mut scratch: ResMut<ReorderScratch>,
 ) {
     let n = particles.iter().len();
     if !settings.due(time.step, n) {
         return;
     }
-    let scratch = &mut *scratch;
+    let scratch = scratch.bypass_change_detection();
     // An index out of range leaves the world as it is.
     if !scratch.gather(n, particles.iter()) {
         return;

@@ -256,6 +256,7 @@ impl Simulation {
         world.insert_resource(crate::LocalDamping(config.local_damping));
         world.insert_resource(config.reorder);
         world.insert_resource(crate::reorder::TableUnsorted::default());
+        world.init_resource::<crate::reorder::ReorderScratch>();
         world.insert_resource(crate::PrescribedMotions::default());
         world.insert_resource(Materials(materials));
         world.insert_resource(IntegratorKind(config.integrator));
