@@ -30,6 +30,7 @@
 //! run reorders at the same steps as the run it continues.
 
 use bevy_ecs::prelude::*;
+use bevy_ecs::storage::TableId;
 use glam::DVec2;
 
 use crate::broad_phase::BroadPhaseGrid;
@@ -226,12 +227,20 @@ struct Sorting;
 /// components split the particles over several) in index order, so that
 /// the passes that iterate the particles' components (the force write,
 /// the integration, the loads) read and write the index-ordered arrays
-/// in order. An entity that changes archetype is appended to its new
-/// table: a marker component inserted on every particle in index order,
-/// then removed in index order, moves each table's rows over and back in
-/// that order. Entity ids and every component, a user's own included,
-/// stay with their particle. Nothing happens when the table is in order
-/// already.
+/// in order. Entity ids and every component, a user's own included, stay
+/// with their particle. Nothing happens to a table in order already.
+///
+/// bevy has no call that moves a row, but an entity that changes
+/// archetype leaves its table by a swap-remove (the table's last row
+/// takes its place) and is appended to its new one. A marker inserted on
+/// a particle and removed again therefore swaps it with the last row of
+/// its table; the table is sorted by such swaps with the last row, each
+/// putting the particle found there in its place (at most one swap per
+/// particle and one per cycle of the permutation). The marker's own
+/// table never holds more than one row. (Until 2026-12-25 the marker was
+/// put on every particle before it was taken off any: its table then
+/// kept room for every particle, which bevy never gives back, 280 bytes
+/// per particle of a reordered 200,000-disc world.)
 ///
 /// The order of the table is also the order in which the integration
 /// sums the step's energies ([`crate::guards::StepTotals`]), so it is part
@@ -239,16 +248,68 @@ struct Sorting;
 /// ([`crate::checkpoint::world::restore`]).
 pub fn sort_particle_table(world: &mut World) {
     let mut q = world.query::<(Entity, &ParticleIndex)>();
-    let mut order: Vec<(u32, Entity)> = q.iter(world).map(|(e, i)| (i.0, e)).collect();
-    if order.windows(2).all(|w| w[0].0 < w[1].0) {
+    let mut by_table: Vec<(TableId, Vec<u32>)> = Vec::new();
+    let particles: Vec<(Entity, u32)> = q.iter(world).map(|(e, i)| (e, i.0)).collect();
+    for (e, index) in particles {
+        let table = world.entity(e).location().table_id;
+        match by_table.iter_mut().find(|(t, _)| *t == table) {
+            Some((_, members)) => members.push(index),
+            None => by_table.push((table, vec![index])),
+        }
+    }
+    for (table, mut members) in by_table {
+        members.sort_unstable();
+        sort_table_rows(world, table, &members);
+    }
+}
+
+/// Sorts the rows of `table`, whose particles have the indices `sorted`
+/// (ascending), by swaps with its last row ([`sort_particle_table`]).
+fn sort_table_rows(world: &mut World, table: TableId, sorted: &[u32]) {
+    let n = sorted.len();
+    let row = |world: &World, r: usize| {
+        world
+            .storages()
+            .tables
+            .get(table)
+            .map(|t| t.entities()[r])
+            .expect("a table of particles outlives their sort")
+    };
+    // The place of a row's particle in the sorted table.
+    let place = |world: &World, e: Entity| {
+        let index = world.get::<ParticleIndex>(e).expect("a particle has an index").0;
+        sorted
+            .binary_search(&index)
+            .expect("every particle of the table is listed")
+    };
+    let table_len = world.storages().tables.get(table).map_or(0, |t| t.entities().len());
+    if n < 2 || table_len != n {
+        // A table that also holds entities other than these particles
+        // cannot be one: the particles' components put them in tables of
+        // their own.
         return;
     }
-    order.sort_unstable_by_key(|(i, _)| *i);
-    for &(_, e) in &order {
-        world.entity_mut(e).insert(Sorting);
-    }
-    for &(_, e) in &order {
-        world.entity_mut(e).remove::<Sorting>();
+    let mut first_unplaced = 0;
+    loop {
+        let last = row(world, n - 1);
+        let target = place(world, last);
+        let moved = if target != n - 1 {
+            // The last row's particle goes to its place, whose particle
+            // becomes the last row.
+            row(world, target)
+        } else {
+            // The last row is in its place: bring the first particle out
+            // of place to the end (a new cycle), or stop.
+            while first_unplaced < n - 1 && place(world, row(world, first_unplaced)) == first_unplaced {
+                first_unplaced += 1;
+            }
+            if first_unplaced == n - 1 {
+                return;
+            }
+            row(world, first_unplaced)
+        };
+        world.entity_mut(moved).insert(Sorting);
+        world.entity_mut(moved).remove::<Sorting>();
     }
 }
 

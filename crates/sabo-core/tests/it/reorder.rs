@@ -264,3 +264,61 @@ fn the_disorder_of_a_random_order_is_high_and_of_the_reordered_one_low() {
     assert!(reordered < 0.01, "disorder after the reordering {reordered}");
     assert!(sim.particle_states().iter().any(|p| p.index != p.id));
 }
+
+/// A program's own component on some particles: they live in a table of
+/// their own.
+#[derive(bevy_ecs::component::Component)]
+struct Tag(u32);
+
+#[test]
+fn the_table_sort_sorts_every_table_keeps_components_and_leaves_no_room_behind() {
+    let mut sim = scrambled_fill(SimulationConfig {
+        reorder: OFTEN,
+        ..SimulationConfig::default()
+    });
+    let mut q = sim.world_mut().query::<(bevy_ecs::entity::Entity, &ParticleId)>();
+    let tagged: Vec<_> = q
+        .iter(sim.world())
+        .filter(|(_, id)| id.0 % 3 == 1)
+        .map(|(e, id)| (e, id.0))
+        .collect();
+    for (e, id) in tagged {
+        sim.world_mut().entity_mut(e).insert(Tag(id));
+    }
+    // Reorderings at steps 0 and 100, each followed by the table sort.
+    steps(&mut sim, 150);
+    let states = sim.particle_states();
+    assert!(states.iter().filter(|p| p.index != p.id).count() > 300);
+    let world = sim.world_mut();
+    let mut q = world.query::<(bevy_ecs::entity::Entity, &ParticleIndex, &ParticleId, Option<&Tag>)>();
+    let mut tables: Vec<(bevy_ecs::storage::TableId, Vec<u32>)> = Vec::new();
+    for (e, index, id, tag) in q.iter(world) {
+        // The program's component stayed with its particle.
+        assert_eq!(tag.map(|t| t.0), (id.0 % 3 == 1).then_some(id.0), "particle {}", id.0);
+        let table = world.entity(e).location().table_id;
+        match tables.iter_mut().find(|(t, _)| *t == table) {
+            Some((_, rows)) => rows.push(index.0),
+            None => tables.push((table, vec![index.0])),
+        }
+    }
+    assert_eq!(tables.len(), 2, "tagged and untagged particles in tables of their own");
+    for (_, rows) in &tables {
+        assert!(
+            rows.windows(2).all(|w| w[0] < w[1]),
+            "a table out of index order: {rows:?}"
+        );
+    }
+    // The sort moves particles one at a time through the marker's tables:
+    // each ever held one row, so an empty table has room for a handful
+    // (bevy grows a table to at least 4 rows, then doubles), never for a
+    // table's 133 or 267 particles, which it would keep for good.
+    for t in world.storages().tables.iter() {
+        if t.entity_count() == 0 {
+            assert!(
+                t.entity_capacity() <= 8,
+                "an empty table keeps room for {} rows",
+                t.entity_capacity()
+            );
+        }
+    }
+}
