@@ -127,21 +127,33 @@ pub const BAND_DIAMETERS: f64 = 32.0;
 pub fn band_order(centres: &[DVec2], band_width: f64, row: f64, keys: &mut Vec<(u64, u32)>) -> Vec<u32> {
     let lo = centres.iter().fold(DVec2::INFINITY, |lo, c| lo.min(*c));
     keys.clear();
-    keys.extend(centres.iter().enumerate().map(|(i, c)| {
-        let r = *c - lo;
-        let band = (r.x / band_width) as u64;
-        let row = (r.y / row) as u64;
-        // The position inside the band's row, in 2^20 steps of its width.
-        let along = ((r.x / band_width - band as f64) * f64::from(1u32 << 20)) as u64;
-        // 22 bits of band, 22 of row, 20 of position: 4 million bands and
-        // rows, far more than any world has.
-        (
-            band.min(MASK_22) << 42 | row.min(MASK_22) << 20 | along.min((1 << 20) - 1),
-            i as u32,
-        )
-    }));
+    keys.extend(
+        centres
+            .iter()
+            .enumerate()
+            .map(|(i, c)| (band_key(*c, lo, band_width, row), i as u32)),
+    );
     keys.sort_unstable();
-    let mut new_of_old = vec![0u32; centres.len()];
+    new_of_old(keys)
+}
+
+/// The sort key of [`band_order`] of a centre `c` in the box whose lower
+/// left corner is `lo`: band, then row, then position along the row.
+fn band_key(c: DVec2, lo: DVec2, band_width: f64, row: f64) -> u64 {
+    let r = c - lo;
+    let band = (r.x / band_width) as u64;
+    let row = (r.y / row) as u64;
+    // The position inside the band's row, in 2^20 steps of its width.
+    let along = ((r.x / band_width - band as f64) * f64::from(1u32 << 20)) as u64;
+    // 22 bits of band, 22 of row, 20 of position: 4 million bands and
+    // rows, far more than any world has.
+    band.min(MASK_22) << 42 | row.min(MASK_22) << 20 | along.min((1 << 20) - 1)
+}
+
+/// The new index of each particle, by old index, from the sorted `keys`
+/// (each with its old index).
+fn new_of_old(keys: &[(u64, u32)]) -> Vec<u32> {
+    let mut new_of_old = vec![0u32; keys.len()];
     for (new, &(_, old)) in keys.iter().enumerate() {
         new_of_old[old as usize] = new as u32;
     }
@@ -151,48 +163,59 @@ pub fn band_order(centres: &[DVec2], band_width: f64, row: f64, keys: &mut Vec<(
 /// The largest number in 22 bits.
 const MASK_22: u64 = (1 << 22) - 1;
 
-/// Scratch of [`reorder_particles`], kept between reorderings (40 bytes
-/// per particle), and shared with [`current_disorder`], which would
-/// otherwise allocate as much again on top of a full contact store.
+/// Scratch of [`reorder_particles`], kept between reorderings: the sorted
+/// keys of [`band_order`], 16 bytes per particle (and each particle's
+/// radius by index, 8 more, only while the particle table is out of
+/// index order). Shared with [`current_disorder`], which would otherwise
+/// allocate as much again on top of a full contact store. (Until
+/// 2026-12-25 it also held a copy of every centre and radius, 40 bytes
+/// per particle in all.)
 #[derive(Resource, Default)]
 pub struct ReorderScratch {
-    centres: Vec<DVec2>,
     radii: Vec<f64>,
     keys: Vec<(u64, u32)>,
 }
 
 impl ReorderScratch {
-    /// Takes each particle's centre and bounding radius by its index from
-    /// `(index, pose, shape)`, for `n` particles; false (and nothing
-    /// usable) when an index is out of range, which would be a bug
-    /// elsewhere: the core keeps the indices `0..n`.
-    fn gather<'a>(
-        &mut self,
-        n: usize,
-        particles: impl Iterator<Item = (&'a ParticleIndex, &'a Pose, &'a Shape)>,
-    ) -> bool {
-        self.centres.clear();
-        self.centres.resize(n, DVec2::ZERO);
-        self.radii.clear();
-        self.radii.resize(n, 0.0);
-        for (i, pose, shape) in particles {
-            let k = i.0 as usize;
-            if k >= n {
+    /// Leaves in `self.keys` the sorted keys of [`band_order`] (bands of
+    /// [`BAND_DIAMETERS`] mean diameters, rows of one) of the `n`
+    /// particles that `particles()` yields as `(index, pose, shape)`, read
+    /// straight from the components (it is called three times); false
+    /// (and nothing usable) when an index is out of range, which would be
+    /// a bug elsewhere: the core keeps the indices `0..n`. The keys are
+    /// those `band_order` gives for the centres by index, bit for bit.
+    fn sort_keys<'a, I>(&mut self, n: usize, particles: impl Fn() -> I) -> bool
+    where
+        I: Iterator<Item = (&'a ParticleIndex, &'a Pose, &'a Shape)>,
+    {
+        // The box's lower left corner (a minimum: the same in any order),
+        // and whether the rows come in index order.
+        let (mut lo, mut in_order) = (DVec2::INFINITY, true);
+        for (row, (i, pose, _)) in particles().enumerate() {
+            if i.0 as usize >= n {
                 return false;
             }
-            self.centres[k] = pose.position;
-            self.radii[k] = shape.bounding_radius();
+            lo = lo.min(pose.position);
+            in_order &= i.0 as usize == row;
         }
+        // The mean diameter: the radii summed in index order, not in the
+        // table's, so that the order does not depend on the table's layout.
+        let sum: f64 = if in_order {
+            particles().map(|(_, _, shape)| shape.bounding_radius()).sum()
+        } else {
+            self.radii.clear();
+            self.radii.resize(n, 0.0);
+            for (i, _, shape) in particles() {
+                self.radii[i.0 as usize] = shape.bounding_radius();
+            }
+            self.radii.iter().sum()
+        };
+        let d = 2.0 * sum / n.max(1) as f64;
+        self.keys.clear();
+        self.keys
+            .extend(particles().map(|(i, pose, _)| (band_key(pose.position, lo, BAND_DIAMETERS * d, d), i.0)));
+        self.keys.sort_unstable();
         true
-    }
-
-    /// The band order of the gathered particles ([`band_order`]: bands of
-    /// [`BAND_DIAMETERS`] mean diameters, rows of one), new index by old;
-    /// the keys are left in `self.keys` for [`disorder`].
-    fn band_order(&mut self) -> Vec<u32> {
-        // Summed in index order, not in the table's order.
-        let d = 2.0 * self.radii.iter().sum::<f64>() / self.centres.len().max(1) as f64;
-        band_order(&self.centres, BAND_DIAMETERS * d, d, &mut self.keys)
     }
 }
 
@@ -202,9 +225,9 @@ impl ReorderScratch {
 pub fn current_disorder(world: &mut World) -> f64 {
     let mut scratch = world.remove_resource::<ReorderScratch>().unwrap_or_default();
     let mut q = world.query::<(&ParticleIndex, &Pose, &Shape)>();
-    let n = q.iter(world).len();
-    let figure = if n > 0 && scratch.gather(n, q.iter(world)) {
-        scratch.band_order();
+    let particles = q.query(world);
+    let n = particles.iter().len();
+    let figure = if n > 0 && scratch.sort_keys(n, || particles.iter()) {
         disorder(&scratch.keys)
     } else {
         0.0
@@ -344,11 +367,11 @@ pub fn reorder_particles(
     }
     let scratch = scratch.bypass_change_detection();
     // An index out of range leaves the world as it is.
-    if !scratch.gather(n, particles.iter()) {
+    if !scratch.sort_keys(n, || particles.iter()) || disorder(&scratch.keys) < settings.min_disorder {
         return;
     }
-    let new_of_old = scratch.band_order();
-    if disorder(&scratch.keys) < settings.min_disorder || new_of_old.iter().enumerate().all(|(i, &k)| i == k as usize) {
+    let new_of_old = new_of_old(&scratch.keys);
+    if new_of_old.iter().enumerate().all(|(i, &k)| i == k as usize) {
         return;
     }
     for (mut i, ..) in &mut particles {
@@ -369,6 +392,53 @@ pub fn reorder_particles(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The scratch's keys, read from the components, are those of
+    /// `band_order` on the centres by index, bit for bit, whether the
+    /// table is in index order (the radii summed as they come) or not
+    /// (summed by index).
+    #[test]
+    fn the_scratchs_keys_are_band_orders() {
+        let n = 700;
+        // Sizes and positions with no pattern. A sum of the radii in the
+        // table's order moves the mean diameter by an ulp or so, which
+        // rarely moves a key: the path taken is checked by the radii
+        // buffer instead (filled only when the table is out of order).
+        let spec = |k: usize| {
+            let f = k as f64;
+            let shape = Shape {
+                a: 0.05 + 0.03 * (f * 0.37).sin().abs(),
+                b: 0.04,
+            };
+            (DVec2::new((f * 1.619).fract() * 9.0, (f * 0.7133).fract() * 4.0), shape)
+        };
+        let reference = {
+            let centres: Vec<DVec2> = (0..n).map(|k| spec(k).0).collect();
+            let d = 2.0 * (0..n).map(|k| spec(k).1.bounding_radius()).sum::<f64>() / n as f64;
+            let mut keys = Vec::new();
+            band_order(&centres, BAND_DIAMETERS * d, d, &mut keys);
+            keys
+        };
+        for scrambled in [false, true] {
+            let mut world = World::new();
+            for k in 0..n {
+                // 311 is prime and does not divide 700.
+                let k = if scrambled { (k * 311) % n } else { k };
+                let (c, shape) = spec(k);
+                world.spawn((ParticleIndex(k as u32), Pose::new(c, 0.0), shape));
+            }
+            let mut q = world.query::<(&ParticleIndex, &Pose, &Shape)>();
+            let particles = q.query(&world);
+            let mut scratch = ReorderScratch::default();
+            assert!(scratch.sort_keys(n, || particles.iter()));
+            assert!(scratch.keys == reference, "scrambled table: {scrambled}");
+            assert_eq!(
+                scratch.radii.is_empty(),
+                !scrambled,
+                "radii by index only when out of order"
+            );
+        }
+    }
 
     /// A `side` x `side` unit lattice listed in a scrambled order.
     fn scrambled_lattice(side: usize) -> (Vec<usize>, Vec<DVec2>) {
