@@ -60,14 +60,17 @@ pub struct BroadPhaseGrid {
     sorted: Vec<u32>,
     /// Cell of each particle.
     cell_of: Vec<u32>,
-    /// `offsets[i]..offsets[i+1]` indexes `partners` for particle `i`.
+    /// Where particle `i`'s partners start in its chunk's list
+    /// (`chunks[i / CHUNK]`), just after their count.
     offsets: Vec<u32>,
-    /// Candidate partners `j > i` of each `i`, sorted by `j`.
-    partners: Vec<u32>,
     /// Next free slot of each cell while sorting (scratch, kept between
     /// steps so the rebuild does not allocate).
     fill: Vec<u32>,
-    /// Per-chunk scratch for the parallel candidate search.
+    /// The candidate lists, one per chunk of [`CHUNK`] particles, as the
+    /// (parallel) search writes them: for each particle in order, the
+    /// count of its partners `j > i`, then the partners sorted by `j`.
+    /// (Until 2026-12-25 they were copied into one list after the search,
+    /// which kept every candidate twice, 4 B each.)
     chunks: Vec<Vec<u32>>,
     /// Skin of the current list (m).
     skin: f64,
@@ -83,12 +86,15 @@ impl BroadPhaseGrid {
     /// Candidate partners `j > i` of particle `i`, sorted.
     #[inline]
     pub fn candidates(&self, i: usize) -> &[u32] {
-        &self.partners[self.offsets[i] as usize..self.offsets[i + 1] as usize]
+        let list = &self.chunks[i / CHUNK];
+        let start = self.offsets[i] as usize;
+        &list[start..start + list[start - 1] as usize]
     }
 
     /// Total number of candidate pairs.
     pub fn pair_count(&self) -> usize {
-        self.partners.len()
+        let listed: usize = self.chunks.iter().map(Vec::len).sum();
+        listed - self.offsets.len()
     }
 
     /// Times the candidate list has been rebuilt.
@@ -162,9 +168,8 @@ impl BroadPhaseGrid {
             .extend(snapshot.ellipse.iter().map(|e| e.bounding_radius()));
         let n = snapshot.len();
         self.offsets.clear();
-        self.offsets.resize(n + 1, 0);
-        self.partners.clear();
         if n == 0 {
+            self.chunks.clear();
             return;
         }
         let mut lo = DVec2::splat(f64::INFINITY);
@@ -225,19 +230,16 @@ impl BroadPhaseGrid {
                 out[start + 1..].sort_unstable();
             }
         });
-        // Concatenate: each chunk is [count, partners..] per particle.
-        let mut i = 0;
+        // Where each particle's partners start: each chunk is [count,
+        // partners..] per particle.
         for chunk in &chunks {
             let mut k = 0;
             while k < chunk.len() {
-                let count = chunk[k] as usize;
-                self.partners.extend_from_slice(&chunk[k + 1..k + 1 + count]);
-                self.offsets[i + 1] = self.partners.len() as u32;
-                i += 1;
-                k += 1 + count;
+                self.offsets.push(k as u32 + 1);
+                k += 1 + chunk[k] as usize;
             }
         }
-        debug_assert_eq!(i, n);
+        debug_assert_eq!(self.offsets.len(), n);
         self.chunks = chunks;
     }
 
