@@ -149,8 +149,10 @@ pub fn main(args: &[String]) -> Result<(), String> {
         walls += d.wall_contacts as u64;
     }
     let wall_s = start.elapsed().as_secs_f64();
-    // The peak before the disorder's own scratch (44 B per particle) is
-    // allocated on top of a full contact store: the figure is the run's.
+    // The peak is read before the second disorder figure: in a world the
+    // reordering never checked (below its size), the figure allocates the
+    // reordering's scratch (16 B per particle) on top of a full contact
+    // store, which is the bench's, not the run's.
     let peak_rss_bytes = peak_rss_bytes();
     let disorder = (disorder_before, sim.particle_disorder());
     let timing = sim.set_timing().cloned().unwrap_or_else(SetTiming::default);

@@ -255,9 +255,7 @@ impl StepTotals {
         sums.count += 1;
         self.weight += m.mass * g.length();
     }
-}
 
-impl StepTotals {
     /// The totals of the parts `parts` (each the sums of one chunk of
     /// particles), added in the order given: the first part as it is,
     /// then each next one term by term; the box's bounds by min and max.
