@@ -17,7 +17,7 @@
 
 use bevy_ecs::component::Component;
 use glam::DVec2;
-use sabo_geom::{Contact, ContactKind, Ellipse, WarmStart, perp};
+use sabo_geom::{ContactGeometry, ContactKind, Ellipse, WarmStart, perp};
 
 use crate::law::{ContactForce, SpringState};
 
@@ -150,7 +150,7 @@ pub struct Force {
 /// and moments for the sums, overlap and kind for the guards). The report's
 /// view ([`ContactDetail`]) lies beside it in the
 /// [`crate::contact_store::ContactStore`], and the full geometry of the
-/// pair ([`Contact`]) lives only while the fused contacts pass
+/// pair ([`sabo_geom::Contact`]) lives only while the fused contacts pass
 /// ([`crate::contacts`]) computes the force from it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ContactState {
@@ -169,7 +169,7 @@ pub struct ContactState {
     /// Moment of the partner's force `-F_i` about the partner's centre,
     /// `cross(r_j, -F_i)` (zero for a wall).
     pub moment_on_partner: f64,
-    /// Overlap depth along the normal (m), [`Contact::overlap`].
+    /// Overlap depth along the normal (m), [`sabo_geom::Contact::overlap`].
     pub overlap: f64,
     /// What kind of overlap this is.
     pub kind: ContactKind,
@@ -248,7 +248,7 @@ impl ContactDetail {
         perp(self.normal)
     }
 
-    /// The contact angle `omega` (rad, in `(-pi, pi]`), [`Contact::omega`].
+    /// The contact angle `omega` (rad, in `(-pi, pi]`), [`sabo_geom::Contact::omega`].
     pub fn omega(&self) -> f64 {
         let t = self.tangent();
         t.y.atan2(t.x)
@@ -312,13 +312,13 @@ impl ContactState {
 
     /// Keeps what the step needs of this step's geometry, and in `detail`
     /// what the report needs.
-    pub(crate) fn set_geometry(&mut self, g: &Contact, detail: &mut ContactDetail) {
-        self.warm = g.warm;
-        self.overlap = g.overlap;
-        self.kind = g.kind;
-        detail.point = g.point;
-        detail.normal = g.normal;
-        detail.width = g.width;
+    pub(crate) fn set_geometry(&mut self, g: &impl ContactGeometry, detail: &mut ContactDetail) {
+        self.warm = g.warm();
+        self.overlap = g.overlap();
+        self.kind = g.kind();
+        detail.point = g.point();
+        detail.normal = g.normal();
+        detail.width = g.width();
     }
 
     /// Keeps the law's result: the Coulomb state, the force on the owner

@@ -8,7 +8,7 @@
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use glam::DVec2;
-use sabo_geom::{Contact, cross, perp};
+use sabo_geom::{ContactGeometry, cross, perp};
 
 use crate::law::{ClampCount, Side, advance_springs};
 use crate::snapshot::{BodySnapshot, WallSnapshot};
@@ -87,7 +87,7 @@ impl LawContext<'_> {
     fn apply(
         &self,
         (c, detail): (&mut ContactState, &mut ContactDetail),
-        g: &Contact,
+        g: &impl ContactGeometry,
         du: DVec2,
         (mat_i, mat_j): (usize, usize),
         radius_j: f64,
@@ -98,10 +98,10 @@ impl LawContext<'_> {
         i_j: f64,
     ) {
         let (k_n, clamps) = self.law.normal_stiffness(
-            g.width,
+            g.width(),
             Side {
                 compliance: self.compliance[mat_i],
-                curvature_radius: g.curvature_radius_i,
+                curvature_radius: g.curvature_radius_i(),
             },
             Side {
                 compliance: self.compliance[mat_j],
@@ -123,13 +123,14 @@ impl LawContext<'_> {
             (crate::Stiffness::Paper, _) => self.law.damping(k_n, m_i, m_j),
         };
         let mu = self.pair_friction[mat_i * self.materials.len() + mat_j];
-        let (du_n, du_s) = (du.dot(g.normal), du.dot(g.tangent));
+        let (normal, tangent) = (g.normal(), g.tangent());
+        let (du_n, du_s) = (du.dot(normal), du.dot(tangent));
         let f = advance_springs(
             &mut c.springs,
             self.law.tension,
             du_n,
             du_s,
-            first_step_fraction(c.age, du_n, g.overlap),
+            first_step_fraction(c.age, du_n, g.overlap()),
             self.dt,
             k_n,
             k_s,
@@ -137,8 +138,8 @@ impl LawContext<'_> {
             eta_s,
             mu,
         );
-        let force = -(g.normal * f.normal) - g.tangent * f.shear;
-        let (mut moment_i, mut moment_j) = (cross(g.lever_i, force), cross(g.lever_j, -force));
+        let force = -(normal * f.normal) - tangent * f.shear;
+        let (mut moment_i, mut moment_j) = (cross(g.lever_i(), force), cross(g.lever_j(), -force));
         if let Some(rr) = self.rolling {
             let m_r = rolling_moment(&rr, c, g, dtheta, self.dt, k_n, (m_i, i_i), m_j.map(|m| (m, i_j)));
             moment_i += m_r;
@@ -150,11 +151,17 @@ impl LawContext<'_> {
 
     /// The law at the contact `c` of owner `i` with particle `c.partner`,
     /// of geometry `g`; the report's forces go to `detail`.
-    pub(crate) fn particle_pair(&self, i: usize, c: &mut ContactState, detail: &mut ContactDetail, g: &Contact) {
+    pub(crate) fn particle_pair(
+        &self,
+        i: usize,
+        c: &mut ContactState,
+        detail: &mut ContactDetail,
+        g: &impl ContactGeometry,
+    ) {
         let b = self.bodies;
         let j = c.partner as usize;
         let (di, dj) = (b.displacement[i], b.displacement[j]);
-        let du = contact_displacement(di.linear, di.angular, g.lever_i, dj.linear, dj.angular, g.lever_j);
+        let du = contact_displacement(di.linear, di.angular, g.lever_i(), dj.linear, dj.angular, g.lever_j());
         let mats = (b.material[i].0 as usize, b.material[j].0 as usize);
         let (i_i, i_j) = if self.rolling.is_some() {
             (inertia(b, i), inertia(b, j))
@@ -166,7 +173,7 @@ impl LawContext<'_> {
             g,
             du,
             mats,
-            g.curvature_radius_j,
+            g.curvature_radius_j(),
             b.mass[i],
             Some(b.mass[j]),
             di.angular - dj.angular,
@@ -177,13 +184,13 @@ impl LawContext<'_> {
 
     /// The law at the contact `c` of particle `i` with wall `c.partner`, of
     /// geometry `g`; the report's forces go to `detail`.
-    pub(crate) fn wall(&self, i: usize, c: &mut ContactState, detail: &mut ContactDetail, g: &Contact) {
+    pub(crate) fn wall(&self, i: usize, c: &mut ContactState, detail: &mut ContactDetail, g: &impl ContactGeometry) {
         let b = self.bodies;
         let w = &self.walls.0[c.partner as usize];
         let di = b.displacement[i];
-        let du = contact_displacement(di.linear, di.angular, g.lever_i, w.displacement, 0.0, DVec2::ZERO);
+        let du = contact_displacement(di.linear, di.angular, g.lever_i(), w.displacement, 0.0, DVec2::ZERO);
         let mats = (b.material[i].0 as usize, w.material.0 as usize);
-        let radius_w = w.effective_length.unwrap_or(g.curvature_radius_i);
+        let radius_w = w.effective_length.unwrap_or(g.curvature_radius_i());
         let i_i = if self.rolling.is_some() { inertia(b, i) } else { 0.0 };
         self.apply(
             (c, detail),
@@ -232,7 +239,7 @@ fn inertia(b: &BodySnapshot, i: usize) -> f64 {
 fn rolling_moment(
     rr: &crate::RollingResistance,
     c: &mut ContactState,
-    g: &Contact,
+    g: &impl ContactGeometry,
     dtheta: f64,
     dt: f64,
     k_n: f64,
@@ -244,12 +251,12 @@ fn rolling_moment(
         c.springs.rolling = 0.0;
         return 0.0;
     }
-    let r_i = g.lever_i.length();
+    let r_i = g.lever_i().length();
     let inv_i = 1.0 / (i.1 + i.0 * r_i * r_i);
     let (r_r, inv) = match j {
         None => (r_i, inv_i),
         Some((m_j, i_j)) => {
-            let r_j = g.lever_j.length();
+            let r_j = g.lever_j().length();
             (r_i * r_j / (r_i + r_j), inv_i + 1.0 / (i_j + m_j * r_j * r_j))
         }
     };

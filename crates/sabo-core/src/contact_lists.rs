@@ -6,7 +6,9 @@
 //! not stored.
 
 use bevy_ecs::prelude::*;
-use sabo_geom::{Contact, ContactMethod, WarmStart, ellipse_ellipse, ellipse_wall};
+use sabo_geom::{
+    CircleLens, CircleOverlap, Contact, ContactGeometry, ContactMethod, circle_overlap, ellipse_ellipse, ellipse_wall,
+};
 
 use crate::contact_store::ContactLists;
 use crate::snapshot::{BodySnapshot, WallSnapshot};
@@ -17,14 +19,39 @@ use crate::{ContactDetail, ContactState};
 #[derive(Resource, Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct GeometryMethod(pub ContactMethod);
 
+/// The geometry the narrow phase found for one pair: two circles that
+/// cross, in the lean form that computes each quantity as the law reads it
+/// ([`CircleLens`]), or any other pair as a whole [`Contact`].
+pub(crate) enum Found {
+    /// Two circles whose boundaries cross at two points.
+    Circles(CircleLens),
+    /// Every other pair (an ellipse, a wall, one circle inside another).
+    General(Contact),
+}
+
+impl From<Contact> for Found {
+    fn from(c: Contact) -> Self {
+        Self::General(c)
+    }
+}
+
+/// What sees each contact that goes on or starts, with its geometry, once
+/// for each kind of geometry (so the lean circle path and the general path
+/// are compiled each on its own).
+pub(crate) trait Visit {
+    /// Sees contact `c` (its age and geometry already set), its report
+    /// `detail` and its geometry `g`.
+    fn visit(&self, c: &mut ContactState, detail: &mut ContactDetail, g: &impl ContactGeometry);
+}
+
 /// Writes a contact list sorted by partner from the old one: `partners`
-/// are the possible partners in increasing order, `query(j, warm)` the
-/// geometry of the pair with `j` (given the old contact's warm start),
-/// `None` when they do not touch. A contact that goes on keeps its history
+/// are the possible partners in increasing order, `query(j, old)` the
+/// geometry of the pair with `j` (given the old contact, if any, for its
+/// warm start), `None` when they do not touch. A contact that goes on keeps its history
 /// (age + 1), a new one starts without, the others are dropped; the new
 /// list, appended to `out` and closed there, is sorted as the old one.
-/// `visit(contact, detail, geometry)` sees every contact that goes on or
-/// starts, with its age already set, before it takes its place.
+/// `visit` sees every contact that goes on or starts, with its age
+/// and geometry already set, before it takes its place.
 ///
 /// A merge of two sorted runs into a fresh one ([`crate::contact_store`]):
 /// nothing shifts in place, and `out`'s buffers are reused from step to
@@ -33,8 +60,8 @@ fn merge_sorted(
     old: &[ContactState],
     out: &mut ContactLists,
     partners: impl Iterator<Item = u32>,
-    mut query: impl FnMut(u32, Option<WarmStart>) -> Option<Contact>,
-    mut visit: impl FnMut(&mut ContactState, &mut ContactDetail, &Contact),
+    mut query: impl FnMut(u32, Option<&ContactState>) -> Option<Found>,
+    visit: &impl Visit,
 ) {
     let mut read = 0;
     for j in partners {
@@ -45,7 +72,7 @@ fn merge_sorted(
         if prev.is_some() {
             read += 1;
         }
-        if let Some(g) = query(j, prev.and_then(|k| old[k].warm_start())) {
+        if let Some(found) = query(j, prev.map(|k| &old[k])) {
             // Written in its place at once (one copy of the record).
             let (c, d) = match prev {
                 Some(k) => {
@@ -55,15 +82,27 @@ fn merge_sorted(
                 }
                 None => out.push_default(ContactState::new(j)),
             };
-            c.set_geometry(&g, d);
-            visit(c, d, &g);
+            // One arm per kind of geometry: each is compiled on its own,
+            // the circles' without the general `Contact`.
+            match found {
+                Found::Circles(g) => {
+                    c.set_geometry(&g, d);
+                    visit.visit(c, d, &g);
+                }
+                Found::General(g) => {
+                    c.set_geometry(&g, d);
+                    visit.visit(c, d, &g);
+                }
+            }
         }
     }
     out.close_owner();
 }
 
 /// Updates one owner's particle contacts from its candidates; `visit` as
-/// in [`merge_sorted`].
+/// in [`merge_sorted`]. Two circles take the lean path
+/// ([`circle_overlap`]) without the general dispatch: the same geometry,
+/// bit for bit, as [`ellipse_ellipse`] gives them.
 pub(crate) fn update_particle_contacts(
     i: usize,
     old: &[ContactState],
@@ -71,17 +110,28 @@ pub(crate) fn update_particle_contacts(
     candidates: &[u32],
     bodies: &BodySnapshot,
     method: ContactMethod,
-    visit: impl FnMut(&mut ContactState, &mut ContactDetail, &Contact),
+    visit: &impl Visit,
 ) {
     let ei = &bodies.ellipse[i];
+    let disc = ei.is_circle();
     // The Verlet list's candidates include pairs within the skin;
-    // `ellipse_ellipse` rejects those whose bounding circles do not overlap
-    // before anything else.
+    // `ellipse_ellipse` and `circle_overlap` reject those whose bounding
+    // circles do not overlap before anything else.
     merge_sorted(
         old,
         out,
         candidates.iter().copied(),
-        |j, warm| ellipse_ellipse(ei, &bodies.ellipse[j as usize], method, warm),
+        |j, prev| {
+            let ej = &bodies.ellipse[j as usize];
+            if disc && ej.is_circle() {
+                circle_overlap(ei.center, ei.a, ej.center, ej.a).map(|o| match o {
+                    CircleOverlap::Lens(lens) => Found::Circles(lens),
+                    CircleOverlap::Inside(c) => Found::General(c),
+                })
+            } else {
+                ellipse_ellipse(ei, ej, method, prev.and_then(ContactState::warm_start)).map(Found::from)
+            }
+        },
         visit,
     );
 }
@@ -93,7 +143,7 @@ pub(crate) fn update_wall_contacts(
     out: &mut ContactLists,
     bodies: &BodySnapshot,
     walls: &WallSnapshot,
-    visit: impl FnMut(&mut ContactState, &mut ContactDetail, &Contact),
+    visit: &impl Visit,
 ) {
     let e = &bodies.ellipse[i];
     let reach = e.bounding_radius();
@@ -107,7 +157,7 @@ pub(crate) fn update_wall_contacts(
             if !wall.active || wall.segment.signed_distance(e.center) >= reach {
                 return None;
             }
-            ellipse_wall(e, &wall.segment)
+            ellipse_wall(e, &wall.segment).map(Found::from)
         },
         visit,
     );

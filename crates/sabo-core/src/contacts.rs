@@ -19,12 +19,14 @@ use bevy_ecs::prelude::*;
 
 use crate::broad_phase::BroadPhaseGrid;
 use crate::contact_force::LawContext;
-use crate::contact_lists::{GeometryMethod, update_particle_contacts, update_wall_contacts};
+use crate::contact_lists::{GeometryMethod, Visit, update_particle_contacts, update_wall_contacts};
 use crate::contact_store::ContactStore;
 use crate::force_sums::ForceAccumulator;
 use crate::parallel::ParallelThreshold;
 use crate::snapshot::{BodySnapshot, WallSnapshot};
-use crate::{ContactLawParams, Diagnostics, Materials, RollingResistanceParams, Thickness, TimeStep};
+use crate::{
+    ContactDetail, ContactLawParams, ContactState, Diagnostics, Materials, RollingResistanceParams, Thickness, TimeStep,
+};
 
 /// The contacts system (in [`crate::SimSet::NarrowPhase`]): every
 /// owner's contacts rewritten from its candidates, the force of every
@@ -100,11 +102,16 @@ pub fn contacts(
             grid.candidates(i),
             &bodies,
             method,
-            |c, d, g| ctx.particle_pair(i, c, d, g),
+            &PairLaw { ctx: &ctx, owner: i },
         );
-        update_wall_contacts(i, old.walls, &mut new.walls, &bodies, &walls, |c, d, g| {
-            ctx.wall(i, c, d, g)
-        });
+        update_wall_contacts(
+            i,
+            old.walls,
+            &mut new.walls,
+            &bodies,
+            &walls,
+            &WallLaw { ctx: &ctx, owner: i },
+        );
         // The forces onto the segment's particles, while the records are
         // in cache ([`crate::force_sums`]).
         let base = i - i % crate::parallel::CHUNK;
@@ -114,4 +121,30 @@ pub fn contacts(
     let d = diagnostics.bypass_change_detection();
     d.clamps.long_chord += long_chord.into_inner();
     d.clamps.short_chord += short_chord.into_inner();
+}
+
+/// The contact law at each particle contact of `owner` ([`LawContext::particle_pair`]).
+struct PairLaw<'a, 'c> {
+    ctx: &'a LawContext<'c>,
+    owner: usize,
+}
+
+impl Visit for PairLaw<'_, '_> {
+    #[inline]
+    fn visit(&self, c: &mut ContactState, d: &mut ContactDetail, g: &impl sabo_geom::ContactGeometry) {
+        self.ctx.particle_pair(self.owner, c, d, g);
+    }
+}
+
+/// The contact law at each wall contact of `owner` ([`LawContext::wall`]).
+struct WallLaw<'a, 'c> {
+    ctx: &'a LawContext<'c>,
+    owner: usize,
+}
+
+impl Visit for WallLaw<'_, '_> {
+    #[inline]
+    fn visit(&self, c: &mut ContactState, d: &mut ContactDetail, g: &impl sabo_geom::ContactGeometry) {
+        self.ctx.wall(self.owner, c, d, g);
+    }
 }

@@ -20,7 +20,8 @@
 //!     ([`ContactMethod::Implicit`]): j's implicit function along i's
 //!     parametric boundary, a trigonometric polynomial of degree 2, whose
 //!     sign changes are the intersection points;
-//!   - [`circle_circle()`]: the exact closed form for two circles;
+//!   - [`circle_circle()`]: the exact closed form for two circles, and
+//!     [`circle_overlap()`], its lean form for the contact pass;
 //!   - [`ellipse_wall()`]: an ellipse against a straight wall segment;
 //!   - [`ellipse_ellipse()`]: the dispatcher by method.
 //! - [`trig`]: the trigonometric polynomials and root searches the
@@ -43,7 +44,10 @@ pub mod ellipse;
 pub mod trig;
 pub mod wall;
 
-pub use contact::{Contact, ContactKind, ContactMethod, WarmStart, circle_circle, ellipse_ellipse, ellipse_wall};
+pub use contact::{
+    CircleLens, CircleOverlap, Contact, ContactGeometry, ContactKind, ContactMethod, WarmStart, circle_circle,
+    circle_overlap, ellipse_ellipse, ellipse_wall,
+};
 pub use ellipse::Ellipse;
 pub use glam::DVec2;
 pub use wall::Wall;

@@ -8,7 +8,9 @@
 //! - [`ellipse_ellipse_implicit`]: the default method, j's implicit
 //!   function along i's parametric boundary;
 //! - [`ellipse_ellipse_ray`]: the paper's ray distance (eqs. 4-11);
-//! - [`circle_circle()`](circle_circle()): the closed form for two circles;
+//! - [`circle_circle()`](circle_circle()): the closed form for two circles,
+//!   and its lean form [`circle_overlap()`](circle_overlap()), whose
+//!   ordinary crossing ([`CircleLens`]) computes each quantity on demand;
 //! - [`ellipse_wall()`](ellipse_wall()): an ellipse against a wall segment;
 //! - `builders`: the contact from the geometry the methods find (a lens of
 //!   two intersection points, four crossings, one body inside the other).
@@ -24,7 +26,7 @@ pub mod ellipse_ellipse_ray;
 pub mod ellipse_wall;
 
 pub(crate) use builders::{arc_bisector_scaled, contained, crossing, lens_from_params, overlap_along};
-pub use circle_circle::circle_circle;
+pub use circle_circle::{CircleLens, CircleOverlap, circle_circle, circle_overlap};
 pub use ellipse_ellipse::ellipse_ellipse;
 pub use ellipse_wall::ellipse_wall;
 
@@ -134,6 +136,82 @@ pub struct Contact {
     pub overlap: f64,
     /// State for warm-starting the next query of the same pair.
     pub warm: WarmStart,
+}
+
+/// What a contact's user reads of its geometry, whatever holds it: a
+/// whole [`Contact`], or a lean form that computes each quantity when it
+/// is asked for ([`CircleLens`]). Each accessor is the [`Contact`] field of
+/// the same name, with the same conventions.
+pub trait ContactGeometry {
+    /// [`Contact::kind`].
+    fn kind(&self) -> ContactKind;
+    /// [`Contact::point`].
+    fn point(&self) -> DVec2;
+    /// [`Contact::width`].
+    fn width(&self) -> f64;
+    /// [`Contact::normal`].
+    fn normal(&self) -> DVec2;
+    /// [`Contact::tangent`].
+    fn tangent(&self) -> DVec2;
+    /// [`Contact::lever_i`].
+    fn lever_i(&self) -> DVec2;
+    /// [`Contact::lever_j`].
+    fn lever_j(&self) -> DVec2;
+    /// [`Contact::curvature_radius_i`].
+    fn curvature_radius_i(&self) -> f64;
+    /// [`Contact::curvature_radius_j`].
+    fn curvature_radius_j(&self) -> f64;
+    /// [`Contact::overlap`].
+    fn overlap(&self) -> f64;
+    /// [`Contact::warm`].
+    fn warm(&self) -> WarmStart;
+}
+
+impl ContactGeometry for Contact {
+    #[inline]
+    fn kind(&self) -> ContactKind {
+        self.kind
+    }
+    #[inline]
+    fn point(&self) -> DVec2 {
+        self.point
+    }
+    #[inline]
+    fn width(&self) -> f64 {
+        self.width
+    }
+    #[inline]
+    fn normal(&self) -> DVec2 {
+        self.normal
+    }
+    #[inline]
+    fn tangent(&self) -> DVec2 {
+        self.tangent
+    }
+    #[inline]
+    fn lever_i(&self) -> DVec2 {
+        self.lever_i
+    }
+    #[inline]
+    fn lever_j(&self) -> DVec2 {
+        self.lever_j
+    }
+    #[inline]
+    fn curvature_radius_i(&self) -> f64 {
+        self.curvature_radius_i
+    }
+    #[inline]
+    fn curvature_radius_j(&self) -> f64 {
+        self.curvature_radius_j
+    }
+    #[inline]
+    fn overlap(&self) -> f64 {
+        self.overlap
+    }
+    #[inline]
+    fn warm(&self) -> WarmStart {
+        self.warm
+    }
 }
 
 impl Contact {

@@ -5,6 +5,7 @@
 //!   method itself on circles (`implicit::contact`, which `ellipse_ellipse`
 //!   bypasses for circles) against the lens chord `x = (d^2 + r1^2 -
 //!   r2^2) / (2d)`, half chord `h = sqrt(r1^2 - x^2)`, and containment;
+//!   `circle_overlap`, the lean form, equal to `circle_circle` bit for bit;
 //! - an ellipse against a wall segment (`sabo_geom::ellipse_wall`): support
 //!   distance `sqrt(a^2 nx^2 + b^2 ny^2)` in the ellipse's frame, the
 //!   intersection with the wall line from the quadratic solved here,
@@ -17,7 +18,8 @@ use proptest::prelude::*;
 use proptest::test_runner::TestCaseError;
 use sabo_geom::contact::ellipse_ellipse_implicit as implicit;
 use sabo_geom::{
-    Contact, ContactKind, ContactMethod, DVec2, Ellipse, Wall, WarmStart, circle_circle, ellipse_ellipse, ellipse_wall,
+    CircleOverlap, Contact, ContactGeometry, ContactKind, ContactMethod, DVec2, Ellipse, Wall, WarmStart,
+    circle_circle, circle_overlap, ellipse_ellipse, ellipse_wall,
 };
 use std::cell::RefCell;
 use std::collections::BTreeMap;
@@ -205,6 +207,38 @@ fn equal(got: Option<&Contact>, want: Option<&Contact>, tol: f64, tol_n: f64, wh
 /// from a gap of a whole radius through grazing (1e-12 .. 1e-6 of the
 /// smaller radius, either side) to one circle inside the other, or with
 /// coincident centres (one in eight), or equal radii (one in eight).
+/// The lens of two crossing circles by the formulas of `circle_circle`'s
+/// documentation, in the order of operations `circle_circle` used before
+/// its lean form (`circle_overlap`) existed: `n = e / d`, `x = (d^2 + ri^2
+/// - rj^2) / (2 d)`, `h = sqrt(max(ri^2 - x^2, 0))`, `point = ci + n x`,
+/// `P1,2 = point -/+ t h`, `r_i = point - ci`, `r_j = point - cj`,
+/// `overlap = (ri + rj) - d`.
+fn stored_lens(ci: DVec2, ri: f64, cj: DVec2, rj: f64) -> Contact {
+    let e = cj - ci;
+    let d2 = e.length_squared();
+    let d = d2.sqrt();
+    let n = e / d;
+    let t = perp(n);
+    let x = (d2 + ri * ri - rj * rj) / (2.0 * d);
+    let h = (ri * ri - x * x).max(0.0).sqrt();
+    let point = ci + n * x;
+    Contact {
+        kind: ContactKind::Lens,
+        p1: point - t * h,
+        p2: point + t * h,
+        point,
+        width: 2.0 * h,
+        normal: n,
+        tangent: t,
+        lever_i: point - ci,
+        lever_j: point - cj,
+        curvature_radius_i: ri,
+        curvature_radius_j: rj,
+        overlap: (ri + rj) - d,
+        warm: WarmStart::default(),
+    }
+}
+
 fn circle_pair() -> impl Strategy<Value = (DVec2, f64, DVec2, f64, &'static str)> {
     (
         0.1f64..2.0,
@@ -276,6 +310,32 @@ fn circles_equal_the_closed_form() {
                 for method in [ContactMethod::Implicit, ContactMethod::PaperRay] {
                     let e = ellipse_ellipse(&si.ellipse(), &sj.ellipse(), method, None);
                     prop_assert_eq!(e, got, "{:?}", method);
+                }
+                // The lean form the contact pass of a disc world reads, and
+                // `circle_circle` built on it, give every quantity bit for
+                // bit as the formulas in their order of operations
+                // (`stored_lens`): no disc result moved with the lean form.
+                match (circle_overlap(ci, ri, cj, rj), &got) {
+                    (None, None) => {}
+                    (Some(CircleOverlap::Inside(c)), Some(g)) => prop_assert_eq!(&c, g),
+                    (Some(CircleOverlap::Lens(l)), Some(got)) => {
+                        prop_assert_eq!(&l.contact(), got);
+                        let g = &stored_lens(ci, ri, cj, rj);
+                        prop_assert_eq!(g, got);
+                        let bits = |v: DVec2| (v.x.to_bits(), v.y.to_bits());
+                        prop_assert_eq!(l.kind(), g.kind);
+                        prop_assert_eq!(bits(l.point()), bits(g.point));
+                        prop_assert_eq!(bits(l.normal()), bits(g.normal));
+                        prop_assert_eq!(bits(l.tangent()), bits(g.tangent));
+                        prop_assert_eq!(bits(l.lever_i()), bits(g.lever_i));
+                        prop_assert_eq!(bits(l.lever_j()), bits(g.lever_j));
+                        prop_assert_eq!(l.width().to_bits(), g.width.to_bits());
+                        prop_assert_eq!(l.overlap().to_bits(), g.overlap.to_bits());
+                        prop_assert_eq!(l.curvature_radius_i().to_bits(), g.curvature_radius_i.to_bits());
+                        prop_assert_eq!(l.curvature_radius_j().to_bits(), g.curvature_radius_j.to_bits());
+                        prop_assert_eq!(l.warm(), g.warm);
+                    }
+                    (lean, full) => prop_assert!(false, "circle_overlap {lean:?} against circle_circle {full:?}"),
                 }
                 Ok(())
             },
