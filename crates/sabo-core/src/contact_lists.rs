@@ -12,7 +12,7 @@ use sabo_geom::{
 
 use crate::contact_store::ContactLists;
 use crate::snapshot::{BodySnapshot, WallSnapshot};
-use crate::{ContactDetail, ContactState};
+use crate::{ContactDetail, ContactState, WallBody};
 
 /// The ellipse-ellipse contact method in force (circles always take the
 /// exact closed form).
@@ -147,17 +147,27 @@ pub(crate) fn update_wall_contacts(
 ) {
     let e = &bodies.ellipse[i];
     let reach = e.bounding_radius();
+    // Removed walls, then bounding-circle rejection before the exact test
+    // (written so that a NaN distance goes on to the exact test).
+    #[expect(
+        clippy::neg_cmp_op_on_partial_ord,
+        reason = "a NaN distance is not rejected here: the exact test has the last word, as it always had"
+    )]
+    let near = |wall: &WallBody| wall.active && !(wall.segment.signed_distance(e.center) >= reach);
+    // A particle away from every wall and without wall contacts (most of
+    // a bed) only closes its empty run: a tight loop over the walls
+    // instead of the merge's.
+    if old.is_empty() && !walls.0.iter().any(near) {
+        out.close_owner();
+        return;
+    }
     merge_sorted(
         old,
         out,
         0..walls.0.len() as u32,
         |w, _| {
             let wall = &walls.0[w as usize];
-            // Removed walls, then bounding-circle rejection before the exact test.
-            if !wall.active || wall.segment.signed_distance(e.center) >= reach {
-                return None;
-            }
-            ellipse_wall(e, &wall.segment).map(Found::from)
+            near(wall).then(|| ellipse_wall(e, &wall.segment).map(Found::from))?
         },
         visit,
     );

@@ -75,9 +75,11 @@ impl SegmentSums {
             out[i - base].0 += c.force_on_owner;
             out[i - base].1 += c.moment_on_owner;
         }
-        let mut tally = self.tally;
-        tally.owner(i as u32, pc, wc, bodies);
-        self.tally = tally;
+        // An owner without contacts (most of a falling bed) adds nothing
+        // to the tally.
+        if !(pc.is_empty() && wc.is_empty()) {
+            self.tally.owner(i as u32, pc, wc, bodies);
+        }
     }
 }
 
