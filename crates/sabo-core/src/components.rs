@@ -17,7 +17,7 @@
 
 use bevy_ecs::component::Component;
 use glam::DVec2;
-use sabo_geom::{ContactGeometry, ContactKind, Ellipse, WarmStart, perp};
+use sabo_geom::{ContactGeometry, ContactKind, Ellipse, perp};
 
 use crate::law::{ContactForce, SpringState};
 
@@ -146,7 +146,7 @@ pub struct Force {
 
 /// One particle-particle or particle-wall contact with its history, kept
 /// compact (128 bytes): the step reads only what it carries to the next
-/// step (partner, age, springs, warm start) and writes its results (forces
+/// step (partner, age, springs) and writes its results (forces
 /// and moments for the sums, overlap and kind for the guards). The report's
 /// view ([`ContactDetail`]) lies beside it in the
 /// [`crate::contact_store::ContactStore`], and the full geometry of the
@@ -160,8 +160,6 @@ pub struct ContactState {
     pub age: u32,
     /// Accumulated spring forces (eqs. 14, 16).
     pub springs: SpringState,
-    /// State for warm-starting the next geometry query of the pair.
-    pub warm: WarmStart,
     /// Force on the owner (N): `-f_n n - f_s t` (docs/physics.md section 4).
     pub force_on_owner: DVec2,
     /// Moment of that force about the owner's centre, `cross(r_i, F_i)`.
@@ -263,7 +261,6 @@ impl ContactState {
             partner,
             age: 0,
             springs: SpringState::default(),
-            warm: WarmStart::default(),
             force_on_owner: DVec2::ZERO,
             moment_on_owner: 0.0,
             moment_on_partner: 0.0,
@@ -274,22 +271,15 @@ impl ContactState {
         }
     }
 
-    /// The state to warm-start the next geometry query of the pair from,
-    /// or none: a new contact, or one whose owner changed at a reordering
-    /// ([`ContactState::seen_from_partner`]), starts cold.
-    #[inline]
-    pub fn warm_start(&self) -> Option<WarmStart> {
-        (!self.warm.p1.x.is_nan()).then_some(self.warm)
-    }
-
     /// The same contact owned by its partner, whose new partner is
     /// `owner`: the force on the owner reversed, the two moments
     /// exchanged, the rolling spring's moment (on the owner) reversed.
     /// The spring forces `e_n`, `e_s` are unchanged: the normal, the
     /// tangent and the relative displacement all reverse, so their
     /// components along each other do not (docs/physics.md sections 2-4).
-    /// The warm start is the old owner's and is dropped: the next query
-    /// starts cold. (The force and moments are the last step's results,
+    /// (Its warm start, which the store keeps beside the record, is the
+    /// old owner's: the store drops it, [`crate::contact_store::COLD`], and the
+    /// next query starts cold.) (The force and moments are the last step's results,
     /// which the next contacts pass computes again before anything sums
     /// them; they are turned only so that the record stays true.)
     pub fn seen_from_partner(&self, owner: u32) -> Self {
@@ -298,10 +288,6 @@ impl ContactState {
             springs: SpringState {
                 rolling: -self.springs.rolling,
                 ..self.springs
-            },
-            warm: WarmStart {
-                p1: DVec2::NAN,
-                p2: DVec2::NAN,
             },
             force_on_owner: -self.force_on_owner,
             moment_on_owner: self.moment_on_partner,
@@ -312,8 +298,8 @@ impl ContactState {
 
     /// Keeps what the step needs of this step's geometry, and in `detail`
     /// what the report needs.
+    /// (The warm start goes beside the record, into the store's lists.)
     pub(crate) fn set_geometry(&mut self, g: &impl ContactGeometry, detail: &mut ContactDetail) {
-        self.warm = g.warm();
         self.overlap = g.overlap();
         self.kind = g.kind();
         detail.point = g.point();
@@ -381,14 +367,16 @@ mod tests {
 
     #[test]
     fn contact_record_stays_compact() {
-        // The step walks every contact record twice (the contacts pass,
-        // the force sums): 128 bytes of step state (104 before the rolling
-        // spring of issue 19, 112 before the damping cache of issue 18);
-        // the 56 bytes of report detail lie in their own array since issue
-        // 18 (issue 8; the record with the whole geometry was 264).
+        // The step walks every contact record once: 96 bytes of step state
+        // since the warm start (32 bytes, which two circles never use) went
+        // beside the record (128 before; 104 before the rolling spring of
+        // issue 19, 112 before the damping cache of issue 18); the 56 bytes
+        // of report detail lie in their own array since issue 18 (issue 8;
+        // the record with the whole geometry was 264).
         assert_eq!(std::mem::size_of::<ContactDetail>(), 56);
+        assert_eq!(std::mem::size_of::<sabo_geom::WarmStart>(), 32);
         assert!(
-            std::mem::size_of::<ContactState>() <= 128,
+            std::mem::size_of::<ContactState>() <= 96,
             "{}",
             std::mem::size_of::<ContactState>()
         );

@@ -7,10 +7,11 @@
 
 use bevy_ecs::prelude::*;
 use sabo_geom::{
-    CircleLens, CircleOverlap, Contact, ContactGeometry, ContactMethod, circle_overlap, ellipse_ellipse, ellipse_wall,
+    CircleLens, CircleOverlap, Contact, ContactGeometry, ContactMethod, WarmStart, circle_overlap, ellipse_ellipse,
+    ellipse_wall,
 };
 
-use crate::contact_store::ContactLists;
+use crate::contact_store::{ContactLists, warm_start};
 use crate::snapshot::{BodySnapshot, WallSnapshot};
 use crate::{ContactDetail, ContactState, WallBody};
 
@@ -46,8 +47,8 @@ pub(crate) trait Visit {
 
 /// Writes a contact list sorted by partner from the old one: `partners`
 /// are the possible partners in increasing order, `query(j, old)` the
-/// geometry of the pair with `j` (given the old contact, if any, for its
-/// warm start), `None` when they do not touch. A contact that goes on keeps its history
+/// geometry of the pair with `j` (given the old contact's place in `old`,
+/// if any, for its warm start), `None` when they do not touch. A contact that goes on keeps its history
 /// (age + 1), a new one starts without, the others are dropped; the new
 /// list, appended to `out` and closed there, is sorted as the old one.
 /// `visit` sees every contact that goes on or starts, with its age
@@ -60,7 +61,7 @@ fn merge_sorted(
     old: &[ContactState],
     out: &mut ContactLists,
     partners: impl Iterator<Item = u32>,
-    mut query: impl FnMut(u32, Option<&ContactState>) -> Option<Found>,
+    mut query: impl FnMut(u32, Option<usize>) -> Option<Found>,
     visit: &impl Visit,
 ) {
     let mut read = 0;
@@ -72,7 +73,7 @@ fn merge_sorted(
         if prev.is_some() {
             read += 1;
         }
-        if let Some(found) = query(j, prev.map(|k| &old[k])) {
+        if let Some(found) = query(j, prev) {
             // Written in its place at once (one copy of the record).
             let (c, d) = match prev {
                 Some(k) => {
@@ -83,15 +84,18 @@ fn merge_sorted(
                 None => out.push_default(ContactState::new(j)),
             };
             // One arm per kind of geometry: each is compiled on its own,
-            // the circles' without the general `Contact`.
+            // the circles' without the general `Contact` (and without a
+            // warm start, which two circles never have).
             match found {
                 Found::Circles(g) => {
                     c.set_geometry(&g, d);
                     visit.visit(c, d, &g);
+                    out.set_warm(g.warm());
                 }
                 Found::General(g) => {
                     c.set_geometry(&g, d);
                     visit.visit(c, d, &g);
+                    out.set_warm(g.warm());
                 }
             }
         }
@@ -105,7 +109,7 @@ fn merge_sorted(
 /// bit for bit, as [`ellipse_ellipse`] gives them.
 pub(crate) fn update_particle_contacts(
     i: usize,
-    old: &[ContactState],
+    (old, old_warm): (&[ContactState], &[WarmStart]),
     out: &mut ContactLists,
     candidates: &[u32],
     bodies: &BodySnapshot,
@@ -129,7 +133,9 @@ pub(crate) fn update_particle_contacts(
                     CircleOverlap::Inside(c) => Found::General(c),
                 })
             } else {
-                ellipse_ellipse(ei, ej, method, prev.and_then(ContactState::warm_start)).map(Found::from)
+                // A record beyond the warm starts held has the default one.
+                let warm = prev.map(|k| old_warm.get(k).copied().unwrap_or_default());
+                ellipse_ellipse(ei, ej, method, warm.and_then(warm_start)).map(Found::from)
             }
         },
         visit,

@@ -20,18 +20,43 @@ use std::sync::Mutex;
 
 use bevy_ecs::prelude::*;
 use rayon::prelude::*;
+use sabo_geom::WarmStart;
 
 use crate::parallel::CHUNK;
 use crate::segment_sums::SegmentSums;
 use crate::{ContactDetail, ContactState};
 
+/// The warm start of a contact whose owner changed at a reordering: the
+/// next query starts cold ([`ContactState::seen_from_partner`]).
+pub(crate) const COLD: WarmStart = WarmStart {
+    p1: glam::DVec2::NAN,
+    p2: glam::DVec2::NAN,
+};
+
+/// A stored contact: its record, its report detail and its warm start.
+pub(crate) type Stored = (ContactState, ContactDetail, WarmStart);
+
+/// The warm start to give a pair's next query from the stored one: none
+/// for [`COLD`].
+#[inline]
+pub(crate) fn warm_start(w: WarmStart) -> Option<WarmStart> {
+    (!w.p1.x.is_nan()).then_some(w)
+}
+
 /// One kind of contact list (particle or wall contacts) of a segment's
-/// owners: the records owner by owner, their details, and where each
-/// owner's run ends.
+/// owners: the records owner by owner, their details, their warm starts,
+/// and where each owner's run ends.
+///
+/// The warm starts lie beside the records, index by index, only as far as
+/// the last record whose warm start is not the default one: two circles
+/// and a particle at a wall never have one, so the lists of a disc world
+/// keep none, and its records are 96 bytes, not 128. A record beyond the
+/// end of `warm` has the default warm start.
 #[derive(Clone, Debug, Default)]
 pub struct ContactLists {
     records: Vec<ContactState>,
     details: Vec<ContactDetail>,
+    warm: Vec<WarmStart>,
     end: Vec<u32>,
 }
 
@@ -49,9 +74,12 @@ impl ContactLists {
     /// buffer's pages, where a fresh buffer's first touch costs page
     /// faults: 1,280-1,470 against 970-1,080 for the 5,000 steps of the
     /// falling 2,000 discs, with medians of 10 runs 3-6 % slower.)
-    fn clear_for(&mut self, expected: usize) {
+    /// The warm starts are sized the same way when the lists to be
+    /// rewritten had any (`warm`).
+    fn clear_for(&mut self, expected: usize, warm: bool) {
         self.records.clear();
         self.details.clear();
+        self.warm.clear();
         self.end.clear();
         let (low, want) = (expected + expected / 32 + 8, expected + expected / 16 + 8);
         if self.records.capacity() < low {
@@ -59,6 +87,9 @@ impl ContactLists {
         }
         if self.details.capacity() < low {
             self.details.reserve_exact(want);
+        }
+        if warm && self.warm.capacity() < low {
+            self.warm.reserve_exact(want);
         }
     }
 
@@ -81,11 +112,39 @@ impl ContactLists {
         &self.details[self.range(k)]
     }
 
+    /// The warm starts of the records in `range` that `warm` holds (the
+    /// first ones; the rest have the default).
+    #[inline]
+    fn warm_in(&self, range: Range<usize>) -> &[WarmStart] {
+        let n = self.warm.len();
+        &self.warm[range.start.min(n)..range.end.min(n)]
+    }
+
+    /// The warm start of each of the segment's `k`-th owner's records.
+    fn owner_warm(&self, k: usize) -> impl Iterator<Item = WarmStart> + '_ {
+        let range = self.range(k);
+        let held = self.warm_in(range.clone());
+        held.iter()
+            .copied()
+            .chain(std::iter::repeat_n(WarmStart::default(), range.len() - held.len()))
+    }
+
     /// Appends a contact of the owner being written.
     #[inline]
-    pub(crate) fn push(&mut self, record: ContactState, detail: ContactDetail) {
+    pub(crate) fn push(&mut self, (record, detail, warm): Stored) {
         self.records.push(record);
         self.details.push(detail);
+        self.set_warm(warm);
+    }
+
+    /// Sets the warm start of the record last appended (kept only from the
+    /// first one that is not the default on: see [`ContactLists`]).
+    #[inline]
+    pub(crate) fn set_warm(&mut self, warm: WarmStart) {
+        if !self.warm.is_empty() || warm != WarmStart::default() {
+            self.warm.resize(self.records.len() - 1, WarmStart::default());
+            self.warm.push(warm);
+        }
     }
 
     /// Appends `record` with a default detail for the owner being written
@@ -120,6 +179,8 @@ impl ContactLists {
 pub(crate) struct Owner<'a> {
     /// Its particle-particle contacts, sorted by partner.
     pub particles: &'a [ContactState],
+    /// The warm starts of the first of them (the rest have the default).
+    pub particle_warm: &'a [WarmStart],
     /// Its wall contacts, sorted by wall.
     pub walls: &'a [ContactState],
 }
@@ -140,8 +201,10 @@ pub struct Segment {
 impl Segment {
     /// Empties `self` to receive the rewrite of `old`.
     fn clear_for(&mut self, old: &Segment) {
-        self.particles.clear_for(old.particles.records.len());
-        self.walls.clear_for(old.walls.records.len());
+        self.particles
+            .clear_for(old.particles.records.len(), !old.particles.warm.is_empty());
+        self.walls
+            .clear_for(old.walls.records.len(), !old.walls.warm.is_empty());
         self.sums.clear();
     }
 
@@ -166,18 +229,13 @@ pub struct ContactStore {
 
 /// A particle contact whose owner is now named `a` and its partner `b`
 /// (new indices, or ids), given to the smaller of the two as `(owner,
-/// record, detail)`: as it was if that is `a`, else seen from the partner
-/// ([`ContactState::seen_from_partner`]).
-pub(crate) fn owned_by_smaller(
-    a: u32,
-    b: u32,
-    c: &ContactState,
-    d: &ContactDetail,
-) -> (u32, ContactState, ContactDetail) {
+/// (record, detail, warm start))`: as it was if that is `a`, else seen
+/// from the partner ([`ContactState::seen_from_partner`]), cold.
+pub(crate) fn owned_by_smaller(a: u32, b: u32, c: &ContactState, d: &ContactDetail, w: WarmStart) -> (u32, Stored) {
     if a < b {
-        (a, ContactState { partner: b, ..*c }, *d)
+        (a, (ContactState { partner: b, ..*c }, *d, w))
     } else {
-        (b, c.seen_from_partner(a), d.seen_from_partner())
+        (b, (c.seen_from_partner(a), d.seen_from_partner(), COLD))
     }
 }
 
@@ -234,6 +292,21 @@ impl ContactStore {
     pub fn wall_details(&self, i: usize) -> &[ContactDetail] {
         let (l, k) = self.lists(i, true);
         l.owner_details(k)
+    }
+
+    /// The warm start of each of particle `i`'s particle-particle contacts
+    /// (the parametric angles the next query of the pair starts from;
+    /// [`COLD`] after a reordering gave the contact to its partner).
+    pub(crate) fn particle_warm(&self, i: usize) -> impl Iterator<Item = WarmStart> + '_ {
+        let (l, k) = self.lists(i, false);
+        l.owner_warm(k)
+    }
+
+    /// The warm start of each of particle `i`'s wall contacts (always the
+    /// default one today, kept for the checkpoint's sake).
+    pub(crate) fn wall_warm(&self, i: usize) -> impl Iterator<Item = WarmStart> + '_ {
+        let (l, k) = self.lists(i, true);
+        l.owner_warm(k)
     }
 
     /// Every contact of one kind as `(owner, record, detail)`, in owner
@@ -293,17 +366,17 @@ impl ContactStore {
     }
 
     /// Replaces every contact: `lists(i)` gives owner `i`'s particle
-    /// contacts and wall contacts, each with its details (a restored
-    /// checkpoint).
+    /// contacts and wall contacts, each with its detail and warm start (a
+    /// restored checkpoint).
     pub(crate) fn replace<I>(&mut self, owners: I)
     where
-        I: IntoIterator<Item = (Vec<(ContactState, ContactDetail)>, Vec<(ContactState, ContactDetail)>)>,
+        I: IntoIterator<Item = (Vec<Stored>, Vec<Stored>)>,
     {
         let (mut pp, mut pw) = (Vec::new(), Vec::new());
         let mut n = 0;
         for (i, (pc, wc)) in owners.into_iter().enumerate() {
-            pp.extend(pc.into_iter().map(|(c, d)| (i as u32, c, d)));
-            pw.extend(wc.into_iter().map(|(c, d)| (i as u32, c, d)));
+            pp.extend(pc.into_iter().map(|c| (i as u32, c)));
+            pw.extend(wc.into_iter().map(|c| (i as u32, c)));
             n += 1;
         }
         self.fill(n, &pp, &pw);
@@ -320,36 +393,36 @@ impl ContactStore {
         assert_eq!(new_of_old.len(), self.owners, "one new index per owner");
         let (n_pp, n_pw) = self.counts();
         let (mut pp, mut pw) = (Vec::with_capacity(n_pp), Vec::with_capacity(n_pw));
-        for (i, c, d) in self.iter_particle_contacts() {
-            pp.push(owned_by_smaller(
-                new_of_old[i as usize],
-                new_of_old[c.partner as usize],
-                c,
-                d,
-            ));
-        }
-        for (i, c, d) in self.iter_wall_contacts() {
-            pw.push((new_of_old[i as usize], *c, *d));
+        for i in 0..self.owners {
+            let owner = new_of_old[i];
+            let list = self.particle_contacts(i).iter().zip(self.particle_details(i));
+            for ((c, d), w) in list.zip(self.particle_warm(i)) {
+                pp.push(owned_by_smaller(owner, new_of_old[c.partner as usize], c, d, w));
+            }
+            let list = self.wall_contacts(i).iter().zip(self.wall_details(i));
+            for ((c, d), w) in list.zip(self.wall_warm(i)) {
+                pw.push((owner, (*c, *d, w)));
+            }
         }
         // A pair is owned once and a particle meets a wall once: the keys
         // are unique, so the unstable sort gives one order.
-        pp.sort_unstable_by_key(|(owner, c, _)| (*owner, c.partner));
-        pw.sort_unstable_by_key(|(owner, c, _)| (*owner, c.partner));
+        pp.sort_unstable_by_key(|(owner, (c, ..))| (*owner, c.partner));
+        pw.sort_unstable_by_key(|(owner, (c, ..))| (*owner, c.partner));
         self.fill(self.owners, &pp, &pw);
     }
 
     /// Rebuilds the segments for `n` owners from every contact as
-    /// `(owner, record, detail)`, sorted by owner (and by partner within
+    /// `(owner, stored contact)`, sorted by owner (and by partner within
     /// an owner), particle contacts `pp` and wall contacts `pw`.
-    fn fill(&mut self, n: usize, pp: &[(u32, ContactState, ContactDetail)], pw: &[(u32, ContactState, ContactDetail)]) {
+    fn fill(&mut self, n: usize, pp: &[(u32, Stored)], pw: &[(u32, Stored)]) {
         self.segments.clear();
         self.segments.resize_with(n.div_ceil(CHUNK), Segment::default);
         let (mut p, mut w) = (0, 0);
         for i in 0..n {
             let seg = &mut self.segments[i / CHUNK];
             for (lists, all, at) in [(&mut seg.particles, pp, &mut p), (&mut seg.walls, pw, &mut w)] {
-                while let Some((_, c, d)) = all.get(*at).filter(|(owner, ..)| *owner as usize == i) {
-                    lists.push(*c, *d);
+                while let Some((_, c)) = all.get(*at).filter(|(owner, _)| *owner as usize == i) {
+                    lists.push(*c);
                     *at += 1;
                 }
                 lists.close_owner();
@@ -384,6 +457,7 @@ impl ContactStore {
                 let (p_end, w_end) = (seg.particles.end[k] as usize, seg.walls.end[k] as usize);
                 let old = Owner {
                     particles: &seg.particles.records[p..p_end],
+                    particle_warm: seg.particles.warm_in(p..p_end),
                     walls: &seg.walls.records[w..w_end],
                 };
                 write(base + k, old, spare, sums);
@@ -433,12 +507,12 @@ impl Drop for Spare<'_> {
 mod tests {
     use super::*;
 
-    fn contact(partner: u32) -> (ContactState, ContactDetail) {
+    fn contact(partner: u32) -> Stored {
         let d = ContactDetail {
             width: f64::from(partner),
             ..ContactDetail::default()
         };
-        (ContactState::new(partner), d)
+        (ContactState::new(partner), d, WarmStart::default())
     }
 
     /// Owners across several segments keep their own runs through a
@@ -496,11 +570,10 @@ mod tests {
                     for c in old.particles {
                         let mut c = *c;
                         c.age += 1;
-                        new.particles.push(c, contact(c.partner).1);
+                        new.particles.push((c, contact(c.partner).1, WarmStart::default()));
                     }
                     if old.particles.len() < i % 4 {
-                        let (c, d) = contact(i as u32 + 1 + old.particles.len() as u32);
-                        new.particles.push(c, d);
+                        new.particles.push(contact(i as u32 + 1 + old.particles.len() as u32));
                     }
                     new.particles.close_owner();
                     new.walls.close_owner();

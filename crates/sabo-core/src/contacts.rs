@@ -97,7 +97,7 @@ pub fn contacts(
         let (p0, w0) = (new.particles.records().len(), new.walls.records().len());
         update_particle_contacts(
             i,
-            old.particles,
+            (old.particles, old.particle_warm),
             &mut new.particles,
             grid.candidates(i),
             &bodies,

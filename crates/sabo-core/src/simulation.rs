@@ -785,7 +785,13 @@ impl Simulation {
         let mut out: Vec<PairContact> = store
             .iter_particle_contacts()
             .map(|(owner, c, d)| {
-                let (i, state, detail) = owned_by_smaller(ids[owner as usize], ids[c.partner as usize], c, d);
+                let (i, (state, detail, _)) = owned_by_smaller(
+                    ids[owner as usize],
+                    ids[c.partner as usize],
+                    c,
+                    d,
+                    sabo_geom::WarmStart::default(),
+                );
                 PairContact {
                     i,
                     j: state.partner,

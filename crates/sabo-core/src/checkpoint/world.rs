@@ -30,7 +30,7 @@ use sabo_geom::{ContactKind, WarmStart};
 
 use super::{CheckpointError, Decoder, Encoder};
 use crate::contact_lists::GeometryMethod;
-use crate::contact_store::ContactStore;
+use crate::contact_store::{ContactStore, Stored};
 use crate::guards::{GuardKind, GuardLimits, GuardTrip, Guards, OverlapContact};
 use crate::law::{ClampCount, SpringState};
 use crate::{
@@ -76,13 +76,13 @@ fn rolling_on(world: &World) -> bool {
         .is_some_and(|r| r.0.is_some())
 }
 
-fn put_contact(e: &mut Encoder, c: &ContactState, d: &ContactDetail) {
+fn put_contact(e: &mut Encoder, (c, d, warm): (&ContactState, &ContactDetail, WarmStart)) {
     e.u32(c.partner);
     e.u32(c.age);
     e.f64(c.springs.normal);
     e.f64(c.springs.shear);
-    e.vec2(c.warm.p1);
-    e.vec2(c.warm.p2);
+    e.vec2(warm.p1);
+    e.vec2(warm.p2);
     e.vec2(c.force_on_owner);
     e.f64(c.moment_on_owner);
     e.f64(c.moment_on_partner);
@@ -104,7 +104,7 @@ fn put_contact(e: &mut Encoder, c: &ContactState, d: &ContactDetail) {
 /// Bytes of one encoded contact, for the length check of a list.
 const CONTACT_BYTES: usize = 2 * 4 + 2 * 8 + 2 * 16 + 16 + 3 * 8 + 1 + 1 + 2 * 16 + 3 * 8;
 
-fn get_contact(d: &mut Decoder) -> Result<(ContactState, ContactDetail), CheckpointError> {
+fn get_contact(d: &mut Decoder) -> Result<Stored, CheckpointError> {
     let (partner, age) = (d.u32()?, d.u32()?);
     let springs = SpringState {
         normal: d.f64()?,
@@ -137,7 +137,6 @@ fn get_contact(d: &mut Decoder) -> Result<(ContactState, ContactDetail), Checkpo
         partner,
         age,
         springs,
-        warm,
         force_on_owner,
         moment_on_owner,
         moment_on_partner,
@@ -146,17 +145,22 @@ fn get_contact(d: &mut Decoder) -> Result<(ContactState, ContactDetail), Checkpo
         slipping,
         damping: crate::DampingCache::NONE,
     };
-    Ok((contact, detail))
+    Ok((contact, detail, warm))
 }
 
-fn put_contacts(e: &mut Encoder, list: &[ContactState], details: &[ContactDetail]) {
+fn put_contacts<'a>(
+    e: &mut Encoder,
+    list: &'a [ContactState],
+    details: &'a [ContactDetail],
+    warm: impl Iterator<Item = WarmStart>,
+) {
     e.len(list.len());
-    for (c, d) in list.iter().zip(details) {
-        put_contact(e, c, d);
+    for ((c, d), w) in list.iter().zip(details).zip(warm) {
+        put_contact(e, (c, d, w));
     }
 }
 
-fn get_contacts(d: &mut Decoder) -> Result<Vec<(ContactState, ContactDetail)>, CheckpointError> {
+fn get_contacts(d: &mut Decoder) -> Result<Vec<Stored>, CheckpointError> {
     let n = d.len(CONTACT_BYTES)?;
     (0..n).map(|_| get_contact(d)).collect()
 }
@@ -371,8 +375,8 @@ struct SavedParticle {
     mass: MassProperties,
     material: MaterialId,
     force: Force,
-    contacts: Vec<(ContactState, ContactDetail)>,
-    wall_contacts: Vec<(ContactState, ContactDetail)>,
+    contacts: Vec<Stored>,
+    wall_contacts: Vec<Stored>,
 }
 
 /// Bytes of a particle without its contact lists.
@@ -462,8 +466,13 @@ pub fn capture(world: &mut World) -> Result<Vec<u8>, CheckpointError> {
         e.u8((material.0 >> 8) as u8);
         e.vec2(force.force);
         e.f64(force.moment);
-        for (list, details) in contacts(k) {
-            put_contacts(&mut e, list, details);
+        let [(pc, pd), (wc, wd)] = contacts(k);
+        if k < store.len() {
+            put_contacts(&mut e, pc, pd, store.particle_warm(k));
+            put_contacts(&mut e, wc, wd, store.wall_warm(k));
+        } else {
+            e.len(0);
+            e.len(0);
         }
     }
     e.len(walls.len());
@@ -597,7 +606,7 @@ pub fn restore(world: &mut World, bytes: &[u8]) -> Result<(), CheckpointError> {
     }
     if rolling_on(world) {
         for p in &mut particles {
-            for (c, _) in p.contacts.iter_mut().chain(p.wall_contacts.iter_mut()) {
+            for (c, ..) in p.contacts.iter_mut().chain(p.wall_contacts.iter_mut()) {
                 c.springs.rolling = d.f64()?;
             }
         }
