@@ -555,6 +555,43 @@ mod tests {
         assert_eq!((p, w), want);
     }
 
+    /// Warm starts are kept only from the first record that has one
+    /// other than the default: a run of default ones (two circles, walls)
+    /// keeps none, every record reads back the warm start it was given,
+    /// and the reordering's cold marker survives a replace.
+    #[test]
+    fn warm_starts_are_kept_from_the_first_one_that_is_not_the_default() {
+        let w = |x: f64| WarmStart {
+            p1: glam::DVec2::new(x, 0.0),
+            p2: glam::DVec2::new(0.0, x),
+        };
+        let mut lists = ContactLists::default();
+        for k in 0..3 {
+            lists.push(contact(k));
+        }
+        lists.close_owner();
+        assert!(lists.warm.is_empty(), "default warm starts are not stored");
+        lists.push(contact(5));
+        lists.push((ContactState::new(6), ContactDetail::default(), w(0.5)));
+        lists.push(contact(7));
+        lists.close_owner();
+        assert_eq!(lists.warm.len(), 6, "stored from the first one on, padded before it");
+        let got: Vec<_> = lists.owner_warm(1).collect();
+        assert_eq!(got, vec![WarmStart::default(), w(0.5), WarmStart::default()]);
+        assert_eq!(lists.owner_warm(0).count(), 3);
+
+        // Through the store: a replace with a cold and a warm contact.
+        let mut store = ContactStore::default();
+        let cold = (ContactState::new(1), ContactDetail::default(), COLD);
+        let warm = (ContactState::new(2), ContactDetail::default(), w(0.25));
+        store.replace([(vec![cold, warm], vec![]), (vec![], vec![contact(0)])]);
+        let got: Vec<_> = store.particle_warm(0).collect();
+        assert!(got[0].p1.x.is_nan() && warm_start(got[0]).is_none(), "cold stays cold");
+        assert_eq!(warm_start(got[1]), Some(w(0.25)));
+        assert_eq!(store.wall_warm(1).collect::<Vec<_>>(), vec![WarmStart::default()]);
+        assert!(store.segments()[0].walls.warm.is_empty());
+    }
+
     /// The serial and the parallel update write the same segments.
     #[test]
     fn update_is_the_same_serial_and_parallel() {
