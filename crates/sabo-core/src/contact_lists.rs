@@ -7,11 +7,10 @@
 
 use bevy_ecs::prelude::*;
 use sabo_geom::{
-    CircleLens, CircleOverlap, Contact, ContactGeometry, ContactMethod, WarmStart, circle_overlap, ellipse_ellipse,
-    ellipse_wall,
+    CircleLens, CircleOverlap, Contact, ContactGeometry, ContactMethod, circle_overlap, ellipse_ellipse, ellipse_wall,
 };
 
-use crate::contact_store::{ContactLists, warm_start};
+use crate::contact_store::{ContactLists, WarmRun, warm_start};
 use crate::snapshot::{BodySnapshot, WallSnapshot};
 use crate::{ContactDetail, ContactState, WallBody};
 
@@ -109,7 +108,7 @@ fn merge_sorted(
 /// bit for bit, as [`ellipse_ellipse`] gives them.
 pub(crate) fn update_particle_contacts(
     i: usize,
-    (old, old_warm): (&[ContactState], &[WarmStart]),
+    (old, old_warm): (&[ContactState], WarmRun),
     out: &mut ContactLists,
     candidates: &[u32],
     bodies: &BodySnapshot,
@@ -133,8 +132,7 @@ pub(crate) fn update_particle_contacts(
                     CircleOverlap::Inside(c) => Found::General(c),
                 })
             } else {
-                // A record beyond the warm starts held has the default one.
-                let warm = prev.map(|k| old_warm.get(k).copied().unwrap_or_default());
+                let warm = prev.map(|k| old_warm.get(k));
                 ellipse_ellipse(ei, ej, method, warm.and_then(warm_start)).map(Found::from)
             }
         },

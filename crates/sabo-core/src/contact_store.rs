@@ -137,11 +137,14 @@ impl ContactLists {
         self.set_warm(warm);
     }
 
-    /// Sets the warm start of the record last appended (kept only from the
-    /// first one that is not the default on: see [`ContactLists`]).
+    /// Sets the warm start of the record last appended. Only one that is
+    /// not the default is stored (with defaults for the records before it
+    /// that have none), so for two circles, whose warm start is the
+    /// default by construction, the call compiles to nothing: see
+    /// [`ContactLists`].
     #[inline]
     pub(crate) fn set_warm(&mut self, warm: WarmStart) {
-        if !self.warm.is_empty() || warm != WarmStart::default() {
+        if warm != WarmStart::default() {
             self.warm.resize(self.records.len() - 1, WarmStart::default());
             self.warm.push(warm);
         }
@@ -174,13 +177,31 @@ impl ContactLists {
     }
 }
 
+/// The warm starts of one owner's old records: the segment's held warm
+/// starts and where the owner's run starts in the segment (read only for
+/// the ellipse pairs that use them, so a disc owner pays nothing for it).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct WarmRun<'a> {
+    held: &'a [WarmStart],
+    start: usize,
+}
+
+impl WarmRun<'_> {
+    /// The warm start of the owner's `k`-th old record (the default one
+    /// beyond those held).
+    #[inline]
+    pub(crate) fn get(&self, k: usize) -> WarmStart {
+        self.held.get(self.start + k).copied().unwrap_or_default()
+    }
+}
+
 /// One owner's contacts as they were before an update.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Owner<'a> {
     /// Its particle-particle contacts, sorted by partner.
     pub particles: &'a [ContactState],
-    /// The warm starts of the first of them (the rest have the default).
-    pub particle_warm: &'a [WarmStart],
+    /// Their warm starts.
+    pub particle_warm: WarmRun<'a>,
     /// Its wall contacts, sorted by wall.
     pub walls: &'a [ContactState],
 }
@@ -457,7 +478,10 @@ impl ContactStore {
                 let (p_end, w_end) = (seg.particles.end[k] as usize, seg.walls.end[k] as usize);
                 let old = Owner {
                     particles: &seg.particles.records[p..p_end],
-                    particle_warm: seg.particles.warm_in(p..p_end),
+                    particle_warm: WarmRun {
+                        held: &seg.particles.warm,
+                        start: p,
+                    },
                     walls: &seg.walls.records[w..w_end],
                 };
                 write(base + k, old, spare, sums);
@@ -555,12 +579,12 @@ mod tests {
         assert_eq!((p, w), want);
     }
 
-    /// Warm starts are kept only from the first record that has one
+    /// Warm starts are kept only as far as the last record that has one
     /// other than the default: a run of default ones (two circles, walls)
     /// keeps none, every record reads back the warm start it was given,
     /// and the reordering's cold marker survives a replace.
     #[test]
-    fn warm_starts_are_kept_from_the_first_one_that_is_not_the_default() {
+    fn warm_starts_are_kept_only_as_far_as_the_last_one_that_is_not_the_default() {
         let w = |x: f64| WarmStart {
             p1: glam::DVec2::new(x, 0.0),
             p2: glam::DVec2::new(0.0, x),
@@ -575,7 +599,7 @@ mod tests {
         lists.push((ContactState::new(6), ContactDetail::default(), w(0.5)));
         lists.push(contact(7));
         lists.close_owner();
-        assert_eq!(lists.warm.len(), 6, "stored from the first one on, padded before it");
+        assert_eq!(lists.warm.len(), 5, "stored up to the last one that is not the default");
         let got: Vec<_> = lists.owner_warm(1).collect();
         assert_eq!(got, vec![WarmStart::default(), w(0.5), WarmStart::default()]);
         assert_eq!(lists.owner_warm(0).count(), 3);
