@@ -277,9 +277,9 @@ impl ContactState {
     /// The spring forces `e_n`, `e_s` are unchanged: the normal, the
     /// tangent and the relative displacement all reverse, so their
     /// components along each other do not (docs/physics.md sections 2-4).
-    /// (Its warm start, which the store keeps beside the record, is the
-    /// old owner's: the store drops it, [`crate::contact_store::COLD`], and the
-    /// next query starts cold.) (The force and moments are the last step's results,
+    /// Its warm start, which the store keeps beside the record, is the
+    /// old owner's: the store marks it cold, and the next query starts
+    /// cold. (The force and moments are the last step's results,
     /// which the next contacts pass computes again before anything sums
     /// them; they are turned only so that the record stays true.)
     pub fn seen_from_partner(&self, owner: u32) -> Self {
