@@ -377,6 +377,7 @@ impl ContactStore {
                     lists.end.truncate(owners);
                     lists.records.truncate(keep);
                     lists.details.truncate(keep);
+                    lists.warm.truncate(keep);
                 } else {
                     let last = lists.end.last().copied().unwrap_or(0);
                     lists.end.resize(owners, last);
