@@ -102,7 +102,7 @@ pub fn contacts(
             grid.candidates(i),
             &bodies,
             method,
-            &PairLaw { ctx: &ctx, owner: i },
+            &OwnerLaw::<false> { ctx: &ctx, owner: i },
         );
         update_wall_contacts(
             i,
@@ -110,7 +110,7 @@ pub fn contacts(
             &mut new.walls,
             &bodies,
             &walls,
-            &WallLaw { ctx: &ctx, owner: i },
+            &OwnerLaw::<true> { ctx: &ctx, owner: i },
         );
         // The forces onto the segment's particles, while the records are
         // in cache ([`crate::force_sums`]).
@@ -123,28 +123,21 @@ pub fn contacts(
     d.clamps.short_chord += short_chord.into_inner();
 }
 
-/// The contact law at each particle contact of `owner` ([`LawContext::particle_pair`]).
-struct PairLaw<'a, 'c> {
+/// The contact law at each contact of `owner`: its particle contacts
+/// ([`LawContext::particle_pair`]) or, with `WALLS`, its wall contacts
+/// ([`LawContext::wall`]); the choice is made at compile time.
+struct OwnerLaw<'a, 'c, const WALLS: bool> {
     ctx: &'a LawContext<'c>,
     owner: usize,
 }
 
-impl Visit for PairLaw<'_, '_> {
+impl<const WALLS: bool> Visit for OwnerLaw<'_, '_, WALLS> {
     #[inline]
     fn visit(&self, c: &mut ContactState, d: &mut ContactDetail, g: &impl sabo_geom::ContactGeometry) {
-        self.ctx.particle_pair(self.owner, c, d, g);
-    }
-}
-
-/// The contact law at each wall contact of `owner` ([`LawContext::wall`]).
-struct WallLaw<'a, 'c> {
-    ctx: &'a LawContext<'c>,
-    owner: usize,
-}
-
-impl Visit for WallLaw<'_, '_> {
-    #[inline]
-    fn visit(&self, c: &mut ContactState, d: &mut ContactDetail, g: &impl sabo_geom::ContactGeometry) {
-        self.ctx.wall(self.owner, c, d, g);
+        if WALLS {
+            self.ctx.wall(self.owner, c, d, g);
+        } else {
+            self.ctx.particle_pair(self.owner, c, d, g);
+        }
     }
 }
