@@ -145,7 +145,7 @@ pub struct Force {
 }
 
 /// One particle-particle or particle-wall contact with its history, kept
-/// compact (128 bytes): the step reads only what it carries to the next
+/// compact (96 bytes): the step reads only what it carries to the next
 /// step (partner, age, springs) and writes its results (forces
 /// and moments for the sums, overlap and kind for the guards). The report's
 /// view ([`ContactDetail`]) lies beside it in the

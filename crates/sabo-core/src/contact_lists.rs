@@ -41,7 +41,7 @@ impl From<Contact> for Found {
 pub(crate) trait Visit {
     /// Sees contact `c` (its age and geometry already set), its report
     /// `detail` and its geometry `g`.
-    fn visit(&self, c: &mut ContactState, detail: &mut ContactDetail, g: &impl ContactGeometry);
+    fn visit(&mut self, c: &mut ContactState, detail: &mut ContactDetail, g: &impl ContactGeometry);
 }
 
 /// Writes a contact list sorted by partner from the old one: `partners`
@@ -61,7 +61,7 @@ fn merge_sorted(
     out: &mut ContactLists,
     partners: impl Iterator<Item = u32>,
     mut query: impl FnMut(u32, Option<usize>) -> Option<Found>,
-    visit: &impl Visit,
+    visit: &mut impl Visit,
 ) {
     let mut read = 0;
     for j in partners {
@@ -113,7 +113,7 @@ pub(crate) fn update_particle_contacts(
     candidates: &[u32],
     bodies: &BodySnapshot,
     method: ContactMethod,
-    visit: &impl Visit,
+    visit: &mut impl Visit,
 ) {
     let ei = &bodies.ellipse[i];
     let disc = ei.is_circle();
@@ -147,7 +147,7 @@ pub(crate) fn update_wall_contacts(
     out: &mut ContactLists,
     bodies: &BodySnapshot,
     walls: &WallSnapshot,
-    visit: &impl Visit,
+    visit: &mut impl Visit,
 ) {
     let e = &bodies.ellipse[i];
     let reach = e.bounding_radius();

@@ -7,7 +7,7 @@
 //! by the number of threads). A segment holds its owners' records back to
 //! back with the end of each owner's run, and the report-only detail of
 //! each record ([`ContactDetail`]) in an array of its own, so the step's
-//! passes walk 128-byte records and never the report's 56 bytes. The
+//! passes walk 96-byte records and never the report's 56 bytes. The
 //! contacts pass rewrites a segment into a spare one and swaps the two:
 //! the segments of a step are independent, so they are rewritten in
 //! parallel, each in the same way whatever thread takes it, and no list

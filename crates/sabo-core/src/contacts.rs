@@ -23,6 +23,7 @@ use crate::contact_lists::{GeometryMethod, Visit, update_particle_contacts, upda
 use crate::contact_store::ContactStore;
 use crate::force_sums::ForceAccumulator;
 use crate::parallel::ParallelThreshold;
+use crate::segment_sums::{SegmentSums, Sum};
 use crate::snapshot::{BodySnapshot, WallSnapshot};
 use crate::{
     ContactDetail, ContactLawParams, ContactState, Diagnostics, Materials, RollingResistanceParams, Thickness, TimeStep,
@@ -94,7 +95,10 @@ pub fn contacts(
     let acc = &mut acc.bypass_change_detection().0;
     acc.resize(bodies.len(), (glam::DVec2::ZERO, 0.0));
     store.update(threshold, acc, |i, old, new, sums| {
-        let (p0, w0) = (new.particles.records().len(), new.walls.records().len());
+        // Each contact's force goes into the segment's sums and tally as
+        // the law computes it ([`crate::segment_sums`]), while the record
+        // is at hand.
+        let base = i - i % crate::parallel::CHUNK;
         update_particle_contacts(
             i,
             (old.particles, old.particle_warm),
@@ -102,7 +106,13 @@ pub fn contacts(
             grid.candidates(i),
             &bodies,
             method,
-            &OwnerLaw::<false> { ctx: &ctx, owner: i },
+            &mut OwnerLaw::<false> {
+                ctx: &ctx,
+                owner: i,
+                base,
+                out: sums,
+                segment: &mut new.sums,
+            },
         );
         update_wall_contacts(
             i,
@@ -110,13 +120,14 @@ pub fn contacts(
             &mut new.walls,
             &bodies,
             &walls,
-            &OwnerLaw::<true> { ctx: &ctx, owner: i },
+            &mut OwnerLaw::<true> {
+                ctx: &ctx,
+                owner: i,
+                base,
+                out: sums,
+                segment: &mut new.sums,
+            },
         );
-        // The forces onto the segment's particles, while the records are
-        // in cache ([`crate::force_sums`]).
-        let base = i - i % crate::parallel::CHUNK;
-        let (pc, wc) = (&new.particles.records()[p0..], &new.walls.records()[w0..]);
-        new.sums.add_owner(sums, base, i, pc, wc, &bodies);
     });
     let d = diagnostics.bypass_change_detection();
     d.clamps.long_chord += long_chord.into_inner();
@@ -125,19 +136,26 @@ pub fn contacts(
 
 /// The contact law at each contact of `owner`: its particle contacts
 /// ([`LawContext::particle_pair`]) or, with `WALLS`, its wall contacts
-/// ([`LawContext::wall`]); the choice is made at compile time.
-struct OwnerLaw<'a, 'c, const WALLS: bool> {
+/// ([`LawContext::wall`]), the choice made at compile time; each contact's
+/// force and moments then go into the sums of the owner's segment (`out`,
+/// from particle `base`) and its tally ([`SegmentSums::add_contact`]).
+struct OwnerLaw<'a, 'c, 's, const WALLS: bool> {
     ctx: &'a LawContext<'c>,
     owner: usize,
+    base: usize,
+    out: &'s mut [Sum],
+    segment: &'s mut SegmentSums,
 }
 
-impl<const WALLS: bool> Visit for OwnerLaw<'_, '_, WALLS> {
+impl<const WALLS: bool> Visit for OwnerLaw<'_, '_, '_, WALLS> {
     #[inline]
-    fn visit(&self, c: &mut ContactState, d: &mut ContactDetail, g: &impl sabo_geom::ContactGeometry) {
+    fn visit(&mut self, c: &mut ContactState, d: &mut ContactDetail, g: &impl sabo_geom::ContactGeometry) {
         if WALLS {
             self.ctx.wall(self.owner, c, d, g);
         } else {
             self.ctx.particle_pair(self.owner, c, d, g);
         }
+        self.segment
+            .add_contact::<WALLS>(self.out, self.base, self.owner, c, self.ctx.bodies);
     }
 }

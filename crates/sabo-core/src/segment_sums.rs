@@ -39,47 +39,41 @@ impl SegmentSums {
         self.tally = ContactTally::default();
     }
 
-    /// Adds owner `i`'s contacts (`pc`, `wc`, its new lists) to `out`, the
-    /// sums of the segment's particles (zero before its first owner; the
-    /// segment starts at particle `base`): its own share
-    /// of each contact and wall contact, and the partner's share where the
-    /// partner is in the segment (a spill where it is beyond). Each
-    /// particle's sum takes its terms in owner order, each owner's
-    /// contacts by partner, walls last.
-    pub(crate) fn add_owner(
+    /// Adds owner `i`'s contact `c`, a particle contact or (`WALL`) a wall
+    /// contact, to `out`, the sums of the segment's particles (zero before
+    /// its first owner; the segment starts at particle `base`), and to the
+    /// tally: the owner's share of the force and moment, and for a
+    /// particle contact the partner's share where the partner is in the
+    /// segment (a spill where it is beyond). Called by the contacts pass
+    /// for each contact as its force is computed, in the order the owner's
+    /// new lists take them, so each particle's sum takes its terms in
+    /// owner order, each owner's contacts by partner, walls last.
+    #[inline]
+    pub(crate) fn add_contact<const WALL: bool>(
         &mut self,
         out: &mut [Sum],
         base: usize,
         i: usize,
-        pc: &[ContactState],
-        wc: &[ContactState],
+        c: &ContactState,
         bodies: &BodySnapshot,
     ) {
-        let end = base + out.len();
-        for c in pc {
-            let j = c.partner as usize;
-            out[i - base].0 += c.force_on_owner;
-            out[i - base].1 += c.moment_on_owner;
-            if j < end {
-                out[j - base].0 -= c.force_on_owner;
-                out[j - base].1 += c.moment_on_partner;
-            } else {
-                self.spills.push(Spill {
+        let own = &mut out[i - base];
+        own.0 += c.force_on_owner;
+        own.1 += c.moment_on_owner;
+        if !WALL {
+            match out.get_mut((c.partner as usize).wrapping_sub(base)) {
+                Some(partner) => {
+                    partner.0 -= c.force_on_owner;
+                    partner.1 += c.moment_on_partner;
+                }
+                None => self.spills.push(Spill {
                     target: c.partner,
                     force_on_owner: c.force_on_owner,
                     moment_on_partner: c.moment_on_partner,
-                });
+                }),
             }
         }
-        for c in wc {
-            out[i - base].0 += c.force_on_owner;
-            out[i - base].1 += c.moment_on_owner;
-        }
-        // An owner without contacts (most of a falling bed) adds nothing
-        // to the tally.
-        if !(pc.is_empty() && wc.is_empty()) {
-            self.tally.owner(i as u32, pc, wc, bodies);
-        }
+        self.tally.contact::<WALL>(i as u32, c, bodies);
     }
 }
 
@@ -125,30 +119,30 @@ impl ContactTally {
         }
     }
 
-    /// Adds owner `owner`'s contacts.
-    fn owner(&mut self, owner: u32, pc: &[ContactState], wc: &[ContactState], bodies: &BodySnapshot) {
+    /// Adds contact `c` of owner `owner`, a particle contact or (`WALL`) a
+    /// wall contact. Contacts are added in owner order, each owner's by
+    /// partner, walls last: the deepest of equal ratios is the first.
+    #[inline]
+    fn contact<const WALL: bool>(&mut self, owner: u32, c: &ContactState, bodies: &BodySnapshot) {
+        self.slipping += usize::from(c.slipping);
+        self.abnormal += u64::from(c.kind != ContactKind::Lens);
+        self.max_overlap = self.max_overlap.max(c.overlap);
         let e_i = &bodies.ellipse[owner as usize];
         let b_i = e_i.b.min(e_i.a);
-        for (k, c) in pc.iter().chain(wc).enumerate() {
-            self.slipping += usize::from(c.slipping);
-            self.abnormal += u64::from(c.kind != ContactKind::Lens);
-            self.max_overlap = self.max_overlap.max(c.overlap);
-            let wall = k >= pc.len();
-            let size = if wall {
-                b_i
-            } else {
-                let e = &bodies.ellipse[c.partner as usize];
-                b_i.min(e.b.min(e.a))
-            };
-            let contact = OverlapContact {
-                owner,
-                partner: c.partner,
-                wall,
-            };
-            self.deeper(c.overlap, size, contact);
-        }
-        self.pp += pc.len();
-        self.pw += wc.len();
+        let size = if WALL {
+            self.pw += 1;
+            b_i
+        } else {
+            self.pp += 1;
+            let e = &bodies.ellipse[c.partner as usize];
+            b_i.min(e.b.min(e.a))
+        };
+        let contact = OverlapContact {
+            owner,
+            partner: c.partner,
+            wall: WALL,
+        };
+        self.deeper(c.overlap, size, contact);
     }
 
     /// Adds the tally of the owners that follow.
