@@ -173,18 +173,20 @@ pub struct ContactState {
     pub kind: ContactKind,
     /// True when the Coulomb limit of eq. 18 was reached this step.
     pub slipping: bool,
-    /// The dashpot coefficients of the pair under a constant stiffness,
-    /// computed on the contact's first evaluation and kept (they depend on
-    /// nothing that changes while the contact lasts).
+    /// The pair's damping constants, computed on the contact's first
+    /// evaluation and kept (they depend on nothing that changes while the
+    /// contact lasts): [`DampingCache`].
     pub damping: DampingCache,
 }
 
-/// The dashpot coefficients `(eta_n, eta_s)` of a contact under a constant
-/// stiffness (eq. 19's `eta = 2 zeta sqrt(m k)` with `k` and the masses
-/// fixed for the contact's life), or none yet. A cache, not state: it is
-/// not checkpointed (a restored contact computes it again, to the same
+/// A contact's damping constants, or none yet: under a constant stiffness
+/// the dashpot coefficients `(eta_n, eta_s)` (eq. 19's `eta = 2 zeta
+/// sqrt(m k)` with `k` and the masses fixed for the contact's life); under
+/// eq. 19's stiffness, which changes every step, the damping mass `m`
+/// ([`crate::ContactLaw::damping_mass_of`]) and 0. A cache, not state: it
+/// is not checkpointed (a restored contact computes it again, to the same
 /// bits) and two caches always compare equal. Negative: not computed yet
-/// (a dashpot coefficient is never negative).
+/// (a dashpot coefficient and a mass are never negative).
 #[derive(Clone, Copy, Debug)]
 pub struct DampingCache(pub [f64; 2]);
 

@@ -112,7 +112,8 @@ impl LawContext<'_> {
         let k_s = self.law.shear_ratio * k_n;
         // Under a constant stiffness the dashpots depend only on the pair:
         // computed once per contact (the sqrt and the reduced mass's
-        // division were a third of this function's time).
+        // division were a third of this function's time). Under eq. 19's
+        // stiffness the damping mass is the pair's, computed once too.
         let (eta_n, eta_s) = match (self.law.stiffness, c.damping.get()) {
             (crate::Stiffness::Constant { .. }, Some(eta)) => eta,
             (crate::Stiffness::Constant { .. }, None) => {
@@ -120,7 +121,12 @@ impl LawContext<'_> {
                 c.damping.0 = [eta.0, eta.1];
                 eta
             }
-            (crate::Stiffness::Paper, _) => self.law.damping(k_n, m_i, m_j),
+            (crate::Stiffness::Paper, Some((m, _))) => self.law.damping_of_mass(k_n, m),
+            (crate::Stiffness::Paper, None) => {
+                let m = self.law.damping_mass_of(m_i, m_j);
+                c.damping.0 = [m, 0.0];
+                self.law.damping_of_mass(k_n, m)
+            }
         };
         let mu = self.pair_friction[mat_i * self.materials.len() + mat_j];
         let (normal, tangent) = (g.normal(), g.tangent());

@@ -175,11 +175,26 @@ impl ContactLaw {
     /// and the two masses (`m_j = None` for a wall): `eta_n = 2 zeta
     /// sqrt(m k_n)`, `eta_s = eta_n sqrt(s)` (eq. 19).
     pub fn damping(&self, k_n: f64, m_i: f64, m_j: Option<f64>) -> (f64, f64) {
-        let m = match (self.damping_mass, m_j) {
+        self.damping_of_mass(k_n, self.damping_mass_of(m_i, m_j))
+    }
+
+    /// The mass `m` that enters `eta_n` for the two masses (`m_j = None`
+    /// for a wall): the owner's at a wall, else the smaller or the reduced
+    /// mass `m_i m_j / (m_i + m_j)` ([`DampingMass`]). It depends only on
+    /// the pair, so a contact under eq. 19's stiffness computes it once.
+    #[inline]
+    pub fn damping_mass_of(&self, m_i: f64, m_j: Option<f64>) -> f64 {
+        match (self.damping_mass, m_j) {
             (_, None) => m_i,
             (DampingMass::Element, Some(m_j)) => m_i.min(m_j),
             (DampingMass::Reduced, Some(m_j)) => m_i * m_j / (m_i + m_j),
-        };
+        }
+    }
+
+    /// The dashpot coefficients `(eta_n, eta_s)` for stiffness `k_n` and
+    /// the damping mass `m` ([`ContactLaw::damping_mass_of`]), eq. 19.
+    #[inline]
+    pub fn damping_of_mass(&self, k_n: f64, m: f64) -> (f64, f64) {
         let eta_n = 2.0 * self.damping_ratio * (m * k_n).sqrt();
         (eta_n, eta_n * self.shear_ratio.sqrt())
     }

@@ -48,7 +48,7 @@ impl SegmentSums {
     /// for each contact as its force is computed, in the order the owner's
     /// new lists take them, so each particle's sum takes its terms in
     /// owner order, each owner's contacts by partner, walls last.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn add_contact<const WALL: bool>(
         &mut self,
         out: &mut [Sum],
@@ -122,7 +122,7 @@ impl ContactTally {
     /// Adds contact `c` of owner `owner`, a particle contact or (`WALL`) a
     /// wall contact. Contacts are added in owner order, each owner's by
     /// partner, walls last: the deepest of equal ratios is the first.
-    #[inline]
+    #[inline(always)]
     fn contact<const WALL: bool>(&mut self, owner: u32, c: &ContactState, bodies: &BodySnapshot) {
         self.slipping += usize::from(c.slipping);
         self.abnormal += u64::from(c.kind != ContactKind::Lens);
