@@ -115,6 +115,11 @@ pub(crate) fn update_particle_contacts(
     method: ContactMethod,
     visit: &mut impl Visit,
 ) {
+    // No candidates (most of a falling bed): every old contact has ended.
+    if candidates.is_empty() {
+        out.close_owner();
+        return;
+    }
     let ei = &bodies.ellipse[i];
     let disc = ei.is_circle();
     // The Verlet list's candidates include pairs within the skin;

@@ -127,14 +127,22 @@ struct Rows<'a> {
 /// Moves the particles of `rows` ([`integrate`]) and returns their sums.
 fn move_rows(s: &MoveSettings, rows: Rows) -> StepTotals {
     let mut sums = StepTotals::default();
+    // Every column zipped, so no row is looked up (and bounds-checked) by
+    // its number.
+    let read = rows
+        .index
+        .iter()
+        .zip(rows.id)
+        .zip(rows.shape)
+        .zip(rows.mass)
+        .zip(rows.force);
     let moving = rows
         .velocity
         .iter_mut()
         .zip(rows.pose.iter_mut())
         .zip(rows.disp.iter_mut());
-    for (r, ((velocity, pose), disp)) in moving.enumerate() {
-        let (shape, mass, force) = (&rows.shape[r], &rows.mass[r], &rows.force[r]);
-        let held = s.prescribed.and_then(|p| p.get(rows.id[r].0));
+    for (((((index, id), shape), mass), force), ((velocity, pose), disp)) in read.zip(moving) {
+        let held = s.prescribed.and_then(|p| p.get(id.0));
         let d = match held {
             Some(v) => {
                 *velocity = v;
@@ -158,7 +166,7 @@ fn move_rows(s: &MoveSettings, rows: Rows) -> StepTotals {
             }
         }
         *disp = d;
-        let k = rows.index[r].0 as usize;
+        let k = index.0 as usize;
         let slot = k.checked_sub(rows.snapshot_first);
         if let Some((e, sd)) = slot.and_then(|k| rows.ellipse.get_mut(k).zip(rows.snapshot_disp.get_mut(k))) {
             *e = pose.ellipse(shape);
