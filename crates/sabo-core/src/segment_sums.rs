@@ -126,16 +126,19 @@ impl ContactTally {
     fn contact<const WALL: bool>(&mut self, owner: u32, c: &ContactState, bodies: &BodySnapshot) {
         self.slipping += usize::from(c.slipping);
         self.abnormal += u64::from(c.kind != ContactKind::Lens);
-        self.max_overlap = self.max_overlap.max(c.overlap);
-        let e_i = &bodies.ellipse[owner as usize];
-        let b_i = e_i.b.min(e_i.a);
+        // `f64::max` without its NaN handling: a NaN overlap is passed
+        // over here as `max` would pass it over.
+        if c.overlap > self.max_overlap {
+            self.max_overlap = c.overlap;
+        }
+        let b_i = bodies.ellipse[owner as usize].smallest_semi_axis();
         let size = if WALL {
             self.pw += 1;
             b_i
         } else {
             self.pp += 1;
-            let e = &bodies.ellipse[c.partner as usize];
-            b_i.min(e.b.min(e.a))
+            let b_j = bodies.ellipse[c.partner as usize].smallest_semi_axis();
+            if b_i <= b_j { b_i } else { b_j }
         };
         let contact = OverlapContact {
             owner,

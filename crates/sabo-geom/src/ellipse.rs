@@ -89,6 +89,15 @@ impl Ellipse {
         if self.a >= self.b { self.a } else { self.b }
     }
 
+    /// The smaller semi-axis, `min(a, b)` (for semi-axes that are numbers,
+    /// as a built world's are; not `f64::min`, for the same reason as
+    /// [`Ellipse::bounding_radius`]: the contact tally takes it twice per
+    /// contact).
+    #[inline]
+    pub fn smallest_semi_axis(&self) -> f64 {
+        if self.a <= self.b { self.a } else { self.b }
+    }
+
     /// Global vector to local coordinates (rotation by `-phi`).
     #[inline]
     pub(crate) fn vec_to_local(&self, v: DVec2) -> DVec2 {
@@ -202,5 +211,21 @@ impl Ellipse {
     pub fn radius_along(&self, dir: DVec2) -> f64 {
         let d = self.vec_to_local(dir);
         1.0 / ((d.x / self.a).powi(2) + (d.y / self.b).powi(2)).sqrt()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The compare-and-select forms give `f64::max` and `f64::min` for
+    /// every order of the semi-axes, equal ones included.
+    #[test]
+    fn bounding_radius_and_smallest_semi_axis_are_max_and_min() {
+        for (a, b) in [(0.099, 0.0495), (0.0495, 0.099), (0.07, 0.07), (1e-300, 2.0)] {
+            let e = Ellipse::new(DVec2::ZERO, a, b, 0.3);
+            assert_eq!(e.bounding_radius().to_bits(), a.max(b).to_bits(), "{a} {b}");
+            assert_eq!(e.smallest_semi_axis().to_bits(), a.min(b).to_bits(), "{a} {b}");
+        }
     }
 }
