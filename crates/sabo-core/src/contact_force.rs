@@ -97,18 +97,27 @@ impl LawContext<'_> {
         i_i: f64,
         i_j: f64,
     ) {
-        let (k_n, clamps) = self.law.normal_stiffness(
-            g.width(),
-            Side {
-                compliance: self.compliance[mat_i],
-                curvature_radius: g.curvature_radius_i(),
-            },
-            Side {
-                compliance: self.compliance[mat_j],
-                curvature_radius: radius_j,
-            },
-            self.thickness,
-        );
+        // A constant stiffness reads neither the width nor the materials'
+        // compliances; eq. 19's clamps are counted as they are found.
+        let k_n = match self.law.stiffness {
+            crate::Stiffness::Constant { normal } => normal,
+            crate::Stiffness::Paper => {
+                let (k_n, clamps) = self.law.normal_stiffness(
+                    g.width(),
+                    Side {
+                        compliance: self.compliance[mat_i],
+                        curvature_radius: g.curvature_radius_i(),
+                    },
+                    Side {
+                        compliance: self.compliance[mat_j],
+                        curvature_radius: radius_j,
+                    },
+                    self.thickness,
+                );
+                self.count(clamps);
+                k_n
+            }
+        };
         let k_s = self.law.shear_ratio * k_n;
         // Under a constant stiffness the dashpots depend only on the pair:
         // computed once per contact (the sqrt and the reduced mass's
@@ -152,7 +161,6 @@ impl LawContext<'_> {
             moment_j -= m_r;
         }
         c.set_force(f, force, moment_i, moment_j, detail);
-        self.count(clamps);
     }
 
     /// The law at the contact `c` of owner `i` with particle `c.partner`,
