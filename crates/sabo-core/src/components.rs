@@ -194,7 +194,7 @@ impl DampingCache {
     /// Not computed yet.
     pub const NONE: Self = Self([-1.0; 2]);
 
-    /// The cached `(eta_n, eta_s)`, if computed.
+    /// The cached pair of constants, if computed: `(eta_n, eta_s)` or `(m, 0)`.
     #[inline]
     pub fn get(self) -> Option<(f64, f64)> {
         (self.0[0] >= 0.0).then_some((self.0[0], self.0[1]))

@@ -98,7 +98,6 @@ pub fn contacts(
         // Each contact's force goes into the segment's sums and tally as
         // the law computes it ([`crate::segment_sums`]), while the record
         // is at hand.
-        let base = i - i % crate::parallel::CHUNK;
         update_particle_contacts(
             i,
             (old.particles, old.particle_warm),
@@ -106,13 +105,7 @@ pub fn contacts(
             grid.candidates(i),
             &bodies,
             method,
-            &mut OwnerLaw::<false> {
-                ctx: &ctx,
-                owner: i,
-                base,
-                out: sums,
-                segment: &mut new.sums,
-            },
+            &mut OwnerLaw::<false>::new(&ctx, i, sums, &mut new.sums),
         );
         update_wall_contacts(
             i,
@@ -120,13 +113,7 @@ pub fn contacts(
             &mut new.walls,
             &bodies,
             &walls,
-            &mut OwnerLaw::<true> {
-                ctx: &ctx,
-                owner: i,
-                base,
-                out: sums,
-                segment: &mut new.sums,
-            },
+            &mut OwnerLaw::<true>::new(&ctx, i, sums, &mut new.sums),
         );
     });
     let d = diagnostics.bypass_change_detection();
@@ -145,6 +132,21 @@ struct OwnerLaw<'a, 'c, 's, const WALLS: bool> {
     base: usize,
     out: &'s mut [Sum],
     segment: &'s mut SegmentSums,
+}
+
+impl<'a, 'c, 's, const WALLS: bool> OwnerLaw<'a, 'c, 's, WALLS> {
+    /// The law at owner `i`'s contacts, summed into its segment's chunk
+    /// `out` of the force sums and into `segment`'s spills and tally.
+    #[inline]
+    fn new(ctx: &'a LawContext<'c>, i: usize, out: &'s mut [Sum], segment: &'s mut SegmentSums) -> Self {
+        Self {
+            ctx,
+            owner: i,
+            base: i - i % crate::parallel::CHUNK,
+            out,
+            segment,
+        }
+    }
 }
 
 impl<const WALLS: bool> Visit for OwnerLaw<'_, '_, '_, WALLS> {
