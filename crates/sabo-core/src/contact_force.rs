@@ -174,9 +174,10 @@ impl LawContext<'_> {
     ) {
         let b = self.bodies;
         let j = c.partner as usize;
-        let (di, dj) = (b.displacement[i], b.displacement[j]);
+        let (bi, bj) = (&b.body[i], &b.body[j]);
+        let (di, dj) = (bi.displacement, bj.displacement);
         let du = contact_displacement(di.linear, di.angular, g.lever_i(), dj.linear, dj.angular, g.lever_j());
-        let mats = (b.material[i].0 as usize, b.material[j].0 as usize);
+        let mats = (bi.material.0 as usize, bj.material.0 as usize);
         let (i_i, i_j) = if self.rolling.is_some() {
             (inertia(b, i), inertia(b, j))
         } else {
@@ -188,8 +189,8 @@ impl LawContext<'_> {
             du,
             mats,
             g.curvature_radius_j(),
-            b.mass[i],
-            Some(b.mass[j]),
+            bi.mass,
+            Some(bj.mass),
             di.angular - dj.angular,
             i_i,
             i_j,
@@ -201,23 +202,13 @@ impl LawContext<'_> {
     pub(crate) fn wall(&self, i: usize, c: &mut ContactState, detail: &mut ContactDetail, g: &impl ContactGeometry) {
         let b = self.bodies;
         let w = &self.walls.0[c.partner as usize];
-        let di = b.displacement[i];
+        let bi = &b.body[i];
+        let di = bi.displacement;
         let du = contact_displacement(di.linear, di.angular, g.lever_i(), w.displacement, 0.0, DVec2::ZERO);
-        let mats = (b.material[i].0 as usize, w.material.0 as usize);
+        let mats = (bi.material.0 as usize, w.material.0 as usize);
         let radius_w = w.effective_length.unwrap_or(g.curvature_radius_i());
         let i_i = if self.rolling.is_some() { inertia(b, i) } else { 0.0 };
-        self.apply(
-            (c, detail),
-            g,
-            du,
-            mats,
-            radius_w,
-            b.mass[i],
-            None,
-            di.angular,
-            i_i,
-            0.0,
-        );
+        self.apply((c, detail), g, du, mats, radius_w, bi.mass, None, di.angular, i_i, 0.0);
     }
 
     /// Adds one evaluation's clamps to the counts (integers: the sum does
@@ -237,7 +228,7 @@ impl LawContext<'_> {
 #[inline]
 fn inertia(b: &BodySnapshot, i: usize) -> f64 {
     let e = &b.ellipse[i];
-    b.mass[i] * (e.a * e.a + e.b * e.b) / 4.0
+    b.body[i].mass * (e.a * e.a + e.b * e.b) / 4.0
 }
 
 /// The rolling resistance moment on the owner of contact `c` (geometry

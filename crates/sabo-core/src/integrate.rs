@@ -8,7 +8,7 @@ use sabo_geom::Ellipse;
 use crate::force_sums::ForceAccumulator;
 use crate::guards::StepTotals;
 use crate::parallel::{CHUNK, ParallelThreshold};
-use crate::snapshot::BodySnapshot;
+use crate::snapshot::{BodySnapshot, SnapshotBody};
 use crate::{
     Displacement, Force, Gravity, Integrator, IntegratorKind, LocalDamping, MassProperties, ParticleId, ParticleIndex,
     Pose, PrescribedMotions, Shape, SimTime, TimeStep, Velocity, WallBody,
@@ -120,7 +120,7 @@ struct Rows<'a> {
     pose: &'a mut [Pose],
     disp: &'a mut [Displacement],
     ellipse: &'a mut [Ellipse],
-    snapshot_disp: &'a mut [Displacement],
+    snapshot_body: &'a mut [SnapshotBody],
     snapshot_first: usize,
 }
 
@@ -168,9 +168,9 @@ fn move_rows(s: &MoveSettings, rows: Rows) -> StepTotals {
         *disp = d;
         let k = index.0 as usize;
         let slot = k.checked_sub(rows.snapshot_first);
-        if let Some((e, sd)) = slot.and_then(|k| rows.ellipse.get_mut(k).zip(rows.snapshot_disp.get_mut(k))) {
+        if let Some((e, sb)) = slot.and_then(|k| rows.ellipse.get_mut(k).zip(rows.snapshot_body.get_mut(k))) {
             *e = pose.ellipse(shape);
-            *sd = d;
+            sb.displacement = d;
         }
         let contact = s.contact_sums.get(k).copied().unwrap_or((DVec2::ZERO, 0.0));
         sums.add(s.g, held.is_some(), contact, mass, velocity, pose, shape, force, &d);
@@ -245,7 +245,7 @@ pub fn integrate(
         let in_order = first + n <= bodies.len() && index.iter().enumerate().all(|(r, i)| i.0 as usize == first + r);
         if in_order {
             let ellipse = &mut bodies.ellipse[first..first + n];
-            let snapshot_disp = &mut bodies.displacement[first..first + n];
+            let snapshot_body = &mut bodies.body[first..first + n];
             let pieces = (index.chunks(CHUNK).zip(id.chunks(CHUNK)))
                 .zip(shape.chunks(CHUNK).zip(mass.chunks(CHUNK)).zip(force.chunks(CHUNK)))
                 .zip(
@@ -254,12 +254,12 @@ pub fn integrate(
                         .zip(pose.chunks_mut(CHUNK))
                         .zip(disp.chunks_mut(CHUNK)),
                 )
-                .zip(ellipse.chunks_mut(CHUNK).zip(snapshot_disp.chunks_mut(CHUNK)))
+                .zip(ellipse.chunks_mut(CHUNK).zip(snapshot_body.chunks_mut(CHUNK)))
                 .enumerate()
                 .map(
                     |(
                         k,
-                        ((((index, id), ((shape, mass), force)), ((velocity, pose), disp)), (ellipse, snapshot_disp)),
+                        ((((index, id), ((shape, mass), force)), ((velocity, pose), disp)), (ellipse, snapshot_body)),
                     )| {
                         Rows {
                             index,
@@ -271,7 +271,7 @@ pub fn integrate(
                             pose,
                             disp,
                             ellipse,
-                            snapshot_disp,
+                            snapshot_body,
                             snapshot_first: first + k * CHUNK,
                         }
                     },
@@ -292,7 +292,7 @@ pub fn integrate(
                         pose: &mut pose[rows.clone()],
                         disp: &mut disp[rows],
                         ellipse: &mut bodies.ellipse,
-                        snapshot_disp: &mut bodies.displacement,
+                        snapshot_body: &mut bodies.body,
                         snapshot_first: 0,
                     },
                 ));

@@ -70,7 +70,7 @@ pub mod prelude {
         BackPressure, BackPressurePlugin, LoadKind, LoadLabel, LoadRecord, Ramp, ServoWall, ServoWallPlugin,
         ServoWallState, Side, Surcharge, SurchargePlugin,
     };
-    pub use crate::snapshot::BodySnapshot;
+    pub use crate::snapshot::{BodySnapshot, SnapshotBody};
     pub use crate::{
         BoundaryLoads, BuildError, Checkpoint, CheckpointError, ContactLaw, CoreLoad, CoreLoads, DVec2, Force, Gravity,
         LoadsUnsettled, MassProperties, Material, MaterialId, ParticleId, ParticleIndex, ParticleSpec, ParticleState,

@@ -9,6 +9,20 @@ use sabo_geom::Ellipse;
 
 use crate::{Displacement, MassProperties, MaterialId, ParticleId, ParticleIndex, Pose, Shape, WallBody, WallIndex};
 
+/// What the contact law reads of a particle besides its shape: its last
+/// displacement, its mass and its material, side by side, so that a
+/// contact finds the three of each body in one place (one bounds check
+/// and one cache line, where three arrays took three of each).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SnapshotBody {
+    /// The displacement over the last step.
+    pub displacement: Displacement,
+    /// The mass (kg).
+    pub mass: f64,
+    /// The material.
+    pub material: MaterialId,
+}
+
 /// Particles by index: shape at the current pose, last displacement, mass
 /// and material, as at the start of the step (the integration writes the
 /// next step's pose and displacement as it moves each particle; the first
@@ -17,12 +31,8 @@ use crate::{Displacement, MassProperties, MaterialId, ParticleId, ParticleIndex,
 pub struct BodySnapshot {
     /// Each particle's ellipse at its current pose.
     pub ellipse: Vec<Ellipse>,
-    /// Each particle's displacement over the last step.
-    pub displacement: Vec<Displacement>,
-    /// Each particle's mass (kg).
-    pub mass: Vec<f64>,
-    /// Each particle's material.
-    pub material: Vec<MaterialId>,
+    /// Each particle's displacement over the last step, mass and material.
+    pub body: Vec<SnapshotBody>,
     /// Each particle's stable id ([`crate::ParticleId`]), by index.
     pub id: Vec<u32>,
 }
@@ -41,9 +51,7 @@ impl BodySnapshot {
     pub(crate) fn resize(&mut self, n: usize) {
         if self.ellipse.len() != n {
             self.ellipse.resize(n, Ellipse::circle(DVec2::ZERO, 1.0));
-            self.displacement.resize(n, Displacement::default());
-            self.mass.resize(n, 0.0);
-            self.material.resize(n, MaterialId::default());
+            self.body.resize(n, SnapshotBody::default());
             self.id.resize(n, 0);
         }
     }
@@ -122,9 +130,11 @@ pub fn take_snapshot(
             let k = index[r].0 as usize;
             bodies.id[k] = id[r].0;
             bodies.ellipse[k] = pose[r].ellipse(&shape[r]);
-            bodies.displacement[k] = disp[r];
-            bodies.mass[k] = mass[r].mass;
-            bodies.material[k] = material[r];
+            bodies.body[k] = SnapshotBody {
+                displacement: disp[r],
+                mass: mass[r].mass,
+                material: material[r],
+            };
         }
     }
     let walls = walls.bypass_change_detection();

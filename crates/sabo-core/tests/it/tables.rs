@@ -44,7 +44,7 @@ fn a_change_a_program_makes_between_steps_reaches_the_next_snapshot() {
     let (e, k) = particle(&mut sim, 17);
     let seen = |sim: &Simulation| {
         let s = &sim.world().resource::<Seen>().0;
-        (s.ellipse[k], s.displacement[k], s.mass[k], s.material[k])
+        (s.ellipse[k], s.body[k].displacement, s.body[k].mass, s.body[k].material)
     };
     let before = seen(&sim);
     // Each kept component, changed alone through bevy's change detection
