@@ -36,6 +36,10 @@ pub(crate) const COLD: WarmStart = WarmStart {
 /// A stored contact: its record, its report detail and its warm start.
 pub(crate) type Stored = (ContactState, ContactDetail, WarmStart);
 
+/// A stored contact as the store lends it: its record and detail in place,
+/// its warm start by value.
+pub(crate) type StoredRef<'a> = (&'a ContactState, &'a ContactDetail, WarmStart);
+
 /// The warm start to give a pair's next query from the stored one: none
 /// for [`COLD`].
 #[inline]
@@ -112,21 +116,16 @@ impl ContactLists {
         &self.details[self.range(k)]
     }
 
-    /// The warm starts of the records in `range` that `warm` holds (the
-    /// first ones; the rest have the default).
-    #[inline]
-    fn warm_in(&self, range: Range<usize>) -> &[WarmStart] {
-        let n = self.warm.len();
-        &self.warm[range.start.min(n)..range.end.min(n)]
-    }
-
-    /// The warm start of each of the segment's `k`-th owner's records.
-    fn owner_warm(&self, k: usize) -> impl Iterator<Item = WarmStart> + '_ {
+    /// The segment's `k`-th owner's contacts as `(record, detail, warm
+    /// start)`, a record beyond those `warm` holds with the default one.
+    fn owner_stored(&self, k: usize) -> impl ExactSizeIterator<Item = StoredRef<'_>> + '_ {
         let range = self.range(k);
-        let held = self.warm_in(range.clone());
-        held.iter()
-            .copied()
-            .chain(std::iter::repeat_n(WarmStart::default(), range.len() - held.len()))
+        let warm = range.clone().map(|r| self.warm.get(r).copied().unwrap_or_default());
+        self.records[range.clone()]
+            .iter()
+            .zip(&self.details[range])
+            .zip(warm)
+            .map(|((c, d), w)| (c, d, w))
     }
 
     /// Appends a contact of the owner being written.
@@ -315,19 +314,15 @@ impl ContactStore {
         l.owner_details(k)
     }
 
-    /// The warm start of each of particle `i`'s particle-particle contacts
-    /// (the parametric angles the next query of the pair starts from;
-    /// [`COLD`] after a reordering gave the contact to its partner).
-    pub(crate) fn particle_warm(&self, i: usize) -> impl Iterator<Item = WarmStart> + '_ {
-        let (l, k) = self.lists(i, false);
-        l.owner_warm(k)
-    }
-
-    /// The warm start of each of particle `i`'s wall contacts (always the
-    /// default one today, kept for the checkpoint's sake).
-    pub(crate) fn wall_warm(&self, i: usize) -> impl Iterator<Item = WarmStart> + '_ {
-        let (l, k) = self.lists(i, true);
-        l.owner_warm(k)
+    /// Particle `i`'s contacts of one kind, its wall contacts (`walls`) or
+    /// its particle contacts, each with its detail and warm start (the
+    /// parametric angles the next query of the pair starts from; [`COLD`]
+    /// after a reordering gave the contact to its partner; always the
+    /// default one at a wall today), for the checkpoint and the
+    /// reordering.
+    pub(crate) fn stored(&self, i: usize, walls: bool) -> impl ExactSizeIterator<Item = StoredRef<'_>> + '_ {
+        let (l, k) = self.lists(i, walls);
+        l.owner_stored(k)
     }
 
     /// Every contact of one kind as `(owner, record, detail)`, in owner
@@ -417,12 +412,10 @@ impl ContactStore {
         let (mut pp, mut pw) = (Vec::with_capacity(n_pp), Vec::with_capacity(n_pw));
         for i in 0..self.owners {
             let owner = new_of_old[i];
-            let list = self.particle_contacts(i).iter().zip(self.particle_details(i));
-            for ((c, d), w) in list.zip(self.particle_warm(i)) {
+            for (c, d, w) in self.stored(i, false) {
                 pp.push(owned_by_smaller(owner, new_of_old[c.partner as usize], c, d, w));
             }
-            let list = self.wall_contacts(i).iter().zip(self.wall_details(i));
-            for ((c, d), w) in list.zip(self.wall_warm(i)) {
+            for (c, d, w) in self.stored(i, true) {
                 pw.push((owner, (*c, *d, w)));
             }
         }
@@ -601,19 +594,20 @@ mod tests {
         lists.push(contact(7));
         lists.close_owner();
         assert_eq!(lists.warm.len(), 5, "stored up to the last one that is not the default");
-        let got: Vec<_> = lists.owner_warm(1).collect();
-        assert_eq!(got, vec![WarmStart::default(), w(0.5), WarmStart::default()]);
-        assert_eq!(lists.owner_warm(0).count(), 3);
+        let warm_of = |k: usize| lists.owner_stored(k).map(|(.., w)| w).collect::<Vec<_>>();
+        assert_eq!(warm_of(1), vec![WarmStart::default(), w(0.5), WarmStart::default()]);
+        assert_eq!(warm_of(0).len(), 3);
 
         // Through the store: a replace with a cold and a warm contact.
         let mut store = ContactStore::default();
         let cold = (ContactState::new(1), ContactDetail::default(), COLD);
         let warm = (ContactState::new(2), ContactDetail::default(), w(0.25));
         store.replace([(vec![cold, warm], vec![]), (vec![], vec![contact(0)])]);
-        let got: Vec<_> = store.particle_warm(0).collect();
+        let warm_of = |i: usize, walls: bool| store.stored(i, walls).map(|(.., w)| w).collect::<Vec<_>>();
+        let got = warm_of(0, false);
         assert!(got[0].p1.x.is_nan() && warm_start(got[0]).is_none(), "cold stays cold");
         assert_eq!(warm_start(got[1]), Some(w(0.25)));
-        assert_eq!(store.wall_warm(1).collect::<Vec<_>>(), vec![WarmStart::default()]);
+        assert_eq!(warm_of(1, true), vec![WarmStart::default()]);
         assert!(store.segments()[0].walls.warm.is_empty());
     }
 

@@ -30,7 +30,7 @@ use sabo_geom::{ContactKind, WarmStart};
 
 use super::{CheckpointError, Decoder, Encoder};
 use crate::contact_lists::GeometryMethod;
-use crate::contact_store::{ContactStore, Stored};
+use crate::contact_store::{ContactStore, Stored, StoredRef};
 use crate::guards::{GuardKind, GuardLimits, GuardTrip, Guards, OverlapContact};
 use crate::law::{ClampCount, SpringState};
 use crate::{
@@ -76,7 +76,7 @@ fn rolling_on(world: &World) -> bool {
         .is_some_and(|r| r.0.is_some())
 }
 
-fn put_contact(e: &mut Encoder, (c, d, warm): (&ContactState, &ContactDetail, WarmStart)) {
+fn put_contact(e: &mut Encoder, (c, d, warm): StoredRef) {
     e.u32(c.partner);
     e.u32(c.age);
     e.f64(c.springs.normal);
@@ -148,15 +148,10 @@ fn get_contact(d: &mut Decoder) -> Result<Stored, CheckpointError> {
     Ok((contact, detail, warm))
 }
 
-fn put_contacts<'a>(
-    e: &mut Encoder,
-    list: &'a [ContactState],
-    details: &'a [ContactDetail],
-    warm: impl Iterator<Item = WarmStart>,
-) {
+fn put_contacts<'a>(e: &mut Encoder, list: impl ExactSizeIterator<Item = StoredRef<'a>>) {
     e.len(list.len());
-    for ((c, d), w) in list.iter().zip(details).zip(warm) {
-        put_contact(e, (c, d, w));
+    for c in list {
+        put_contact(e, c);
     }
 }
 
@@ -423,17 +418,6 @@ pub fn capture(world: &mut World) -> Result<Vec<u8>, CheckpointError> {
             particles.len()
         )));
     }
-    // Particles added since the last step have no contacts yet.
-    let contacts = |k: usize| -> [(&[ContactState], &[ContactDetail]); 2] {
-        if k < store.len() {
-            [
-                (store.particle_contacts(k), store.particle_details(k)),
-                (store.wall_contacts(k), store.wall_details(k)),
-            ]
-        } else {
-            [(&[], &[]), (&[], &[])]
-        }
-    };
     e.len(particles.len());
     for (k, id) in particles.iter().copied().enumerate() {
         let r = world.entity(id);
@@ -466,13 +450,14 @@ pub fn capture(world: &mut World) -> Result<Vec<u8>, CheckpointError> {
         e.u8((material.0 >> 8) as u8);
         e.vec2(force.force);
         e.f64(force.moment);
-        let [(pc, pd), (wc, wd)] = contacts(k);
-        if k < store.len() {
-            put_contacts(&mut e, pc, pd, store.particle_warm(k));
-            put_contacts(&mut e, wc, wd, store.wall_warm(k));
-        } else {
-            e.len(0);
-            e.len(0);
+        // Its particle contacts, then its wall contacts; a particle added
+        // since the last step has none yet.
+        for walls in [false, true] {
+            if k < store.len() {
+                put_contacts(&mut e, store.stored(k, walls));
+            } else {
+                e.len(0);
+            }
         }
     }
     e.len(walls.len());
@@ -495,9 +480,9 @@ pub fn capture(world: &mut World) -> Result<Vec<u8>, CheckpointError> {
     if rolling_on(world) {
         // The rolling springs of every contact, particle by particle, in
         // list order (particle contacts, then wall contacts).
-        for k in 0..particles.len() {
-            for (list, _) in contacts(k) {
-                for c in list {
+        for k in 0..particles.len().min(store.len()) {
+            for walls in [false, true] {
+                for (c, ..) in store.stored(k, walls) {
                     e.f64(c.springs.rolling);
                 }
             }
