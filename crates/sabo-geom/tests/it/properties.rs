@@ -185,3 +185,40 @@ fn random_placement() {
         );
     }
 }
+
+/// The dispatcher's cheap separation test (the bodies' support lines across
+/// the centre line) must never change an answer: on every pair of either
+/// strategy, `ellipse_ellipse` without a warm start gives bitwise the
+/// implicit method's own answer. The controlled pairs include gaps and
+/// overlaps of 1e-9 of b, where a test with a wrong sign or margin would
+/// reject a touching pair. Circle pairs take the closed form instead and
+/// are left out.
+#[test]
+fn the_separation_test_changes_no_answer() {
+    let n = cases(5000);
+    let counts = RefCell::new([0usize; 2]);
+    let check = |p: Pair| {
+        let (ei, ej) = (p.i.ellipse(), p.j.ellipse());
+        if ei.is_circle() && ej.is_circle() {
+            return Ok(());
+        }
+        let got = ellipse_ellipse(&ei, &ej, ContactMethod::Implicit, None);
+        let reach = ei.bounding_radius() + ej.bounding_radius();
+        if (ej.center - ei.center).length_squared() < reach * reach {
+            let want = sabo_geom::contact::ellipse_ellipse_implicit::contact(&ei, &ej, None);
+            prop_assert_eq!(got, want, "{:?}", p);
+            counts.borrow_mut()[usize::from(want.is_some())] += 1;
+        }
+        Ok(())
+    };
+    runner(n).run(&controlled_pair(), check).unwrap();
+    runner(n).run(&random_pair(), check).unwrap();
+    let [apart, touching] = counts.into_inner();
+    eprintln!("the_separation_test_changes_no_answer: {apart} apart and {touching} touching within reach");
+    // Not vacuous: both answers occur often within reach (where the test
+    // acts), the near gaps among them.
+    assert!(
+        apart * 10 >= n as usize && touching * 10 >= n as usize,
+        "{apart} {touching}"
+    );
+}
