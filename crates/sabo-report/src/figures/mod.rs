@@ -48,6 +48,12 @@ pub(crate) fn fold_omega(omega_deg: f64) -> f64 {
 /// Pixels of the PNG per SVG pixel.
 pub const PNG_SCALE: f32 = 2.0;
 
+/// Most compressed bytes per IDAT chunk of a PNG [`to_png`] writes (the
+/// PNG format's limit is 2^31 - 1): large enough that the chunks' own 12
+/// bytes each do not count, small enough that the encoder's buffer stays
+/// small.
+const PNG_CHUNK_BYTES: usize = 256 * 1024;
+
 /// Renders an SVG document to PNG bytes at `scale` pixels per SVG pixel
 /// (size: the SVG's, times `scale`, rounded up), on a white background.
 ///
@@ -73,15 +79,26 @@ pub fn to_png(svg: &str, scale: f32) -> Result<Vec<u8>, String> {
         tiny_skia::Transform::from_scale(scale, scale),
         &mut pixmap.as_mut(),
     );
-    // Premultiplied RGBA with alpha 255 everywhere is plain RGB.
-    let rgb: Vec<u8> = pixmap.data().chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]).collect();
     let mut out = Vec::new();
     let mut encoder = png::Encoder::new(&mut out, size.width(), size.height());
     encoder.set_color(png::ColorType::Rgb);
     encoder.set_depth(png::BitDepth::Eight);
     encoder.set_compression(png::Compression::Fast);
     let mut writer = encoder.write_header().map_err(|e| e.to_string())?;
-    writer.write_image_data(&rgb).map_err(|e| e.to_string())?;
+    // Premultiplied RGBA with alpha 255 everywhere is plain RGB, handed to
+    // the encoder a row at a time: a whole RGB copy of the picture (8 MB
+    // for the force chains) would be memory the process maps and faults in
+    // just to read it once.
+    let mut stream = writer
+        .stream_writer_with_size(PNG_CHUNK_BYTES)
+        .map_err(|e| e.to_string())?;
+    let mut row = Vec::with_capacity(3 * size.width() as usize);
+    for pixels in pixmap.data().chunks_exact(4 * size.width() as usize) {
+        row.clear();
+        row.extend(pixels.chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]));
+        std::io::Write::write_all(&mut stream, &row).map_err(|e| e.to_string())?;
+    }
+    stream.finish().map_err(|e| e.to_string())?;
     writer.finish().map_err(|e| e.to_string())?;
     Ok(out)
 }
