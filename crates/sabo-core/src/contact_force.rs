@@ -58,6 +58,10 @@ pub(crate) struct LawContext<'a> {
     /// mu_j)` (eq. 18), at `i * materials.len() + j`, computed once per
     /// step.
     pub pair_friction: &'a [f64],
+    /// The law's [`crate::ContactLaw::shear_damping_factor`], `sqrt(s)`,
+    /// taken once per system run (eq. 19's dashpots need it at every
+    /// contact and step).
+    pub shear_damping: f64,
     /// The time step (s).
     pub dt: f64,
     /// The slab thickness (m).
@@ -130,11 +134,11 @@ impl LawContext<'_> {
                 c.damping.0 = [eta.0, eta.1];
                 eta
             }
-            (crate::Stiffness::Paper, Some((m, _))) => self.law.damping_of_mass(k_n, m),
+            (crate::Stiffness::Paper, Some((m, _))) => self.law.damping_of_mass_with(k_n, m, self.shear_damping),
             (crate::Stiffness::Paper, None) => {
                 let m = self.law.damping_mass_of(m_i, m_j);
                 c.damping.0 = [m, 0.0];
-                self.law.damping_of_mass(k_n, m)
+                self.law.damping_of_mass_with(k_n, m, self.shear_damping)
             }
         };
         let mu = self.pair_friction[mat_i * self.materials.len() + mat_j];

@@ -6,9 +6,7 @@
 //! not stored.
 
 use bevy_ecs::prelude::*;
-use sabo_geom::{
-    CircleLens, CircleOverlap, Contact, ContactGeometry, ContactMethod, circle_overlap, ellipse_ellipse, ellipse_wall,
-};
+use sabo_geom::{CircleOverlap, ContactGeometry, ContactMethod, circle_overlap, ellipse_ellipse, ellipse_wall};
 
 use crate::contact_store::{ContactLists, WarmRun, warm_start};
 use crate::snapshot::{BodySnapshot, WallSnapshot};
@@ -19,49 +17,79 @@ use crate::{ContactDetail, ContactState, WallBody};
 #[derive(Resource, Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct GeometryMethod(pub ContactMethod);
 
-/// The geometry the narrow phase found for one pair: two circles that
-/// cross, in the lean form that computes each quantity as the law reads it
-/// ([`CircleLens`]), or any other pair as a whole [`Contact`].
-pub(crate) enum Found {
-    /// Two circles whose boundaries cross at two points.
-    Circles(CircleLens),
-    /// Every other pair (an ellipse, a wall, one circle inside another).
-    General(Contact),
-}
-
-impl From<Contact> for Found {
-    fn from(c: Contact) -> Self {
-        Self::General(c)
-    }
-}
-
 /// What sees each contact that goes on or starts, with its geometry, once
 /// for each kind of geometry (so the lean circle path and the general path
 /// are compiled each on its own).
 pub(crate) trait Visit {
     /// Sees contact `c` (its age and geometry already set), its report
-    /// `detail` and its geometry `g`.
-    fn visit(&mut self, c: &mut ContactState, detail: &mut ContactDetail, g: &impl ContactGeometry);
+    /// `detail`, its geometry `g` and the pair's size `size`: the smaller
+    /// of the two bodies' smallest semi-axes (the particle's at a wall),
+    /// which the query has at hand ([`Place::put`]).
+    fn visit(&mut self, c: &mut ContactState, detail: &mut ContactDetail, g: &impl ContactGeometry, size: f64);
+}
+
+/// The place in the new list of the partner being queried: given the
+/// pair's geometry ([`Place::put`]), it writes the contact there and hands
+/// it to the visitor. The geometry stays where the query built it (a
+/// whole [`sabo_geom::Contact`] is 184 bytes, which an enum of the kinds
+/// of geometry would copy on its way out of the query and into the merge).
+pub(crate) struct Place<'a, V> {
+    /// The partner.
+    j: u32,
+    /// The old contact with `j`, if the pair touched the step before.
+    old: Option<&'a ContactState>,
+    out: &'a mut ContactLists,
+    visit: &'a mut V,
+}
+
+impl<V: Visit> Place<'_, V> {
+    /// The pair touches with geometry `g`: a contact that goes on keeps
+    /// its history (age + 1), a new one starts without; `visit` sees it
+    /// with its age and geometry already set, before it takes its place.
+    /// Each kind of geometry has its own copy of this (the circles'
+    /// without the general `Contact`, and without a warm start, which two
+    /// circles never have). Always inline, as the merge's arms were: the
+    /// visitor's state then stays in registers across the owner's run.
+    ///
+    /// `size` is the pair's size for the contact tally, the smaller of the
+    /// two bodies' smallest semi-axes (the particle's own at a wall), from
+    /// the shapes the query has read anyway.
+    #[inline(always)]
+    pub(crate) fn put(self, g: &impl ContactGeometry, size: f64) {
+        // Written in its place at once (one copy of the record).
+        let (c, d) = match self.old {
+            Some(old) => {
+                let (c, d) = self.out.push_default(*old);
+                c.age = c.age.saturating_add(1);
+                (c, d)
+            }
+            None => self.out.push_default(ContactState::new(self.j)),
+        };
+        c.set_geometry(g, d);
+        self.visit.visit(c, d, g, size);
+        self.out.set_warm(g.warm());
+    }
 }
 
 /// Writes a contact list sorted by partner from the old one: `partners`
-/// are the possible partners in increasing order, `query(j, old)` the
-/// geometry of the pair with `j` (given the old contact's place in `old`,
-/// if any, for its warm start), `None` when they do not touch. A contact that goes on keeps its history
-/// (age + 1), a new one starts without, the others are dropped; the new
-/// list, appended to `out` and closed there, is sorted as the old one.
-/// `visit` sees every contact that goes on or starts, with its age
+/// are the possible partners in increasing order, `query(j, old, place)`
+/// puts the geometry of the pair with `j` in its `place` when they touch
+/// (given the old contact's index in `old`, if any, for its warm start)
+/// and does nothing when they do not. A contact that goes on keeps its
+/// history (age + 1), a new one starts without, the others are dropped;
+/// the new list, appended to `out` and closed there, is sorted as the old
+/// one. `visit` sees every contact that goes on or starts, with its age
 /// and geometry already set, before it takes its place.
 ///
 /// A merge of two sorted runs into a fresh one ([`crate::contact_store`]):
 /// nothing shifts in place, and `out`'s buffers are reused from step to
 /// step, so no step allocates once warm.
-fn merge_sorted(
+fn merge_sorted<V: Visit>(
     old: &[ContactState],
     out: &mut ContactLists,
     partners: impl Iterator<Item = u32>,
-    mut query: impl FnMut(u32, Option<usize>) -> Option<Found>,
-    visit: &mut impl Visit,
+    mut query: impl FnMut(u32, Option<usize>, Place<'_, V>),
+    visit: &mut V,
 ) {
     let mut read = 0;
     for j in partners {
@@ -72,32 +100,13 @@ fn merge_sorted(
         if prev.is_some() {
             read += 1;
         }
-        if let Some(found) = query(j, prev) {
-            // Written in its place at once (one copy of the record).
-            let (c, d) = match prev {
-                Some(k) => {
-                    let (c, d) = out.push_default(old[k]);
-                    c.age = c.age.saturating_add(1);
-                    (c, d)
-                }
-                None => out.push_default(ContactState::new(j)),
-            };
-            // One arm per kind of geometry: each is compiled on its own,
-            // the circles' without the general `Contact` (and without a
-            // warm start, which two circles never have).
-            match found {
-                Found::Circles(g) => {
-                    c.set_geometry(&g, d);
-                    visit.visit(c, d, &g);
-                    out.set_warm(g.warm());
-                }
-                Found::General(g) => {
-                    c.set_geometry(&g, d);
-                    visit.visit(c, d, &g);
-                    out.set_warm(g.warm());
-                }
-            }
-        }
+        let place = Place {
+            j,
+            old: prev.map(|k| &old[k]),
+            out: &mut *out,
+            visit: &mut *visit,
+        };
+        query(j, prev, place);
     }
     out.close_owner();
 }
@@ -121,7 +130,7 @@ pub(crate) fn update_particle_contacts(
         return;
     }
     let ei = &bodies.ellipse[i];
-    let disc = ei.is_circle();
+    let (disc, b_i) = (ei.is_circle(), ei.smallest_semi_axis());
     // The Verlet list's candidates include pairs within the skin;
     // `ellipse_ellipse` and `circle_overlap` reject those whose bounding
     // circles do not overlap before anything else.
@@ -129,16 +138,23 @@ pub(crate) fn update_particle_contacts(
         old,
         out,
         candidates.iter().copied(),
-        |j, prev| {
+        |j, prev, place| {
             let ej = &bodies.ellipse[j as usize];
+            let size = || {
+                let b_j = ej.smallest_semi_axis();
+                if b_i <= b_j { b_i } else { b_j }
+            };
             if disc && ej.is_circle() {
-                circle_overlap(ei.center, ei.a, ej.center, ej.a).map(|o| match o {
-                    CircleOverlap::Lens(lens) => Found::Circles(lens),
-                    CircleOverlap::Inside(c) => Found::General(c),
-                })
+                match circle_overlap(ei.center, ei.a, ej.center, ej.a) {
+                    Some(CircleOverlap::Lens(lens)) => place.put(&lens, size()),
+                    Some(CircleOverlap::Inside(c)) => place.put(&c, size()),
+                    None => {}
+                }
             } else {
                 let warm = prev.map(|k| old_warm.get(k));
-                ellipse_ellipse(ei, ej, method, warm.and_then(warm_start)).map(Found::from)
+                if let Some(c) = ellipse_ellipse(ei, ej, method, warm.and_then(warm_start)) {
+                    place.put(&c, size());
+                }
             }
         },
         visit,
@@ -174,9 +190,13 @@ pub(crate) fn update_wall_contacts(
         old,
         out,
         0..walls.0.len() as u32,
-        |w, _| {
+        |w, _, place| {
             let wall = &walls.0[w as usize];
-            near(wall).then(|| ellipse_wall(e, &wall.segment).map(Found::from))?
+            if near(wall)
+                && let Some(c) = ellipse_wall(e, &wall.segment)
+            {
+                place.put(&c, e.smallest_semi_axis());
+            }
         },
         visit,
     );

@@ -153,10 +153,11 @@ impl ContactLists {
     /// and returns both, to be filled in place.
     #[inline]
     pub(crate) fn push_default(&mut self, record: ContactState) -> (&mut ContactState, &mut ContactDetail) {
-        self.records.push(record);
-        self.details.push(ContactDetail::default());
-        let k = self.records.len() - 1;
-        (&mut self.records[k], &mut self.details[k])
+        // `push_mut` lends the element it pushed: no index to check.
+        (
+            self.records.push_mut(record),
+            self.details.push_mut(ContactDetail::default()),
+        )
     }
 
     /// Ends the run of the owner being written.

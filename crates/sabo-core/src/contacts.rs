@@ -75,6 +75,7 @@ pub fn contacts(
         materials: &materials.0,
         compliance,
         pair_friction,
+        shear_damping: law.0.shear_damping_factor(),
         dt: dt.0,
         thickness: thickness.0,
         bodies: &bodies,
@@ -150,14 +151,14 @@ impl<'a, 'c, 's, const WALLS: bool> OwnerLaw<'a, 'c, 's, WALLS> {
 }
 
 impl<const WALLS: bool> Visit for OwnerLaw<'_, '_, '_, WALLS> {
-    #[inline]
-    fn visit(&mut self, c: &mut ContactState, d: &mut ContactDetail, g: &impl sabo_geom::ContactGeometry) {
+    #[inline(always)]
+    fn visit(&mut self, c: &mut ContactState, d: &mut ContactDetail, g: &impl sabo_geom::ContactGeometry, size: f64) {
         if WALLS {
             self.ctx.wall(self.owner, c, d, g);
         } else {
             self.ctx.particle_pair(self.owner, c, d, g);
         }
         self.segment
-            .add_contact::<WALLS>(self.out, self.base, self.owner, c, self.ctx.bodies);
+            .add_contact::<WALLS>(self.out, self.base, self.owner, c, size);
     }
 }

@@ -195,8 +195,23 @@ impl ContactLaw {
     /// the damping mass `m` ([`ContactLaw::damping_mass_of`]), eq. 19.
     #[inline]
     pub fn damping_of_mass(&self, k_n: f64, m: f64) -> (f64, f64) {
+        self.damping_of_mass_with(k_n, m, self.shear_damping_factor())
+    }
+
+    /// `eta_s / eta_n = sqrt(s)` (eq. 19): the same for every contact, so
+    /// a pass over many contacts takes it once
+    /// ([`ContactLaw::damping_of_mass_with`]).
+    #[inline]
+    pub fn shear_damping_factor(&self) -> f64 {
+        self.shear_ratio.sqrt()
+    }
+
+    /// [`ContactLaw::damping_of_mass`] with `factor`, the law's
+    /// [`ContactLaw::shear_damping_factor`], already at hand.
+    #[inline]
+    pub fn damping_of_mass_with(&self, k_n: f64, m: f64, factor: f64) -> (f64, f64) {
         let eta_n = 2.0 * self.damping_ratio * (m * k_n).sqrt();
-        (eta_n, eta_n * self.shear_ratio.sqrt())
+        (eta_n, eta_n * factor)
     }
 }
 

@@ -7,7 +7,6 @@ use glam::DVec2;
 use sabo_geom::ContactKind;
 
 use crate::guards::OverlapContact;
-use crate::snapshot::BodySnapshot;
 use crate::{ContactState, Diagnostics};
 
 /// A sum of a contact force and moment onto one particle.
@@ -44,8 +43,9 @@ impl SegmentSums {
     /// its first owner; the segment starts at particle `base`), and to the
     /// tally: the owner's share of the force and moment, and for a
     /// particle contact the partner's share where the partner is in the
-    /// segment (a spill where it is beyond). Called by the contacts pass
-    /// for each contact as its force is computed, in the order the owner's
+    /// segment (a spill where it is beyond); `size` is the pair's size for
+    /// the tally ([`crate::contact_lists::Place::put`]). Called by the
+    /// contacts pass for each contact as its force is computed, in the order the owner's
     /// new lists take them, so each particle's sum takes its terms in
     /// owner order, each owner's contacts by partner, walls last.
     #[inline(always)]
@@ -55,7 +55,7 @@ impl SegmentSums {
         base: usize,
         i: usize,
         c: &ContactState,
-        bodies: &BodySnapshot,
+        size: f64,
     ) {
         let own = &mut out[i - base];
         own.0 += c.force_on_owner;
@@ -73,7 +73,7 @@ impl SegmentSums {
                 }),
             }
         }
-        self.tally.contact::<WALL>(i as u32, c, bodies);
+        self.tally.contact::<WALL>(i as u32, c, size);
     }
 }
 
@@ -120,10 +120,12 @@ impl ContactTally {
     }
 
     /// Adds contact `c` of owner `owner`, a particle contact or (`WALL`) a
-    /// wall contact. Contacts are added in owner order, each owner's by
-    /// partner, walls last: the deepest of equal ratios is the first.
+    /// wall contact, whose size is `size` (the smaller of the two bodies'
+    /// smallest semi-axes; the particle's at a wall). Contacts are added in
+    /// owner order, each owner's by partner, walls last: the deepest of
+    /// equal ratios is the first.
     #[inline(always)]
-    fn contact<const WALL: bool>(&mut self, owner: u32, c: &ContactState, bodies: &BodySnapshot) {
+    fn contact<const WALL: bool>(&mut self, owner: u32, c: &ContactState, size: f64) {
         self.slipping += usize::from(c.slipping);
         self.abnormal += u64::from(c.kind != ContactKind::Lens);
         // `f64::max` without its NaN handling: a NaN overlap is passed
@@ -131,15 +133,11 @@ impl ContactTally {
         if c.overlap > self.max_overlap {
             self.max_overlap = c.overlap;
         }
-        let b_i = bodies.ellipse[owner as usize].smallest_semi_axis();
-        let size = if WALL {
+        if WALL {
             self.pw += 1;
-            b_i
         } else {
             self.pp += 1;
-            let b_j = bodies.ellipse[c.partner as usize].smallest_semi_axis();
-            if b_i <= b_j { b_i } else { b_j }
-        };
+        }
         let contact = OverlapContact {
             owner,
             partner: c.partner,

@@ -6,6 +6,7 @@
 use sabo_test_support::worlds as common;
 
 use bevy_ecs::prelude::*;
+use sabo_core::guards::OverlapContact;
 use sabo_core::*;
 
 fn trip(sim: &mut Simulation) -> GuardTrip {
@@ -162,4 +163,109 @@ fn a_guard_turned_off_does_not_trip() {
         sim.diagnostics().guard
     );
     assert!(sim.diagnostics().max_overlap_ratio > 0.5);
+}
+
+/// The overlap guard's measure, the deepest overlap relative to the
+/// smaller of the two bodies' smallest semi-axes (the particle's own at a
+/// wall), is what the contact lists say: in a box of discs of two sizes
+/// and 2:1 ellipses settling under gravity, the diagnostics' ratio and
+/// contact are the largest `overlap / size` over every pair and wall
+/// contact, each size computed here from the shapes. A size taken from
+/// the wrong body, or the larger instead of the smaller, moves the
+/// maximum in this mix of sizes. Two arrangements: the mix on the floor
+/// too (the deepest is a wall contact, of a small body), and large discs
+/// on the floor under the mix (the deepest is a pair's, of unequal
+/// bodies).
+#[test]
+fn the_deepest_overlap_is_measured_against_the_smaller_body_of_each_pair() {
+    deepest_overlap_in_a_mix(false);
+    deepest_overlap_in_a_mix(true);
+}
+
+fn deepest_overlap_in_a_mix(large_on_the_floor: bool) {
+    let control = RunControl {
+        rest: None,
+        time_limit: 1.0,
+    };
+    let config = SimulationConfig {
+        law: ContactLaw {
+            stiffness: Stiffness::Constant { normal: 1e7 },
+            ..ContactLaw::default()
+        },
+        control,
+        ..SimulationConfig::default()
+    };
+    let mut sim = Simulation::new(config, vec![Material::paper_fill()]);
+    common::add_box(&mut sim, 1.0, 5.0, MaterialId(0));
+    let mut rng = common::Rng(11);
+    for k in 0..60 {
+        let (c, r) = (k % 6, k / 6);
+        let floor = large_on_the_floor && r < 2;
+        let shape = match (floor, k % 3) {
+            (true, _) | (_, 1) => Shape::circle(0.07),
+            (_, 0) => Shape::circle(0.03),
+            _ => Shape { a: 0.08, b: 0.04 },
+        };
+        let mut spec = ParticleSpec::new(
+            shape,
+            DVec2::new(0.09 + c as f64 * 0.165, 0.1 + r as f64 * 0.17),
+            rng.range(0.0, 3.0),
+            MaterialId(0),
+        );
+        spec.velocity.linear = DVec2::new(rng.range(-0.1, 0.1), 0.0);
+        sim.add_particle(spec).unwrap();
+    }
+    assert!(
+        matches!(sim.run(), RunEnd::TimeLimit { .. }),
+        "{:?}",
+        sim.diagnostics().guard
+    );
+    let smallest: Vec<f64> = sim.particle_states().iter().map(|p| p.shape.a.min(p.shape.b)).collect();
+    let mut ratios: Vec<(f64, OverlapContact)> = Vec::new();
+    for p in sim.pair_contacts() {
+        let size = smallest[p.i as usize].min(smallest[p.j as usize]);
+        let at = OverlapContact {
+            owner: p.i,
+            partner: p.j,
+            wall: false,
+        };
+        ratios.push((p.state.overlap / size, at));
+    }
+    let pairs = ratios.len();
+    for (i, c, _) in sim.wall_contacts() {
+        let at = OverlapContact {
+            owner: i,
+            partner: c.partner,
+            wall: true,
+        };
+        ratios.push((c.overlap / smallest[i as usize], at));
+    }
+    // Not vacuous: pairs of unequal bodies and wall contacts both occur.
+    assert!(
+        pairs > 30 && ratios.len() > pairs + 5,
+        "{pairs} pairs of {}",
+        ratios.len()
+    );
+    let (want, at) = ratios.iter().copied().fold(
+        (f64::MIN, None),
+        |(best, at), (r, c)| {
+            if r > best { (r, Some(c)) } else { (best, at) }
+        },
+    );
+    let d = sim.diagnostics();
+    // The tally compares ratios by cross-multiplication and divides once:
+    // the same quotient to round-off (a few ulps).
+    assert!(
+        (d.max_overlap_ratio - want).abs() <= 1e-12 * want,
+        "{} against {want}",
+        d.max_overlap_ratio
+    );
+    let got = d.max_overlap_contact.expect("a deepest contact");
+    assert_eq!(got.wall, !large_on_the_floor, "{got:?}");
+    let same_pair = |c: OverlapContact| {
+        c.wall == got.wall
+            && ((c.owner, c.partner) == (got.owner, got.partner)
+                || (!c.wall && (c.partner, c.owner) == (got.owner, got.partner)))
+    };
+    assert!(same_pair(at.expect("a contact")), "{got:?} against {at:?}");
 }
