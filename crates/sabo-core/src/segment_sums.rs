@@ -45,9 +45,10 @@ impl SegmentSums {
     /// particle contact the partner's share where the partner is in the
     /// segment (a spill where it is beyond); `size` is the pair's size for
     /// the tally ([`crate::contact_lists::Place::put`]). Called by the
-    /// contacts pass for each contact as its force is computed, in the order the owner's
-    /// new lists take them, so each particle's sum takes its terms in
-    /// owner order, each owner's contacts by partner, walls last.
+    /// contacts pass for each contact as its force is computed, in the
+    /// order the owner's new lists take them, so each particle's sum takes
+    /// its terms in owner order, each owner's contacts by partner, walls
+    /// last.
     #[inline(always)]
     pub(crate) fn add_contact<const WALL: bool>(
         &mut self,
